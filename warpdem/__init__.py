@@ -1,0 +1,3 @@
+"""warpdem: discrete element method on NVIDIA Warp for agricultural bulk materials."""
+
+__version__ = "0.1.0"
