@@ -1,0 +1,71 @@
+"""CSV tables: read into columns, write atomically (temp file in the same folder + os.replace)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import tempfile
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from warpdem.errors import ConfigError
+
+
+def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_csv_atomic(path, rows: Sequence[Mapping], columns: Sequence[str] | None = None) -> Path:
+    """Rows of dicts -> CSV; columns default to the union of keys in first-seen order."""
+    if columns is None:
+        columns = []
+        for r in rows:
+            for k in r:
+                if k not in columns:
+                    columns.append(k)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(columns), extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in columns})
+    return write_text_atomic(path, buf.getvalue())
+
+
+def read_csv_rows(path) -> list[dict[str, str]]:
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"table file = {str(path)!r} does not exist")
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def numeric_columns(rows: list[dict[str, str]], names: Iterable[str], path="table") -> dict[str, np.ndarray]:
+    """Float arrays for the named columns; errors name the column, row and value."""
+    out = {}
+    for name in names:
+        if rows and name not in rows[0]:
+            raise ConfigError(f"{path}: column {name!r} not found; columns are {list(rows[0])}")
+        vals = []
+        for i, r in enumerate(rows):
+            try:
+                vals.append(float(r[name]))
+            except (TypeError, ValueError):
+                raise ConfigError(f"{path}: column {name!r}, row {i + 1} = {r[name]!r} is not a number") from None
+        out[name] = np.asarray(vals, dtype=float)
+    return out
