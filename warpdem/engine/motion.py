@@ -1,0 +1,82 @@
+"""Prescribed wall motions: a plugin family separate from wall geometry (as in LIGGGHTS'
+fix move/mesh). Each motion fills the motion fields of a WallData; the device evaluates the
+pose and the velocity at a contact point from the simulation time, so no host round trip.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from warpdem.errors import ConfigError, check_range
+
+
+def _unit(field: str, v) -> np.ndarray:
+    a = np.asarray(v, dtype=np.float64).reshape(3)
+    n = np.linalg.norm(a)
+    if not np.isfinite(n) or n == 0:
+        raise ConfigError(f"{field} = {list(a)} must be a non-zero finite vector")
+    return a / n
+
+
+@dataclass
+class Static:
+    """No motion."""
+
+    kind: int = 0
+
+    def fields(self) -> dict:
+        return dict(motion=0, velocity=(0, 0, 0), pivot=(0, 0, 0), axis=(0, 0, 1), rate=0.0,
+                    max_angle=0.0, t_start=0.0, t_end=0.0)
+
+
+@dataclass
+class Translation:
+    """Constant velocity [m/s] between t_start and t_end [s] (e.g. the lifted cylinder)."""
+
+    velocity: tuple = (0.0, 0.0, 0.0)
+    t_start: float = 0.0
+    t_end: float = math.inf
+
+    def fields(self) -> dict:
+        if self.t_end < self.t_start:
+            raise ConfigError(f"motion.t_end = {self.t_end} must be >= motion.t_start = {self.t_start}")
+        return dict(motion=1, velocity=tuple(np.asarray(self.velocity, float)), pivot=(0, 0, 0),
+                    axis=(0, 0, 1), rate=0.0, max_angle=0.0, t_start=float(self.t_start),
+                    t_end=float(min(self.t_end, 1e30)))
+
+
+@dataclass
+class Rotation:
+    """Constant angular velocity `rate` [rad/s] about `axis` through `pivot`."""
+
+    axis: tuple = (0.0, 0.0, 1.0)
+    pivot: tuple = (0.0, 0.0, 0.0)
+    rate: float = 0.0
+    t_start: float = 0.0
+    t_end: float = math.inf
+
+    def fields(self) -> dict:
+        return dict(motion=2, velocity=(0, 0, 0), pivot=tuple(np.asarray(self.pivot, float)),
+                    axis=tuple(_unit("motion.axis", self.axis)), rate=float(self.rate),
+                    max_angle=1e30, t_start=float(self.t_start), t_end=float(min(self.t_end, 1e30)))
+
+
+@dataclass
+class TiltRamp:
+    """Tilt about `axis` through `pivot` at `rate` [rad/s] from t_start up to `max_angle` [rad]
+    (the inclined-plane friction test)."""
+
+    axis: tuple = (1.0, 0.0, 0.0)
+    pivot: tuple = (0.0, 0.0, 0.0)
+    rate: float = 0.0
+    max_angle: float = math.pi / 2
+    t_start: float = 0.0
+
+    def fields(self) -> dict:
+        check_range("motion.max_angle", self.max_angle, 0.0, math.pi)
+        return dict(motion=3, velocity=(0, 0, 0), pivot=tuple(np.asarray(self.pivot, float)),
+                    axis=tuple(_unit("motion.axis", self.axis)), rate=float(self.rate),
+                    max_angle=float(self.max_angle), t_start=float(self.t_start), t_end=1e30)

@@ -1,0 +1,3 @@
+from warpdem.engine.solver.solver_dem import SolverDEM
+
+__all__ = ["SolverDEM"]

@@ -1,0 +1,96 @@
+"""Verlet neighbour list on a wp.HashGrid, with per-contact history carried across rebuilds."""
+
+import warp as wp
+
+
+@wp.kernel
+def update_sphere_positions(
+    # model
+    sphere_clump: wp.array(dtype=wp.int32),
+    sphere_offset: wp.array(dtype=wp.vec3),
+    # state in
+    clump_position: wp.array(dtype=wp.vec3),
+    clump_orientation: wp.array(dtype=wp.quat),
+    # state out
+    sphere_position: wp.array(dtype=wp.vec3),
+):
+    i = wp.tid()
+    c = sphere_clump[i]
+    sphere_position[i] = clump_position[c] + wp.quat_rotate(clump_orientation[c], sphere_offset[i])
+
+
+@wp.kernel
+def check_displacement(
+    sphere_position: wp.array(dtype=wp.vec3),
+    reference_position: wp.array(dtype=wp.vec3),
+    half_skin: float,
+    rebuild_flag: wp.array(dtype=wp.int32),
+):
+    i = wp.tid()
+    if wp.length(sphere_position[i] - reference_position[i]) > half_skin:
+        rebuild_flag[0] = 1
+
+
+@wp.kernel
+def build_neighbours(
+    # model
+    grid: wp.uint64,
+    sphere_radius: wp.array(dtype=float),
+    sphere_clump: wp.array(dtype=wp.int32),
+    max_radius: float,
+    skin: float,
+    slots: int,
+    # state in
+    sphere_position: wp.array(dtype=wp.vec3),
+    clump_active: wp.array(dtype=wp.int32),
+    prev_count: wp.array(dtype=wp.int32),
+    prev_index: wp.array(dtype=wp.int32),
+    prev_shear: wp.array(dtype=wp.vec3),
+    prev_roll: wp.array(dtype=wp.vec3),
+    # out
+    count: wp.array(dtype=wp.int32),
+    index: wp.array(dtype=wp.int32),
+    shear: wp.array(dtype=wp.vec3),
+    roll: wp.array(dtype=wp.vec3),
+    reference_position: wp.array(dtype=wp.vec3),
+    overflow: wp.array(dtype=wp.int32),
+):
+    i = wp.tid()
+    ci = sphere_clump[i]
+    pi = sphere_position[i]
+    reference_position[i] = pi
+    base = i * slots
+    n = int(0)
+    if clump_active[ci] != 0:
+        ri = sphere_radius[i]
+        query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
+        j = int(0)
+        while wp.hash_grid_query_next(query, j):
+            cj = sphere_clump[j]
+            if j != i and cj != ci and clump_active[cj] != 0:
+                if wp.length(sphere_position[j] - pi) < ri + sphere_radius[j] + skin:
+                    if n < slots:
+                        # insertion sort keeps the list ascending: force sums then do not depend
+                        # on the grid's traversal order (bit-identical across rebuild layouts)
+                        k = n
+                        while k > 0 and index[base + k - 1] > j:
+                            index[base + k] = index[base + k - 1]
+                            k -= 1
+                        index[base + k] = j
+                        n += 1
+                    else:
+                        wp.atomic_add(overflow, 0, 1)
+    count[i] = n
+    # carry history: both lists are sorted, merge
+    m = prev_count[i]
+    a = int(0)
+    for k in range(n):
+        j = index[base + k]
+        while a < m and prev_index[base + a] < j:
+            a += 1
+        if a < m and prev_index[base + a] == j:
+            shear[base + k] = prev_shear[base + a]
+            roll[base + k] = prev_roll[base + a]
+        else:
+            shear[base + k] = wp.vec3(0.0)
+            roll[base + k] = wp.vec3(0.0)

@@ -1,0 +1,189 @@
+"""SolverDEM: the explicit DEM step, Newton style: step(state_in, state_out, control, contacts, dt)."""
+
+from __future__ import annotations
+
+import threading
+import time as _time
+
+import numpy as np
+import warp as wp
+
+from warpdem.engine.contact.models import ContactLaw
+from warpdem.engine.solver import kernels_broadphase as kb
+from warpdem.engine.solver import kernels_integrate as ki
+from warpdem.engine.solver.kernels_contact import contact_kernel
+from warpdem.errors import ConfigError, SimulationDiverged
+from warpdem.types import Contacts, Control, Model, State
+
+
+class SolverDEM:
+    """Explicit DEM solver for rigid multi-sphere clumps.
+
+    Args:
+        model: the static Model.
+        law: the composed ContactLaw.
+        skin: [m] Verlet skin; None = 0.4 x the smallest sphere radius.
+        slots: neighbour slots per sphere (K); overflow is reported, never silent.
+        threads: CPU host threads that split the gather-only contact kernel (results are
+            bit-identical to threads=1, each thread writes a disjoint sphere range).
+    """
+
+    def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
+                 slots: int = 24, threads: int = 1):
+        self.model = model
+        self.law = law or ContactLaw()
+        self.skin = float(0.4 * model.min_radius if skin is None else skin)
+        if self.skin <= 0:
+            raise ConfigError(f"solver.skin = {self.skin} must be > 0")
+        if slots < 1:
+            raise ConfigError(f"solver.slots = {slots} must be >= 1")
+        if threads < 1:
+            raise ConfigError(f"solver.threads = {threads} must be >= 1")
+        self.slots = int(slots)
+        self.threads = int(threads) if wp.get_device(model.device).is_cpu else 1
+        self._kernel = contact_kernel(self.law)
+        cell = 2.0 * model.max_radius + self.skin
+        self._grid = wp.HashGrid(128, 128, 128, device=model.device)
+        self._cell = cell
+        self._force_rebuild = True
+        self.timings = {"broadphase": 0.0, "contact": 0.0, "integrate": 0.0}
+        self.profile = False
+        self._bad = wp.zeros(1, dtype=wp.int32, device=model.device)
+
+    # ------------------------------------------------------------------ contacts
+    def make_contacts(self) -> Contacts:
+        m = self.model
+        ns, k, nw, d = m.sphere_count, self.slots, max(m.wall_count, 1), m.device
+        z3 = lambda n: wp.zeros(n, dtype=wp.vec3, device=d)  # noqa: E731
+        zi = lambda n: wp.zeros(n, dtype=wp.int32, device=d)  # noqa: E731
+        return Contacts(
+            slots=k, skin=self.skin,
+            neighbour_count=zi(ns), neighbour_index=zi(ns * k), shear=z3(ns * k), roll=z3(ns * k),
+            wall_shear=z3(ns * nw), wall_roll=z3(ns * nw), reference_position=z3(ns),
+            rebuild_flag=zi(1), overflow=zi(1),
+            prev_neighbour_count=zi(ns), prev_neighbour_index=zi(ns * k), prev_shear=z3(ns * k),
+            prev_roll=z3(ns * k),
+        )
+
+    def request_rebuild(self):
+        """Force a neighbour-list rebuild at the next step (after particles were inserted)."""
+        self._force_rebuild = True
+
+    def update_spheres(self, state: State):
+        m = self.model
+        wp.launch(kb.update_sphere_positions, dim=m.sphere_count,
+                  inputs=[m.sphere_clump, m.sphere_offset, state.clump_position, state.clump_orientation],
+                  outputs=[state.sphere_position], device=m.device)
+
+    def _maybe_rebuild(self, state: State, contacts: Contacts):
+        m = self.model
+        if not self._force_rebuild:
+            contacts.rebuild_flag.zero_()
+            wp.launch(kb.check_displacement, dim=m.sphere_count,
+                      inputs=[state.sphere_position, contacts.reference_position, 0.5 * self.skin],
+                      outputs=[contacts.rebuild_flag], device=m.device)
+            if int(contacts.rebuild_flag.numpy()[0]) == 0:
+                return
+        self._force_rebuild = False
+        # swap current -> previous so history carries over
+        c = contacts
+        c.prev_neighbour_count, c.neighbour_count = c.neighbour_count, c.prev_neighbour_count
+        c.prev_neighbour_index, c.neighbour_index = c.neighbour_index, c.prev_neighbour_index
+        c.prev_shear, c.shear = c.shear, c.prev_shear
+        c.prev_roll, c.roll = c.roll, c.prev_roll
+        self._grid.build(state.sphere_position, self._cell)
+        wp.launch(kb.build_neighbours, dim=m.sphere_count,
+                  inputs=[self._grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin,
+                          self.slots, state.sphere_position, state.clump_active,
+                          c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
+                  outputs=[c.neighbour_count, c.neighbour_index, c.shear, c.roll,
+                           c.reference_position, c.overflow], device=m.device)
+        c.rebuilds += 1
+        if int(c.overflow.numpy()[0]) > 0:
+            raise ConfigError(
+                f"solver.slots = {self.slots} is too small: {int(c.overflow.numpy()[0])} neighbours "
+                f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
+
+    # ---------------------------------------------------------------------- step
+    def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int):
+        m = self.model
+        return [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
+                m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s, m.pair_mu_r,
+                m.pair_cohesion, m.walls, m.wall_count, self.slots,
+                state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+                state.clump_active, state.sphere_position, float(state.time), float(dt), offset,
+                contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
+                contacts.wall_shear, contacts.wall_roll]
+
+    def compute_forces(self, state: State, contacts: Contacts, dt: float):
+        """Contact forces and torques on every sphere of `state` (stored in the state)."""
+        m = self.model
+        outs = [state.sphere_force, state.sphere_torque, state.sphere_contact_count]
+        ns = m.sphere_count
+        if self.threads == 1 or ns < 2 * self.threads:
+            wp.launch(self._kernel, dim=ns, inputs=self._contact_inputs(state, contacts, dt, 0),
+                      outputs=outs, device=m.device)
+            return
+        bounds = np.linspace(0, ns, self.threads + 1).astype(int)
+
+        def run(lo, hi):
+            wp.launch(self._kernel, dim=hi - lo, inputs=self._contact_inputs(state, contacts, dt, lo),
+                      outputs=outs, device=m.device)
+
+        workers = [threading.Thread(target=run, args=(bounds[t], bounds[t + 1]))
+                   for t in range(1, self.threads)]
+        for w in workers:
+            w.start()
+        run(bounds[0], bounds[1])
+        for w in workers:
+            w.join()
+
+    def step(self, state_in: State, state_out: State, control: Control | None, contacts: Contacts,
+             dt: float):
+        """Advance state_in by dt into state_out (sphere positions of state_in must be current)."""
+        m = self.model
+        prof = self.profile
+        t0 = _time.perf_counter() if prof else 0.0
+        self._maybe_rebuild(state_in, contacts)
+        if prof:
+            wp.synchronize_device(m.device)
+            t1 = _time.perf_counter()
+            self.timings["broadphase"] += t1 - t0
+        self.compute_forces(state_in, contacts, dt)
+        if prof:
+            wp.synchronize_device(m.device)
+            t2 = _time.perf_counter()
+            self.timings["contact"] += t2 - t1
+        wp.launch(ki.integrate_clumps, dim=m.clump_capacity,
+                  inputs=[m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
+                          m.gravity, state_in.clump_position, state_in.clump_orientation,
+                          state_in.clump_velocity, state_in.clump_angular_velocity,
+                          state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt)],
+                  outputs=[state_out.clump_position, state_out.clump_orientation,
+                           state_out.clump_velocity, state_out.clump_angular_velocity],
+                  device=m.device)
+        if state_out.clump_active is not state_in.clump_active:
+            wp.copy(state_out.clump_active, state_in.clump_active)
+        self.update_spheres(state_out)
+        state_out.time = state_in.time + dt
+        if prof:
+            wp.synchronize_device(m.device)
+            self.timings["integrate"] += _time.perf_counter() - t2
+
+    def check_finite(self, state: State, step: int, last_good: dict | None = None):
+        """Raise SimulationDiverged naming the step, clump and its last finite values."""
+        m = self.model
+        self._bad.fill_(m.clump_capacity)
+        wp.launch(ki.find_non_finite, dim=m.clump_capacity,
+                  inputs=[state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+                          state.clump_active], outputs=[self._bad], device=m.device)
+        bad = int(self._bad.numpy()[0])
+        if bad < m.clump_capacity:
+            msg = f"non-finite state at step {step} (t = {state.time:.6g} s) in clump {bad}"
+            if last_good is not None:
+                msg += (f"; last finite values: position {last_good['clump_position'][bad].tolist()}, "
+                        f"velocity {last_good['clump_velocity'][bad].tolist()}, "
+                        f"angular velocity {last_good['clump_angular_velocity'][bad].tolist()} "
+                        f"(at t = {last_good['time']:.6g} s)")
+            msg += ". Usually dt is too large for the stiffness, or walls trap particles."
+            raise SimulationDiverged(msg)

@@ -1,0 +1,231 @@
+"""The data contract of the engine: Model (static), State (time-varying), Contacts, Control.
+
+Array shapes use nc = clump capacity, ns = sphere count (all sub-spheres of all clumps),
+nm = material count, nw = wall count, K = neighbour slots per sphere. Positions [m],
+velocities [m/s], angular velocities [rad/s] in the world frame, forces [N], torques [N m].
+Quaternions follow Warp's (x, y, z, w) order and rotate body (principal) frame -> world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import warp as wp
+
+# Wall geometry kinds (WallData.kind).
+WALL_PLANE = wp.constant(0)
+WALL_RECTANGLE = wp.constant(1)
+WALL_CYLINDER = wp.constant(2)
+WALL_DISC = wp.constant(3)
+WALL_MESH = wp.constant(4)
+
+# Prescribed wall motion kinds (WallData.motion).
+MOTION_STATIC = wp.constant(0)
+MOTION_TRANSLATION = wp.constant(1)
+MOTION_ROTATION = wp.constant(2)
+MOTION_TILT_RAMP = wp.constant(3)
+
+
+@wp.struct
+class WallData:
+    """One wall in its reference pose, plus its prescribed motion.
+
+    Geometry (reference pose, world frame):
+      plane:     origin on the plane, normal = unit normal pointing to the particle side.
+      rectangle: origin = centre, normal, axis_u = first in-plane axis, half_extent = (a, b).
+      cylinder:  origin = centre of the bottom circle, normal = axis (unit), radius, height;
+                 the inner (and outer) lateral surface, zero thickness.
+      disc:      origin = centre, normal, radius.
+      mesh:      mesh = wp.Mesh id with vertices in the wall's reference frame (world at t = 0).
+    Motion: displacement(t) and rotation(t) about `pivot`, active for t in [t_start, t_end]:
+      translation: velocity [m/s];  rotation: axis (unit), rate [rad/s];
+      tilt ramp: rotation about axis through pivot at rate [rad/s] up to max_angle [rad].
+    """
+
+    kind: int
+    material: int
+    origin: wp.vec3
+    normal: wp.vec3
+    axis_u: wp.vec3
+    half_extent: wp.vec2
+    radius: float
+    height: float
+    mesh: wp.uint64
+    motion: int
+    velocity: wp.vec3
+    pivot: wp.vec3
+    axis: wp.vec3
+    rate: float
+    max_angle: float
+    t_start: float
+    t_end: float
+
+
+@dataclass
+class Model:
+    """Static description of a DEM system (built by warpdem.engine.builder.ModelBuilder).
+
+    Attributes:
+        device: Warp device the arrays live on.
+        clump_capacity: nc, clumps allocated (inactive ones are not simulated).
+        sphere_count: ns.
+        clump_mass: (nc,) float32 [kg].
+        clump_inertia: (nc,) vec3 principal moments [kg m^2].
+        clump_sphere_start, clump_sphere_count: (nc,) int32, the clump's spheres are contiguous.
+        clump_type: (nc,) int32 particle-type index (names in type_names).
+        sphere_clump: (ns,) int32 owning clump.
+        sphere_offset: (ns,) vec3 [m] sphere centre in the clump's principal frame.
+        sphere_radius: (ns,) float32 [m].
+        sphere_material: (ns,) int32 material index.
+        material_count: nm.
+        pair_e_star, pair_g_star: (nm*nm,) float32 effective moduli [Pa].
+        pair_beta: (nm*nm,) float32 damping ratio (<= 0).
+        pair_mu_s, pair_mu_r: (nm*nm,) float32 static and rolling friction.
+        pair_cohesion: (nm*nm,) float32 SJKR energy density [J/m^3].
+        walls: (nw,) WallData.
+        gravity: vec3 [m/s^2].
+        max_radius: [m] largest sphere radius.
+        type_names: particle type names.
+        host: NumPy copies of the static arrays (for output and analysis).
+    """
+
+    device: str
+    clump_capacity: int
+    sphere_count: int
+    clump_mass: wp.array
+    clump_inertia: wp.array
+    clump_sphere_start: wp.array
+    clump_sphere_count: wp.array
+    clump_type: wp.array
+    sphere_clump: wp.array
+    sphere_offset: wp.array
+    sphere_radius: wp.array
+    sphere_material: wp.array
+    material_count: int
+    pair_e_star: wp.array
+    pair_g_star: wp.array
+    pair_beta: wp.array
+    pair_mu_s: wp.array
+    pair_mu_r: wp.array
+    pair_cohesion: wp.array
+    walls: wp.array
+    wall_count: int
+    gravity: wp.vec3
+    max_radius: float
+    min_radius: float
+    type_names: list[str]
+    materials: object  # warpdem.engine.materials.MaterialTable
+    wall_specs: list = field(default_factory=list)  # warpdem.engine.walls.* as built
+    meshes: list = field(default_factory=list)  # keeps wp.Mesh objects alive
+    host: dict = field(default_factory=dict)
+
+    def state(self) -> "State":
+        """A new State holding the builder's initial conditions."""
+        h = self.host
+        d = self.device
+        return State(
+            clump_position=wp.array(h["clump_position"], dtype=wp.vec3, device=d),
+            clump_orientation=wp.array(h["clump_orientation"], dtype=wp.quat, device=d),
+            clump_velocity=wp.array(h["clump_velocity"], dtype=wp.vec3, device=d),
+            clump_angular_velocity=wp.array(h["clump_angular_velocity"], dtype=wp.vec3, device=d),
+            clump_active=wp.array(h["clump_active"], dtype=wp.int32, device=d),
+            sphere_position=wp.zeros(self.sphere_count, dtype=wp.vec3, device=d),
+            sphere_force=wp.zeros(self.sphere_count, dtype=wp.vec3, device=d),
+            sphere_torque=wp.zeros(self.sphere_count, dtype=wp.vec3, device=d),
+            sphere_contact_count=wp.zeros(self.sphere_count, dtype=wp.int32, device=d),
+            time=0.0,
+        )
+
+
+@dataclass
+class State:
+    """Time-varying state.
+
+    Attributes:
+        clump_position: (nc,) vec3 [m] centre of mass.
+        clump_orientation: (nc,) quat body (principal) -> world.
+        clump_velocity: (nc,) vec3 [m/s].
+        clump_angular_velocity: (nc,) vec3 [rad/s], world frame.
+        clump_active: (nc,) int32, 1 when the clump takes part in the simulation.
+        sphere_position: (ns,) vec3 [m] world sphere centres (derived from the clump pose).
+        sphere_force, sphere_torque: (ns,) vec3 contact force on each sphere and its torque
+            about the owning clump's centre of mass (including rolling resistance).
+        sphere_contact_count: (ns,) int32 contacts (overlap > 0) of each sphere, walls included.
+        time: [s] simulation time.
+    """
+
+    clump_position: wp.array
+    clump_orientation: wp.array
+    clump_velocity: wp.array
+    clump_angular_velocity: wp.array
+    clump_active: wp.array
+    sphere_position: wp.array
+    sphere_force: wp.array
+    sphere_torque: wp.array
+    sphere_contact_count: wp.array
+    time: float = 0.0
+
+    def numpy(self) -> dict[str, np.ndarray]:
+        """Host copies of the arrays (for output and analysis)."""
+        return {
+            "clump_position": self.clump_position.numpy(),
+            "clump_orientation": self.clump_orientation.numpy(),
+            "clump_velocity": self.clump_velocity.numpy(),
+            "clump_angular_velocity": self.clump_angular_velocity.numpy(),
+            "clump_active": self.clump_active.numpy(),
+            "sphere_position": self.sphere_position.numpy(),
+            "sphere_contact_count": self.sphere_contact_count.numpy(),
+        }
+
+    def assign(self, other: "State"):
+        """Copy another state's arrays into this one."""
+        for name in ("clump_position", "clump_orientation", "clump_velocity",
+                     "clump_angular_velocity", "clump_active", "sphere_position"):
+            wp.copy(getattr(self, name), getattr(other, name))
+        self.time = other.time
+
+
+@dataclass
+class Contacts:
+    """Neighbour list with per-contact history (survives list rebuilds).
+
+    Attributes:
+        slots: K, neighbour slots per sphere.
+        skin: [m] Verlet skin; the list holds pairs closer than r_i + r_j + skin.
+        neighbour_count: (ns,) int32.
+        neighbour_index: (ns*K,) int32 partner sphere of slot k of sphere i at i*K + k,
+            sorted ascending so force sums are order-independent of the broadphase.
+        shear: (ns*K,) vec3 [m] accumulated tangential displacement of each pair contact.
+        roll: (ns*K,) vec3 [rad] accumulated relative rolling rotation (type C).
+        wall_shear, wall_roll: (ns*nw,) vec3 the same for sphere-wall contacts.
+        reference_position: (ns,) vec3 sphere positions at the last rebuild.
+        rebuild_flag: (1,) int32 set when a sphere moved more than skin/2.
+        overflow: (1,) int32 count of neighbours dropped because K was too small.
+    """
+
+    slots: int
+    skin: float
+    neighbour_count: wp.array
+    neighbour_index: wp.array
+    shear: wp.array
+    roll: wp.array
+    wall_shear: wp.array
+    wall_roll: wp.array
+    reference_position: wp.array
+    rebuild_flag: wp.array
+    overflow: wp.array
+    # previous list, kept to carry history across a rebuild
+    prev_neighbour_count: wp.array
+    prev_neighbour_index: wp.array
+    prev_shear: wp.array
+    prev_roll: wp.array
+    rebuilds: int = 0
+
+
+@dataclass
+class Control:
+    """Per-step external inputs (none yet beyond gravity in the model); kept for the Newton-style
+    step signature so controllers can be added without changing it."""
+
+    pass
