@@ -1,0 +1,8 @@
+"""Particle shapes as rigid multi-sphere clumps, their mass properties and size distributions.
+
+Pure NumPy/SciPy (no Warp): the engine builder calls these to make clump templates.
+"""
+
+from warpdem.shapes.mass import MassProperties, mass_properties, to_principal_frame
+
+__all__ = ["MassProperties", "mass_properties", "to_principal_frame"]
