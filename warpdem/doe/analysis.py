@@ -290,7 +290,7 @@ def fit_model(points, y, terms: Sequence[Term], factor_names: Sequence[str],
         raise ConfigError(f"points have {x.shape[0]} rows but the response has {yv.size} values")
     if not np.all(np.isfinite(yv)):
         bad = int(np.flatnonzero(~np.isfinite(yv))[0])
-        raise ConfigError(f"response[{bad}] = {yv[bad]!r} is not finite")
+        raise ConfigError(f"response[{bad}] = {float(yv[bad])!r} is not finite")
     terms = [tuple(int(a) for a in t) for t in terms]
     extra = dict(extra_columns or {})
     m = model_matrix(x, terms)
@@ -386,7 +386,7 @@ def screening_analysis(points, y, factor_names: Sequence[str], alpha: float = 0.
             bad = np.argwhere(~np.isin(x, (-1.0, 0.0, 1.0)))
             if bad.size:
                 i, j = bad[0]
-                raise ConfigError(f"{names[j]} in run {i} = {x[i, j]!r}; a two-level screening "
+                raise ConfigError(f"{names[j]} in run {i} = {float(x[i, j])!r}; a two-level screening "
                                   "design allows -1, +1 (and all-zero centre runs)")
     extra = {"curvature": centre.astype(float)} if np.any(centre) and np.any(factorial) else None
     fit = fit_model(x, y, linear_terms(len(names)), names, extra)

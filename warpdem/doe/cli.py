@@ -71,7 +71,7 @@ def analyze_table(path, design: str, response: str, factors: list[str] | None = 
         bad = np.argwhere(~np.isin(x, (-1.0, 0.0, 1.0)))
         if bad.size:
             i, j = bad[0]
-            raise ConfigError(f"{path}: {factors[j]} in row {i + 1} = {x[i, j]!r}; coded levels of a "
+            raise ConfigError(f"{path}: {factors[j]} in row {i + 1} = {float(x[i, j])!r}; coded levels of a "
                               f"{design} design are -1, 0, +1")
     if design == "plackett-burman":
         res = screening_analysis(x, y, factors, alpha=alpha)
