@@ -80,3 +80,24 @@ class TiltRamp:
         return dict(motion=3, velocity=(0, 0, 0), pivot=tuple(np.asarray(self.pivot, float)),
                     axis=tuple(_unit("motion.axis", self.axis)), rate=float(self.rate),
                     max_angle=float(self.max_angle), t_start=float(self.t_start), t_end=1e30)
+
+
+def wall_pose_host(fields: dict, t: float) -> tuple[np.ndarray, np.ndarray]:
+    """Host (float64) mirror of the device wall pose: (p, q_xyzw) such that a reference point x
+    maps to R(q) (x - pivot) + pivot + d = R(q) x + p."""
+    from warpdem.engine.rotations import quat_from_axis_angle, rotate
+
+    kind = fields["motion"]
+    d = np.zeros(3)
+    q = np.array([0.0, 0.0, 0.0, 1.0])
+    if kind == 1:
+        d = np.asarray(fields["velocity"]) * (np.clip(t, fields["t_start"], fields["t_end"]) - fields["t_start"])
+    elif kind in (2, 3):
+        if kind == 2:
+            angle = fields["rate"] * (np.clip(t, fields["t_start"], fields["t_end"]) - fields["t_start"])
+        else:
+            angle = min(fields["rate"] * max(t - fields["t_start"], 0.0), fields["max_angle"])
+        q = quat_from_axis_angle(fields["axis"], angle)
+        pivot = np.asarray(fields["pivot"], float)
+        d = pivot - rotate(q, pivot)
+    return d, q

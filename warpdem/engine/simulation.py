@@ -1,0 +1,274 @@
+"""Simulation: drives SolverDEM through time with output, checks, checkpoints and progress.
+
+    sim = Simulation(model, law, dt=..., output_dir=out, config_yaml=..., seed=...)
+    sim.run(duration=0.5, frame_interval=0.01, stop_when=lambda s: s.kinetic_energy() < 1e-6)
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time as _time
+from dataclasses import asdict, is_dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import warp as wp
+
+from warpdem.engine.contact.models import ContactLaw
+from warpdem.engine.motion import wall_pose_host
+from warpdem.engine.solver import SolverDEM
+from warpdem.errors import ConfigError
+from warpdem.run_info import run_metadata
+from warpdem.types import Model
+
+
+def wall_records(model: Model) -> list[dict]:
+    """Walls as the results file describes them (warpdem.io.hdf5 layout)."""
+    from warpdem.engine.walls import MeshWall
+
+    out = []
+    kinds = {0: "plane", 1: "rectangle", 2: "cylinder", 3: "disc", 4: "mesh"}
+    for w in model.wall_specs:
+        g = w.geometry()
+        mf = w.motion.fields()
+        rec = {"name": w.name, "kind": kinds[w.kind], "material": w.material,
+               "motion": {"kind": type(w.motion).__name__.lower(), **mf}}
+        if w.kind == 0:
+            rec.update(origin=list(g["origin"]), normal=list(g["normal"]))
+        elif w.kind == 1:
+            rec.update(origin=list(g["origin"]), normal=list(g["normal"]), axis_u=list(g["axis_u"]),
+                       half_extent=list(g["half_extent"]))
+        elif w.kind == 2:
+            rec.update(origin=list(g["origin"]), normal=list(g["normal"]), radius=g["radius"],
+                       height=g["height"])
+        elif w.kind == 3:
+            rec.update(origin=list(g["origin"]), normal=list(g["normal"]), radius=g["radius"])
+        if isinstance(w, MeshWall):
+            v, t = w.load()
+            rec.update(vertices=v, triangles=t)
+        out.append(rec)
+    return out
+
+
+def _json_safe(o):
+    if is_dataclass(o):
+        return asdict(o)
+    return o
+
+
+class Simulation:
+    """A model, a contact law and a time step, advanced with output and safety checks.
+
+    Args:
+        model: the Model; law: the ContactLaw; dt: [s] time step (see timestep.choose_dt).
+        output_dir: where results.h5 (and checkpoint.npz) go; None writes nothing.
+        config_yaml: the full resolved config recorded in the results file.
+        seed: recorded in the results file.
+        solver_options: passed to SolverDEM (skin, slots, threads).
+        check_interval: steps between NaN checks (the state is never written unchecked).
+        checkpoint_interval_s: wall seconds between checkpoints (None: never).
+        progress: show a tqdm progress bar on runs.
+    """
+
+    def __init__(self, model: Model, law: ContactLaw | None = None, *, dt: float,
+                 output_dir: str | os.PathLike | None = None, config_yaml: str = "",
+                 seed: int | None = None, solver_options: dict | None = None,
+                 check_interval: int = 200, checkpoint_interval_s: float | None = None,
+                 progress: bool = False, viewer=None):
+        if not dt > 0:
+            raise ConfigError(f"dt = {dt!r} must be > 0")
+        self.model = model
+        self.law = law or ContactLaw()
+        self.dt = float(dt)
+        self.solver = SolverDEM(model, self.law, **(solver_options or {}))
+        self.state = model.state()
+        self._next = model.state()
+        self.contacts = self.solver.make_contacts()
+        self.solver.update_spheres(self.state)
+        self.step_count = 0
+        self.check_interval = int(check_interval)
+        self.progress = progress
+        self.viewer = viewer
+        self.output_dir = Path(output_dir) if output_dir is not None else None
+        self.checkpoint_interval_s = checkpoint_interval_s
+        self._last_checkpoint = _time.monotonic()
+        self._last_good = None
+        self._writer = None
+        self._config_yaml = config_yaml
+        self._seed = seed
+        self.observables: dict[str, float] = {}
+        self.wall_time = 0.0
+
+    # ------------------------------------------------------------------ output
+    def static_data(self):
+        from warpdem.io.hdf5 import StaticData
+
+        h = self.model.host
+        return StaticData(sphere_radius=h["sphere_radius"], sphere_clump=h["sphere_clump"],
+                          sphere_offset=h["sphere_offset"], clump_type=h["clump_type"],
+                          clump_mass=h["clump_mass"], type_names=self.model.type_names,
+                          walls=wall_records(self.model))
+
+    def open_output(self, observable_names=()):
+        if self.output_dir is None or self._writer is not None:
+            return
+        from warpdem.io.hdf5 import ResultsWriter
+
+        self.output_dir.mkdir(parents=True, exist_ok=True)
+        self._writer = ResultsWriter(self.output_dir / "results.h5", config_yaml=self._config_yaml,
+                                     metadata=run_metadata(self._seed), static=self.static_data(),
+                                     observable_names=observable_names)
+
+    def frame(self) -> dict[str, np.ndarray]:
+        s = self.state.numpy()
+        h = self.model.host
+        poses = []
+        for w in self.model.wall_specs:
+            d, q = wall_pose_host(w.motion.fields(), self.state.time)
+            poses.append(np.concatenate([d, q]))
+        counts = np.bincount(h["sphere_clump"], weights=s["sphere_contact_count"],
+                             minlength=self.model.clump_capacity).astype(np.int32)
+        f = {"clump_position": s["clump_position"], "clump_orientation": s["clump_orientation"],
+             "clump_velocity": s["clump_velocity"], "clump_angular_velocity": s["clump_angular_velocity"],
+             "sphere_position": s["sphere_position"], "active": s["clump_active"].astype(np.uint8),
+             "clump_contacts": counts}
+        if poses:
+            f["wall_pose"] = np.array(poses)
+        return f
+
+    def write_frame(self, observables: dict | None = None):
+        if self.output_dir is None:
+            return
+        self.open_output(tuple((observables or {}).keys()))
+        self.check()
+        self._writer.write_frame(self.frame(), time=self.state.time, step=self.step_count,
+                                 observables=observables)
+
+    def close(self):
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+
+    # ------------------------------------------------------------------ checks
+    def check(self):
+        """Raise SimulationDiverged (step, clump, last finite values) if the state is not finite."""
+        self.solver.check_finite(self.state, self.step_count, self._last_good)
+        s = self.state
+        self._last_good = {"clump_position": s.clump_position.numpy(),
+                           "clump_velocity": s.clump_velocity.numpy(),
+                           "clump_angular_velocity": s.clump_angular_velocity.numpy(),
+                           "time": s.time}
+
+    def kinetic_energy(self) -> float:
+        """Translational + rotational kinetic energy of the active clumps [J] (float64 on host)."""
+        h = self.model.host
+        s = self.state
+        act = s.clump_active.numpy() == 1
+        v = s.clump_velocity.numpy().astype(np.float64)[act]
+        w = s.clump_angular_velocity.numpy().astype(np.float64)[act]
+        q = s.clump_orientation.numpy().astype(np.float64)[act]
+        from warpdem.engine.rotations import quat_to_matrix
+
+        r = quat_to_matrix(q)
+        wb = np.einsum("nji,nj->ni", r, w)  # body-frame angular velocity
+        m = h["clump_mass"][act]
+        inertia = h["clump_inertia"][act]
+        return float(0.5 * (m * (v * v).sum(1)).sum() + 0.5 * (inertia * wb * wb).sum())
+
+    # ------------------------------------------------------------- checkpoints
+    def save_checkpoint(self, path: str | os.PathLike | None = None) -> Path:
+        """Write state and contact history atomically (npz) so a killed run can resume."""
+        path = Path(path) if path else self.output_dir / "checkpoint.npz"
+        c = self.contacts
+        arrays = {k: v for k, v in self.state.numpy().items()}
+        arrays.update(time=np.array(self.state.time), step=np.array(self.step_count),
+                      nb_count=c.neighbour_count.numpy(), nb_index=c.neighbour_index.numpy(),
+                      shear=c.shear.numpy(), roll=c.roll.numpy(), wall_shear=c.wall_shear.numpy(),
+                      wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy())
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz.tmp")
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+        return path
+
+    def load_checkpoint(self, path: str | os.PathLike):
+        z = np.load(path)
+        s = self.state
+        for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity",
+                     "clump_active", "sphere_position"):
+            getattr(s, name).assign(z[name])
+        s.time = float(z["time"])
+        self.step_count = int(z["step"])
+        c = self.contacts
+        c.neighbour_count.assign(z["nb_count"])
+        c.neighbour_index.assign(z["nb_index"])
+        c.shear.assign(z["shear"])
+        c.roll.assign(z["roll"])
+        c.wall_shear.assign(z["wall_shear"])
+        c.wall_roll.assign(z["wall_roll"])
+        c.reference_position.assign(z["ref"])
+        self.solver._force_rebuild = False
+
+    # --------------------------------------------------------------------- run
+    def step(self, n: int = 1):
+        for _ in range(n):
+            self.solver.step(self.state, self._next, None, self.contacts, self.dt)
+            self.state, self._next = self._next, self.state
+            self.step_count += 1
+            if self.step_count % self.check_interval == 0:
+                self.check()
+
+    def run(self, duration: float, *, frame_interval: float | None = None,
+            stop_when: Callable[["Simulation"], bool] | None = None, check_every: float | None = None,
+            observables: Callable[["Simulation"], dict] | None = None, desc: str = "run",
+            on_step_block: Callable[["Simulation"], None] | None = None) -> float:
+        """Advance by up to `duration` [s]. Frames every `frame_interval` [s] (if output is on);
+        `stop_when(sim)` is evaluated every `check_every` [s] (default: frame interval or 1 % of the
+        duration) and ends the run early when true. Returns the simulated time advanced."""
+        if duration < 0:
+            raise ConfigError(f"duration = {duration!r} must be >= 0")
+        n_total = int(round(duration / self.dt))
+        block_t = check_every or frame_interval or max(duration / 100.0, self.dt)
+        block = max(1, int(round(block_t / self.dt)))
+        frame_every = max(1, int(round(frame_interval / self.dt))) if frame_interval else None
+        bar = None
+        if self.progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=n_total, desc=desc, unit="step", leave=False, mininterval=1.0)
+        t_start = self.state.time
+        done = 0
+        wall0 = _time.perf_counter()
+        try:
+            if frame_every and self.step_count == 0:
+                self.write_frame(observables(self) if observables else None)
+            while done < n_total:
+                n = min(block, n_total - done)
+                if frame_every:
+                    n = min(n, frame_every - (self.step_count % frame_every))
+                if self.viewer is not None:
+                    n = self.viewer.steps_allowed(n)
+                self.step(n)
+                done += n
+                if bar is not None:
+                    bar.update(n)
+                if frame_every and self.step_count % frame_every == 0:
+                    self.write_frame(observables(self) if observables else None)
+                if self.viewer is not None:
+                    self.viewer.update(self)
+                if on_step_block is not None:
+                    on_step_block(self)
+                if (self.checkpoint_interval_s is not None and self.output_dir is not None
+                        and _time.monotonic() - self._last_checkpoint > self.checkpoint_interval_s):
+                    self.save_checkpoint()
+                    self._last_checkpoint = _time.monotonic()
+                if stop_when is not None and stop_when(self):
+                    break
+        finally:
+            if bar is not None:
+                bar.close()
+            self.wall_time += _time.perf_counter() - wall0
+        self.check()
+        return self.state.time - t_start
