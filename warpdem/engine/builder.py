@@ -54,6 +54,31 @@ def clump_mass_properties(centers: np.ndarray, radii: np.ndarray, density: float
     return mp.mass, np.asarray(mp.com), np.asarray(mp.principal_moments), np.asarray(mp.principal_axes)
 
 
+def wall_data(w, materials: MaterialTable, mesh_id: int = 0) -> WallData:
+    """The device record of a wall spec (geometry + motion)."""
+    g = w.geometry()
+    wd = WallData()
+    wd.kind = int(w.kind)
+    wd.material = materials.index(w.material)
+    wd.origin = wp.vec3(*g["origin"])
+    wd.normal = wp.vec3(*g["normal"])
+    wd.axis_u = wp.vec3(*g["axis_u"])
+    wd.half_extent = wp.vec2(*g["half_extent"])
+    wd.radius = float(g["radius"])
+    wd.height = float(g["height"])
+    wd.mesh = wp.uint64(mesh_id)
+    mf = w.motion.fields()
+    wd.motion = int(mf["motion"])
+    wd.velocity = wp.vec3(*mf["velocity"])
+    wd.pivot = wp.vec3(*mf["pivot"])
+    wd.axis = wp.vec3(*mf["axis"])
+    wd.rate = float(mf["rate"])
+    wd.max_angle = float(mf["max_angle"])
+    wd.t_start = float(mf["t_start"])
+    wd.t_end = float(mf["t_end"])
+    return wd
+
+
 class ModelBuilder:
     """Collects the static description of a DEM system, then `finalize()` makes a Model.
 
@@ -208,7 +233,6 @@ class ModelBuilder:
         pairs = mt.effective_arrays(used, damping)
         walls_np, meshes = [], []
         for w in self.walls:
-            g = w.geometry()
             mesh_id = 0
             if isinstance(w, MeshWall):
                 v, t = w.load()
@@ -216,26 +240,7 @@ class ModelBuilder:
                                indices=wp.array(t.reshape(-1), dtype=wp.int32, device=d))
                 meshes.append(mesh)
                 mesh_id = mesh.id
-            wd = WallData()
-            wd.kind = int(w.kind)
-            wd.material = mt.index(w.material)
-            wd.origin = wp.vec3(*g["origin"])
-            wd.normal = wp.vec3(*g["normal"])
-            wd.axis_u = wp.vec3(*g["axis_u"])
-            wd.half_extent = wp.vec2(*g["half_extent"])
-            wd.radius = float(g["radius"])
-            wd.height = float(g["height"])
-            wd.mesh = wp.uint64(mesh_id)
-            mf = w.motion.fields()
-            wd.motion = int(mf["motion"])
-            wd.velocity = wp.vec3(*mf["velocity"])
-            wd.pivot = wp.vec3(*mf["pivot"])
-            wd.axis = wp.vec3(*mf["axis"])
-            wd.rate = float(mf["rate"])
-            wd.max_angle = float(mf["max_angle"])
-            wd.t_start = float(mf["t_start"])
-            wd.t_end = float(mf["t_end"])
-            walls_np.append(wd)
+            walls_np.append(wall_data(w, mt, mesh_id))
         if not walls_np:  # keep a valid (unused) array
             walls_arr = wp.empty(1, dtype=WallData, device=d)
         else:

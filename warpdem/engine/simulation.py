@@ -21,7 +21,7 @@ from warpdem.engine.motion import wall_pose_host
 from warpdem.engine.solver import SolverDEM
 from warpdem.errors import ConfigError
 from warpdem.run_info import run_metadata
-from warpdem.types import Model
+from warpdem.types import Model, WallData
 
 
 def wall_records(model: Model) -> list[dict]:
@@ -150,6 +150,22 @@ class Simulation:
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+
+    def set_wall_motion(self, index: int, motion):
+        """Give wall `index` a new prescribed motion from now on (e.g. start the cylinder lift
+        once the fill has settled). The motion's times are absolute simulation times."""
+        from warpdem.engine.builder import wall_data
+
+        m = self.model
+        if not 0 <= index < m.wall_count:
+            raise ConfigError(f"wall index {index} out of range [0, {m.wall_count - 1}]")
+        spec = m.wall_specs[index]
+        spec.motion = motion
+        meshes = iter(m.meshes)
+        records = [wall_data(w, m.materials, next(meshes).id if w.kind == 4 else 0)
+                   for w in m.wall_specs]
+        # the kernels read model.walls at every launch, so replacing the array is enough
+        m.walls = wp.array(records, dtype=WallData, device=m.device)
 
     # ------------------------------------------------------------------ checks
     def check(self):
