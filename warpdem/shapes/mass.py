@@ -258,7 +258,8 @@ def _principal(inertia: np.ndarray):
     off = np.abs(inertia - np.diag(np.diag(inertia))).max()
     if trace > 0 and off <= DIAGONAL_TOLERANCE * trace:
         diag = np.diag(inertia)
-        order = np.argsort(diag, kind="stable")
+        # Moments equal to round-off keep the template order (a rod along x keeps y, z).
+        order = np.argsort(np.round(diag / trace / DIAGONAL_TOLERANCE), kind="stable")
         moments = diag[order].copy()
         axes = np.eye(3)[:, order]
     else:

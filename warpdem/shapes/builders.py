@@ -1,0 +1,312 @@
+"""Clump builders: rods (stems), flat rafts (leaves), spheres, and the study's four particle types.
+
+Template frame conventions (SI units, metres):
+* rod: axis along x, centred at the origin; the end spheres' outer surfaces at x = ±L/2.
+* leaf: a raft of equal spheres in the xy plane (normal z), long axis x, centred at the origin,
+  mirror-symmetric in x and y (so the template axes are the principal axes).
+* sphere: one sphere at the origin.
+
+Every builder takes a resolution (sphere count or spacing): clump resolution is one of the
+effects the gap diagnosis varies, so it is never hidden.
+
+Leaf thickness. The study does not give it; a sweet-potato leaf lamina is a few tenths of a
+millimetre. A raft of spheres that thin is not affordable in DEM: the sphere count grows like
+A/d^2 (about 1.8/d^2 per unit area at the default spacing: ~5000 spheres for a 2.4 cm^2 leaf at
+d = 0.3 mm) and the time step shrinks like d. The default sphere diameter 1.5 mm (the thick end
+of the 1.0-1.5 mm range) keeps the broken leaf near 190 spheres and the leaf smallest radius
+(0.75 mm) within a factor of 3.3 of the short stem's (2.5 mm), while the raft stays thin against
+its planform (1.5 mm against ~14 mm width). The price: the raft is ~4x the volume of a real leaf
+piece of the same area, so at the leaf's measured density its mass is ~4x too (the number
+fractions in ``fractions.py`` follow the template masses, so mass shares stay right). Expose the
+thickness in config and treat it as a gap-diagnosis factor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from warpdem.errors import ConfigError, check_range
+
+DEFAULT_ROD_OVERLAP = 0.5            # centre spacing = d (1 - overlap): ripple depth 0.13 r
+DEFAULT_LEAF_THICKNESS = 1.5e-3      # raft sphere diameter [m]; see the module docstring
+DEFAULT_LEAF_ASPECT = 1.5            # planform length / width (study gives none; leaf pieces are oblong)
+DEFAULT_LEAF_SPACING_RATIO = 0.8     # in-plane centre spacing / sphere diameter (hex grid)
+# A hexagonal grid of discs of diameter d leaves holes in the planform when spacing > sqrt(3)/2 d.
+HOLE_FREE_SPACING_RATIO = math.sqrt(3.0) / 2.0
+PLANFORM_PIXELS_PER_RADIUS = 16      # raster resolution of the covered-area computation
+
+
+@dataclass(frozen=True, eq=False)
+class ClumpShape:
+    """A clump template: spheres in the template frame and the geometry they approximate.
+
+    name; kind ("rod", "leaf", "sphere", "stl"); centers (n, 3) [m]; radii (n,) [m];
+    geometry: what it stands for (rod: length, diameter, spacing; leaf: area, thickness, aspect,
+    planform, spacing, covered_area; sphere: diameter); build: the builder's arguments, so that
+    a scaled copy can be rebuilt exactly (see ``distributions.scale_shape``).
+    """
+
+    name: str
+    kind: str
+    centers: np.ndarray
+    radii: np.ndarray
+    geometry: dict = field(default_factory=dict)
+    build: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        c = np.array(self.centers, dtype=np.float64).reshape(-1, 3)
+        r = np.array(self.radii, dtype=np.float64).reshape(-1)
+        if len(c) != len(r) or len(r) == 0:
+            raise ConfigError(f"ClumpShape {self.name!r}: {len(c)} centers and {len(r)} radii; allowed: equal, >= 1")
+        c.setflags(write=False)
+        r.setflags(write=False)
+        object.__setattr__(self, "centers", c)
+        object.__setattr__(self, "radii", r)
+
+    @property
+    def n_spheres(self) -> int:
+        return int(len(self.radii))
+
+    @property
+    def min_radius(self) -> float:
+        return float(self.radii.min())
+
+    @property
+    def half_extents(self) -> np.ndarray:
+        """(3,) [m] half sizes of the axis-aligned box around the spheres, about the origin."""
+        return np.abs(np.concatenate([self.centers - self.radii[:, None],
+                                      self.centers + self.radii[:, None]])).max(axis=0)
+
+    def mass_properties(self, density: float, **kwargs):
+        """Mass properties of this clump at ``density`` [kg/m^3] (see ``mass.mass_properties``)."""
+        from warpdem.shapes.mass import mass_properties
+        return mass_properties(self.centers, self.radii, density, **kwargs)
+
+
+def _positive_int(field_name: str, value, low: int = 1) -> int:
+    if isinstance(value, bool) or int(value) != value:
+        raise ConfigError(f"{field_name} = {value!r} must be an integer >= {low}")
+    check_range(field_name, value, low, None)
+    return int(value)
+
+
+def sphere(diameter: float, *, name: str = "sphere") -> ClumpShape:
+    """One sphere of ``diameter`` [m] at the origin."""
+    d = check_range("diameter", diameter, 0.0, None, low_open=True)
+    return ClumpShape(name=name, kind="sphere", centers=np.zeros((1, 3)), radii=np.array([d / 2]),
+                      geometry={"diameter": d}, build={"diameter": d})
+
+
+def rod(length: float, diameter: float, *, spheres: int | None = None, spacing: float | None = None,
+        overlap: float = DEFAULT_ROD_OVERLAP, name: str = "rod") -> ClumpShape:
+    """A straight stem: spheres of ``diameter`` [m] along x, envelope length exactly ``length`` [m].
+
+    Centres run from -(L - d)/2 to +(L - d)/2 in equal steps. Resolution, one of:
+    ``spheres`` (count), ``spacing`` [m] (largest allowed centre spacing; the actual one is the
+    largest that fits a whole number of steps), or ``overlap`` (default; spacing = d (1 - overlap)).
+    The spacing must not exceed d, so neighbours touch or overlap (a connected body).
+    """
+    d = check_range("diameter", diameter, 0.0, None, low_open=True)
+    length = check_range("length", length, d, None)
+    span = length - d
+    if spheres is not None and spacing is not None:
+        raise ConfigError(f"rod: give spheres ({spheres!r}) or spacing ({spacing!r}), not both")
+    if spheres is not None:
+        n = _positive_int("spheres", spheres)
+        if n == 1 and span > 1e-12 * length:
+            raise ConfigError(f"spheres = 1 cannot span length = {length!r} > diameter = {d!r}; allowed: spheres >= 2")
+    else:
+        if spacing is None:
+            overlap = check_range("overlap", overlap, 0.0, 1.0, high_open=True)
+            step = d * (1.0 - overlap)
+        else:
+            step = check_range("spacing", spacing, 0.0, d, low_open=True)
+        n = int(math.ceil(span / step - 1e-9)) + 1
+    step_actual = span / (n - 1) if n > 1 else 0.0
+    if step_actual > d * (1 + 1e-12):
+        raise ConfigError(f"spheres = {n} leaves gaps: spacing {step_actual!r} m > diameter {d!r} m; "
+                          f"allowed: spheres >= {int(math.ceil(span / d - 1e-9)) + 1}")
+    x = np.linspace(-span / 2, span / 2, n) if n > 1 else np.zeros(1)
+    centers = np.column_stack([x, np.zeros(n), np.zeros(n)])
+    geometry = {"length": length, "diameter": d, "spacing": step_actual,
+                "cylinder_volume": math.pi * d * d / 4 * length}
+    return ClumpShape(name=name, kind="rod", centers=centers, radii=np.full(n, d / 2), geometry=geometry,
+                      build={"length": length, "diameter": d, "spheres": n})
+
+
+def _hex_grid(half_x: float, half_y: float, spacing: float) -> np.ndarray:
+    """Hexagonal grid points (m, 2) covering [-half_x, half_x] x [-half_y, half_y], rows along x,
+    mirror-symmetric about both axes (odd rows shifted by half a spacing)."""
+    row = spacing * math.sqrt(3.0) / 2.0
+    nj = int(math.ceil(half_y / row)) + 1
+    ni = int(math.ceil(half_x / spacing)) + 1
+    even = np.arange(-ni, ni + 1) * spacing            # 0, ±s, ±2s, ...
+    odd = (np.arange(-ni - 1, ni + 1) + 0.5) * spacing  # ±s/2, ±3s/2, ...
+    pts = []
+    for j in range(-nj, nj + 1):
+        xs = odd if j % 2 else even
+        pts.append(np.column_stack([xs, np.full(len(xs), j * row)]))
+    return np.concatenate(pts)
+
+
+def covered_planform_area(xy, radius: float, pixels_per_radius: int = PLANFORM_PIXELS_PER_RADIUS) -> float:
+    """Area [m^2] of the union of discs of ``radius`` [m] at ``xy`` (m, 2): the raft's planform.
+
+    Raster with anti-aliased coverage clip(1/2 - s/px, 0, 1) of the signed distance s (px the
+    pixel edge); relative error ~ px^2 / (12 r^2), 3e-4 at the default.
+    """
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    px = radius / pixels_per_radius
+    lo = xy.min(axis=0) - radius - px
+    hi = xy.max(axis=0) + radius + px
+    counts = np.ceil((hi - lo) / px).astype(np.int64) + 1
+    gx = lo[0] + np.arange(counts[0]) * px
+    gy = lo[1] + np.arange(counts[1]) * px
+    sdf = np.full((counts[0], counts[1]), np.inf)
+    reach = radius + px
+    for cx, cy in xy:
+        a0, a1 = np.searchsorted(gx, [cx - reach, cx + reach])
+        b0, b1 = np.searchsorted(gy, [cy - reach, cy + reach])
+        dist = np.hypot(gx[a0:a1, None] - cx, gy[None, b0:b1] - cy) - radius
+        view = sdf[a0:a1, b0:b1]
+        np.minimum(view, dist, out=view)
+    return float(np.clip(0.5 - sdf / px, 0.0, 1.0).sum() * px * px)
+
+
+def leaf(area: float, thickness: float = DEFAULT_LEAF_THICKNESS, *, aspect: float = DEFAULT_LEAF_ASPECT,
+         spacing_ratio: float = DEFAULT_LEAF_SPACING_RATIO, planform: str = "ellipse",
+         name: str = "leaf") -> ClumpShape:
+    """A flat leaf piece: a one-layer raft of spheres of diameter ``thickness`` [m] in the xy plane.
+
+    Planform: an ``ellipse`` (default; semi-axes a = aspect b, pi a b = area) or a ``rectangle``
+    (sides in ratio ``aspect``), long axis x. Centres lie on a hexagonal grid of spacing
+    ``spacing_ratio`` x thickness; the centres kept are those innermost in the planform (shrunk
+    by one sphere radius), added ring by ring (mirror-symmetric groups) until the covered
+    planform area (union of the spheres' discs, see ``covered_planform_area``) is as close to
+    ``area`` [m^2] as the grid allows (measured within 1.5 % for the
+    study's ellipses, 2.3 % for a rectangle, whose corners the discs round off). ``geometry["covered_area"]`` records
+    the area achieved. spacing_ratio <= sqrt(3)/2 ≈ 0.866 leaves no holes in the planform;
+    up to 1 (touching spheres) is allowed.
+    """
+    area = check_range("area", area, 0.0, None, low_open=True)
+    d = check_range("thickness", thickness, 0.0, None, low_open=True)
+    aspect = check_range("aspect", aspect, 1.0, 100.0)
+    ratio = check_range("spacing_ratio", spacing_ratio, 0.05, 1.0)
+    if planform not in ("ellipse", "rectangle"):
+        raise ConfigError(f"planform = {planform!r} is not allowed; allowed: 'ellipse', 'rectangle'")
+    r = d / 2
+    if planform == "ellipse":
+        b = math.sqrt(area / (math.pi * aspect))
+    else:
+        b = 0.5 * math.sqrt(area / aspect)
+    a = aspect * b
+    if b <= r:
+        raise ConfigError(f"thickness = {d!r} m is too large for area = {area!r} m^2 with aspect = {aspect!r}: "
+                          f"the planform half-width {b:.4g} m must exceed the sphere radius {r:.4g} m")
+    spacing = ratio * d
+    pts = _hex_grid(a + spacing, b + spacing, spacing)
+    ai, bi = a - r, b - r
+    if planform == "ellipse":
+        depth = np.hypot(pts[:, 0] / ai, pts[:, 1] / bi)
+    else:
+        depth = np.maximum(np.abs(pts[:, 0]) / ai, np.abs(pts[:, 1]) / bi)
+    depth = np.round(depth, 9)  # mirror images share a group exactly
+    order = np.lexsort((pts[:, 1], pts[:, 0], depth))
+    pts, depth = pts[order], depth[order]
+    group_ends = np.flatnonzero(np.diff(depth) > 0) + 1
+    group_ends = np.append(group_ends, len(depth))
+
+    def area_of(g: int) -> float:
+        return covered_planform_area(pts[:group_ends[g]], r)
+
+    # Smallest number of groups whose covered area reaches the target (area is monotone in it).
+    lo_g, hi_g = 0, len(group_ends) - 1
+    if area_of(hi_g) < area:
+        raise ConfigError(f"leaf: candidate grid too small for area = {area!r} (internal); report this")
+    while lo_g < hi_g:
+        mid = (lo_g + hi_g) // 2
+        if area_of(mid) >= area:
+            hi_g = mid
+        else:
+            lo_g = mid + 1
+    g = lo_g
+    if g > 0 and abs(area_of(g - 1) - area) < abs(area_of(g) - area):
+        g -= 1
+    xy = pts[:group_ends[g]]
+    covered = covered_planform_area(xy, r)
+    n = len(xy)
+    centers = np.column_stack([xy, np.zeros(n)])
+    geometry = {"area": area, "thickness": d, "aspect": aspect, "planform": planform, "spacing": spacing,
+                "covered_area": covered, "semi_axes": (a, b)}
+    build = {"area": area, "thickness": d, "aspect": aspect, "spacing_ratio": ratio, "planform": planform}
+    return ClumpShape(name=name, kind="leaf", centers=centers, radii=np.full(n, r), geometry=geometry,
+                      build=build)
+
+
+@dataclass(frozen=True)
+class StudyType:
+    """One of the study's particle types (Mu et al. 2021): model geometry, measured sizes, shares.
+
+    Lengths [m], areas [m^2]; cv_* are coefficients of variation (fractions); mass_share is the
+    fraction of the seedling mass (without impurities); factory_rate [kg/s] as in the study's
+    simulation; material is "stem" or "leaf".
+    """
+
+    name: str
+    kind: str
+    material: str
+    mass_share: float
+    factory_rate: float
+    model_length: float = float("nan")
+    model_diameter: float = float("nan")
+    measured_length: float = float("nan")
+    measured_diameter: float = float("nan")
+    cv_length: float = 0.0
+    cv_diameter: float = 0.0
+    area: float = float("nan")
+    cv_area: float = 0.0
+
+    @property
+    def size_cvs(self) -> dict:
+        """The CVs that define this type's size distribution, by scale-factor name."""
+        if self.kind == "rod":
+            return {"length": self.cv_length, "diameter": self.cv_diameter}
+        return {"area": self.cv_area}
+
+
+STUDY_TYPES: dict[str, StudyType] = {
+    "long_stem": StudyType("long_stem", "rod", "stem", mass_share=0.2032, factory_rate=0.33,
+                           model_length=30e-3, model_diameter=7e-3, measured_length=35.73e-3,
+                           measured_diameter=6.7e-3, cv_length=0.1006, cv_diameter=0.0677),
+    "short_stem": StudyType("short_stem", "rod", "stem", mass_share=0.1810, factory_rate=0.29,
+                            model_length=15e-3, model_diameter=5e-3, measured_length=14.56e-3,
+                            measured_diameter=4.56e-3, cv_length=0.0835, cv_diameter=0.0372),
+    "broken_leaf": StudyType("broken_leaf", "leaf", "leaf", mass_share=0.3824, factory_rate=0.62,
+                             area=2.40e-4, cv_area=0.0613),
+    "fine_leaf": StudyType("fine_leaf", "leaf", "leaf", mass_share=0.2334, factory_rate=0.38,
+                           area=1.5e-4, cv_area=0.0435),
+}
+
+
+def study_shape(name: str, resolution: float = 1.0, *, leaf_thickness: float = DEFAULT_LEAF_THICKNESS,
+                leaf_aspect: float = DEFAULT_LEAF_ASPECT, leaf_planform: str = "ellipse") -> ClumpShape:
+    """The clump of one of the study's types at its model size.
+
+    name: "long_stem" (30 x 7 mm), "short_stem" (15 x 5 mm), "broken_leaf" (2.40 cm^2),
+    "fine_leaf" (1.5 cm^2). resolution: linear sphere density relative to the defaults (1.0:
+    rods at 50 % overlap, leaves at spacing 0.8 d; 2.0 halves the spacing). Allowed: rods
+    [0.5, 20] (spacing <= d), leaves [0.8, 10] (spacing <= d).
+    """
+    if name not in STUDY_TYPES:
+        raise ConfigError(f"study type = {name!r} is unknown; allowed: {', '.join(STUDY_TYPES)}")
+    t = STUDY_TYPES[name]
+    if t.kind == "rod":
+        res = check_range("resolution", resolution, 0.5, 20.0)
+        return rod(t.model_length, t.model_diameter, spacing=t.model_diameter * (1 - DEFAULT_ROD_OVERLAP) / res,
+                   name=name)
+    res = check_range("resolution", resolution, DEFAULT_LEAF_SPACING_RATIO, 10.0)
+    return leaf(t.area, leaf_thickness, aspect=leaf_aspect, spacing_ratio=DEFAULT_LEAF_SPACING_RATIO / res,
+                planform=leaf_planform, name=name)
