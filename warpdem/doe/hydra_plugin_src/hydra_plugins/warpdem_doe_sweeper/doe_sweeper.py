@@ -1,5 +1,85 @@
+"""Hydra sweeper plugin: design-of-experiments stages run through any configured launcher.
+
+The statistics and bookkeeping live in warpdem.doe.sweep; this class adapts it to Hydra:
+it builds the launcher from `hydra/launcher` (basic, joblib, submitit, ray, ...) and turns
+JobReturns into outcomes (a raised exception is a failed point, recorded with its message).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any, List, Optional, Sequence
+
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.plugins import Plugins
+from hydra.core.utils import JobStatus
 from hydra.plugins.sweeper import Sweeper
+from hydra.types import HydraContext, TaskFunction
+from omegaconf import DictConfig, OmegaConf
+
+from .config import DoeSweeperConf  # noqa: F401  (registers hydra/sweeper=doe)
+
+log = logging.getLogger(__name__)
+
+
 class DoeSweeper(Sweeper):
-    def __init__(self, **kw): pass
-    def setup(self, *, hydra_context, task_function, config): pass
-    def sweep(self, arguments): print("DOE SWEEPER", arguments)
+    def __init__(self, **cfg: Any) -> None:
+        cfg.pop("_target_", None)
+        self.cfg = {k: (OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) or
+                        OmegaConf.is_config(v) else v) for k, v in cfg.items()}
+        self.config: Optional[DictConfig] = None
+        self.launcher = None
+        self.hydra_context: Optional[HydraContext] = None
+
+    def setup(self, *, hydra_context: HydraContext, task_function: TaskFunction,
+              config: DictConfig) -> None:
+        self.config = config
+        self.hydra_context = hydra_context
+        self.launcher = Plugins.instance().instantiate_launcher(
+            hydra_context=hydra_context, task_function=task_function, config=config)
+
+    def _outcomes(self, rets) -> list:
+        from warpdem.doe.sweep import Outcome
+
+        out = []
+        for r in rets:
+            if r.status == JobStatus.COMPLETED:
+                rv = r._return_value
+                obs = {}
+                if isinstance(rv, dict):
+                    obs = rv.get("observables", rv) if isinstance(rv.get("observables", rv), dict) else {}
+                out.append(Outcome("ok", dict(obs), "", str(r.working_dir or ""), "run"))
+            else:
+                err = r._return_value
+                msg = f"{type(err).__name__}: {err}" if isinstance(err, BaseException) else str(err)
+                out.append(Outcome("failed", {}, msg, str(r.working_dir or ""), "run"))
+        return out
+
+    def sweep(self, arguments: List[str]) -> Any:
+        from warpdem.doe.sweep import StageSpec, load_spec_file, run_stage
+        from warpdem.errors import ConfigError
+        from warpdem.run_info import run_metadata
+
+        assert self.config is not None and self.launcher is not None
+        cfg = dict(self.cfg)
+        if cfg.get("spec"):
+            cfg.update(load_spec_file(cfg["spec"]))
+        spec = StageSpec.from_mapping(cfg)
+        parsed = OverridesParser.create().parse_overrides(arguments)
+        for o in parsed:
+            if o.is_sweep_override():
+                raise ConfigError(f"override {o.input_line!r} is a sweep; the doe sweeper takes its "
+                                  "points from the design (give plain overrides only)")
+        extra = [o.input_line for o in parsed]
+        sweep_dir = str(self.config.hydra.sweep.dir)
+
+        def launch(jobs: Sequence[Sequence[str]], initial_job_idx: int):
+            return self._outcomes(self.launcher.launch([list(j) for j in jobs], initial_job_idx=initial_job_idx))
+
+        res = run_stage(spec, sweep_dir, launch, extra, metadata=run_metadata(spec.base_seed))
+        log.info(f"DOE stage {spec.stage!r}: table {res.table_path} ({res.n_run_now} run now, "
+                 f"{res.n_reused} reused, {len(res.failed)} failed)")
+        if res.failed and spec.fail_on_error:
+            raise RuntimeError(f"DOE stage {spec.stage!r}: {len(res.failed)} point(s) failed; see "
+                               f"{res.table_path}: " + "; ".join(f"run {p.run}: {o.error}" for p, o in res.failed))
+        return res

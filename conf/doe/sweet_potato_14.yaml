@@ -1,0 +1,18 @@
+# The reference study's 14 screening factors (Plackett-Burman levels, sweet-potato-study.md).
+# Config paths follow warpdem's material/interaction layout; SI units (shear modulus in Pa).
+# Use directly:  python -m APP --multirun hydra/sweeper=doe hydra.sweeper.spec=conf/doe/sweet_potato_pb.yaml
+factors:
+  - {name: x1, path: material.leaf.poisson_ratio, low: 0.20, high: 0.50, label: "Poisson's ratio of leaf"}
+  - {name: x2, path: material.leaf.shear_modulus, low: 6.0e6, high: 5.0e8, label: shear modulus of leaf, units: Pa}
+  - {name: x3, path: interaction.stem_stem.static_friction, low: 0.30, high: 0.60, label: static friction stem-stem}
+  - {name: x4, path: interaction.stem_leaf.static_friction, low: 0.20, high: 0.80, label: static friction stem-leaf}
+  - {name: x5, path: interaction.stem_steel.static_friction, low: 0.30, high: 0.80, label: static friction stem-steel}
+  - {name: x6, path: interaction.leaf_leaf.static_friction, low: 0.30, high: 0.80, label: static friction leaf-leaf}
+  - {name: x7, path: interaction.leaf_steel.static_friction, low: 0.30, high: 0.70, label: static friction leaf-steel}
+  - {name: x8, path: interaction.stem_stem.rolling_friction, low: 0.05, high: 0.30, label: rolling friction stem-stem}
+  - {name: x9, path: interaction.stem_leaf.rolling_friction, low: 0.00, high: 0.30, label: rolling friction stem-leaf}
+  - {name: x10, path: interaction.stem_steel.rolling_friction, low: 0.00, high: 0.30, label: rolling friction stem-steel}
+  - {name: x11, path: interaction.leaf_leaf.rolling_friction, low: 0.00, high: 0.30, label: rolling friction leaf-leaf}
+  - {name: x12, path: interaction.leaf_steel.rolling_friction, low: 0.00, high: 0.30, label: rolling friction leaf-steel}
+  - {name: x13, path: interaction.leaf_leaf.restitution, low: 0.10, high: 0.50, label: restitution leaf-leaf}
+  - {name: x14, path: interaction.leaf_steel.restitution, low: 0.10, high: 0.50, label: restitution leaf-steel}
