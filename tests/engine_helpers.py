@@ -1,0 +1,121 @@
+"""Small drivers shared by the engine physics tests (tests/test_engine_*.py).
+
+Everything here is plain test plumbing: build a one-material table, drive SolverDEM for n steps
+with an optional per-step callback, and a few float64 closed forms used by several tests.
+Units SI.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from warpdem.engine.contact.models import ContactLaw
+from warpdem.engine.materials import Material, MaterialTable, PairProperties
+from warpdem.engine.solver import SolverDEM
+
+wp.config.quiet = True
+
+# Chung & Ooi (2011) materials: (density [kg/m^3], Young's modulus [Pa], Poisson's ratio)
+GLASS = dict(density=2800.0, youngs_modulus=4.8e10, poisson_ratio=0.2)
+ALUMINIUM_ALLOY = dict(density=2700.0, youngs_modulus=7.0e10, poisson_ratio=0.33)
+
+
+def one_material_table(name="m", *, density, youngs_modulus, poisson_ratio, restitution=0.5,
+                       static_friction=0.0, rolling_friction=0.0, cohesion=0.0,
+                       wall: dict | None = None) -> MaterialTable:
+    """A table with material `name` (and optionally a wall material "wall" with its own elastic
+    properties) where every pair gets the same contact properties."""
+    mt = MaterialTable()
+    mt.add_material(Material(name, density=density, youngs_modulus=youngs_modulus,
+                             poisson_ratio=poisson_ratio))
+    props = dict(restitution=restitution, static_friction=static_friction,
+                 rolling_friction=rolling_friction, cohesion_energy_density=cohesion)
+    mt.set_pair(name, name, PairProperties(**props))
+    if wall is not None:
+        mt.add_material(Material("wall", **wall))
+        mt.set_pair(name, "wall", PairProperties(**props))
+        mt.set_pair("wall", "wall", PairProperties(**props))
+    return mt
+
+
+def effective_modulus(e1, nu1, e2=None, nu2=None) -> float:
+    """E* [Pa] of two elastic bodies (float64, independent of the engine's table)."""
+    e2 = e1 if e2 is None else e2
+    nu2 = nu1 if nu2 is None else nu2
+    return 1.0 / ((1.0 - nu1 ** 2) / e1 + (1.0 - nu2 ** 2) / e2)
+
+
+def hertz_impact(m_star, r_star, e_star, v):
+    """Elastic Hertz impact at relative normal speed v [m/s]: (max overlap [m], max force [N],
+    contact duration [s]) from the closed forms in physics.md."""
+    d_max = (15.0 * m_star * v * v / (16.0 * e_star * math.sqrt(r_star))) ** 0.4
+    f_max = 4.0 / 3.0 * e_star * math.sqrt(r_star) * d_max ** 1.5
+    t_c = 2.868 * (m_star ** 2 / (r_star * e_star ** 2 * v)) ** 0.2
+    return d_max, f_max, t_c
+
+
+def sphere_mass(radius, density) -> float:
+    return density * 4.0 / 3.0 * math.pi * radius ** 3
+
+
+class Sim:
+    """SolverDEM plus two ping-pong States and the contact store.
+
+    After `step()`, `state` is the advanced state and `previous` is the state the step started
+    from; `previous.sphere_force` / `sphere_torque` hold the contact loads evaluated at
+    `previous`'s positions (the loads that drove the step).
+    """
+
+    def __init__(self, model, law: ContactLaw | None = None, **solver_kwargs):
+        self.model = model
+        self.solver = SolverDEM(model, law, **solver_kwargs)
+        self.state = model.state()
+        self.previous = model.state()
+        self.contacts = self.solver.make_contacts()
+        self.solver.update_spheres(self.state)
+        self.steps = 0
+
+    @property
+    def time(self) -> float:
+        return self.state.time
+
+    def step(self, dt: float):
+        self.solver.step(self.state, self.previous, None, self.contacts, dt)
+        self.state, self.previous = self.previous, self.state
+        self.steps += 1
+
+    def run(self, dt: float, n: int, callback=None):
+        """Advance n steps of dt [s]; `callback(sim)` after each, a truthy return stops early.
+        Returns the number of steps taken."""
+        for k in range(n):
+            self.step(dt)
+            if callback is not None and callback(self):
+                return k + 1
+        return n
+
+    # host views (copies: Warp CPU arrays share memory with the device buffers)
+    def clump(self, name: str) -> np.ndarray:
+        return getattr(self.state, name).numpy().copy()
+
+    def kinetic_energy(self) -> float:
+        """Translational + rotational kinetic energy [J] of all clumps (float64 on the host)."""
+        m = self.model.host["clump_mass"]
+        inertia = self.model.host["clump_inertia"]
+        v = self.clump("clump_velocity").astype(np.float64)
+        w = self.clump("clump_angular_velocity").astype(np.float64)
+        q = self.clump("clump_orientation").astype(np.float64)
+        from warpdem.engine.rotations import quat_to_matrix
+
+        rot = quat_to_matrix(q)
+        w_body = np.einsum("nji,nj->ni", rot, w)
+        return float(0.5 * np.sum(m * np.sum(v * v, axis=1)) + 0.5 * np.sum(inertia * w_body ** 2))
+
+
+def run(model, law, dt, n, callback=None, **solver_kwargs) -> Sim:
+    """Build a Sim for `model` with contact `law`, run n steps of dt, return the Sim."""
+    sim = Sim(model, law, **solver_kwargs)
+    sim.run(dt, n, callback)
+    return sim
