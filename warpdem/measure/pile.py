@@ -11,13 +11,21 @@ Method (each step's parameters in brackets):
    `apex_fraction` of the pile height), or a given (x, y). Radius r and azimuth phi of each
    particle are taken about this vertical axis.
 2. Pile height H: the highest particle surface point above z0, max(z + R) - z0.
-3. Surface profile per azimuthal sector [n_sectors, profile, bin_width]: the azimuth is split
-   into n_sectors equal sectors. With profile="height_bins" (default) the heights 0..H are split
-   into bins of bin_width and in each (sector, bin) the outermost particle gives the surface point
-   (r_i + R_i, z_i - z0): the "outermost particles" of the lab's silhouette. With
-   profile="radial_bins" the radii are binned and the highest particle surface in each (sector,
-   bin) gives (r_i, z_i + R_i - z0). Both points sit about one particle radius off the true
-   surface, by nearly the same amount along the slope, so the slope is unaffected.
+3. Surface profile per azimuthal sector [n_sectors, sector_shape, sector_width, profile,
+   bin_width]: n_sectors directions equally spaced in azimuth. With sector_shape="strip"
+   (default) a sector holds the particles within sector_width / 2 (default 4 median diameters)
+   of the vertical half-plane through the axis in that direction, like a slice photographed side
+   on; with "wedge" it is the classic angular wedge of 2 pi / n_sectors. Strips are preferred: a
+   wedge narrows toward the apex, so its upper bins hold fewer surface particles, their outermost
+   one lies deeper (extreme-value statistics of the roughness) and the slope is biased low by a
+   few tenths of a degree; a strip keeps the candidates per bin the same along the slope.
+   With profile="height_bins" (default) the heights 0..H are split into bins of bin_width
+   (default the median diameter) and in each (sector, bin) the outermost particle gives the
+   surface point (r_i + R_i, z_i - z0): the "outermost particles" of the lab's silhouette; r is
+   always the true radial distance from the axis. With profile="radial_bins" the radii are binned
+   and the highest particle surface in each (sector, bin) gives (r_i, z_i + R_i - z0). Both
+   points sit about one particle radius off the true surface, by nearly the same amount along
+   the slope, so the slope is unaffected.
 4. Line fit [fit_range, fit, min_points]: in each sector the surface points with height between
    fit_range[0] H and fit_range[1] H (default 0.2-0.8: away from the rounded top and the toe)
    are fitted with a straight line z(r): total least squares by default (the roughness scatters
