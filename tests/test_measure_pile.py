@@ -122,3 +122,14 @@ def test_bad_input():
         measure_pile(c[:5], r[:5])
     with pytest.raises(ConfigError, match="no particle mass above the base plane"):
         measure_pile(c, r, z0=1.0)
+
+
+def test_particles_strewn_on_the_floor_do_not_move_the_angle():
+    c, r = synthetic_cone_pile(40.0, H, RAD, seed=1)
+    rng = np.random.default_rng(0)
+    k = 400
+    rr, pp = rng.uniform(0.12, 0.25, k), rng.uniform(0, 2 * np.pi, k)
+    strays = np.column_stack([rr * np.cos(pp), rr * np.sin(pp), np.full(k, RAD)])
+    m = measure_pile(np.vstack([c, strays]), np.r_[r, np.full(k, RAD)])
+    assert m.angle_deg == pytest.approx(40.0, abs=CONE_TOL_DEG)
+    assert m.base_radius > 0.15          # but the mass-based base radius does see them
