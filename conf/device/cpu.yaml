@@ -1,0 +1,3 @@
+_target_: warpdem.config.DeviceSpec
+name: cpu
+threads: 1

@@ -1,0 +1,3 @@
+_target_: warpdem.config.DeviceSpec
+name: cuda:0
+threads: 1

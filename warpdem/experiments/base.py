@@ -1,0 +1,137 @@
+"""What every virtual experiment shares: the run context, material and shape set-up."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from warpdem.config import ContactConfig, DeviceSpec, InteractionTable, MaterialSet, Scale, ShapeSpec
+from warpdem.engine.builder import ModelBuilder
+from warpdem.engine.materials import MaterialTable
+from warpdem.errors import ConfigError
+
+
+@dataclass
+class RunContext:
+    """Everything an experiment needs, instantiated from the composed config."""
+
+    materials: MaterialSet
+    interactions: InteractionTable
+    contact: ContactConfig
+    shapes: dict
+    scale: Scale
+    device: DeviceSpec
+    seed: int = 0
+    output_dir: Path | None = None
+    config_yaml: str = ""
+    viewer: object = None
+    progress: bool = False
+    effects: list = field(default_factory=list)
+
+
+@dataclass
+class ExperimentResult:
+    """observables: flat name -> float (what sweeps and the gap diagnosis read); details: richer
+    data (profiles, per-throw values, per-sector angles); info: provenance and cost."""
+
+    observables: dict
+    details: dict = field(default_factory=dict)
+    info: dict = field(default_factory=dict)
+
+
+class Experiment:
+    name = "experiment"
+
+    def run(self, ctx: RunContext) -> ExperimentResult:  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+def material_table(ctx: RunContext) -> tuple[MaterialTable, dict]:
+    mt, reduced = ctx.materials.table(ctx.scale.stiffness_cap)
+    ctx.interactions.apply(mt)
+    for effect in ctx.effects:
+        effect.apply_materials(mt)
+    return mt, reduced
+
+
+def shape_templates(builder: ModelBuilder, ctx: RunContext, names: list[str]) -> dict[str, dict]:
+    """Register the named shapes as templates. Returns per name: template ids, class
+    probabilities, template masses, mass share."""
+    out = {}
+    for name in names:
+        if name not in ctx.shapes:
+            raise ConfigError(f"experiment.particles names shape {name!r}, not in the shapes config "
+                              f"({sorted(ctx.shapes)})")
+        spec: ShapeSpec = ctx.shapes[name]
+        classes = size_classes(spec, ctx)
+        ids, probs, masses = [], [], []
+        for k, (shape, p) in enumerate(classes):
+            tid = builder.add_template(f"{name}_{k}", shape.centers, shape.radii, spec.material,
+                                       type_name=name)
+            ids.append(tid)
+            probs.append(p)
+            masses.append(builder.templates[tid].mass)
+        out[name] = {"templates": ids, "probabilities": np.asarray(probs), "masses": np.asarray(masses),
+                     "mass_share": spec.mass_share, "spheres": [len(builder.templates[t].radii) for t in ids]}
+    return out
+
+
+def size_classes(spec: ShapeSpec, ctx: RunContext):
+    """[(ClumpShape, probability)]: the mean shape, or discrete size classes from the CVs."""
+    base = spec.build(ctx.scale.resolution, ctx.scale.leaf_thickness if spec.kind == "leaf" else None)
+    shapes = [(base, 1.0)]
+    for effect in ctx.effects:
+        shapes = effect.apply_shapes(spec, shapes, ctx)
+    return shapes
+
+
+def clump_counts(templates: dict[str, dict], total_mass: float, rng: np.random.Generator) -> list[int]:
+    """A shuffled list of template ids whose masses add to ~total_mass with the mass shares."""
+    shares = np.array([t["mass_share"] for t in templates.values()], float)
+    if shares.sum() <= 0:
+        raise ConfigError("shape mass shares add to zero")
+    shares = shares / shares.sum()
+    ids = []
+    for share, t in zip(shares, templates.values()):
+        mean_mass = float((t["probabilities"] * t["masses"]).sum())
+        n = max(1, int(round(share * total_mass / mean_mass)))
+        ids.extend(rng.choice(t["templates"], size=n, p=t["probabilities"] / t["probabilities"].sum()).tolist())
+    rng.shuffle(ids)
+    return ids
+
+
+def write_json_atomic(path: Path, data: dict):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        json.dump(data, fh, indent=2, default=_json_default, allow_nan=False)
+    os.replace(tmp, path)
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+def finite_or_none(x):
+    """JSON has no NaN: map non-finite floats to None, recursively."""
+    if isinstance(x, dict):
+        return {k: finite_or_none(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [finite_or_none(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return finite_or_none(x.tolist())
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    return x

@@ -1,0 +1,197 @@
+"""Cylinder-lift angle of repose (the study's bulk test).
+
+Procedure: a steel cylinder stands on a steel base plate; a particle factory fills it in
+batches (random sequential addition in the free space above the bed, a settle interval
+between batches) up to the fill height; the bed settles until its kinetic energy per unit
+mass falls below the rest criterion; the bulk density is measured inside the cylinder; the
+cylinder is lifted at the set speed until its rim clears the bed; the pile is left to come to
+rest by the same kinetic-energy criterion (not a fixed time); then the pile is measured with
+warpdem.measure.pile.measure_pile (sectors, outermost surface points, line fit between set
+fractions of the height; see that module for the method and parameters).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from warpdem.engine.builder import ModelBuilder
+from warpdem.engine.factory import CylinderRegion, ParticleFactory
+from warpdem.engine.motion import Translation
+from warpdem.engine.simulation import Simulation
+from warpdem.engine.timestep import choose_dt
+from warpdem.engine.walls import CylinderWall, PlaneWall
+from warpdem.errors import ConfigError, check_range
+from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, clump_counts,
+                                      finite_or_none, material_table, shape_templates)
+
+DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, solid_fraction_guess=0.25,
+                       batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
+                       max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
+                       frame_interval=0.02)
+
+
+class CylinderLift(Experiment):
+    """Args:
+        particles: shape names (the `shape/` options) to mix by their mass shares.
+        lift_speed: [m/s] cylinder lift speed (study: 0.05).
+        wall_material: material of cylinder and base plate.
+        measure: keyword arguments for measure_pile (n_sectors, fit_range, ...).
+    Sizes and limits come from the scale's `cylinder_lift` section (diameter, height,
+    fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], ...).
+    """
+
+    name = "cylinder_lift"
+
+    def __init__(self, particles=("long_stem", "short_stem", "broken_leaf", "fine_leaf"),
+                 lift_speed: float = 0.05, wall_material: str = "steel", measure: dict | None = None):
+        self.particles = list(particles)
+        self.lift_speed = check_range("experiment.lift_speed", lift_speed, 0.0, None, low_open=True)
+        self.wall_material = wall_material
+        self.measure = dict(measure or {})
+
+    def run(self, ctx: RunContext) -> ExperimentResult:
+        wall0 = time.perf_counter()
+        sec = {**DEFAULT_SECTION, **ctx.scale.section(self.name)}
+        unknown = set(sec) - set(DEFAULT_SECTION)
+        if unknown:
+            raise ConfigError(f"scale.cylinder_lift has unknown keys {sorted(unknown)}; "
+                              f"allowed: {sorted(DEFAULT_SECTION)}")
+        radius = 0.5 * check_range("scale.cylinder_lift.diameter", sec["diameter"], 0.0, None, low_open=True)
+        height = check_range("scale.cylinder_lift.height", sec["height"], 0.0, None, low_open=True)
+        fill_h = check_range("scale.cylinder_lift.fill_height", sec["fill_height"], 0.0, height, low_open=True)
+        rng = np.random.default_rng(ctx.seed)
+        mt, reduced = material_table(ctx)
+        b = ModelBuilder(mt, device=ctx.device.resolve())
+        templates = shape_templates(b, ctx, self.particles)
+        # capacity: the bed volume at a guessed solid fraction, +30 % margin
+        dens = {name: mt.materials[mt.index(ctx.shapes[name].material)].density for name in self.particles}
+        mean_density = sum(dens[n] * ctx.shapes[n].mass_share for n in self.particles) / max(
+            sum(ctx.shapes[n].mass_share for n in self.particles), 1e-12)
+        target_mass = 1.3 * math.pi * radius ** 2 * fill_h * sec["solid_fraction_guess"] * mean_density
+        ids = clump_counts(templates, target_mass, rng)
+        if len(ids) > sec["max_particles"]:
+            raise ConfigError(f"cylinder_lift would need {len(ids)} particles, above "
+                              f"scale.cylinder_lift.max_particles = {sec['max_particles']}")
+        for k, tid in enumerate(ids):
+            b.add_clump(tid, (0.0, 0.0, -1.0 - k), active=False)  # parked below, inactive
+        b.add_wall(PlaneWall(self.wall_material, origin=(0, 0, 0), normal=(0, 0, 1), name="base_plate"))
+        b.add_wall(CylinderWall(self.wall_material, origin=(0, 0, 0), axis=(0, 0, 1), radius=radius,
+                                height=height, name="cylinder"))
+        model = b.finalize(damping=ctx.contact.damping)
+        v_max = max(2.0 * math.sqrt(2 * 9.81 * height), self.lift_speed)
+        ts = choose_dt(model, v_max, fraction=ctx.scale.dt_fraction)
+        sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
+                         config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
+                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         checkpoint_interval_s=None)
+        masses = model.host["clump_mass"]
+        r_max = float(model.host["sphere_radius"].max())
+        clump_extent = float(max(np.linalg.norm(model.host["sphere_offset"], axis=1).max() + r_max, r_max))
+        rest_v = float(sec["rest_velocity"])
+
+        def v_rms(s):
+            act = s.state.clump_active.numpy() == 1
+            m = masses[act].sum()
+            return math.sqrt(2 * s.kinetic_energy() / m) if m > 0 else 0.0
+
+        def bed_top(s):
+            act = s.state.clump_active.numpy()[model.host["sphere_clump"]] == 1
+            z = s.state.sphere_position.numpy()[act, 2] + model.host["sphere_radius"][act]
+            return float(np.percentile(z, 98)) if len(z) else 0.0
+
+        frame_dt = float(sec["frame_interval"])
+        # ---- fill in batches
+        factory = ParticleFactory(sim, CylinderRegion(radius - 1e-4, 0.0, height), rng,
+                                  velocity=(0, 0, -float(sec["insert_speed"])))
+        t_fill0 = sim.state.time
+        while factory.pending and sim.state.time - t_fill0 < sec["max_fill_time"]:
+            top = bed_top(sim) if sim.state.clump_active.numpy().any() else 0.0
+            if top >= fill_h:
+                break
+            factory.region = CylinderRegion(radius - 1e-4, max(top + r_max, 0.0), height)
+            n_in = factory.insert()
+            sim.run(sec["batch_interval"], frame_interval=frame_dt, desc="fill")
+            if n_in == 0 and bed_top(sim) >= fill_h - 2 * clump_extent:
+                break
+        # drop what lies above the fill height (the study filled to a level)
+        self._trim_above(sim, fill_h)
+        sim.run(sec["max_rest_time"], frame_interval=frame_dt, check_every=0.01,
+                stop_when=lambda s: v_rms(s) < rest_v, desc="settle")
+        t_settled = sim.state.time
+        from warpdem.measure.density import bulk_density_in_cylinder
+
+        s = sim.state
+        act = s.clump_active.numpy() == 1
+        bed_h = bed_top(sim)
+        bulk = bulk_density_in_cylinder(s.clump_position.numpy()[act], masses[act], (0, 0), radius,
+                                        0.0, bed_h)
+        # ---- lift
+        lift_h = bed_h + 2 * clump_extent
+        t_lift = sim.state.time
+        sim.set_wall_motion(1, Translation(velocity=(0, 0, self.lift_speed), t_start=t_lift,
+                                           t_end=t_lift + lift_h / self.lift_speed))
+        sim.run(lift_h / self.lift_speed, frame_interval=frame_dt, desc="lift")
+        sim.run(sec["max_rest_time"], frame_interval=frame_dt, check_every=0.01,
+                stop_when=lambda s: v_rms(s) < rest_v, desc="rest")
+        rested = v_rms(sim) < rest_v
+        t_rest = sim.state.time - (t_lift + lift_h / self.lift_speed)
+        pile = self._measure(sim)
+        sim.close()
+        if sim.output_dir is not None:
+            self._write_pile_lines(sim, pile)
+        n_spheres = int(model.host["clump_sphere_count"][act].sum())
+        obs = {
+            "angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
+            "pile_height": pile.height, "base_radius": pile.base_radius,
+            "bulk_density": bulk.bulk_density, "time_to_rest": t_rest,
+        }
+        for tname in self.particles:
+            if tname in pile.toe_type_fraction:
+                obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]
+                obs[f"core_fraction_{tname}"] = pile.core_type_fraction.get(tname, float("nan"))
+        details = {"pile": pile.to_dict(arrays=True), "bulk_density": bulk.to_dict(),
+                   "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
+        info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
+                "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
+                "settled_at": t_settled, "lift_started_at": t_lift, "rested": bool(rested),
+                "wall_time_s": time.perf_counter() - wall0,
+                "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
+                "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
+        return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
+                                info=finite_or_none(info))
+
+    @staticmethod
+    def _trim_above(sim: Simulation, z_max: float):
+        h = sim.model.host
+        s = sim.state
+        act = s.clump_active.numpy().copy()
+        z = s.clump_position.numpy()[:, 2]
+        drop = (act == 1) & (z > z_max)
+        if drop.any():
+            act[drop] = 0
+            s.clump_active.assign(act)
+            sim.solver.request_rebuild()
+
+    def _measure(self, sim: Simulation):
+        from warpdem.measure.pile import measure_pile
+
+        h = sim.model.host
+        s = sim.state
+        sph_act = s.clump_active.numpy()[h["sphere_clump"]] == 1
+        centres = s.sphere_position.numpy()[sph_act]
+        radii = h["sphere_radius"][sph_act]
+        counts = h["clump_sphere_count"][h["sphere_clump"]][sph_act]
+        masses = h["clump_mass"][h["sphere_clump"]][sph_act] / counts
+        types = np.array(sim.model.type_names)[h["clump_type"][h["sphere_clump"]][sph_act]]
+        return measure_pile(centres, radii, masses, types, z0=0.0, **self.measure)
+
+    @staticmethod
+    def _write_pile_lines(sim: Simulation, pile):
+        from warpdem.io.hdf5 import write_pile_lines
+
+        lines = pile.sector_lines[np.isfinite(pile.sector_lines).all(axis=(1, 2))]
+        if len(lines):
+            write_pile_lines(sim.output_dir / "results.h5", lines, frame=-1)
