@@ -1,0 +1,68 @@
+"""Every option of every config group composes and instantiates (lightning-hydra-template style)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
+
+from warpdem.app import CONF_DIR, build_context
+
+# groups whose options are plugins instantiated by the app (group -> config key)
+GROUPS = {"material": "material", "interaction": "interaction", "contact": "contact",
+          "experiment": "experiment", "scale": "scale", "device": "device"}
+
+
+def options(group: str) -> list[str]:
+    return sorted(p.stem for p in (Path(CONF_DIR) / group).glob("*.yaml"))
+
+
+CASES = [(g, o) for g in GROUPS for o in options(g)]
+
+
+@pytest.mark.parametrize("group,option", CASES, ids=[f"{g}={o}" for g, o in CASES])
+def test_every_option_instantiates(group, option):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"{group}={option}"])
+    obj = instantiate(cfg[GROUPS[group]])
+    assert obj is not None
+    assert not isinstance(obj, dict), f"{group}={option} has no _target_"
+    if group == "device" and option.startswith("cuda"):
+        return  # instantiates; resolving needs a GPU
+    ctx = build_context(cfg, output_dir=None)
+    assert set(ctx.shapes) >= {"long_stem", "short_stem", "broken_leaf", "fine_leaf", "sphere"}
+
+
+@pytest.mark.parametrize("option", options("shape"))
+def test_every_shape_builds_a_clump(option):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"+shape@shapes.probe={option}"])
+    spec = instantiate(cfg.shapes.probe)
+    shape = spec.build()
+    assert len(shape.radii) >= 1 and (shape.radii > 0).all()
+
+
+def test_groups_have_options():
+    for g in GROUPS:
+        assert options(g), f"config group {g} has no options"
+
+
+def test_table8_densities_differ_from_measured():
+    """The study's simulations used other densities than it measured; both presets exist."""
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        m = instantiate(compose(config_name="config", overrides=["material=measured"]).material)
+        t = instantiate(compose(config_name="config", overrides=["material=table8"]).material)
+    assert m.materials["stem"].density == pytest.approx(987.91)
+    assert t.materials["stem"].density == pytest.approx(998.91)
+    assert m.materials["leaf"].density == pytest.approx(785.36)
+    assert t.materials["leaf"].density == pytest.approx(885.36)
+
+
+def test_bad_material_value_names_field():
+    from warpdem.config import MaterialSet
+    from warpdem.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"material\.stem\.poisson_ratio = 0\.5 .*\(-1\.0, 0\.5\)"):
+        MaterialSet(stem={"density": 1000, "shear_modulus": 1e6, "poisson_ratio": 0.5})
