@@ -55,7 +55,7 @@ def test_round_trip_static_frames_config_metadata(tmp_path):
         np.testing.assert_allclose(r.static.sphere_offset, static.sphere_offset, rtol=F32_RTOL, atol=1e-9)
         assert r.static.type_names == ["type0", "type1", "type2"]
         assert [w["kind"] for w in r.static.walls] == ["disc", "cylinder", "plane", "mesh"]
-        assert r.static.walls[1]["motion"]["t_start"] == 0.3
+        assert r.static.walls[1]["motion"]["t_start"] == 0.15
         np.testing.assert_array_equal(r.static.walls[3]["triangles"], static.walls[3]["triangles"])
         for i in (0, 17, 39):
             frame, t, step, obs = synthetic_frame(static, i)
@@ -67,9 +67,9 @@ def test_round_trip_static_frames_config_metadata(tmp_path):
             np.testing.assert_array_equal(got["active"], frame["active"])
             np.testing.assert_array_equal(got["clump_contacts"], frame["clump_contacts"])
             assert r.observables_at(i) == pytest.approx(obs, rel=1e-15)
-        # angle_of_repose only reported once t > 0.3 s: NaN before (frames 0..28 have t <= 0.29).
+        # angle_of_repose only reported once t > t_lift = 0.15 s (frame i has t = 0.01 (i + 1)).
         aor = r.observable("angle_of_repose")
-        assert np.isnan(aor[:29]).all() and np.isfinite(aor[30:]).all()
+        assert np.isnan(aor[:14]).all() and np.isfinite(aor[15:]).all()
         assert r.array("clump_position").shape == (40, 25, 3)
 
 

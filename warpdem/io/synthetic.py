@@ -32,12 +32,12 @@ def synthetic_static(n_clumps: int = 60, *, n_types: int = 2, cylinder_radius: f
         mass.append(k * 1000.0 * 4.0 / 3.0 * np.pi * r**3)
     walls = [
         dict(name="base", kind="disc", material="steel", motion={"kind": "static"},
-             origin=[0, 0, 0], normal=[0, 0, 1], radius=0.25),
+             origin=[0, 0, 0], normal=[0, 0, 1], radius=0.15),
         dict(name="tube", kind="cylinder", material="steel",
-             motion={"kind": "translation", "velocity": [0, 0, 0.05], "t_start": 0.3},
+             motion={"kind": "translation", "velocity": [0, 0, 0.05], "t_start": 0.15},
              origin=[0, 0, 0], normal=[0, 0, 1], radius=cylinder_radius, height=0.3),
         dict(name="floor", kind="plane", material="steel", motion={"kind": "static"},
-             origin=[0, 0, -0.001], normal=[0, 0, 1], draw_half_size=0.3),
+             origin=[0, 0, -0.001], normal=[0, 0, 1], draw_half_size=0.2),
     ]
     if with_mesh:
         walls.append(dict(name="ramp", kind="mesh", material="steel", motion={"kind": "static"},
@@ -55,7 +55,7 @@ def _axis_angle_quat(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.concatenate([axis * np.sin(half), np.cos(half)], axis=1)
 
 
-def synthetic_frame(static: StaticData, i: int, *, dt: float = 0.01, t_lift: float = 0.3,
+def synthetic_frame(static: StaticData, i: int, *, dt: float = 0.01, t_lift: float = 0.15,
                     lift_speed: float = 0.05, seed: int = 0) -> tuple[dict, float, int, dict]:
     """Frame i: (frame arrays, time [s], step, observables). Step = 100 i."""
     nc = static.nc
