@@ -1,0 +1,68 @@
+"""Cylinder-lift angle of repose at scale=ci, end to end through the Hydra app."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from warpdem.app import CONF_DIR, run
+
+CYLINDER_RADIUS = 0.04  # scale=ci: 80 mm cylinder
+
+
+@pytest.fixture(scope="module")
+def lifted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cylinder_lift")
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["experiment=cylinder_lift", "scale=ci",
+                                                       "progress=false", "seed=3"])
+    obs = run(cfg, out)
+    return obs, out
+
+
+def test_pile_forms_with_a_measured_angle(lifted):
+    obs, _ = lifted
+    # a pile of stems and leaves with mu ~0.5 and rolling friction stands between these
+    assert 15.0 < obs["angle_of_repose"] < 70.0
+    assert obs["angle_of_repose_sd"] is not None and obs["angle_of_repose_sd"] >= 0
+    # the material slumped out of the cylinder: the pile is wider than the cylinder was
+    assert obs["base_radius"] > CYLINDER_RADIUS
+    assert 0 < obs["pile_height"] < 0.05  # below the fill height once slumped
+    # seedling beds are loose: bulk density well below the particle densities (785-988 kg/m^3)
+    assert 50.0 < obs["bulk_density"] < 700.0
+    leaf = obs["toe_fraction_broken_leaf"] + obs["toe_fraction_fine_leaf"]
+    stem = obs["toe_fraction_long_stem"] + obs["toe_fraction_short_stem"]
+    assert leaf + stem == pytest.approx(1.0, abs=1e-6)
+
+
+def test_run_records_config_provenance_and_frames(lifted):
+    obs, out = lifted
+    rec = json.loads((out / "result.json").read_text())
+    assert rec["metadata"]["seed"] == 3
+    assert rec["metadata"]["warpdem_version"]
+    assert rec["metadata"]["git_revision"]
+    assert rec["config"]["experiment"]["lift_speed"] == 0.05
+    assert rec["info"]["reduced_stiffness"]["stem"]["used"] == 2.0e6
+    assert rec["info"]["rested"] is True
+    assert rec["observables"] == obs
+    from warpdem.io.hdf5 import ResultsReader
+
+    with ResultsReader(out / "results.h5") as r:
+        assert len(r) > 10
+        last = r.frame(len(r) - 1)
+        act = last["active"].astype(bool)
+        # nothing fell through the base plate
+        assert (last["clump_position"][act][:, 2] > 0).all()
+        # the cylinder moved up by the lift
+        assert r.frame(len(r) - 1)["wall_pose"][1][2] > 0.04
+        lines = r.pile_lines()
+    assert lines is not None and len(lines) >= 8
+    assert np.isfinite(lines).all() and lines.shape[1:] == (2, 3)
+    import h5py
+
+    with h5py.File(out / "results.h5", "r") as f:
+        assert "lift_speed: 0.05" in f.attrs["config"]
+        assert int(f.attrs["seed"]) == 3
