@@ -1,22 +1,31 @@
 """Rigid clump integration: symplectic Euler for translation; for rotation the world angular
 momentum is advanced by the torque and the quaternion by a midpoint exponential map in the
-principal frame, so a free clump conserves angular momentum exactly and energy closely."""
+principal frame, so a free clump conserves angular momentum exactly and energy closely.
+
+The rotational update runs in float64 (state stays float32): in float32 the round trip
+omega -> L -> omega through quat_rotate / quat_rotate_inv is biased by a few ulp per step, which
+made a free tumbling clump gain angular momentum and energy steadily (0.4 % and 0.7 % over
+10,000 steps; tests/test_engine_clumps.py). In float64 only the unbiased float32 rounding of
+the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
+"""
 
 import warp as wp
 
 
 @wp.func
-def world_angular_velocity(q: wp.quat, inertia: wp.vec3, angular_momentum: wp.vec3):
+def world_angular_velocity(q: wp.quatd, inertia: wp.vec3d, angular_momentum: wp.vec3d):
+    # divide by |q|^4: rotate and rotate_inv each scale by |q|^2 when q is not exactly unit
+    s = wp.length_sq(q)
     body_l = wp.quat_rotate_inv(q, angular_momentum)
     body_w = wp.cw_div(body_l, inertia)
-    return wp.quat_rotate(q, body_w)
+    return wp.quat_rotate(q, body_w) / (s * s)
 
 
 @wp.func
-def rotate_by(q: wp.quat, omega: wp.vec3, dt: float):
+def rotate_by(q: wp.quatd, omega: wp.vec3d, dt: wp.float64):
     w = wp.length(omega)
     out = q
-    if w > 0.0:
+    if w > wp.float64(0.0):
         out = wp.normalize(wp.quat_from_axis_angle(omega / w, w * dt) * q)
     return out
 
@@ -59,14 +68,18 @@ def integrate_clumps(
             t += sphere_torque[s]
         v = v + f * (dt / m)
         x = x + v * dt
-        inertia = clump_inertia[c]
-        body_w = wp.quat_rotate_inv(q, w)
-        ang_mom = wp.quat_rotate(q, wp.cw_mul(inertia, body_w)) + t * dt
-        w0 = world_angular_velocity(q, inertia, ang_mom)
-        q_half = rotate_by(q, w0, 0.5 * dt)
+        inertia = wp.vec3d(clump_inertia[c])
+        qd = wp.quatd(q)
+        s2 = wp.length_sq(qd)
+        body_w = wp.quat_rotate_inv(qd, wp.vec3d(w))
+        dtd = wp.float64(dt)
+        ang_mom = wp.quat_rotate(qd, wp.cw_mul(inertia, body_w)) / (s2 * s2) + wp.vec3d(t) * dtd
+        w0 = world_angular_velocity(qd, inertia, ang_mom)
+        q_half = rotate_by(qd, w0, wp.float64(0.5) * dtd)
         w_half = world_angular_velocity(q_half, inertia, ang_mom)
-        q = rotate_by(q, w_half, dt)
-        w = world_angular_velocity(q, inertia, ang_mom)
+        qd = rotate_by(qd, w_half, dtd)
+        q = wp.quat(qd)
+        w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
     position_out[c] = x
     orientation_out[c] = q
     velocity_out[c] = v
