@@ -8,6 +8,7 @@ from warpdem.shapes.builders import (
     ClumpShape,
     StudyType,
     covered_planform_area,
+    from_stl,
     leaf,
     rod,
     sphere,
@@ -33,7 +34,7 @@ from warpdem.shapes.fractions import (
 from warpdem.shapes.mass import MassProperties, mass_properties, to_principal_frame
 
 __all__ = ["MassProperties", "mass_properties", "to_principal_frame", "ClumpShape", "StudyType",
-           "STUDY_TYPES", "covered_planform_area", "leaf", "rod", "sphere", "study_shape",
+           "STUDY_TYPES", "covered_planform_area", "from_stl", "leaf", "rod", "sphere", "study_shape",
            "SizeClasses", "sample_classes", "sample_scale_factors", "scale_shape", "size_class_templates",
            "size_classes", "size_classes_for", "truncated_normal_factors",
            "mean_particle_mass", "number_fractions", "particle_counts", "realised_mass_shares",

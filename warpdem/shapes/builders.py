@@ -310,3 +310,109 @@ def study_shape(name: str, resolution: float = 1.0, *, leaf_thickness: float = D
     res = check_range("resolution", resolution, DEFAULT_LEAF_SPACING_RATIO, 10.0)
     return leaf(t.area, leaf_thickness, aspect=leaf_aspect, spacing_ratio=DEFAULT_LEAF_SPACING_RATIO / res,
                 planform=leaf_planform, name=name)
+
+
+# --------------------------------------------------------------------------------------------
+# Filling a closed triangle mesh (STL) with spheres
+
+
+def _winding_numbers(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Generalised winding number (m,) of closed mesh ``tri`` (t, 3, 3) at ``points`` (m, 3):
+    ~1 inside, ~0 outside (solid angles by Van Oosterom & Strackee 1983)."""
+    a = tri[None, :, 0, :] - points[:, None, :]
+    b = tri[None, :, 1, :] - points[:, None, :]
+    c = tri[None, :, 2, :] - points[:, None, :]
+    la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+    det = np.einsum("ptk,ptk->pt", a, np.cross(b, c))
+    den = (la * lb * lc + np.einsum("ptk,ptk->pt", a, b) * lc + np.einsum("ptk,ptk->pt", b, c) * la
+           + np.einsum("ptk,ptk->pt", c, a) * lb)
+    return (2.0 * np.arctan2(det, den)).sum(axis=1) / (4.0 * math.pi)
+
+
+def _segment_distance(p, a, b):
+    ab = b - a
+    t = np.clip(np.einsum("ptk,ptk->pt", p - a, ab) / np.maximum(np.einsum("ptk,ptk->pt", ab, ab), 1e-300), 0, 1)
+    return np.linalg.norm(p - (a + t[..., None] * ab), axis=-1)
+
+
+def _surface_distance(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Unsigned distance (m,) from ``points`` (m, 3) to the triangles ``tri`` (t, 3, 3)."""
+    p = points[:, None, :]
+    a, b, c = (np.broadcast_to(tri[None, :, i, :], (len(points), len(tri), 3)) for i in range(3))
+    n = np.cross(b - a, c - a)
+    n = n / np.maximum(np.linalg.norm(n, axis=-1, keepdims=True), 1e-300)
+    h = np.einsum("ptk,ptk->pt", p - a, n)
+    q = p - h[..., None] * n  # projection on the plane; inside iff on the inner side of all edges
+    inside = np.ones(h.shape, dtype=bool)
+    for u, v in ((a, b), (b, c), (c, a)):
+        inside &= np.einsum("ptk,ptk->pt", np.cross(v - u, q - u), n) >= 0
+    edge = np.minimum(np.minimum(_segment_distance(p, a, b), _segment_distance(p, b, c)),
+                      _segment_distance(p, c, a))
+    return np.where(inside, np.abs(h), edge).min(axis=1)
+
+
+def from_stl(path, sphere_radius: float, *, spacing: float | None = None, scale: float = 1.0,
+             name: str | None = None, max_points: int = 200_000) -> ClumpShape:
+    """Fill a closed STL surface with equal spheres of ``sphere_radius`` [m].
+
+    Candidate centres lie on a cubic grid of ``spacing`` [m] (default: the radius, so neighbours
+    overlap by half a diameter) centred on the mesh's bounding box; a centre is kept when it is
+    inside the mesh (winding number > 1/2) and at least one radius from the surface, so every
+    sphere lies inside the mesh and the envelope touches its faces. ``scale`` converts the file's
+    units to metres (1e-3 for a file in mm). The template frame is the file's frame (times
+    scale). geometry records the mesh volume and bounding box. Cost ~ candidates x triangles:
+    meant for coarse particle meshes (hundreds of triangles).
+    """
+    from stl import mesh as stl_mesh
+
+    r = check_range("sphere_radius", sphere_radius, 0.0, None, low_open=True)
+    step = r if spacing is None else check_range("spacing", spacing, 0.0, 2.0 * r, low_open=True)
+    scale = check_range("scale", scale, 0.0, None, low_open=True)
+    try:
+        m = stl_mesh.Mesh.from_file(str(path))
+    except (OSError, ValueError, AssertionError) as exc:
+        raise ConfigError(f"path = {str(path)!r} is not a readable STL file: {exc}") from None
+    tri = np.asarray(m.vectors, dtype=np.float64) * scale
+    if len(tri) < 4:
+        raise ConfigError(f"path = {str(path)!r} has {len(tri)} triangles; allowed: a closed mesh (>= 4)")
+    # Closed: every edge (vertices merged at 1e-9 of the mesh size) belongs to exactly two triangles.
+    size = float(np.ptp(tri.reshape(-1, 3), axis=0).max())
+    keys = np.round(tri.reshape(-1, 3) / (1e-9 * size)).astype(np.int64)
+    _, vid = np.unique(keys, axis=0, return_inverse=True)
+    vid = vid.reshape(-1, 3)
+    edges = np.sort(np.concatenate([vid[:, [0, 1]], vid[:, [1, 2]], vid[:, [2, 0]]]), axis=1)
+    _, edge_count = np.unique(edges, axis=0, return_counts=True)
+    if np.any(edge_count != 2):
+        raise ConfigError(f"path = {str(path)!r} is not a closed surface: {int(np.sum(edge_count != 2))} edges "
+                          f"do not belong to exactly two triangles")
+    lo = tri.reshape(-1, 3).min(axis=0)
+    hi = tri.reshape(-1, 3).max(axis=0)
+    mid = 0.5 * (lo + hi)
+    axes = []
+    for k in range(3):
+        half = int(math.floor((0.5 * (hi[k] - lo[k]) - r) / step + 1e-9))
+        axes.append(mid[k] + np.arange(-half, half + 1) * step if half >= 0 else np.array([]))
+    if any(len(ax) == 0 for ax in axes):
+        raise ConfigError(f"sphere_radius = {r!r} m does not fit inside {str(path)!r} (bounding box "
+                          f"{(hi - lo).tolist()} m)")
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    if len(grid) > max_points:
+        raise ConfigError(f"spacing = {step!r} m gives {len(grid)} candidate centres; allowed: at most "
+                          f"{max_points} (increase spacing or sphere_radius)")
+    keep = np.zeros(len(grid), dtype=bool)
+    chunk = max(1, 2_000_000 // len(tri))
+    for i in range(0, len(grid), chunk):
+        pts = grid[i:i + chunk]
+        inside = _winding_numbers(pts, tri) > 0.5
+        if inside.any():
+            ok = _surface_distance(pts[inside], tri) >= r * (1 - 1e-9)
+            idx = np.flatnonzero(inside)[ok]
+            keep[i + idx] = True
+    centers = grid[keep]
+    if len(centers) == 0:
+        raise ConfigError(f"sphere_radius = {r!r} m: no sphere fits inside {str(path)!r}; allowed: a smaller radius")
+    volume = float(np.einsum("tk,tk->t", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6.0)
+    geometry = {"mesh_volume": abs(volume), "bounding_box": (lo, hi), "spacing": step, "source": str(path)}
+    return ClumpShape(name=name or str(path), kind="stl", centers=centers, radii=np.full(len(centers), r),
+                      geometry=geometry, build={"path": str(path), "sphere_radius": r, "spacing": step,
+                                                "scale": scale})
