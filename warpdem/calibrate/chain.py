@@ -83,8 +83,9 @@ class Chain:
         app = self.app
         cmd = list(app.get("command") or [sys.executable, "-m", app["module"]])
         launcher = self.cfg["launcher"]
-        return cmd + [str(o) for o in app.get("overrides", [])] + [
-            "--multirun", "hydra/sweeper=doe", f"hydra/launcher={launcher['name']}",
+        # --multirun first: argparse wants all overrides in one run of positionals
+        return cmd + ["--multirun"] + [str(o) for o in app.get("overrides", [])] + [
+            "hydra/sweeper=doe", f"hydra/launcher={launcher['name']}",
             *[str(o) for o in launcher.get("overrides", [])],
             f"hydra.sweep.dir={_quote(str(stage_dir))}", f"hydra.sweeper.spec={_quote(str(spec_path))}"]
 

@@ -1,7 +1,7 @@
 """`warpdem-calibrate [hydra overrides]`: run the study's calibration chain.
 
     warpdem-calibrate app=toy target=40.12
-    warpdem-calibrate app=cylinder_lift target=40.12 launcher.overrides=[hydra.launcher.n_jobs=1]
+    warpdem-calibrate app=cylinder_lift target=40.12 "launcher.overrides=['hydra.launcher.n_jobs=1']"
     warpdem-calibrate app=toy out_dir=outputs/calibrate/run1      # rerun: resumes
 """
 
