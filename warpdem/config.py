@@ -116,7 +116,9 @@ class ShapeSpec:
         res = self.resolution * resolution_factor
         if self.kind == "rod":
             spacing = self.diameter * (1 - builders.DEFAULT_ROD_OVERLAP) / res
-            spacing = min(spacing, self.diameter)
+            # at most 0.8 d: size classes stretch the length at the same sphere count, and
+            # neighbouring spheres must keep touching
+            spacing = min(spacing, 0.8 * self.diameter)
             return builders.rod(self.length, self.diameter, spacing=spacing, name=self.name)
         if self.kind == "leaf":
             t = thickness or self.thickness or builders.DEFAULT_LEAF_THICKNESS

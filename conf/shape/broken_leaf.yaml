@@ -9,3 +9,4 @@ area: 2.40e-4
 thickness: 1.5e-3
 cv_area: 0.0613
 resolution: 1.0
+size_classes: 3   # discrete sizes per varying dimension reproducing the measured mean and CV

@@ -8,3 +8,4 @@ area: 1.5e-4
 thickness: 1.5e-3
 cv_area: 0.0435
 resolution: 1.0
+size_classes: 3   # discrete sizes per varying dimension reproducing the measured mean and CV

@@ -9,3 +9,4 @@ diameter: 0.007
 cv_length: 0.1006
 cv_diameter: 0.0677
 resolution: 1.0
+size_classes: 3   # discrete sizes per varying dimension reproducing the measured mean and CV

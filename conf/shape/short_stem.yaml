@@ -9,3 +9,4 @@ diameter: 0.005
 cv_length: 0.0835
 cv_diameter: 0.0372
 resolution: 1.0
+size_classes: 3   # discrete sizes per varying dimension reproducing the measured mean and CV

@@ -42,8 +42,19 @@ class ClumpTemplate:
     com_in_template: np.ndarray
 
 
+_MASS_CACHE: dict = {}
+
+
 def clump_mass_properties(centers: np.ndarray, radii: np.ndarray, density: float):
-    """(mass, com, principal moments, principal axes) of the union of spheres."""
+    """(mass, com, principal moments, principal axes) of the union of spheres (cached per
+    process: sweeps rebuild the same templates many times)."""
+    key = (np.asarray(centers, np.float64).tobytes(), np.asarray(radii, np.float64).tobytes(), float(density))
+    if key not in _MASS_CACHE:
+        _MASS_CACHE[key] = _clump_mass_properties(centers, radii, density)
+    return _MASS_CACHE[key]
+
+
+def _clump_mass_properties(centers: np.ndarray, radii: np.ndarray, density: float):
     if len(radii) == 1:
         r = float(radii[0])
         m = density * 4.0 / 3.0 * math.pi * r ** 3

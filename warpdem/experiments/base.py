@@ -86,6 +86,14 @@ def size_classes(spec: ShapeSpec, ctx: RunContext):
     """[(ClumpShape, probability)]: the mean shape, or discrete size classes from the CVs."""
     base = spec.build(ctx.scale.resolution, ctx.scale.leaf_thickness if spec.kind == "leaf" else None)
     shapes = [(base, 1.0)]
+    cvs = {"rod": {"length": spec.cv_length, "diameter": spec.cv_diameter},
+           "leaf": {"area": spec.cv_area}, "sphere": {"diameter": spec.cv_diameter}}[spec.kind]
+    cvs = {k: v for k, v in cvs.items() if v > 0}
+    if spec.size_classes > 1 and cvs:
+        from warpdem.shapes.distributions import size_class_templates, size_classes_for
+
+        classes = size_classes_for(cvs, spec.size_classes)
+        shapes = list(zip(size_class_templates(base, classes), classes.probabilities.tolist()))
     for effect in ctx.effects:
         shapes = effect.apply_shapes(spec, shapes, ctx)
     return shapes

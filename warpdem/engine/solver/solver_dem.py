@@ -16,6 +16,47 @@ from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import Contacts, Control, Model, State
 
 
+class _Replay:
+    """Replays a recorded CPU launch with its argument struct packed once.
+
+    wp.Launch.launch() rebuilds the ctypes argument struct on every call (~30 us for our
+    kernels, as much as a small system's whole step); here it is built once and only the
+    scalar fields that change (time, dt) are rewritten. Falls back to Launch.launch() when
+    Warp's internals differ from what this expects."""
+
+    def __init__(self, cmd, fast: bool = True):
+        import ctypes
+
+        self.cmd = cmd
+        self._byref = ctypes.byref
+        self.args = None
+        if not fast or not cmd.device.is_cpu:
+            return
+        try:
+            names = [a.label for a in cmd.kernel.adj.args]
+            fields = [(n, type(v)) for n, v in zip(names, cmd.params[1:])]
+            struct = type("ReplayArgs", (ctypes.Structure,), {"_fields_": fields})
+            args = struct()
+            for (n, _), v in zip(fields, cmd.params[1:]):
+                setattr(args, n, v)
+            if cmd.hooks.forward is not None and cmd.block_dim <= 1:
+                self.args = args
+        except Exception:  # noqa: BLE001 - any mismatch: use the public path
+            self.args = None
+
+    def set(self, name: str, value: float):
+        if self.args is not None:
+            setattr(self.args, name, value)
+        else:
+            self.cmd.set_param_by_name(name, value)
+
+    def launch(self):
+        if self.args is not None:
+            self.cmd.hooks.forward(self._byref(self.cmd.params[0]), self._byref(self.args))
+        else:
+            self.cmd.launch()
+
+
 class SolverDEM:
     """Explicit DEM solver for rigid multi-sphere clumps.
 
@@ -49,6 +90,20 @@ class SolverDEM:
         self.timings = {"broadphase": 0.0, "contact": 0.0, "integrate": 0.0}
         self.profile = False
         self._bad = wp.zeros(1, dtype=wp.int32, device=model.device)
+        self._launches: dict = {}
+        self.fast_replay = True  # switch: False uses Warp's public Launch.launch()
+
+    # ------------------------------------------------------------ launch cache
+    def _recorded(self, key, kernel, dim, inputs, outputs=()):
+        """A recorded wp.Launch for `key` (packing ~30 arguments costs more than a small
+        system's step, so each distinct set of arrays is packed once and replayed)."""
+        cmd = self._launches.get(key)
+        if cmd is None:
+            cmd = wp.launch(kernel, dim=dim, inputs=inputs, outputs=list(outputs),
+                            device=self.model.device, record_cmd=True)
+            cmd = _Replay(cmd, fast=self.fast_replay)
+            self._launches[key] = cmd
+        return cmd
 
     # ------------------------------------------------------------------ contacts
     def make_contacts(self) -> Contacts:
@@ -71,17 +126,19 @@ class SolverDEM:
 
     def update_spheres(self, state: State):
         m = self.model
-        wp.launch(kb.update_sphere_positions, dim=m.sphere_count,
-                  inputs=[m.sphere_clump, m.sphere_offset, state.clump_position, state.clump_orientation],
-                  outputs=[state.sphere_position], device=m.device)
+        self._recorded(("spheres", id(state.clump_position), id(state.sphere_position)),
+                       kb.update_sphere_positions, m.sphere_count,
+                       [m.sphere_clump, m.sphere_offset, state.clump_position, state.clump_orientation],
+                       [state.sphere_position]).launch()
 
     def _maybe_rebuild(self, state: State, contacts: Contacts):
         m = self.model
         if not self._force_rebuild:
             contacts.rebuild_flag.zero_()
-            wp.launch(kb.check_displacement, dim=m.sphere_count,
-                      inputs=[state.sphere_position, contacts.reference_position, 0.5 * self.skin],
-                      outputs=[contacts.rebuild_flag], device=m.device)
+            self._recorded(("check", id(state.sphere_position), id(contacts.reference_position)),
+                           kb.check_displacement, m.sphere_count,
+                           [state.sphere_position, contacts.reference_position, 0.5 * self.skin],
+                           [contacts.rebuild_flag]).launch()
             if int(contacts.rebuild_flag.numpy()[0]) == 0:
                 return
         self._force_rebuild = False
@@ -120,15 +177,22 @@ class SolverDEM:
         m = self.model
         outs = [state.sphere_force, state.sphere_torque, state.sphere_contact_count]
         ns = m.sphere_count
-        if self.threads == 1 or ns < 2 * self.threads:
-            wp.launch(self._kernel, dim=ns, inputs=self._contact_inputs(state, contacts, dt, 0),
-                      outputs=outs, device=m.device)
-            return
-        bounds = np.linspace(0, ns, self.threads + 1).astype(int)
+        # the arrays that identify a distinct packing (history arrays swap on rebuild)
+        ident = (id(state.clump_position), id(state.sphere_position), id(contacts.neighbour_index),
+                 id(contacts.shear), id(m.walls))
+        threads = self.threads if ns >= 2 * self.threads else 1
+        bounds = np.linspace(0, ns, threads + 1).astype(int)
 
         def run(lo, hi):
-            wp.launch(self._kernel, dim=hi - lo, inputs=self._contact_inputs(state, contacts, dt, lo),
-                      outputs=outs, device=m.device)
+            cmd = self._recorded(("contact", lo, hi) + ident, self._kernel, hi - lo,
+                                 self._contact_inputs(state, contacts, dt, lo), outs)
+            cmd.set("time", float(state.time))
+            cmd.set("dt", float(dt))
+            cmd.launch()
+
+        if threads == 1:
+            run(0, ns)
+            return
 
         workers = [threading.Thread(target=run, args=(bounds[t], bounds[t + 1]))
                    for t in range(1, self.threads)]
@@ -154,14 +218,17 @@ class SolverDEM:
             wp.synchronize_device(m.device)
             t2 = _time.perf_counter()
             self.timings["contact"] += t2 - t1
-        wp.launch(ki.integrate_clumps, dim=m.clump_capacity,
-                  inputs=[m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
-                          m.gravity, state_in.clump_position, state_in.clump_orientation,
-                          state_in.clump_velocity, state_in.clump_angular_velocity,
-                          state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt)],
-                  outputs=[state_out.clump_position, state_out.clump_orientation,
-                           state_out.clump_velocity, state_out.clump_angular_velocity],
-                  device=m.device)
+        cmd = self._recorded(
+            ("integrate", id(state_in.clump_position), id(state_out.clump_position)),
+            ki.integrate_clumps, m.clump_capacity,
+            [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
+             m.gravity, state_in.clump_position, state_in.clump_orientation,
+             state_in.clump_velocity, state_in.clump_angular_velocity,
+             state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt)],
+            [state_out.clump_position, state_out.clump_orientation,
+             state_out.clump_velocity, state_out.clump_angular_velocity])
+        cmd.set("dt", float(dt))
+        cmd.launch()
         if state_out.clump_active is not state_in.clump_active:
             wp.copy(state_out.clump_active, state_in.clump_active)
         self.update_spheres(state_out)
