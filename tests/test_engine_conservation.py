@@ -1,0 +1,153 @@
+"""Conservation and determinism: an elastic (e = 1) sphere bouncing on a wall keeps its energy,
+an oblique two-body collision with friction and spin conserves momentum to float32 rounding,
+and the CPU results are bit-identical between runs and between 1 and 2 host threads.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from engine_helpers import Sim, effective_modulus, hertz_impact, one_material_table
+from warpdem.engine.builder import ModelBuilder
+from warpdem.engine.walls import CylinderWall, PlaneWall
+
+BOUNCE_ENERGY_RTOL = 0.005     # energy over ten bounces (issue 2)
+MOMENTUM_RTOL = 1e-5           # |dp| / |p| of the two-body collision, float32 (issue 2)
+ANGULAR_MOMENTUM_RTOL = 1e-5   # |dL| / |L| of the same collision about the system COM
+
+R = 0.01
+SOFT = dict(density=2500.0, youngs_modulus=1e6, poisson_ratio=0.3)
+G = 9.81
+
+
+def test_elastic_bouncing_keeps_energy_over_ten_bounces():
+    """Dropped from rest at h = 2 cm. The energy at each apex (vz = 0, so the half-step offset
+    between the integrator's positions and velocities does not enter) is m g (z_apex - R) + the
+    (zero) horizontal kinetic energy; it must stay within 0.5 % of m g h. Soft material: the
+    closed form is material-independent; dt = t_c / 50."""
+    h = 0.02
+    mt = one_material_table(restitution=1.0, static_friction=0.3, **SOFT)
+    b = ModelBuilder(mt, gravity=(0, 0, -G))
+    b.add_sphere(R, "m", (0, 0, R + h))
+    b.add_wall(PlaneWall("m"))
+    model = b.finalize()
+    m = float(model.host["clump_mass"][0])
+    t_c = hertz_impact(m, R, effective_modulus(SOFT["youngs_modulus"], SOFT["poisson_ratio"]),
+                       math.sqrt(2 * G * h))[2]
+    dt = t_c / 50
+    sim = Sim(model)
+    st = {"vz": 0.0, "apex": [], "contacts": 0, "in_contact": False}
+
+    def watch(s):
+        z = float(s.state.clump_position.numpy()[0, 2])
+        vz = float(s.state.clump_velocity.numpy()[0, 2])
+        if z < R and not st["in_contact"]:
+            st["contacts"] += 1
+        st["in_contact"] = z < R
+        if st["vz"] > 0 >= vz:
+            st["apex"].append(z)
+        st["vz"] = vz
+        return len(st["apex"]) >= 10
+
+    sim.run(dt, int(12 * 2 * math.sqrt(2 * h / G) / dt), watch)
+    errors = [(z - R) / h - 1 for z in st["apex"]]
+    print(f"bounce apex energy errors: {', '.join(f'{e:+.1e}' for e in errors)}")
+    assert st["contacts"] == 10 and len(errors) == 10
+    assert max(abs(e) for e in errors) < BOUNCE_ENERGY_RTOL
+
+
+def two_body_collision():
+    """Unequal spheres, oblique, friction on (it slides and sticks), both spinning."""
+    r2 = 0.007
+    mt = one_material_table(restitution=0.6, static_friction=0.5, **SOFT)
+    b = ModelBuilder(mt, gravity=(0, 0, 0))
+    b.add_sphere(R, "m", (0, 0, 0), velocity=(1.0, 0.3, -0.1), angular_velocity=(0, 5, 40))
+    b.add_sphere(r2, "m", (R + r2 + 1e-5, 0.4 * r2, 0.3 * r2), velocity=(-0.5, 0, 0.2),
+                 angular_velocity=(10, 0, -30))
+    return b.finalize()
+
+
+def momenta(sim):
+    m = sim.model.host["clump_mass"].astype(np.float32).astype(np.float64)
+    inertia = sim.model.clump_inertia.numpy().astype(np.float64)
+    x = sim.clump("clump_position").astype(np.float64)
+    v = sim.clump("clump_velocity").astype(np.float64)
+    w = sim.clump("clump_angular_velocity").astype(np.float64)
+    p = (m[:, None] * v).sum(axis=0)
+    com = (m[:, None] * x).sum(axis=0) / m.sum()
+    # spheres: isotropic inertia, so I w needs no rotation
+    ang = (np.cross(x - com, m[:, None] * v) + inertia * w).sum(axis=0)
+    return p, ang
+
+
+def test_two_body_oblique_collision_conserves_momentum():
+    model = two_body_collision()
+    sim = Sim(model)
+    p0, l0 = momenta(sim)
+    dt = 1e-5  # t_c of this pair is ~3.5e-3 s
+    seen = {"touched": False}
+
+    def separated(s):
+        n = int(s.previous.sphere_contact_count.numpy().sum())
+        seen["touched"] |= n > 0
+        return seen["touched"] and n == 0
+
+    sim.run(dt, 20000, separated)
+    assert seen["touched"]
+    p1, l1 = momenta(sim)
+    v = sim.clump("clump_velocity")
+    w = sim.clump("clump_angular_velocity")
+    dp = float(np.linalg.norm(p1 - p0) / np.linalg.norm(p0))
+    dl = float(np.linalg.norm(l1 - l0) / np.linalg.norm(l0))
+    print(f"collision: |dp|/|p| {dp:.2e}, |dL|/|L| {dl:.2e}; velocities changed by "
+          f"{np.linalg.norm(v - model.host['clump_velocity'], axis=1)}, spins by "
+          f"{np.linalg.norm(w - model.host['clump_angular_velocity'], axis=1)}")
+    # the collision really exchanged momentum and spin (friction acted)
+    assert np.all(np.linalg.norm(v - model.host["clump_velocity"], axis=1) > 0.1)
+    assert np.all(np.linalg.norm(w - model.host["clump_angular_velocity"], axis=1) > 1.0)
+    assert dp < MOMENTUM_RTOL
+    assert dl < ANGULAR_MOMENTUM_RTOL
+
+
+def granular_box(seed=5, n_side=4):
+    """n_side^3 spheres on a jittered lattice in a cylinder on a floor, random velocities
+    towards each other, gravity on: many simultaneous contacts within a few hundred steps."""
+    rng = np.random.default_rng(seed)
+    mt = one_material_table(restitution=0.5, static_friction=0.5, rolling_friction=0.0, **SOFT)
+    b = ModelBuilder(mt, gravity=(0, 0, -G))
+    spacing = 2.1 * R
+    for i in range(n_side):
+        for j in range(n_side):
+            for k in range(n_side):
+                pos = np.array([i, j, k], float) * spacing - (n_side - 1) / 2 * spacing * np.array([1, 1, 0])
+                pos += np.array([0, 0, 1.05 * R]) + rng.uniform(-0.02 * R, 0.02 * R, 3)
+                b.add_sphere(R * rng.uniform(0.9, 1.0), "m", pos, velocity=rng.normal(0, 0.3, 3),
+                             angular_velocity=rng.normal(0, 10, 3))
+    b.add_wall(PlaneWall("m"))
+    b.add_wall(CylinderWall("m", radius=0.06, height=0.2))
+    return b.finalize()
+
+
+def run_box(threads, steps=400):
+    sim = Sim(granular_box(), threads=threads)
+    contacts = 0
+    for _ in range(steps // 50):
+        sim.run(1e-4, 50)  # dt = 0.04 x the Rayleigh time of the soft material
+        contacts = max(contacts, int(sim.previous.sphere_contact_count.numpy().sum()))
+    arrays = {**sim.state.numpy(), "sphere_force": sim.previous.sphere_force.numpy().copy(),
+              "sphere_torque": sim.previous.sphere_torque.numpy().copy(),
+              "shear": sim.contacts.shear.numpy().copy(), "wall_shear": sim.contacts.wall_shear.numpy().copy()}
+    return {k: np.array(a, copy=True) for k, a in arrays.items()}, contacts, sim.contacts.rebuilds
+
+
+def test_runs_are_bit_identical_and_thread_count_does_not_matter():
+    a, contacts, rebuilds = run_box(threads=1)
+    b, _, _ = run_box(threads=1)
+    c, _, _ = run_box(threads=2)
+    print(f"determinism: {len(a['clump_position'])} spheres, up to {contacts} sphere contacts, "
+          f"{rebuilds} list rebuilds")
+    assert contacts > 50 and rebuilds > 1  # the run exercised contacts, history and rebuilds
+    for name in a:
+        assert np.array_equal(a[name], b[name]), f"{name} differs between identical runs"
+        assert np.array_equal(a[name], c[name]), f"{name} differs between threads=1 and threads=2"
