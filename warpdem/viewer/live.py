@@ -3,7 +3,9 @@
 The run loop calls ``viewer.wait_if_paused()`` before each step and ``viewer.update(frame, t,
 observables, step=n)`` after it. ``update`` returns at once unless 1/update_hz wall seconds have
 passed since the last push (or the run is paused: then every step is shown), so streaming costs
-a bounded, small share of the solver's time whatever the step rate.
+a bounded, small share of the solver's time whatever the step rate. A push copies the arrays
+and hands them to a worker thread that colours and sends them (``background=True``), so the
+run loop pays for the copy only; ``flush()`` waits until the newest pushed frame is drawn.
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ class LiveViewer:
     active (nc,), optionally wall_pose (nw,7) and clump_contacts (nc,))."""
 
     def __init__(self, static: StaticData, *, port: int = 8080, host: str = "127.0.0.1",
-                 update_hz: float = 10.0, color_by: str = "type", verbose: bool = True):
+                 update_hz: float = 10.0, color_by: str = "type", background: bool = True,
+                 verbose: bool = True):
         self.update_hz = check_range("viewer.update_hz", update_hz, 0.0, 1000.0, low_open=True)
         check_range("viewer.port", port, 0, 65535)
         if color_by not in sc.COLOR_MODES:
@@ -55,7 +58,18 @@ class LiveViewer:
         self._last_step_push: tuple[float, int] | None = None
         self._calls = 0
         self._last_frame: dict | None = None
+        self._camera_set = False
         self.steps_per_second = float("nan")
+        # With background=True the run loop only copies the arrays; colouring and sending happen
+        # on a worker thread that always draws the newest pending frame (older ones are dropped).
+        self._background = bool(background)
+        self._pending: tuple | None = None
+        self._render_busy = False
+        self._render_cond = threading.Condition()
+        self._worker = None
+        if self._background:
+            self._worker = threading.Thread(target=self._render_loop, name="warpdem-viewer", daemon=True)
+            self._worker.start()
 
         gui = self.server.gui
         self.gui_color = gui.add_dropdown("colour by", sc.COLOR_MODES, initial_value=color_by)
@@ -111,6 +125,10 @@ class LiveViewer:
             return True
 
     # ---------------------------------------------------------------------------- streaming
+    def due(self) -> bool:
+        """True if the next update() would push (lets callers skip building a frame)."""
+        return self._paused or _time.monotonic() - self._last_push >= 1.0 / self.update_hz
+
     def update(self, frame: dict, time: float, observables: dict | None = None, *,
                step: int | None = None, force: bool = False) -> bool:
         """Offer the current state; push it to the browser if 1/update_hz wall seconds passed
@@ -123,18 +141,59 @@ class LiveViewer:
             return False
         self._last_push = now
         # Copy: the caller may reuse its buffers, and a colour change redraws this frame later.
-        self._last_frame = {k: np.array(v) for k, v in frame.items() if v is not None}
-        self.scene.update(self._last_frame, self.gui_color.value)
-        if self.pushes == 0:
-            self.scene.look_at_frame(self._last_frame)
+        frame_copy = {k: np.array(v) for k, v in frame.items() if v is not None}
         if self._last_step_push is not None and now > self._last_step_push[0]:
             self.steps_per_second = (step - self._last_step_push[1]) / (now - self._last_step_push[0])
-            self.gui_rate.value = f"{self.steps_per_second:.1f}"
         self._last_step_push = (now, step)
-        self.gui_time.value = f"{float(time):.5g}"
+        job = (frame_copy, float(time), dict(observables or {}), self.steps_per_second)
+        if self._background:
+            with self._render_cond:
+                self._pending = job
+                self._render_cond.notify_all()
+        else:
+            self._render(*job)
+        self.pushes += 1
+        return True
+
+    def _render(self, frame: dict, time: float, observables: dict, rate: float):
+        self._last_frame = frame
+        self.scene.update(frame, self.gui_color.value)
+        if not self._camera_set:
+            self.scene.look_at_frame(frame)
+            self._camera_set = True
+        if np.isfinite(rate):
+            self.gui_rate.value = f"{rate:.1f}"
+        self.gui_time.value = f"{time:.5g}"
         self.gui_obs.content = format_observables(observables)
         self._show_range()
-        self.pushes += 1
+
+    def _render_loop(self):
+        while True:
+            with self._render_cond:
+                while self._pending is None and not self._closed:
+                    self._render_cond.wait()
+                if self._closed:
+                    return
+                job, self._pending = self._pending, None
+                self._render_busy = True
+            try:
+                self._render(*job)
+            except Exception as e:  # a drawing error must not kill the run; show it instead
+                self.gui_range.content = f"*viewer error: {e}*"
+            finally:
+                with self._render_cond:
+                    self._render_busy = False
+                    self._render_cond.notify_all()
+
+    def flush(self, timeout: float = 10.0) -> bool:
+        """Wait until the last pushed frame has been drawn (background mode). True if idle."""
+        deadline = _time.monotonic() + timeout
+        with self._render_cond:
+            while self._pending is not None or self._render_busy:
+                remaining = deadline - _time.monotonic()
+                if remaining <= 0:
+                    return False
+                self._render_cond.wait(remaining)
         return True
 
     def _redraw(self):
@@ -151,9 +210,14 @@ class LiveViewer:
         self.gui_range.content = "" if vr is None else f"colour range: {vr[0]:.3g} to {vr[1]:.3g}"
 
     def close(self):
+        self.flush(timeout=5.0)
         with self._cond:
             self._closed = True
             self._cond.notify_all()
+        with self._render_cond:
+            self._render_cond.notify_all()
+        if self._worker is not None:
+            self._worker.join(timeout=5.0)
         self.server.stop()
 
     def __enter__(self):

@@ -37,13 +37,19 @@ def type_colors(n_types: int) -> np.ndarray:
     return TYPE_PALETTE[np.arange(n_types) % len(TYPE_PALETTE)]
 
 
+_LUT_STEPS = 1024  # multiple of the 8 stop intervals, so every stop is a LUT entry exactly
+_VIRIDIS_LUT = np.round(np.stack([np.interp(np.linspace(0, len(_VIRIDIS) - 1, _LUT_STEPS + 1),
+                                            np.arange(len(_VIRIDIS)), _VIRIDIS[:, k]) for k in range(3)],
+                                 axis=1)).astype(np.uint8)
+
+
 def colormap(values: np.ndarray, vmin: float, vmax: float) -> np.ndarray:
-    """(n, 3) uint8 viridis colours of values clipped to [vmin, vmax]."""
+    """(n, 3) uint8 viridis colours of values clipped to [vmin, vmax] (a 1025-entry table:
+    colours within half a table step, 1/2048 of the range, of the exact map)."""
     span = vmax - vmin if vmax > vmin else 1.0
-    s = np.clip((np.asarray(values, np.float64) - vmin) / span, 0.0, 1.0) * (len(_VIRIDIS) - 1)
-    lo = np.minimum(np.floor(s).astype(int), len(_VIRIDIS) - 2)
-    f = (s - lo)[:, None]
-    return np.round(_VIRIDIS[lo] * (1 - f) + _VIRIDIS[lo + 1] * f).astype(np.uint8)
+    s = (np.asarray(values, np.float32) - np.float32(vmin)) * np.float32(_LUT_STEPS / span)
+    idx = np.clip(np.rint(s), 0, _LUT_STEPS).astype(np.intp)
+    return _VIRIDIS_LUT[idx]
 
 
 def unit_icosphere(subdivisions: int = 2) -> tuple[np.ndarray, np.ndarray]:
@@ -78,7 +84,7 @@ def unit_icosphere(subdivisions: int = 2) -> tuple[np.ndarray, np.ndarray]:
 # ---------------------------------------------------------------------------------- spheres
 
 def sphere_values(static: StaticData, frame: dict, mode: str) -> np.ndarray | None:
-    """Per-sphere scalar that colours mode `mode` maps (None for "type"), shape (ns,):
+    """Per-sphere scalar (float32) that colour mode `mode` maps (None for "type"), shape (ns,):
     speed [m/s] of the sphere centre (v + w x r), height z [m], or its clump's contact count."""
     if mode not in COLOR_MODES:
         raise ValueError(f"color_by = {mode!r} is not one of {list(COLOR_MODES)}")
@@ -88,10 +94,14 @@ def sphere_values(static: StaticData, frame: dict, mode: str) -> np.ndarray | No
     if mode == "height":
         return np.asarray(frame["sphere_position"], np.float64)[:, 2]
     if mode == "speed":
-        r = np.asarray(frame["sphere_position"], np.float64) - np.asarray(frame["clump_position"], np.float64)[c]
-        v = np.asarray(frame["clump_velocity"], np.float64)[c] + np.cross(
-            np.asarray(frame["clump_angular_velocity"], np.float64)[c], r)
-        return np.linalg.norm(v, axis=1)
+        # float32 is plenty for a colour and keeps a 100k-sphere frame at a few ms.
+        r = np.asarray(frame["sphere_position"], np.float32) - np.asarray(frame["clump_position"], np.float32)[c]
+        w = np.asarray(frame["clump_angular_velocity"], np.float32)[c]
+        v = np.asarray(frame["clump_velocity"], np.float32)[c]
+        vx = v[:, 0] + w[:, 1] * r[:, 2] - w[:, 2] * r[:, 1]
+        vy = v[:, 1] + w[:, 2] * r[:, 0] - w[:, 0] * r[:, 2]
+        vz = v[:, 2] + w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]
+        return np.sqrt(vx * vx + vy * vy + vz * vz)
     if frame.get("clump_contacts") is None:
         raise ValueError("color_by = 'contacts' needs per-clump contact counts (clump_contacts), "
                          "which this run did not record")

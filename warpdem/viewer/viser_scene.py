@@ -28,6 +28,7 @@ class ViserScene:
         self._spheres: dict[int, viser.BatchedMeshHandle] = {}
         self._last_scales: dict[int, np.ndarray] = {}
         self._last_colors: dict[int, np.ndarray] = {}
+        self._last_active: np.ndarray | None = None
         self._walls = {}
         self._pile = None
         self.value_range: tuple | None = None
@@ -55,6 +56,8 @@ class ViserScene:
                 lod="off", cast_shadow=False, receive_shadow=False)
             self._last_scales[t] = scales[idx]
             self._last_colors[t] = colors[idx]
+        active = frame.get("active")
+        self._last_active = None if active is None else np.array(active)
         if self._plane_half_size is None:
             lo, hi = sc.frame_bounds(self.static, frame)
             self._plane_half_size = float(max(0.1, 1.5 * np.max(hi[:2] - lo[:2])))
@@ -74,16 +77,27 @@ class ViserScene:
                 self.color_by = color_by
                 self._place_walls(frame)
                 return
-            colors, self.value_range = sc.sphere_colors(self.static, frame, color_by, value_range)
             pos = np.asarray(frame["sphere_position"], np.float32)
-            scales = np.where(sc.sphere_active(self.static, frame), self.static.sphere_radius, 0).astype(np.float32)
+            active = frame.get("active")
+            # Scales change only when clumps are inserted; type colours never change. Skipping
+            # them keeps a push at ~one gather of the positions (see the viewer's cost notes).
+            active_changed = active is None or self._last_active is None or not np.array_equal(
+                active, self._last_active)
+            recolor = color_by != "type" or self.color_by != "type" or value_range is not None
+            scales = colors = None
+            if active_changed:
+                scales = np.where(sc.sphere_active(self.static, frame), self.static.sphere_radius,
+                                  0).astype(np.float32)
+                self._last_active = None if active is None else np.array(active)
+            if recolor:
+                colors, self.value_range = sc.sphere_colors(self.static, frame, color_by, value_range)
             for t, handle in self._spheres.items():
                 idx = self._type_idx[t]
                 handle.batched_positions = pos[idx]
-                if not np.array_equal(scales[idx], self._last_scales[t]):
+                if scales is not None and not np.array_equal(scales[idx], self._last_scales[t]):
                     handle.batched_scales = scales[idx]
                     self._last_scales[t] = scales[idx]
-                if not np.array_equal(colors[idx], self._last_colors[t]):
+                if colors is not None and not np.array_equal(colors[idx], self._last_colors[t]):
                     handle.batched_colors = colors[idx]
                     self._last_colors[t] = colors[idx]
             self.color_by = color_by

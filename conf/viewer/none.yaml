@@ -1,0 +1,2 @@
+# No viewer (the default): the run imports nothing of viser's.
+{}
