@@ -120,7 +120,7 @@ class ModelBuilder:
         r = np.asarray(radii, np.float64).reshape(-1)
         if len(c) != len(r) or len(r) == 0:
             raise ConfigError(f"shape.{name}: {len(c)} centres but {len(r)} radii (need equal, >= 1)")
-        for k, rk in enumerate(r):
+        for k, rk in enumerate(r.tolist()):  # plain floats, so the message reads "= -0.01"
             check_range(f"shape.{name}.radius[{k}]", rk, 0.0, None, low_open=True)
         mat = self.materials.materials[self.materials.index(material)]
         mass, com, inertia, axes = clump_mass_properties(c, r, mat.density)
