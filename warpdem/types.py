@@ -167,15 +167,16 @@ class State:
     time: float = 0.0
 
     def numpy(self) -> dict[str, np.ndarray]:
-        """Host copies of the arrays (for output and analysis)."""
+        """Host copies of the arrays (for output and analysis). Copies, not views: on the CPU
+        device wp.array.numpy() shares the state's memory, which later steps overwrite."""
         return {
-            "clump_position": self.clump_position.numpy(),
-            "clump_orientation": self.clump_orientation.numpy(),
-            "clump_velocity": self.clump_velocity.numpy(),
-            "clump_angular_velocity": self.clump_angular_velocity.numpy(),
-            "clump_active": self.clump_active.numpy(),
-            "sphere_position": self.sphere_position.numpy(),
-            "sphere_contact_count": self.sphere_contact_count.numpy(),
+            "clump_position": self.clump_position.numpy().copy(),
+            "clump_orientation": self.clump_orientation.numpy().copy(),
+            "clump_velocity": self.clump_velocity.numpy().copy(),
+            "clump_angular_velocity": self.clump_angular_velocity.numpy().copy(),
+            "clump_active": self.clump_active.numpy().copy(),
+            "sphere_position": self.sphere_position.numpy().copy(),
+            "sphere_contact_count": self.sphere_contact_count.numpy().copy(),
         }
 
     def assign(self, other: "State"):
