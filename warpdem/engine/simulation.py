@@ -172,9 +172,10 @@ class Simulation:
         """Raise SimulationDiverged (step, clump, last finite values) if the state is not finite."""
         self.solver.check_finite(self.state, self.step_count, self._last_good)
         s = self.state
-        self._last_good = {"clump_position": s.clump_position.numpy(),
-                           "clump_velocity": s.clump_velocity.numpy(),
-                           "clump_angular_velocity": s.clump_angular_velocity.numpy(),
+        # copies: on the CPU .numpy() is a view of a ping-pong buffer the next steps overwrite
+        self._last_good = {"clump_position": s.clump_position.numpy().copy(),
+                           "clump_velocity": s.clump_velocity.numpy().copy(),
+                           "clump_angular_velocity": s.clump_angular_velocity.numpy().copy(),
                            "time": s.time}
 
     def kinetic_energy(self) -> float:
