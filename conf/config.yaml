@@ -11,6 +11,7 @@ defaults:
   - experiment: cylinder_lift
   - scale: ci
   - device: cpu
+  - viewer: none
   - _self_
 
 seed: 0

@@ -12,7 +12,7 @@ from warpdem.app import CONF_DIR, build_context
 
 # groups whose options are plugins instantiated by the app (group -> config key)
 GROUPS = {"material": "material", "interaction": "interaction", "contact": "contact",
-          "experiment": "experiment", "scale": "scale", "device": "device"}
+          "experiment": "experiment", "scale": "scale", "device": "device", "viewer": "viewer"}
 
 
 def options(group: str) -> list[str]:
@@ -26,6 +26,9 @@ CASES = [(g, o) for g in GROUPS for o in options(g)]
 def test_every_option_instantiates(group, option):
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose(config_name="config", overrides=[f"{group}={option}"])
+    if group == "viewer" and option == "none":
+        assert not cfg.viewer  # no viewer: nothing to instantiate, nothing of viser's imported
+        return
     obj = instantiate(cfg[GROUPS[group]])
     assert obj is not None
     assert not isinstance(obj, dict), f"{group}={option} has no _target_"

@@ -11,6 +11,8 @@ import logging
 import sys
 import time
 
+from pathlib import Path
+
 import hydra
 from omegaconf import DictConfig, OmegaConf
 
@@ -19,7 +21,7 @@ from warpdem.errors import ConfigError
 log = logging.getLogger("warpdem.calibrate")
 
 
-@hydra.main(version_base="1.3", config_path="../../conf/calibrate", config_name="config")
+@hydra.main(version_base="1.3", config_path=str(Path(__file__).resolve().parents[2] / "conf" / "calibrate"), config_name="config")
 def _main(cfg: DictConfig) -> float:
     from warpdem.calibrate.chain import Chain, ChainError, install_sigterm
     from warpdem.calibrate.report import write_outputs

@@ -1,0 +1,9 @@
+# `make demo`: a small calibration end to end on the real cylinder-lift test at scale=ci
+# (3 factors: 8+1 screening, 6 ascent steps, 12+3 Box-Behnken, 3 verification runs).
+name: cylinder_lift_demo
+module: warpdem
+command: null
+overrides: [experiment=cylinder_lift, scale=ci, progress=false]
+response: angle_of_repose
+seed_path: seed
+factors_file: doe/demo_3.yaml
