@@ -15,7 +15,8 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/python -m warpdem
+	$(BIN)/warpdem-calibrate app=cylinder_lift_demo target=35 screening.runs=8 box_behnken.center=3 \
+	    verification.replicates=3 alpha=0.1
 
 test: $(STAMP)
 	bash tools/install_test_deps.sh

@@ -27,7 +27,7 @@ from warpdem.errors import ConfigError, check_range
 from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, clump_counts,
                                       finite_or_none, material_table, shape_templates)
 
-DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, solid_fraction_guess=0.25,
+DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_fraction=0.6,
                        batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
                        max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
                        frame_interval=0.02)
@@ -66,11 +66,11 @@ class CylinderLift(Experiment):
         mt, reduced = material_table(ctx)
         b = ModelBuilder(mt, device=ctx.device.resolve())
         templates = shape_templates(b, ctx, self.particles)
-        # capacity: the bed volume at a guessed solid fraction, +30 % margin
+        # capacity: the bed volume at the densest packing any of our shapes reaches, +30 % margin
         dens = {name: mt.materials[mt.index(ctx.shapes[name].material)].density for name in self.particles}
         mean_density = sum(dens[n] * ctx.shapes[n].mass_share for n in self.particles) / max(
             sum(ctx.shapes[n].mass_share for n in self.particles), 1e-12)
-        target_mass = 1.3 * math.pi * radius ** 2 * fill_h * sec["solid_fraction_guess"] * mean_density
+        target_mass = 1.3 * math.pi * radius ** 2 * fill_h * sec["max_solid_fraction"] * mean_density
         ids = clump_counts(templates, target_mass, rng)
         if len(ids) > sec["max_particles"]:
             raise ConfigError(f"cylinder_lift would need {len(ids)} particles, above "

@@ -1,9 +1,11 @@
-# `make demo`: a small calibration end to end on the real cylinder-lift test at scale=ci
-# (3 factors: 8+1 screening, 6 ascent steps, 12+3 Box-Behnken, 3 verification runs).
+# `make demo`: a small calibration end to end on the real cylinder-lift test at scale=ci, with
+# 5 mm spheres of the stem material (a sphere pile gives a well-defined angle at this small
+# scale; the four-type seedling mix at scale=ci is too coarse for a stable response, see README).
+# 3 factors: 8+1 screening, 6 ascent steps, 12+3 Box-Behnken, 3 verification runs.
 name: cylinder_lift_demo
 module: warpdem
 command: null
-overrides: [experiment=cylinder_lift, scale=ci, progress=false]
+overrides: [experiment=cylinder_lift, scale=ci, progress=false, "experiment.particles=[sphere]"]
 response: angle_of_repose
 seed_path: seed
 factors_file: doe/demo_3.yaml
