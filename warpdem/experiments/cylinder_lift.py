@@ -30,7 +30,7 @@ from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, 
 DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_fraction=0.6,
                        batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
                        max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
-                       frame_interval=0.02)
+                       frame_interval=0.02, mass_rate=None)
 
 
 class CylinderLift(Experiment):
@@ -40,7 +40,8 @@ class CylinderLift(Experiment):
         wall_material: material of cylinder and base plate.
         measure: keyword arguments for measure_pile (n_sectors, fit_range, ...).
     Sizes and limits come from the scale's `cylinder_lift` section (diameter, height,
-    fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], ...).
+    fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], mass_rate
+    [kg/s] of the factory (None: each batch fills the free space above the bed), ...).
     """
 
     name = "cylinder_lift"
@@ -112,7 +113,8 @@ class CylinderLift(Experiment):
             if top >= fill_h:
                 break
             factory.region = CylinderRegion(radius - 1e-4, max(top + r_max, 0.0), height)
-            n_in = factory.insert()
+            rate = sec["mass_rate"]  # [kg/s] as the study's factory; None: fill what fits
+            n_in = factory.insert(max_mass=None if rate is None else float(rate) * sec["batch_interval"])
             sim.run(sec["batch_interval"], frame_interval=frame_dt, desc="fill")
             if n_in == 0 and bed_top(sim) >= fill_h - 2 * clump_extent:
                 break
