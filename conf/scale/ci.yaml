@@ -10,6 +10,6 @@ leaf_thickness: 3.0e-3
 dt_fraction: 0.3
 cylinder_lift: {diameter: 0.08, height: 0.12, fill_height: 0.05, batch_interval: 0.06,
                 rest_velocity: 0.02, max_fill_time: 1.0, max_rest_time: 0.6, frame_interval: 0.02}
-inclined_plate: {throws: 6}
-incline_sliding: {orientations: 3}
+inclined_plate: {throws: 16, spacing: 0.15, sample_interval: 2.0e-4, frame_interval: 0.01}
+incline_sliding: {orientations: 3, tilt_rate: 10.0, spacing: 0.12, sample_interval: 5.0e-3, frame_interval: 0.05}
 pour_settle: {particles: 400, box: 0.06}
