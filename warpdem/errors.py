@@ -33,3 +33,14 @@ def check_range(field: str, value, low=None, high=None, low_open=False, high_ope
             ")" if high_open or high is None else "]")
         raise ConfigError(f"{field} = {value!r} is outside the allowed range {allowed}")
     return v
+
+
+def unit_vector(field: str, v):
+    """v (3,) normalised to unit length; ConfigError naming the field if zero or not finite."""
+    import numpy as np
+
+    a = np.asarray(v, dtype=np.float64).reshape(3)
+    n = float(np.linalg.norm(a))
+    if not math.isfinite(n) or n == 0.0:
+        raise ConfigError(f"{field} = {a.tolist()} must be a non-zero finite vector")
+    return a / n

@@ -10,15 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from warpdem.errors import ConfigError, check_range
-
-
-def _unit(field: str, v) -> np.ndarray:
-    a = np.asarray(v, dtype=np.float64).reshape(3)
-    n = np.linalg.norm(a)
-    if not np.isfinite(n) or n == 0:
-        raise ConfigError(f"{field} = {list(a)} must be a non-zero finite vector")
-    return a / n
+from warpdem.errors import ConfigError, check_range, unit_vector
 
 
 @dataclass
@@ -60,7 +52,7 @@ class Rotation:
 
     def fields(self) -> dict:
         return dict(motion=2, velocity=(0, 0, 0), pivot=tuple(np.asarray(self.pivot, float)),
-                    axis=tuple(_unit("motion.axis", self.axis)), rate=float(self.rate),
+                    axis=tuple(unit_vector("motion.axis", self.axis)), rate=float(self.rate),
                     max_angle=1e30, t_start=float(self.t_start), t_end=float(min(self.t_end, 1e30)))
 
 
@@ -78,7 +70,7 @@ class TiltRamp:
     def fields(self) -> dict:
         check_range("motion.max_angle", self.max_angle, 0.0, math.pi)
         return dict(motion=3, velocity=(0, 0, 0), pivot=tuple(np.asarray(self.pivot, float)),
-                    axis=tuple(_unit("motion.axis", self.axis)), rate=float(self.rate),
+                    axis=tuple(unit_vector("motion.axis", self.axis)), rate=float(self.rate),
                     max_angle=float(self.max_angle), t_start=float(self.t_start), t_end=1e30)
 
 

@@ -11,15 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from warpdem.engine.motion import Static
-from warpdem.errors import ConfigError, check_range
-
-
-def _unit(field_name: str, v) -> np.ndarray:
-    a = np.asarray(v, dtype=np.float64).reshape(3)
-    n = np.linalg.norm(a)
-    if not np.isfinite(n) or n == 0:
-        raise ConfigError(f"{field_name} = {list(a)} must be a non-zero finite vector")
-    return a / n
+from warpdem.errors import ConfigError, check_range, unit_vector
 
 
 @dataclass
@@ -35,11 +27,11 @@ class PlaneWall:
 
     def geometry(self) -> dict:
         return dict(origin=tuple(np.asarray(self.origin, float)),
-                    normal=tuple(_unit(f"wall.{self.name}.normal", self.normal)),
+                    normal=tuple(unit_vector(f"wall.{self.name}.normal", self.normal)),
                     axis_u=(1, 0, 0), half_extent=(0, 0), radius=0.0, height=0.0)
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
-        n = _unit("normal", self.normal)
+        n = unit_vector("normal", self.normal)
         return (points - np.asarray(self.origin)) @ n
 
 
@@ -58,10 +50,10 @@ class RectangleWall:
     kind = 1
 
     def geometry(self) -> dict:
-        n = _unit(f"wall.{self.name}.normal", self.normal)
+        n = unit_vector(f"wall.{self.name}.normal", self.normal)
         u = np.asarray(self.axis_u, float)
         u = u - n * (u @ n)
-        u = _unit(f"wall.{self.name}.axis_u (must not be parallel to normal)", u)
+        u = unit_vector(f"wall.{self.name}.axis_u (must not be parallel to normal)", u)
         a = check_range(f"wall.{self.name}.half_extent[0]", self.half_extent[0], 0.0, None, low_open=True)
         b = check_range(f"wall.{self.name}.half_extent[1]", self.half_extent[1], 0.0, None, low_open=True)
         return dict(origin=tuple(np.asarray(self.origin, float)), normal=tuple(n), axis_u=tuple(u),
@@ -86,7 +78,7 @@ class CylinderWall:
         r = check_range(f"wall.{self.name}.radius", self.radius, 0.0, None, low_open=True)
         h = check_range(f"wall.{self.name}.height", self.height, 0.0, None, low_open=True)
         return dict(origin=tuple(np.asarray(self.origin, float)),
-                    normal=tuple(_unit(f"wall.{self.name}.axis", self.axis)), axis_u=(1, 0, 0),
+                    normal=tuple(unit_vector(f"wall.{self.name}.axis", self.axis)), axis_u=(1, 0, 0),
                     half_extent=(0, 0), radius=r, height=h)
 
 
@@ -105,7 +97,7 @@ class DiscWall:
     def geometry(self) -> dict:
         r = check_range(f"wall.{self.name}.radius", self.radius, 0.0, None, low_open=True)
         return dict(origin=tuple(np.asarray(self.origin, float)),
-                    normal=tuple(_unit(f"wall.{self.name}.normal", self.normal)), axis_u=(1, 0, 0),
+                    normal=tuple(unit_vector(f"wall.{self.name}.normal", self.normal)), axis_u=(1, 0, 0),
                     half_extent=(0, 0), radius=r, height=0.0)
 
 

@@ -49,17 +49,22 @@ class HertzNormal:
 
 # ------------------------------------------------------------------------------------ tangential
 @wp.func
+def rotate_into_tangent_plane(history: wp.vec3, n: wp.vec3):
+    """Project a stored history vector onto the current tangent plane keeping its magnitude
+    (as LIGGGHTS' tangential_history does): contacts rotate while they last."""
+    mag_old = wp.length(history)
+    h = history - wp.dot(history, n) * n
+    mag_new = wp.length(h)
+    if mag_new > 0.0:
+        h = h * (mag_old / mag_new)
+    return h
+
+
+@wp.func
 def _mindlin_tangential(vt: wp.vec3, n: wp.vec3, delta: float, r_star: float, m_star: float,
                         g_star: float, beta: float, mu_s: float, f_rep: float, shear: wp.vec3,
                         dt: float):
-    # Rotate the stored displacement into the current tangent plane, keeping its magnitude
-    # (LIGGGHTS tangential_history does the same).
-    mag_old = wp.length(shear)
-    s = shear - wp.dot(shear, n) * n
-    mag_new = wp.length(s)
-    if mag_new > 0.0:
-        s = s * (mag_old / mag_new)
-    s = s + vt * dt
+    s = rotate_into_tangent_plane(shear, n) + vt * dt
     s_t = 8.0 * g_star * wp.sqrt(r_star * delta)
     c_t = -_DAMP * beta * wp.sqrt(s_t * m_star)
     ft = -s_t * s - c_t * vt
@@ -145,12 +150,7 @@ class RollingTypeC:
         def _rolling_type_c(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
                             r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float):
             w_r = w_rel - wp.dot(w_rel, n) * n
-            mag_old = wp.length(roll)
-            th = roll - wp.dot(roll, n) * n
-            mag_new = wp.length(th)
-            if mag_new > 0.0:
-                th = th * (mag_old / mag_new)
-            th = th + w_r * dt
+            th = rotate_into_tangent_plane(roll, n) + w_r * dt
             k_r = 2.25 * k_secant * mu_r * mu_r * r_star * r_star
             t_spring = -k_r * th
             t_max = mu_r * r_star * f_rep
