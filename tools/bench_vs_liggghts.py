@@ -1,0 +1,379 @@
+#!/usr/bin/env python
+"""warpdem against LIGGGHTS 3.8 on the same problem: N spheres poured and settled in a box.
+
+    python tools/bench_vs_liggghts.py [--n 2000 10000 50000] [--pour-steps 5000] [--bed-steps 1000]
+                                      [--procs 1 2] [--json] [--no-install]
+
+The problem, identical in both codes: N monodisperse spheres (R = 2.5 mm, rho = 1000 kg/m^3,
+E = 15 MPa, nu = 0.28; e = 0.5, mu_s = 0.5, constant-torque rolling friction mu_r = 0.1) start
+at rest on a jittered lattice (the same positions, written to a LIGGGHTS data file) and fall
+onto the floor of a box of five plane walls (same material); dt = 2e-5 s (0.18 of the Rayleigh
+time), Verlet skin 1 mm (0.4 R) rebuilt when a particle has moved half the skin in both.
+Contact law: Hertz normal with the EDEM/LIGGGHTS damping beta(e) = ln e / sqrt(ln^2 e + pi^2)
+(warpdem `damping="edem"`), Mindlin tangential spring with history and Coulomb cap, rolling
+friction type A / `cdt`; LIGGGHTS `limitForce on` because warpdem never lets damping pull
+(no tensile normal force). Two definitional differences are mapped, not tuned:
+  * LIGGGHTS cdt uses the lever R_eff = R_i R_j / (R_i + R_j) between particles (= R/2 here)
+    and R_i at a wall; warpdem uses the contact-point lever |c - x_i| ~ R in both. So LIGGGHTS
+    gets mu_r = 0.2 between particles and 0.1 at walls: the same torque mu_r |Fn| R.
+  * Remaining model differences (documented, small for a packed bed): LIGGGHTS caps only the
+    tangential spring and drops tangential damping while sliding, warpdem caps spring + damping;
+    LIGGGHTS' rolling torque uses the elastic normal force and drops its twisting part, warpdem
+    uses the repulsive force and limits the torque to what stops the relative rotation in a step.
+Timed phases (wall clock of the stepping only, both codes): the pour (`--pour-steps` from the
+lattice) and the settled bed (`--bed-steps` after it). LIGGGHTS reports its own loop time; for
+warpdem the kinetic-energy samples between step blocks are outside the timed region.
+
+Physics checks (same post-processing of both codes' final positions, named tolerances below):
+packing fraction in the bed's core (Monte Carlo, away from walls and the free surface),
+contacts per particle (pairs and walls with overlap > 0), free-fall kinetic energy before the
+first contact, peak kinetic energy, the step at which kinetic energy first falls below 5 % of
+its peak, and that both beds are at rest at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+TEMPLATE = HERE / "liggghts" / "box_pour.in"
+
+RADIUS = 2.5e-3
+DENSITY = 1000.0
+YOUNG = 15.0e6
+POISSON = 0.28
+RESTITUTION = 0.5
+MU_S = 0.5
+MU_R = 0.1
+DT = 2.0e-5
+SKIN = 1.0e-3
+THERMO_EVERY = 250
+
+# tolerances of the physics checks (absolute unless named relative)
+TOL_PACKING = 0.02          # packing fraction, absolute
+TOL_CONTACTS_REL = 0.10     # contacts per particle, relative
+TOL_FREE_FALL_REL = 1e-3    # kinetic energy before any contact, relative (float32 warpdem)
+TOL_PEAK_KE_REL = 0.05      # peak kinetic energy, relative
+TOL_DECAY_REL = 0.15        # step where KE < 5 % of peak, relative
+REST_FRACTION = 0.05        # "at rest": final KE below this fraction of the peak
+
+
+# ------------------------------------------------------------------------------ LIGGGHTS
+def liggghts_binary(install: bool = True) -> str | None:
+    """Path of the liggghts binary; installs the Debian package (as root) when missing."""
+    exe = shutil.which("liggghts") or shutil.which("lmp_auto")
+    if exe or not install:
+        return exe
+    if os.geteuid() == 0 and shutil.which("apt-get"):
+        env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+        subprocess.run(["apt-get", "update", "-qq"], env=env, capture_output=True)
+        subprocess.run(["apt-get", "install", "-y", "-qq", "liggghts", "openmpi-bin"], env=env,
+                       capture_output=True)
+    return shutil.which("liggghts") or shutil.which("lmp_auto")
+
+
+def write_data_file(path: Path, positions: np.ndarray, radius: float, density: float, box) -> None:
+    """A LIGGGHTS `read_data` file (atom_style granular: id type diameter density x y z),
+    written atomically."""
+    lx, ly, lz = box
+    lines = [f"warpdem cross-check lattice\n\n{len(positions)} atoms\n2 atom types\n\n",
+             f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n0 {lz!r} zlo zhi\n\nAtoms\n\n"]
+    lines += [f"{k + 1} 1 {2 * radius!r} {density!r} {p[0]!r} {p[1]!r} {p[2]!r}\n"
+              for k, p in enumerate(positions.tolist())]
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.writelines(lines)
+    os.replace(tmp, path)
+
+
+_LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def parse_log(text: str) -> dict:
+    """Loop times per `run` and the thermo rows (step, ke_t, ke_r) of a LIGGGHTS log."""
+    loops = [dict(seconds=float(m.group(1)), procs=int(m.group(2)), steps=int(m.group(3)),
+                  atoms=int(m.group(4))) for m in _LOOP.finditer(text)]
+    thermo = {}
+    lines = text.splitlines()
+    for k, line in enumerate(lines):
+        if line.split()[:2] == ["Step", "Atoms"]:
+            for row in lines[k + 1:]:
+                f = row.split()
+                if len(f) != 4 or not f[0].isdigit():
+                    break
+                thermo[int(f[0])] = float(f[2]) + float(f[3])
+    return {"loops": loops, "ke": sorted(thermo.items())}
+
+
+def read_dump(path: Path) -> dict[str, np.ndarray]:
+    """A `write_dump ... custom id x y z vx vy vz omegax omegay omegaz` file, sorted by id."""
+    text = path.read_text().splitlines()
+    k = next(i for i, line in enumerate(text) if line.startswith("ITEM: ATOMS"))
+    cols = text[k].split()[2:]
+    a = np.loadtxt(text[k + 1:], ndmin=2)
+    a = a[np.argsort(a[:, cols.index("id")])]
+    get = lambda *names: a[:, [cols.index(n) for n in names]]  # noqa: E731
+    return {"position": get("x", "y", "z"), "velocity": get("vx", "vy", "vz"),
+            "angular_velocity": get("omegax", "omegay", "omegaz")}
+
+
+def run_liggghts(exe: str, template: Path, variables: dict, procs: int, workdir: Path,
+                 timeout: float = 3600.0) -> dict:
+    """Run LIGGGHTS on `template` with -var NAME VALUE for each variable, on `procs` MPI ranks.
+    Returns the parsed log plus the log text; raises RuntimeError with the log tail on failure."""
+    cmd = [exe, "-in", str(template), "-echo", "none", "-screen", "none",
+           "-log", str(workdir / "log.liggghts")]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    if procs > 1:
+        mpirun = shutil.which("mpirun")
+        if mpirun is None:
+            raise RuntimeError("mpirun not found (install openmpi-bin) for LIGGGHTS with 2 ranks")
+        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "-np", str(procs), "--bind-to", "none"] + cmd
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
+    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    log = (workdir / "log.liggghts").read_text() if (workdir / "log.liggghts").exists() else ""
+    if p.returncode != 0 or "ERROR" in log:
+        tail = "\n".join((log + p.stdout + p.stderr).splitlines()[-15:])
+        raise RuntimeError(f"LIGGGHTS failed (rc {p.returncode}):\n{tail}")
+    out = parse_log(log)
+    out["log"] = log
+    return out
+
+
+# ----------------------------------------------------------------------- the problem
+def initial_lattice(n: int, seed: int = 0, radius: float = RADIUS):
+    """(positions (n,3) [m], box (lx, ly, lz) [m]): a jittered lattice about ten layers deep,
+    horizontal pitch 2.4 R, vertical pitch 3 R, bottom layer 0.5 R above the floor."""
+    rng = np.random.default_rng(seed)
+    side = int(math.ceil(math.sqrt(n / 10.0)))
+    pitch = 2.4 * radius
+    k = np.arange(n)
+    i, j, layer = k % side, (k // side) % side, k // (side * side)
+    jitter = rng.uniform(-0.15, 0.15, (n, 2)) * radius
+    x = 1.2 * radius + i * pitch + jitter[:, 0]
+    y = 1.2 * radius + j * pitch + jitter[:, 1]
+    z = 1.5 * radius + layer * 3.0 * radius
+    lx = ly = 2.4 * radius + (side - 1) * pitch
+    lz = float(z.max() + 10 * radius)
+    return np.stack([x, y, z], axis=1), (lx, ly, lz)
+
+
+def kinetic_energy_host(v: np.ndarray, w: np.ndarray, radius: float = RADIUS) -> float:
+    m = DENSITY * 4.0 / 3.0 * math.pi * radius ** 3
+    return float(0.5 * m * (v * v).sum() + 0.5 * 0.4 * m * radius ** 2 * (w * w).sum())
+
+
+def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_steps: int,
+                device: str = "cpu", thermo_every: int = THERMO_EVERY) -> dict:
+    """The same problem in warpdem: timings of both phases, the KE series, final state."""
+    import warp as wp
+
+    from warpdem.engine.builder import ModelBuilder
+    from warpdem.engine.contact.models import ContactLaw, RollingTypeA
+    from warpdem.engine.materials import Material, MaterialTable, PairProperties
+    from warpdem.engine.simulation import Simulation
+    from warpdem.engine.walls import PlaneWall
+
+    wp.config.quiet = True
+    mt = MaterialTable()
+    mt.add_material(Material("sphere", density=DENSITY, youngs_modulus=YOUNG, poisson_ratio=POISSON))
+    mt.set_pair("sphere", "sphere", PairProperties(restitution=RESTITUTION, static_friction=MU_S,
+                                                   rolling_friction=MU_R))
+    b = ModelBuilder(mt, device=device)
+    tid = b.sphere_template(RADIUS, "sphere")
+    for p in positions:
+        b.add_clump(tid, p)
+    lx, ly, _ = box
+    for name, origin, normal in (("floor", (0, 0, 0), (0, 0, 1)), ("x0", (0, 0, 0), (1, 0, 0)),
+                                 ("x1", (lx, 0, 0), (-1, 0, 0)), ("y0", (0, 0, 0), (0, 1, 0)),
+                                 ("y1", (0, ly, 0), (0, -1, 0))):
+        b.add_wall(PlaneWall("sphere", origin=origin, normal=normal, name=name))
+    model = b.finalize(damping="edem")
+    sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
+                     solver_options={"threads": threads, "skin": SKIN})
+    ke = [(0, sim.kinetic_energy())]
+    phase_s = []
+    for steps in (pour_steps, bed_steps):
+        el = 0.0
+        done = 0
+        while done < steps:
+            n = min(thermo_every - (sim.step_count % thermo_every), steps - done)
+            t0 = time.perf_counter()
+            sim.step(n)
+            wp.synchronize_device(device)
+            el += time.perf_counter() - t0
+            done += n
+            if sim.step_count % thermo_every == 0:
+                ke.append((sim.step_count, sim.kinetic_energy()))
+        phase_s.append(el)
+    s = sim.state.numpy()
+    return {"pour_s": phase_s[0], "bed_s": phase_s[1], "ke": ke, "position": s["clump_position"].astype(np.float64),
+            "rebuilds": sim.contacts.rebuilds}
+
+
+# ------------------------------------------------------------------------ physics checks
+def packing_fraction(positions: np.ndarray, box, radius: float = RADIUS, samples: int = 200_000,
+                     seed: int = 1) -> float:
+    """Solid fraction of the bed's core: the box 3 R in from the side walls, from z = 3 R up to
+    4 R below the bed surface (mean top of the highest 2 % of spheres), by Monte Carlo."""
+    from scipy.spatial import cKDTree
+
+    lx, ly, _ = box
+    top = float(np.mean(np.sort(positions[:, 2])[-max(1, len(positions) // 50):]) + radius)
+    lo = np.array([3 * radius, 3 * radius, 3 * radius])
+    hi = np.array([lx - 3 * radius, ly - 3 * radius, top - 4 * radius])
+    if np.any(hi <= lo):
+        raise ValueError(f"bed too small for a core region: {lo} .. {hi}")
+    pts = np.random.default_rng(seed).uniform(lo, hi, (samples, 3))
+    d, _ = cKDTree(positions).query(pts)
+    return float(np.mean(d < radius))
+
+
+def contacts_per_particle(positions: np.ndarray, box, radius: float = RADIUS) -> float:
+    """Mean number of contacts (overlap > 0) per sphere, walls included."""
+    from scipy.spatial import cKDTree
+
+    lx, ly, _ = box
+    pairs = len(cKDTree(positions).query_pairs(2 * radius))
+    x, y, z = positions.T
+    walls = int((z < radius).sum() + (x < radius).sum() + (x > lx - radius).sum()
+                + (y < radius).sum() + (y > ly - radius).sum())
+    return (2 * pairs + walls) / len(positions)
+
+
+def ke_features(series) -> dict:
+    """Free-fall KE (first sample after 0), peak KE, the step KE first falls below 5 % of the
+    peak after it, and the final KE as a fraction of the peak."""
+    steps = np.array([s for s, _ in series], float)
+    ke = np.array([e for _, e in series], float)
+    k_peak = int(np.argmax(ke))
+    below = np.nonzero(ke[k_peak:] < 0.05 * ke[k_peak])[0]
+    return {"free_fall_step": int(steps[1]), "free_fall_ke": float(ke[1]), "peak_ke": float(ke[k_peak]),
+            "peak_step": int(steps[k_peak]),
+            "decay_step": float(steps[k_peak + below[0]]) if len(below) else math.inf,
+            "final_ke_fraction": float(ke[-1] / ke[k_peak])}
+
+
+def physics_checks(w: dict, lg: dict, box) -> dict:
+    """Compare the two codes' results; every entry holds both values, the tolerance and ok."""
+    out = {}
+
+    def add(name, a, b, tol, rel):
+        diff = abs(a - b) / max(abs(b), 1e-300) if rel else abs(a - b)
+        out[name] = {"warpdem": a, "liggghts": b, "diff": diff, "tolerance": tol,
+                     "relative": rel, "ok": bool(diff <= tol)}
+
+    add("packing_fraction", packing_fraction(w["position"], box), packing_fraction(lg["position"], box),
+        TOL_PACKING, False)
+    add("contacts_per_particle", contacts_per_particle(w["position"], box),
+        contacts_per_particle(lg["position"], box), TOL_CONTACTS_REL, True)
+    fw, fl = ke_features(w["ke"]), ke_features(lg["ke"])
+    if fw["free_fall_step"] != fl["free_fall_step"]:
+        raise RuntimeError("KE samples at different steps")
+    add("free_fall_ke", fw["free_fall_ke"], fl["free_fall_ke"], TOL_FREE_FALL_REL, True)
+    add("peak_ke", fw["peak_ke"], fl["peak_ke"], TOL_PEAK_KE_REL, True)
+    add("ke_decay_step", fw["decay_step"], fl["decay_step"], TOL_DECAY_REL, True)
+    out["at_rest"] = {"warpdem": fw["final_ke_fraction"], "liggghts": fl["final_ke_fraction"],
+                      "tolerance": REST_FRACTION,
+                      "ok": bool(max(fw["final_ke_fraction"], fl["final_ke_fraction"]) < REST_FRACTION)}
+    return out
+
+
+# -------------------------------------------------------------------------------- driver
+def liggghts_case(exe: str, positions, box, procs: int, pour_steps: int, bed_steps: int) -> dict:
+    with tempfile.TemporaryDirectory(prefix="warpdem_liggghts_") as tmp:
+        wd = Path(tmp)
+        write_data_file(wd / "spheres.data", positions, RADIUS, DENSITY, box)
+        variables = dict(data="spheres.data", dt=DT, lx=box[0], ly=box[1], young=YOUNG,
+                         poisson=POISSON, rest=RESTITUTION, mu=MU_S, mur_pp=2 * MU_R, mur_pw=MU_R,
+                         skin=SKIN, pour_steps=pour_steps, bed_steps=bed_steps,
+                         thermo_every=THERMO_EVERY, dump="final.dump")
+        r = run_liggghts(exe, TEMPLATE, variables, procs, wd)
+        d = read_dump(wd / "final.dump")
+    loops = r["loops"]
+    if len(loops) != 2:
+        raise RuntimeError(f"expected 2 LIGGGHTS runs in the log, found {len(loops)}")
+    return {"pour_s": loops[0]["seconds"], "bed_s": loops[1]["seconds"], "ke": r["ke"],
+            "position": d["position"], "atoms_left": loops[1]["atoms"]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, nargs="+", default=[2000, 10000, 50000])
+    ap.add_argument("--pour-steps", type=int, default=5000)
+    ap.add_argument("--bed-steps", type=int, default=1000)
+    ap.add_argument("--procs", type=int, nargs="+", default=[1, 2],
+                    help="LIGGGHTS MPI ranks / warpdem threads to compare")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
+    a = ap.parse_args(argv)
+    from warpdem.run_info import run_metadata
+
+    exe = liggghts_binary(install=not a.no_install)
+    if exe is None:
+        print("liggghts is not installed and could not be installed (apt-get install liggghts)",
+              file=sys.stderr)
+        return 2
+    results = []
+    for n in a.n:
+        pos, box = initial_lattice(n, a.seed)
+        row = {"n": n, "dt": DT, "pour_steps": a.pour_steps, "bed_steps": a.bed_steps,
+               "load_average": os.getloadavg()[0], "cores": os.cpu_count(), "timings_s": {}}
+        runs = {}
+        for p in a.procs:
+            lg = liggghts_case(exe, pos, box, p, a.pour_steps, a.bed_steps)
+            w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
+            runs[p] = (w, lg)
+            for code, r in (("warpdem", w), ("liggghts", lg)):
+                key = f"{code}_{p}"
+                row[key] = n * a.bed_steps / r["bed_s"]
+                row[f"{key}_pour"] = n * a.pour_steps / r["pour_s"]
+                row["timings_s"][key] = {"pour": r["pour_s"], "bed": r["bed_s"]}
+            if lg["atoms_left"] != n:
+                raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
+        w1, l1 = runs[a.procs[0]]
+        row["physics"] = physics_checks(w1, l1, box)
+        row["provenance"] = run_metadata(a.seed)
+        results.append(row)
+        if not a.json:
+            print_row(row, a.procs)
+    if a.json:
+        print(json.dumps(results, indent=1, default=float))
+    return 0
+
+
+def print_row(row: dict, procs) -> None:
+    n = row["n"]
+    print(f"\nN = {n}  (load average {row['load_average']:.2f} at start; million particle-steps/s)")
+    print(f"  {'phase':6s} {'procs':>5s} {'warpdem':>9s} {'LIGGGHTS':>9s} {'ratio':>6s}")
+    for phase, suf in (("bed", ""), ("pour", "_pour")):
+        for p in procs:
+            w, lg = row[f"warpdem_{p}{suf}"], row[f"liggghts_{p}{suf}"]
+            print(f"  {phase:6s} {p:5d} {w / 1e6:9.2f} {lg / 1e6:9.2f} {w / lg:6.2f}")
+    if len(procs) > 1:
+        p2, p1 = procs[-1], procs[0]
+        print(f"  bed: warpdem {p2} threads / LIGGGHTS {p1} process = "
+              f"{row[f'warpdem_{p2}'] / row[f'liggghts_{p1}']:.2f}")
+    for name, c in row["physics"].items():
+        extra = f" diff {c['diff']:.3g}" if "diff" in c else ""
+        print(f"  check {name:22s} warpdem {c['warpdem']:.5g}  LIGGGHTS {c['liggghts']:.5g}"
+              f"{extra} (tol {c['tolerance']:g}{' rel' if c.get('relative') else ''}) "
+              f"{'ok' if c['ok'] else 'FAIL'}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
