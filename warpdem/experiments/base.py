@@ -15,6 +15,7 @@ from warpdem.config import ContactConfig, DeviceSpec, InteractionTable, Material
 from warpdem.engine.builder import ModelBuilder
 from warpdem.engine.materials import MaterialTable
 from warpdem.errors import ConfigError
+from warpdem.fileio import atomic_write_json
 
 
 @dataclass
@@ -33,6 +34,13 @@ class RunContext:
     viewer: object = None
     progress: bool = False
     effects: list = field(default_factory=list)
+
+    def __post_init__(self):
+        # effects may swap contact sub-models (warpdem.effects; a no-op at strength 0)
+        for effect in self.effects:
+            hook = getattr(effect, "apply_contact", None)
+            if hook is not None:
+                self.contact = hook(self.contact)
 
 
 @dataclass
@@ -115,11 +123,7 @@ def clump_counts(templates: dict[str, dict], total_mass: float, rng: np.random.G
 
 
 def write_json_atomic(path: Path, data: dict):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(data, fh, indent=2, default=_json_default, allow_nan=False)
-    os.replace(tmp, path)
+    atomic_write_json(path, data, indent=2, default=_json_default, allow_nan=False)
 
 
 def _json_default(o):

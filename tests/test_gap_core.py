@@ -1,0 +1,150 @@
+"""The gap-diagnosis mathematics on synthetic simulators with known answers (pure NumPy, ms).
+
+Simulator family: records at conditions x in [0, 1]; base model y = theta0 + theta1 x (so theta
+can mimic any offset and slope); candidate effects: `curve` (signature x^2, partly beyond theta),
+`offset` (signature 1: fully mimicable), `wave` (sin(2 pi x): beyond theta, distinct from curve).
+"""
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from warpdem.gap import core
+
+X_CAL = np.linspace(0.0, 1.0, 9)
+X_ALL = np.concatenate([X_CAL, [1.5]])          # a held-out extrapolated condition
+SIGMA = 0.01
+EFFECTS = {"curve": lambda x: x ** 2, "offset": lambda x: np.ones_like(x),
+           "wave": lambda x: np.sin(2 * np.pi * x)}
+NAMES = list(EFFECTS)
+TYPICAL = [1.0, 1.0, 1.0]
+# strength recovered from a linear model with noise sigma: within 5 standard errors
+STRENGTH_TOL_SE = 5.0
+
+
+def sim(x, theta, strengths=None):
+    y = theta[0] + theta[1] * x
+    for name, s in (strengths or {}).items():
+        y = y + s * EFFECTS[name](x)
+    return y
+
+
+def setup(true_effect, strength, seed, theta0=(1.0, 0.5), theta_true=(1.1, 0.4)):
+    rng = np.random.default_rng(seed)
+    strengths = {true_effect: strength} if true_effect else {}
+    y_real = sim(X_CAL, theta_true, strengths) + rng.normal(0, SIGMA, X_CAL.size)
+    y0 = sim(X_CAL, theta0)
+    z = core.standardised_residuals(y0, y_real, np.full(X_CAL.size, SIGMA))
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    gw = np.column_stack([EFFECTS[n](X_CAL) for n in NAMES]) / SIGMA
+    jw_all = np.column_stack([np.ones_like(X_ALL), X_ALL]) / SIGMA
+    gw_all = np.column_stack([EFFECTS[n](X_ALL) for n in NAMES]) / SIGMA
+    cal = np.r_[np.ones(X_CAL.size, bool), False]
+    labels = [f"x={v:g}" for v in X_ALL]
+    d = core.decompose(z, jw)
+    ranking = core.effect_evidence(z, jw, gw, NAMES, TYPICAL, bounds=[(0, None)] * 3,
+                                   separation_rows=(jw_all, gw_all, labels, cal))
+    return d, ranking, core.verdict(d, ranking)
+
+
+def test_standardised_residuals_closed_form_and_bad_sigma():
+    z = core.standardised_residuals([1.0, 2.0], [0.0, 0.0], [3.0, 0.0], [4.0, 2.0])
+    np.testing.assert_allclose(z, [1.0 / 5.0, 1.0], rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match="sigma of record 0"):
+        core.standardised_residuals([1.0], [0.0], [0.0], [0.0])
+
+
+def test_decomposition_is_orthogonal_and_adds_up():
+    rng = np.random.default_rng(0)
+    z = rng.normal(size=12)
+    jw = rng.normal(size=(12, 3))
+    d = core.decompose(z, jw)
+    # structural residual orthogonal to span(J); miscal^2 + structural^2 = gap^2 (RMS, Pythagoras)
+    np.testing.assert_allclose(jw.T @ d.structural_residual, 0.0, atol=1e-12)
+    assert d.rank == 3
+    assert d.miscalibration ** 2 + d.structural_gap ** 2 == pytest.approx(d.gap ** 2, rel=1e-12)
+
+
+def test_pure_miscalibration_has_no_structural_gap():
+    y_real = sim(X_CAL, (1.2, 0.1))
+    z = core.standardised_residuals(sim(X_CAL, (1.0, 0.5)), y_real, np.full(X_CAL.size, SIGMA))
+    d = core.decompose(z, np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA)
+    assert d.gap > 10 and d.structural_gap < 1e-9
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_effect_with_known_signature_is_recovered(seed):
+    true_s = 0.2
+    d, ranking, v = setup("curve", true_s, seed)
+    assert v["verdict"] == "curve"
+    top = ranking[0]
+    assert top.effect == "curve" and top.identifiable
+    assert abs(top.strength_estimate - true_s) < STRENGTH_TOL_SE * top.strength_se
+    # what it leaves is noise: chi2 with n - 3 dof (theta0, theta1, s) below its 99.9 % point
+    left = d.structural_chi2 - top.delta_chi2
+    assert left < stats.chi2.ppf(0.999, X_CAL.size - 3)
+    assert top.explained_fraction > 0.5
+    offset = next(e for e in ranking if e.effect == "offset")
+    assert not offset.identifiable and "mimicable" in offset.reason
+
+
+def test_mimicable_effect_is_flagged_with_the_separating_condition():
+    # an offset alone is a change of theta0: the tool must not claim it, and must say so
+    d, ranking, v = setup("offset", 0.3, 1)
+    assert d.structural_p > core.STRUCTURAL_ALPHA
+    assert v["verdict"] == "none"
+    offset = next(e for e in ranking if e.effect == "offset")
+    assert not offset.identifiable and offset.unmimicable_fraction < 1e-9
+    # curve is separable: its x^2 departs most from the mimicking line at the extrapolated x = 1.5
+    curve = next(e for e in ranking if e.effect == "curve")
+    assert curve.separating_condition == "x=1.5"
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_null_case_says_none(seed):
+    d, ranking, v = setup(None, 0.0, 100 + seed)
+    assert v["verdict"] == "none", (v, d.structural_p)
+
+
+def test_indistinguishable_effects_are_ambiguous():
+    # two effects with the same unmimicable part (curve and curve + line) cannot be told apart
+    names = ["curve", "curve_plus_line"]
+    rng = np.random.default_rng(3)
+    y_real = sim(X_CAL, (1.0, 0.5), {"curve": 0.3}) + rng.normal(0, SIGMA, X_CAL.size)
+    z = core.standardised_residuals(sim(X_CAL, (1.0, 0.5)), y_real, np.full(X_CAL.size, SIGMA))
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    gw = np.column_stack([X_CAL ** 2, X_CAL ** 2 + 0.7 * X_CAL]) / SIGMA
+    ranking = core.effect_evidence(z, jw, gw, names, [1.0, 1.0])
+    v = core.verdict(core.decompose(z, jw), ranking)
+    assert v["verdict"] == "ambiguous" and set(v["candidates"]) == set(names)
+
+
+def test_tension_between_experiments():
+    x = np.linspace(0, 1, 6)
+    jw = np.ones((12, 1)) / SIGMA
+    groups = ["a"] * 6 + ["b"] * 6
+    # a wants theta +0.1, b wants -0.1: no single theta satisfies both
+    z = np.r_[np.full(6, -0.1), np.full(6, 0.1)] / SIGMA
+    t = core.tension(z, jw, groups)
+    assert t["tension"] and t["dof"] == 1
+    np.testing.assert_allclose(t["per_experiment"]["a"]["theta_step"], [0.1], rtol=1e-12)
+    np.testing.assert_allclose(t["per_experiment"]["b"]["theta_step"], [-0.1], rtol=1e-12)
+    t2 = core.tension(np.full(12, -0.1) / SIGMA + 0 * np.r_[x, x], jw, groups)
+    assert not t2["tension"] and t2["statistic"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_gauss_newton_recovers_a_quadratic_simulator():
+    # y = a + b x + s x^2 + s^2 x^3 (nonlinear in s); start from the base fit, truth (1.1, 0.4, 0.3)
+    def f(p):
+        a, b, s = p
+        return a + b * X_CAL + s * X_CAL ** 2 + s ** 2 * X_CAL ** 3
+    truth = np.array([1.1, 0.4, 0.3])
+    y_real = f(truth)
+    x0 = np.array([1.0, 0.5, 0.0])
+    h = 1e-3
+    jac = np.column_stack([(f(x0 + h * np.eye(3)[k]) - f(x0)) / h for k in range(3)])
+    out = core.gauss_newton(f, x0, jac, y_real, np.full(X_CAL.size, SIGMA), steps=6,
+                            bounds=([-10, -10, 0.0], [10, 10, 1.0]))
+    # exact data: GN with Broyden updates converges to the truth within 1e-4 in each parameter
+    np.testing.assert_allclose(out["x"], truth, atol=1e-4)
+    assert out["history"][-1]["chi2"] < 1e-3 * out["history"][0]["chi2"]

@@ -1,0 +1,1 @@
+"""Sim-to-real gap diagnosis (spec gap-diagnosis.md): core maths in core.py, simulators in simulator.py, the diagnosis and the twin-experiment study in diagnose.py, the `warpdem gap` command in cli.py."""

@@ -1,0 +1,326 @@
+"""The gap-diagnosis mathematics, pure NumPy/SciPy (no Warp): tested in milliseconds on synthetic
+linear and quadratic "simulators" with known answers (tests/test_gap_core.py).
+
+Notation (n records, p base parameters theta, m candidate effects):
+  y_real (n,), sigma_real (n,)  measured values and the sd of each (of the mean)
+  y_sim (n,), sigma_sim (n,)     simulated values at the base theta and their noise sd
+  z = (y_sim - y_real) / sqrt(sigma_real^2 + sigma_sim^2)          standardised residuals (n,)
+  J (n, p) = dy/dtheta, G (n, m) = dy/ds by simulation; whitened by the same sigma: Jw, Gw.
+The residual the model must remove is r = -z (whitened real - sim). Its projection on span(Jw)
+is the miscalibration (re-tuning theta removes it, to first order); the remainder is the
+structural gap. An effect's signature Gw[:, k] splits the same way; only its part orthogonal to
+span(Jw) (what theta cannot mimic) can explain structural gap.
+
+Gap figures are RMS standardised residuals, sqrt(mean z^2): 1 is the noise floor of a model that
+is right. Shrinkage = 1 - gap_after / gap_before.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import stats
+
+#: singular values of Jw below RANK_RTOL * largest (and below ABS_RANK_TOL) do not count
+RANK_RTOL = 1e-6
+#: a theta direction moving the whitened residual by less than this per unit of its scale is inert
+ABS_RANK_TOL = 1e-3
+#: an effect is identifiable when the part of its signature theta cannot mimic, at its typical
+#: strength, moves the records by at least this much (whitened norm, sigma units)
+IDENTIFY_THRESHOLD = 2.0
+#: an effect at its typical strength moving the records by less than this (whitened norm) has
+#: no visible signature in these tests
+VISIBILITY_THRESHOLD = 1.0
+#: structural gap must be significant at this level before any effect is claimed
+STRUCTURAL_ALPHA = 0.01
+#: two effects whose unmimicable signatures have |cos| above this cannot be told apart
+AMBIGUITY_COS = 0.95
+#: ... unless their penalised scores differ by more than this (BIC units)
+AMBIGUITY_DBIC = 2.0
+
+
+def standardised_residuals(y_sim, y_real, sigma_real, sigma_sim=None) -> np.ndarray:
+    """z (n,) = (y_sim - y_real) / sqrt(sigma_real^2 + sigma_sim^2)."""
+    y_sim, y_real, s_r = (np.asarray(a, float) for a in (y_sim, y_real, sigma_real))
+    s_s = np.zeros_like(s_r) if sigma_sim is None else np.asarray(sigma_sim, float)
+    scale = np.sqrt(s_r ** 2 + s_s ** 2)
+    if np.any(scale <= 0) or not np.all(np.isfinite(scale)):
+        bad = int(np.flatnonzero(~(scale > 0))[0])
+        raise ValueError(f"sigma of record {bad} is {scale[bad]!r}; every record needs sigma_real > 0 "
+                         "or simulation noise > 0")
+    return (y_sim - y_real) / scale
+
+
+def rms(z) -> float:
+    z = np.asarray(z, float)
+    return float(np.sqrt(np.mean(z ** 2))) if z.size else float("nan")
+
+
+def replicate_noise(y_reps) -> tuple[np.ndarray, np.ndarray]:
+    """Mean (n,) and single-run sd (n,) over seeded replicates y_reps (R, n); sd 0 for R = 1."""
+    y = np.asarray(y_reps, float)
+    if y.ndim != 2 or y.shape[0] < 1:
+        raise ValueError(f"replicates must be (R, n) with R >= 1, got shape {y.shape}")
+    sd = y.std(axis=0, ddof=1) if y.shape[0] > 1 else np.zeros(y.shape[1])
+    return y.mean(axis=0), sd
+
+
+def column_space(jw: np.ndarray) -> np.ndarray:
+    """Orthonormal basis U (n, rank) of span(Jw), inert directions dropped."""
+    jw = np.asarray(jw, float)
+    if jw.size == 0 or jw.shape[1] == 0:
+        return np.zeros((jw.shape[0], 0))
+    u, sv, _ = np.linalg.svd(jw, full_matrices=False)
+    keep = (sv > RANK_RTOL * sv.max()) & (sv > ABS_RANK_TOL) if sv.size else np.zeros(0, bool)
+    return u[:, keep]
+
+
+def orthogonal_part(vec: np.ndarray, basis: np.ndarray) -> np.ndarray:
+    """vec minus its projection on span(basis); vec (n,) or (n, k)."""
+    return vec - basis @ (basis.T @ vec)
+
+
+@dataclass
+class Decomposition:
+    """z split into miscalibration (on span Jw) and structural gap (the rest). Gaps are RMS."""
+
+    gap: float
+    miscalibration: float
+    structural_gap: float
+    structural_chi2: float
+    structural_dof: int
+    structural_p: float
+    rank: int
+    structural_residual: np.ndarray  # (n,) whitened, of r = -z
+
+    def to_dict(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k != "structural_residual"} | {
+            "structural_residual": self.structural_residual.tolist()}
+
+
+def decompose(z, jw) -> Decomposition:
+    z = np.asarray(z, float)
+    basis = column_space(jw)
+    r = -z
+    r_perp = orthogonal_part(r, basis)
+    n, rank = len(z), basis.shape[1]
+    dof = max(n - rank, 1)
+    chi2 = float(r_perp @ r_perp)
+    return Decomposition(gap=rms(z), miscalibration=rms(r - r_perp), structural_gap=rms(r_perp),
+                         structural_chi2=chi2, structural_dof=dof,
+                         structural_p=float(stats.chi2.sf(chi2, dof)), rank=rank,
+                         structural_residual=r_perp)
+
+
+def linear_theta_fit(z, jw) -> np.ndarray:
+    """Least-squares theta step (p,) (in the units of J's columns) that best removes -z."""
+    jw = np.asarray(jw, float)
+    if jw.shape[1] == 0:
+        return np.zeros(0)
+    u, sv, vt = np.linalg.svd(jw, full_matrices=False)
+    keep = (sv > RANK_RTOL * sv.max()) & (sv > ABS_RANK_TOL)
+    inv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
+    return vt.T @ (inv * (u.T @ -np.asarray(z, float)))
+
+
+def tension(z, jw, groups) -> dict:
+    """The theta each group of records (an experiment) wants alone and whether one theta satisfies
+    all: chi2_joint_min - sum_g chi2_g_min, a chi2 with (G - 1) * rank dof under no tension."""
+    z = np.asarray(z, float)
+    groups = np.asarray(groups)
+    names = list(dict.fromkeys(groups.tolist()))
+    out = {"per_experiment": {}, "groups": names}
+
+    def chi2_min(idx):
+        b = column_space(jw[idx])
+        res = orthogonal_part(-z[idx], b)
+        return float(res @ res), b.shape[1]
+
+    total, rank_sum = 0.0, 0
+    for g in names:
+        idx = np.flatnonzero(groups == g)
+        c, rk = chi2_min(idx)
+        total += c
+        rank_sum += rk
+        out["per_experiment"][g] = {"theta_step": linear_theta_fit(z[idx], jw[idx]).tolist(),
+                                    "chi2_min": c, "records": int(len(idx)), "rank": rk}
+    joint, rank_joint = chi2_min(np.arange(len(z)))
+    dof = max(rank_sum - rank_joint, 0)
+    stat = joint - total
+    out.update(joint_theta_step=linear_theta_fit(z, jw).tolist(), joint_chi2_min=joint,
+               statistic=stat, dof=dof,
+               p_value=float(stats.chi2.sf(stat, dof)) if dof > 0 else None,
+               tension=bool(dof > 0 and stats.chi2.sf(stat, dof) < STRUCTURAL_ALPHA))
+    return out
+
+
+@dataclass
+class EffectEvidence:
+    """One candidate effect against the structural gap. Signature units: whitened record change per
+    unit strength. strength_estimate in the effect's own unit (profiled over theta, linear)."""
+
+    effect: str
+    signature_norm: float           # ||Gw_k|| * typical: whitened change at typical strength
+    unmimicable_fraction: float     # ||Gw_k perp|| / ||Gw_k||
+    strength_estimate: float
+    strength_se: float
+    delta_chi2: float
+    explained_fraction: float
+    score: float                    # delta BIC = delta_chi2 - ln(n): > 0 supports adding it
+    lr_p_value: float
+    identifiable: bool
+    reason: str
+    separating_condition: object = None
+    separation: float | None = None
+    indistinguishable_from: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separation_rows=None) -> list[EffectEvidence]:
+    """Rank candidate effects by how much structural gap each explains.
+
+    z (n,), jw (n, p), gw (n, m) whitened signatures per unit strength; typical (m,) strengths;
+    bounds [(lo, hi)] per effect (the estimate is clipped, so a one-sided effect cannot claim a
+    residual of the wrong sign); separation_rows: optional (jw_all (N, p), gw_all (N, m),
+    labels_all (N,), calibration mask (N,)) over every simulated condition, to name the condition
+    where a non-identifiable effect's signature differs most from what theta can mimic.
+    Returns the list sorted by score (best first).
+    """
+    z = np.asarray(z, float)
+    gw = np.asarray(gw, float).reshape(len(z), -1)
+    n = len(z)
+    basis = column_space(jw)
+    r_perp = orthogonal_part(-z, basis)
+    rr = float(r_perp @ r_perp)
+    g_perp = orthogonal_part(gw, basis)
+    out = []
+    for k, name in enumerate(names):
+        g, gp = gw[:, k], g_perp[:, k]
+        gn, gpn = float(np.linalg.norm(g)), float(np.linalg.norm(gp))
+        frac = gpn / gn if gn > 0 else 0.0
+        visible = gn * abs(typical[k]) >= VISIBILITY_THRESHOLD
+        if gpn > 0:
+            s_hat = float(gp @ r_perp) / gpn ** 2
+            lo, hi = (bounds[k] if bounds else (-np.inf, np.inf))
+            s_hat = float(np.clip(s_hat, -np.inf if lo is None else lo, np.inf if hi is None else hi))
+            d_chi2 = max(rr - float(np.sum((r_perp - gp * s_hat) ** 2)), 0.0)
+            se = 1.0 / gpn
+        else:
+            s_hat, d_chi2, se = 0.0, 0.0, float("inf")
+        ident = bool(visible and gpn * abs(typical[k]) >= IDENTIFY_THRESHOLD)
+        if not visible:
+            reason = (f"no visible signature: at strength {typical[k]:g} it moves the records by "
+                      f"{gn * abs(typical[k]):.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
+        elif not ident:
+            reason = (f"mimicable: the base parameters reproduce {100 * (1 - frac ** 2):.1f} % of its "
+                      f"signature (norm^2); what is left moves the records by {gpn * abs(typical[k]):.3g} "
+                      f"sigma at strength {typical[k]:g} (< {IDENTIFY_THRESHOLD})")
+        else:
+            reason = (f"{100 * frac:.0f} % of its signature (norm) is beyond what the base parameters can "
+                      f"mimic: {gpn * abs(typical[k]):.3g} sigma at strength {typical[k]:g}")
+        ev = EffectEvidence(effect=name, signature_norm=gn * abs(typical[k]), unmimicable_fraction=frac,
+                            strength_estimate=s_hat, strength_se=se, delta_chi2=d_chi2,
+                            explained_fraction=d_chi2 / rr if rr > 0 else 0.0,
+                            score=d_chi2 - math.log(max(n, 2)), lr_p_value=float(stats.chi2.sf(d_chi2, 1)),
+                            identifiable=ident, reason=reason)
+        if separation_rows is not None:
+            ev.separating_condition, ev.separation = _separating_condition(k, *separation_rows)
+        out.append(ev)
+    # pairs that the tests cannot tell apart
+    for i, a in enumerate(out):
+        for j, b in enumerate(out):
+            if i == j or not (a.identifiable and b.identifiable):
+                continue
+            ga, gb = g_perp[:, names.index(a.effect)], g_perp[:, names.index(b.effect)]
+            cos = abs(float(ga @ gb)) / max(np.linalg.norm(ga) * np.linalg.norm(gb), 1e-300)
+            if cos > AMBIGUITY_COS:
+                a.indistinguishable_from.append({"effect": b.effect, "cos": cos})
+    out.sort(key=lambda e: (e.identifiable, e.score), reverse=True)
+    return out
+
+
+def _separating_condition(k, jw_all, gw_all, labels_all, cal_mask):
+    """Where effect k's signature departs most from the theta change that mimics it on the
+    calibration records: (label, |whitened departure| per unit strength)."""
+    cal = np.asarray(cal_mask, bool)
+    g = np.asarray(gw_all, float)[:, k]
+    w = linear_theta_fit(-g[cal], np.asarray(jw_all)[cal])  # theta step best reproducing g on cal
+    dep = np.abs(g - np.asarray(jw_all) @ w)
+    dep_out = np.where(cal, -np.inf, dep)
+    idx = int(np.argmax(dep_out)) if (~cal).any() else int(np.argmax(dep))
+    return labels_all[idx], float(dep[idx])
+
+
+def verdict(decomp: Decomposition, ranking: list[EffectEvidence]) -> dict:
+    """'none' unless the structural gap is significant and an identifiable effect earns a positive
+    score; 'ambiguous' when the runner-up is indistinguishable and scores within AMBIGUITY_DBIC."""
+    if decomp.structural_p >= STRUCTURAL_ALPHA:
+        return {"verdict": "none", "why": f"structural gap not significant (p = {decomp.structural_p:.3g} "
+                                          f">= {STRUCTURAL_ALPHA})", "candidates": []}
+    good = [e for e in ranking if e.identifiable and e.score > 0]
+    if not good:
+        mimic = [e.effect for e in ranking if not e.identifiable and e.delta_chi2 > math.log(max(decomp.structural_dof, 2))]
+        return {"verdict": "none", "why": "no identifiable candidate explains the structural gap"
+                + (f"; not identifiable with these tests: {mimic}" if mimic else ""), "candidates": mimic}
+    top = good[0]
+    close = [e for e in good[1:] if top.score - e.score < AMBIGUITY_DBIC
+             and any(d["effect"] == e.effect for d in top.indistinguishable_from)]
+    if close:
+        return {"verdict": "ambiguous", "why": "indistinguishable signatures with these tests",
+                "candidates": [top.effect] + [e.effect for e in close]}
+    return {"verdict": top.effect, "why": top.reason, "candidates": [top.effect]}
+
+
+def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 3, halvings: int = 2,
+                 log=None):
+    """Re-calibrate x (k,) against y_real by simulation: Gauss-Newton on the whitened residual with
+    the Jacobian jac (n, k) (by finite differences at x0), updated by Broyden's rule after each
+    accepted simulated step; a step that does not lower chi2 is halved up to `halvings` times.
+
+    simulate(x) -> y (n,). bounds: (lo (k,), hi (k,)) clip. Returns dict with x, y, chi2 history,
+    the predicted and achieved chi2 of each step and the number of simulations.
+    """
+    x = np.asarray(x0, float).copy()
+    sigma = np.asarray(sigma, float)
+    y_real = np.asarray(y_real, float)
+    jw = np.asarray(jac, float) / sigma[:, None]
+    lo, hi = (np.full(len(x), -np.inf), np.full(len(x), np.inf)) if bounds is None else map(np.asarray, bounds)
+    y = np.asarray(simulate(x), float)
+    n_sims = 1
+    chi2 = float(np.sum(((y - y_real) / sigma) ** 2))
+    history = [{"x": x.tolist(), "chi2": chi2, "accepted": True}]
+    for _ in range(steps):
+        r = (y_real - y) / sigma
+        u, sv, vt = np.linalg.svd(jw, full_matrices=False)
+        keep = (sv > RANK_RTOL * (sv.max() if sv.size else 1.0)) & (sv > ABS_RANK_TOL)
+        inv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
+        dx = vt.T @ (inv * (u.T @ r))
+        accepted = False
+        for h in range(halvings + 1):
+            x_new = np.clip(x + dx * 0.5 ** h, lo, hi)
+            step = x_new - x
+            if not np.any(step):
+                break
+            predicted = float(np.sum((r - jw @ step) ** 2))
+            y_new = np.asarray(simulate(x_new), float)
+            n_sims += 1
+            chi2_new = float(np.sum(((y_new - y_real) / sigma) ** 2))
+            history.append({"x": x_new.tolist(), "chi2": chi2_new, "predicted_chi2": predicted,
+                            "accepted": chi2_new < chi2})
+            if log:
+                log(f"  GN step x={np.array2string(x_new, precision=5)} chi2 {chi2:.4g} -> {chi2_new:.4g} "
+                    f"(predicted {predicted:.4g})")
+            if chi2_new < chi2:
+                # Broyden rank-1 update keeps the model consistent with what simulation showed
+                dyw = (y_new - y) / sigma
+                jw = jw + np.outer(dyw - jw @ step, step) / float(step @ step)
+                x, y, chi2 = x_new, y_new, chi2_new
+                accepted = True
+                break
+        if not accepted:
+            break
+    return {"x": x, "y": y, "chi2": chi2, "history": history, "simulations": n_sims}
