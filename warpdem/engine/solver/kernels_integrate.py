@@ -30,6 +30,15 @@ def rotate_by(q: wp.quatd, omega: wp.vec3d, dt: wp.float64):
     return out
 
 
+@wp.func
+def rotate_by_f32(q: wp.quat, omega: wp.vec3, dt: float):
+    w = wp.length(omega)
+    out = q
+    if w > 0.0:
+        out = wp.normalize(wp.quat_from_axis_angle(omega / w, w * dt) * q)
+    return out
+
+
 @wp.kernel
 def integrate_clumps(
     # model
@@ -47,13 +56,20 @@ def integrate_clumps(
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
     dt: float,
+    offset: int,
+    # sphere placement and the Verlet displacement check, fused into this pass
+    sphere_offset: wp.array(dtype=wp.vec3),
+    reference_position: wp.array(dtype=wp.vec3),
+    half_skin: float,
     # state out
     position_out: wp.array(dtype=wp.vec3),
     orientation_out: wp.array(dtype=wp.quat),
     velocity_out: wp.array(dtype=wp.vec3),
     angular_velocity_out: wp.array(dtype=wp.vec3),
+    sphere_position_out: wp.array(dtype=wp.vec3),
+    rebuild_flag: wp.array(dtype=wp.int32),
 ):
-    c = wp.tid()
+    c = wp.tid() + offset
     x = position_in[c]
     q = orientation_in[c]
     v = velocity_in[c]
@@ -68,22 +84,41 @@ def integrate_clumps(
             t += sphere_torque[s]
         v = v + f * (dt / m)
         x = x + v * dt
-        inertia = wp.vec3d(clump_inertia[c])
-        qd = wp.quatd(q)
-        s2 = wp.length_sq(qd)
-        body_w = wp.quat_rotate_inv(qd, wp.vec3d(w))
-        dtd = wp.float64(dt)
-        ang_mom = wp.quat_rotate(qd, wp.cw_mul(inertia, body_w)) / (s2 * s2) + wp.vec3d(t) * dtd
-        w0 = world_angular_velocity(qd, inertia, ang_mom)
-        q_half = rotate_by(qd, w0, wp.float64(0.5) * dtd)
-        w_half = world_angular_velocity(q_half, inertia, ang_mom)
-        qd = rotate_by(qd, w_half, dtd)
-        q = wp.quat(qd)
-        w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
+        inert = clump_inertia[c]
+        if inert[0] == inert[1] and inert[1] == inert[2]:
+            # isotropic body (a sphere): omega = L / I in any frame, so the general update
+            # below reduces to omega += tau dt / I and one exact rotation; no frame round trip,
+            # hence no float32 bias and no need for float64
+            w = w + t * (dt / inert[0])
+            q = rotate_by_f32(q, w, dt)
+        else:
+            inertia = wp.vec3d(inert)
+            qd = wp.quatd(q)
+            s2 = wp.length_sq(qd)
+            body_w = wp.quat_rotate_inv(qd, wp.vec3d(w))
+            dtd = wp.float64(dt)
+            ang_mom = wp.quat_rotate(qd, wp.cw_mul(inertia, body_w)) / (s2 * s2) + wp.vec3d(t) * dtd
+            w0 = world_angular_velocity(qd, inertia, ang_mom)
+            q_half = rotate_by(qd, w0, wp.float64(0.5) * dtd)
+            w_half = world_angular_velocity(q_half, inertia, ang_mom)
+            qd = rotate_by(qd, w_half, dtd)
+            q = wp.quat(qd)
+            w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
     position_out[c] = x
     orientation_out[c] = q
     velocity_out[c] = v
     angular_velocity_out[c] = w
+    # world sphere centres of the new pose, and whether one moved half the skin since the
+    # last neighbour-list build (a benign race: every writer stores 1)
+    start = clump_sphere_start[c]
+    moved = int(0)
+    for s in range(start, start + clump_sphere_count[c]):
+        p = x + wp.quat_rotate(q, sphere_offset[s])
+        sphere_position_out[s] = p
+        if wp.length_sq(p - reference_position[s]) > half_skin * half_skin:
+            moved = 1
+    if moved != 0:
+        rebuild_flag[0] = 1
 
 
 @wp.kernel

@@ -92,6 +92,10 @@ class SolverDEM:
         self._bad = wp.zeros(1, dtype=wp.int32, device=model.device)
         self._launches: dict = {}
         self.fast_replay = True  # switch: False uses Warp's public Launch.launch()
+        # the state whose sphere positions (and rebuild flag) the last step() computed: for it
+        # the fused integrate pass already did the half-skin check; any other state (set up or
+        # edited outside step()) gets the explicit check kernel
+        self._checked_state = None
 
     # ------------------------------------------------------------ launch cache
     def _recorded(self, key, kernel, dim, inputs, outputs=()):
@@ -126,6 +130,7 @@ class SolverDEM:
 
     def update_spheres(self, state: State):
         m = self.model
+        self._checked_state = None
         self._recorded(("spheres", id(state.clump_position), id(state.sphere_position)),
                        kb.update_sphere_positions, m.sphere_count,
                        [m.sphere_clump, m.sphere_offset, state.clump_position, state.clump_orientation],
@@ -134,14 +139,16 @@ class SolverDEM:
     def _maybe_rebuild(self, state: State, contacts: Contacts):
         m = self.model
         if not self._force_rebuild:
-            contacts.rebuild_flag.zero_()
-            self._recorded(("check", id(state.sphere_position), id(contacts.reference_position)),
-                           kb.check_displacement, m.sphere_count,
-                           [state.sphere_position, contacts.reference_position, 0.5 * self.skin],
-                           [contacts.rebuild_flag]).launch()
+            if self._checked_state is not state:
+                contacts.rebuild_flag.zero_()
+                self._recorded(("check", id(state.sphere_position), id(contacts.reference_position)),
+                               kb.check_displacement, m.sphere_count,
+                               [state.sphere_position, contacts.reference_position, 0.5 * self.skin],
+                               [contacts.rebuild_flag]).launch()
             if int(contacts.rebuild_flag.numpy()[0]) == 0:
                 return
         self._force_rebuild = False
+        contacts.rebuild_flag.zero_()
         # swap current -> previous so history carries over
         c = contacts
         c.prev_neighbour_count, c.neighbour_count = c.neighbour_count, c.prev_neighbour_count
@@ -218,20 +225,24 @@ class SolverDEM:
             wp.synchronize_device(m.device)
             t2 = _time.perf_counter()
             self.timings["contact"] += t2 - t1
+        # one pass: integrate, place the spheres of the new pose, flag a half-skin move
         cmd = self._recorded(
-            ("integrate", id(state_in.clump_position), id(state_out.clump_position)),
+            ("integrate", id(state_in.clump_position), id(state_out.clump_position),
+             id(contacts.reference_position)),
             ki.integrate_clumps, m.clump_capacity,
             [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
              m.gravity, state_in.clump_position, state_in.clump_orientation,
              state_in.clump_velocity, state_in.clump_angular_velocity,
-             state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt)],
+             state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt), 0,
+             m.sphere_offset, contacts.reference_position, 0.5 * self.skin],
             [state_out.clump_position, state_out.clump_orientation,
-             state_out.clump_velocity, state_out.clump_angular_velocity])
+             state_out.clump_velocity, state_out.clump_angular_velocity,
+             state_out.sphere_position, contacts.rebuild_flag])
         cmd.set("dt", float(dt))
         cmd.launch()
         if state_out.clump_active is not state_in.clump_active:
             wp.copy(state_out.clump_active, state_in.clump_active)
-        self.update_spheres(state_out)
+        self._checked_state = state_out
         state_out.time = state_in.time + dt
         if prof:
             wp.synchronize_device(m.device)
