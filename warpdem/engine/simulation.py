@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 import time as _time
 from dataclasses import asdict, is_dataclass
 from pathlib import Path
@@ -20,6 +19,7 @@ from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.motion import wall_pose_host
 from warpdem.engine.solver import SolverDEM
 from warpdem.errors import ConfigError
+from warpdem.fileio import atomic_open
 from warpdem.run_info import run_metadata
 from warpdem.types import Model, WallData
 
@@ -204,10 +204,8 @@ class Simulation:
                       nb_count=c.neighbour_count.numpy(), nb_index=c.neighbour_index.numpy(),
                       shear=c.shear.numpy(), roll=c.roll.numpy(), wall_shear=c.wall_shear.numpy(),
                       wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy())
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz.tmp")
-        with os.fdopen(fd, "wb") as fh:
+        with atomic_open(path, "wb") as fh:
             np.savez(fh, **arrays)
-        os.replace(tmp, path)
         return path
 
     def load_checkpoint(self, path: str | os.PathLike):

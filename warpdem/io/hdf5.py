@@ -85,7 +85,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -96,6 +95,7 @@ import h5py
 import numpy as np
 
 from warpdem.errors import ConfigError, SimulationDiverged
+from warpdem.fileio import atomic_write_text
 
 FORMAT_NAME = "warpdem-results"
 FORMAT_VERSION = 1
@@ -409,7 +409,7 @@ class ResultsWriter:
                 self._obs_datasets[name] = _growing(og, name, (), np.float64, None)
 
     def _write_xdmf(self):
-        _atomic_write_text(self.xdmf_path, xdmf_text(self.path.name, np.asarray(self._times), self.static.ns))
+        atomic_write_text(self.xdmf_path, xdmf_text(self.path.name, np.asarray(self._times), self.static.ns))
         self._last_xdmf = _time.monotonic()
 
     def close(self):
@@ -480,16 +480,6 @@ def _read_model(g: h5py.Group) -> StaticData:
                       walls=walls)
 
 
-def _atomic_write_text(path: Path, text: str):
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 # ------------------------------------------------------------------------------------ XDMF
@@ -538,7 +528,7 @@ def write_xdmf(h5_path, xmf_path=None) -> Path:
     with ResultsReader(h5_path) as r:
         text = xdmf_text(os.path.relpath(h5_path, xmf_path.parent), r.times, r.static.ns,
                          r.stored_rows("sphere_position"))
-    _atomic_write_text(xmf_path, text)
+    atomic_write_text(xmf_path, text)
     return xmf_path
 
 

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import base64
-import os
 import socket
-import tempfile
 import threading
 import time as _time
 from pathlib import Path
@@ -13,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import viser
 
+from warpdem.fileio import atomic_write_bytes
 from warpdem.io.hdf5 import ResultsReader
 from warpdem.viewer import scene as sc
 from warpdem.viewer.live import format_observables
@@ -125,16 +124,6 @@ def _free_port(host: str = "127.0.0.1") -> int:
         return s.getsockname()[1]
 
 
-def _atomic_write_bytes(path: Path, data: bytes):
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def embed_html(recording: bytes, *, dark_mode: bool = False) -> str:
@@ -184,6 +173,6 @@ def export_recording(h5_path, out_dir, *, color_by: str = "type", fps: float = 2
         finally:
             server.stop()
     viser_path, html_path = out_dir / "scene.viser", out_dir / "index.html"
-    _atomic_write_bytes(viser_path, data)
-    _atomic_write_bytes(html_path, embed_html(data).encode("utf-8"))
+    atomic_write_bytes(viser_path, data)
+    atomic_write_bytes(html_path, embed_html(data).encode("utf-8"))
     return {"viser": viser_path, "html": html_path, "frames": int(len(frames))}
