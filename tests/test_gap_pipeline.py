@@ -1,0 +1,66 @@
+"""The diagnosis pipeline and `warpdem gap validate` end to end on the closed-form ToySimulator
+(same interface as the real one): identification, null, mimicable, and the output files."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from warpdem.errors import ConfigError
+from warpdem.gap import cli
+
+DESIGN = [{"experiment": "inclined_plate", "condition": {"drop_height": h},
+           "observables": ["restitution", "landing_distance_s2"], "cv_percent": 3.0, "n_repeats": 25,
+           "heldout": h == 0.8} for h in (0.02, 0.05, 0.2, 0.4, 0.8)]
+CASES = {
+    "format": "warpdem-gap-cases", "version": 1, "simulator": {"kind": "toy", "noise": 0.0},
+    "parameters": [{"name": "e", "step": 0.02, "low": 0.05, "high": 0.95},
+                   {"name": "mu", "step": 0.05, "low": 0.0, "high": 1.5}],
+    "effects": [{"name": "velocity_restitution", "typical": 0.02, "low": 0.0, "high": 0.5},
+                {"name": "cohesion", "typical": 0.02, "low": 0.0, "high": 1.0},
+                {"name": "rolling_type", "typical": 1.0, "low": 0.0, "high": 1.0}],
+    "seeds": [1, 2], "gn_steps": 3, "design": DESIGN,
+    "cases": [
+        {"name": "vr", "effect": "velocity_restitution", "strength": 0.05, "seed": 1},
+        {"name": "coh", "effect": "cohesion", "strength": 0.03, "seed": 2},
+        {"name": "null_a", "effect": "none", "seed": 3},
+        {"name": "vr_mimic", "effect": "velocity_restitution", "strength": 0.05, "seed": 4,
+         "expect": "not_identifiable",
+         "heldout": [{"drop_height": h} for h in (0.02, 0.05, 0.4, 0.8)]},
+    ]}
+
+
+def test_validate_on_toy_simulator(tmp_path):
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(CASES))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    by = {c["name"]: c for c in doc["cases"]}
+    assert by["vr"]["verdict"] == "velocity_restitution" and by["coh"]["verdict"] == "cohesion"
+    # toy noise-free simulator, measurement noise 0.6 %: strength within 15 %
+    assert abs(by["vr"]["strength_error"]) < 0.15 and abs(by["coh"]["strength_error"]) < 0.15
+    assert by["null_a"]["verdict"] == "none"
+    assert by["vr_mimic"]["verdict"] != "velocity_restitution"
+    assert by["vr_mimic"]["true_effect_identifiable"] is False
+    diag = json.loads((tmp_path / "out" / "vr_mimic" / "diagnosis.json").read_text())
+    vr = next(r for r in diag["ranking"] if r["effect"] == "velocity_restitution")
+    # one drop height: its signature departs most from e's at the farthest drop height
+    assert vr["separating_condition"] in ("inclined_plate[drop_height=0.02]", "inclined_plate[drop_height=0.8]")
+    for key in ("gap_before", "structural_gap", "ranking", "added_effect", "gap_after", "gap_after_heldout",
+                "verdict"):
+        assert key in diag
+    s = doc["summary"]
+    assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
+    assert s["median_heldout_shrinkage"] > 0.7
+    assert (tmp_path / "out" / "vr" / "report.md").read_text().startswith("# Sim-to-real gap diagnosis")
+    assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
+
+
+def test_bad_cases_file_names_the_field(tmp_path):
+    bad = dict(CASES, cases=[{"name": "x", "effect": "gravity_waves", "seed": 1, "strength": 1.0}])
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(bad))
+    with pytest.raises(ConfigError, match=r"cases\[0\]\.effect = 'gravity_waves'"):
+        from warpdem.gap.validate import load_cases
+        load_cases(path)

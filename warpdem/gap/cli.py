@@ -1,0 +1,141 @@
+"""`warpdem gap diagnose|validate ...`: the sim-to-real gap diagnosis and its twin-experiment study.
+
+    warpdem gap diagnose --measurements FILE [--base CASES_OR_BASE.yaml] [--effects a,b] --out DIR
+        [--scale ci|bench] [--heldout key=value[,key=value]] ...
+    warpdem gap validate --cases FILE.yaml --out DIR [--scale ci|bench]
+
+--base is a YAML with the `simulator`, `parameters`, `effects`, `seeds`, `gn_steps` sections of a
+cases file (warpdem.gap.validate); a cases file itself works. Outputs are written atomically:
+diagnosis.json + report.md + figures, or validation.json + validation.md + one folder per case.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from warpdem.errors import ConfigError
+
+
+def _write_text_atomic(path: Path, text: str):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def _parse_heldout(items) -> list[dict]:
+    out = []
+    for item in items or []:
+        pat = {}
+        for kv in item.split(","):
+            if "=" not in kv:
+                raise ConfigError(f"--heldout {item!r}: expected key=value[,key=value]")
+            k, v = kv.split("=", 1)
+            pat[k] = yaml.safe_load(v)
+        out.append(pat)
+    return out
+
+
+def _log(msg):
+    print(msg, flush=True)
+
+
+def cmd_diagnose(args) -> int:
+    from warpdem.experiments.base import finite_or_none, write_json_atomic
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.report import write_diagnosis_report
+    from warpdem.gap.validate import make_setup
+    from warpdem.measure.records import load_records
+    from warpdem.run_info import run_metadata
+
+    base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_base_study.yaml"
+    base = yaml.safe_load(base_path.read_text())
+    if args.effects:
+        wanted = [e.strip() for e in args.effects.split(",") if e.strip()]
+        known = {e["name"]: e for e in base["effects"]}
+        from warpdem.effects import EFFECTS
+        for name in wanted:
+            if name not in known and name not in EFFECTS:
+                raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
+        base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
+    records = load_records(args.measurements)
+    setup = make_setup(base, scale=args.scale, log=_log)
+    t0 = time.perf_counter()
+    diag = diagnose(records, setup, heldout=_parse_heldout(args.heldout))
+    arrays = diag.pop("arrays")
+    diag["metadata"] = run_metadata(setup.seeds[0])
+    diag["inputs"] = {"measurements": str(args.measurements), "base": str(base_path), "scale": args.scale,
+                      "wall_time_s": time.perf_counter() - t0}
+    out = Path(args.out)
+    write_json_atomic(out / "diagnosis.json", finite_or_none(diag))
+    write_diagnosis_report(out, diag, arrays)
+    print(f"[gap] verdict: {diag['verdict']}; report in {out / 'report.md'}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from warpdem.experiments.base import finite_or_none, write_json_atomic
+    from warpdem.gap.report import write_diagnosis_report, write_validation_report
+    from warpdem.gap.validate import check_bars, load_cases, make_setup, run_case, summarize
+    from warpdem.run_info import run_metadata
+
+    data = load_cases(args.cases)
+    setup = make_setup(data, scale=args.scale, log=_log)
+    out = Path(args.out)
+    t0 = time.perf_counter()
+    results = []
+    for case in data["cases"]:
+        _log(f"[gap validate] case {case['name']}: {case['effect']} {case.get('strength', '')}")
+        tc = time.perf_counter()
+        rec, diag = run_case(setup, data, case, out / case["name"])
+        arrays = diag.pop("arrays")
+        write_json_atomic(out / case["name"] / "diagnosis.json", finite_or_none(diag))
+        write_diagnosis_report(out / case["name"], diag, arrays)
+        rec["wall_time_s"] = time.perf_counter() - tc
+        results.append(rec)
+        _log(f"[gap validate]   verdict {rec['verdict']}, rank {rec['rank_of_true_effect']}, "
+             f"{rec['wall_time_s']:.0f} s")
+    summary = check_bars(summarize(results))
+    doc = {"summary": summary, "cases": results, "metadata": run_metadata(setup.seeds[0]),
+           "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
+                      "wall_time_s": time.perf_counter() - t0,
+                      "simulations": getattr(setup.simulator, "runs", None)}}
+    write_json_atomic(out / "validation.json", finite_or_none(doc))
+    write_validation_report(out, doc)
+    print(f"[gap validate] {summary}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="warpdem gap", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("diagnose", help="diagnose the gap between a base model and measurements")
+    d.add_argument("--measurements", required=True)
+    d.add_argument("--base", default=None)
+    d.add_argument("--effects", default=None, help="comma-separated candidate effects")
+    d.add_argument("--out", required=True)
+    d.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
+    d.add_argument("--heldout", action="append", help="key=value[,key=value]: hold out matching records")
+    v = sub.add_parser("validate", help="twin-experiment study on a cases file")
+    v.add_argument("--cases", required=True)
+    v.add_argument("--out", required=True)
+    v.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
+    args = ap.parse_args(argv)
+    try:
+        return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)
+    except ConfigError as exc:
+        print(f"warpdem gap: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

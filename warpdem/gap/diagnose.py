@@ -1,0 +1,346 @@
+"""The diagnosis pipeline (spec gap-diagnosis.md): records + a simulator + candidate effects ->
+noise, gap map, miscalibration vs structural gap, tension, effect ranking, verdict, and the top
+effect added and re-calibrated by simulation, with the gap before/after on calibration and
+held-out conditions. The maths is warpdem.gap.core; this module only decides what to simulate.
+
+Every simulation of the diagnosis uses the seeds `setup.seeds` (replicates for noise; the first
+for all differences: common random numbers). Twin-experiment truths use other seeds
+(warpdem.gap.validate checks they are disjoint).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from warpdem.errors import ConfigError, check_range
+from warpdem.gap import core
+
+#: the record observables each simulated experiment produces
+SIMULATED = {"inclined_plate", "incline_sliding", "cylinder_lift"}
+
+
+@dataclass
+class ParameterSpec:
+    """A base parameter theta_j: name, config path, finite-difference step, allowed [low, high]."""
+
+    name: str
+    path: str | None
+    step: float
+    low: float
+    high: float
+    value: float | None = None   # base value; read from the simulator's config when None
+
+
+@dataclass
+class EffectSpec:
+    """A candidate effect: name (conf/effect option), typical strength (its finite-difference
+    step, one-sided from 0), allowed [low, high] of the strength."""
+
+    name: str
+    typical: float
+    low: float = 0.0
+    high: float | None = None
+
+
+@dataclass
+class GapSetup:
+    simulator: object
+    parameters: list
+    effects: list
+    seeds: tuple = (1, 2)
+    gn_steps: int = 3
+    log: object = None
+
+    def __post_init__(self):
+        if not self.seeds:
+            raise ConfigError("gap setup: seeds is empty; need >= 1 seed")
+        check_range("gap setup gn_steps", self.gn_steps, 0, 20)
+        self.log = self.log or (lambda msg: None)
+
+
+@dataclass
+class Row:
+    """One number the model must reproduce: a scalar record, or one point of a profile."""
+
+    record: int
+    experiment: str
+    condition: dict
+    observable: str
+    value: float
+    sigma: float
+    coordinate: float | None = None
+    heldout: bool = False
+
+    @property
+    def condition_key(self) -> str:
+        return f"{self.experiment}[" + ",".join(f"{k}={v}" for k, v in sorted(self.condition.items())) + "]"
+
+    @property
+    def label(self) -> str:
+        c = "" if self.coordinate is None else f"@{self.coordinate:g}"
+        return f"{self.condition_key}:{self.observable}{c}"
+
+
+def _matches(cond: dict, pattern: dict) -> bool:
+    return all(cond.get(k) == v for k, v in pattern.items())
+
+
+def build_rows(records, heldout=()) -> tuple[list[Row], list[dict]]:
+    """Rows to fit (measured records of simulated experiments, with an uncertainty), and notes on
+    the records left out of the residuals (ranges, properties, no uncertainty)."""
+    rows, skipped = [], []
+    for i, rec in enumerate(records):
+        if rec.experiment not in SIMULATED:
+            continue
+        if rec.kind != "measured":
+            skipped.append({"record": rec.id or i, "why": f"kind {rec.kind}: a range, checked, not fitted"})
+            continue
+        value, sd = rec.mean_and_sd()
+        if sd is None:
+            skipped.append({"record": rec.id or i, "why": "no uncertainty stated"})
+            continue
+        held = any(_matches(rec.condition, h) for h in heldout)
+        if rec.is_profile:
+            sds = np.broadcast_to(np.asarray(sd, float), value.shape)
+            for c, v, s in zip(rec.coordinate, value, sds):
+                rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(v), float(s), float(c), held))
+        else:
+            rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(value), float(sd), None, held))
+    bad = [r.label for r in rows if not r.sigma > 0]
+    if bad:
+        raise ConfigError(f"records with uncertainty 0 cannot be standardised: {bad[:5]}")
+    return rows, skipped
+
+
+class Evaluator:
+    """y (n,) for all rows at (theta, strengths, seed): one simulation per distinct condition."""
+
+    def __init__(self, setup: GapSetup, rows: list[Row]):
+        self.setup = setup
+        self.rows = rows
+        self.conditions = list(dict.fromkeys((r.experiment, tuple(sorted(r.condition.items()))) for r in rows))
+
+    def __call__(self, theta: dict, strengths: dict, seed: int) -> np.ndarray:
+        sims = {}
+        for exp, cond in self.conditions:
+            sims[(exp, cond)] = self.setup.simulator.simulate(exp, dict(cond), theta, strengths, seed)
+        y = np.empty(len(self.rows))
+        for k, r in enumerate(self.rows):
+            v = sims[(r.experiment, tuple(sorted(r.condition.items())))].get(r.observable)
+            if isinstance(v, tuple):   # profile: interpolate at the record's coordinate
+                v = float(np.interp(r.coordinate, v[0], v[1], left=np.nan, right=np.nan))
+            y[k] = np.nan if v is None else float(v)
+        return y
+
+
+def provenance_check(records, setup: GapSetup) -> list[dict]:
+    """Parameters the base model uses that differ from their own measurement in the records."""
+    sim = setup.simulator
+    out = []
+    for i, rec in enumerate(records):
+        path = None
+        if rec.experiment == "density" and rec.observable == "particle_density":
+            path = f"material.{rec.condition.get('material')}.density"
+        elif rec.experiment == "compression" and rec.observable in ("shear_modulus", "poisson_ratio"):
+            path = f"material.{rec.condition.get('material')}.{rec.observable}"
+        if path is None or rec.kind != "measured" or rec.is_profile:
+            continue
+        used = sim.used_value(path)
+        if used is None:
+            continue
+        used = float(used)
+        measured, sd = rec.mean_and_sd()
+        rel = (used - measured) / measured
+        if abs(rel) > 1e-4:
+            out.append({"record": rec.id or i, "path": path, "used": used, "measured": float(measured),
+                        "relative_difference": rel,
+                        "difference_in_sd": None if not sd else (used - measured) / sd,
+                        "note": "candidate cause: the simulation does not use its own measured value"})
+    return out
+
+
+def _whiten(y0, sd_sim, rows, n_rep):
+    s_real = np.array([r.sigma for r in rows])
+    return np.sqrt(s_real ** 2 + sd_sim ** 2 / n_rep)
+
+
+def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
+             oracle_effect: str | None = None) -> dict:
+    """The whole diagnosis. heldout: condition patterns (dicts) whose records are not used to fit.
+    add_effect: 'auto' (the verdict's effect, or the top candidate when ambiguous), an effect name,
+    or None. oracle_effect: also re-calibrate with this effect (twin studies: the true one).
+    Returns the diagnosis dict (diagnosis.json) with numpy arrays under 'arrays' for the report."""
+    log = setup.log
+    rows, skipped = build_rows(records, heldout)
+    if not rows:
+        raise ConfigError("no measured records of simulated experiments with an uncertainty to diagnose")
+    cal = np.array([not r.heldout for r in rows])
+    if not cal.any():
+        raise ConfigError("every record is held out; nothing left to calibrate on")
+    ev = Evaluator(setup, rows)
+    theta0 = {}
+    for p in setup.parameters:
+        v = p.value if p.value is not None else setup.simulator.used_value(p.path)
+        if v is None:
+            raise ConfigError(f"parameter {p.name}: no base value (path {p.path!r} not in the config)")
+        theta0[p.name] = float(v)
+    seed0 = setup.seeds[0]
+    provenance = provenance_check(records, setup)
+    y_real = np.array([r.value for r in rows])
+
+    log(f"gap: {len(rows)} rows ({int(cal.sum())} calibration, {int((~cal).sum())} held out) at "
+        f"{len(ev.conditions)} conditions; replicates at seeds {list(setup.seeds)}")
+    reps = np.array([ev(theta0, {}, s) for s in setup.seeds])
+    finite = np.all(np.isfinite(reps), axis=0)
+    if not finite.all():
+        lost = [rows[k].label for k in np.flatnonzero(~finite)]
+        log(f"gap: dropping rows the simulation cannot produce: {lost}")
+        skipped += [{"record": lab, "why": "simulation gave no value"} for lab in lost]
+        keep = np.flatnonzero(finite)
+        rows = [rows[k] for k in keep]
+        reps, y_real, cal = reps[:, keep], y_real[keep], cal[keep]
+        ev.rows = rows
+    y_base_seed0 = reps[0]
+    y0, sd_sim = core.replicate_noise(reps)
+    sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
+    z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
+
+    def vec(theta, strengths):
+        y = ev(theta, strengths, seed0)
+        return np.where(np.isfinite(y), y, y_base_seed0)   # a lost reading counts as no change
+
+    # --- sensitivities by simulation, common random numbers (seed0 for both ends)
+    jac = np.zeros((len(rows), len(setup.parameters)))
+    for j, p in enumerate(setup.parameters):
+        th = dict(theta0)
+        step = p.step if theta0[p.name] + p.step <= p.high else -p.step
+        th[p.name] = theta0[p.name] + step
+        jac[:, j] = (vec(th, {}) - y_base_seed0) / step
+    gsig = np.zeros((len(rows), len(setup.effects)))
+    for k, e in enumerate(setup.effects):
+        gsig[:, k] = (vec(theta0, {e.name: e.typical}) - y_base_seed0) / e.typical
+    scales = np.array([p.step for p in setup.parameters])
+    jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
+    gw = gsig / sigma[:, None]                  # per unit strength
+    names = [e.name for e in setup.effects]
+    typical = [e.typical for e in setup.effects]
+    decomp = core.decompose(z0[cal], jw[cal])
+    groups = [r.experiment for r in rows]
+    tens = core.tension(z0[cal], jw[cal], np.asarray(groups)[cal])
+    labels = [r.condition_key for r in rows]
+    ranking = core.effect_evidence(z0[cal], jw[cal], gw[cal], names, typical,
+                                   bounds=[(e.low, e.high) for e in setup.effects],
+                                   separation_rows=(jw, gw, labels, cal))
+    verdict = core.verdict(decomp, ranking)
+    log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
+        f"verdict {verdict['verdict']}")
+
+    def recalibrate(effect: str | None):
+        """GN over theta (and the effect's strength) on the calibration rows, by simulation."""
+        espec = next((e for e in setup.effects if e.name == effect), None)
+        k_par = len(setup.parameters)
+        x_scale = np.r_[scales, [espec.typical] if espec else []]
+        x0 = np.r_[[theta0[p.name] for p in setup.parameters], [0.0] if espec else []]
+        lo = np.r_[[p.low for p in setup.parameters], [espec.low] if espec else []]
+        hi = np.r_[[p.high for p in setup.parameters],
+                   [espec.high if espec and espec.high is not None else np.inf] if espec else []]
+        jfull = np.column_stack([jac] + ([gsig[:, names.index(effect)]] if espec else []))
+        seen = {}
+
+        def simulate_scaled(u):
+            x = u * x_scale
+            th = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
+            st = {effect: float(x[k_par])} if espec else {}
+            y = vec(th, st)
+            seen[tuple(np.round(u, 12))] = y
+            return y[cal]
+
+        res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_real[cal], sigma[cal],
+                                bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps, log=log)
+        y_all = seen[tuple(np.round(res["x"], 12))]
+        z = (y_all - y_real) / sigma
+        x = res["x"] * x_scale
+        return {"effect": effect, "theta": {p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
+                "strength": float(x[k_par]) if espec else None,
+                "gap": core.rms(z[cal]), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
+                "simulations": res["simulations"],
+                "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
+                "z": z}
+
+    log("gap: re-calibrating the base parameters alone (by simulation)")
+    base_fit = recalibrate(None)
+    added = None
+    if add_effect == "auto":
+        added = verdict["candidates"][0] if verdict["verdict"] not in ("none",) else None
+    elif add_effect:
+        if add_effect not in names:
+            raise ConfigError(f"add_effect = {add_effect!r} is not a candidate; allowed: {names}")
+        added = add_effect
+    fits = {"base": base_fit}
+    if added:
+        log(f"gap: adding {added} and re-calibrating (theta, s) by simulation")
+        fits[added] = recalibrate(added)
+    if oracle_effect and oracle_effect not in fits:
+        log(f"gap: oracle re-calibration with {oracle_effect}")
+        fits[oracle_effect] = recalibrate(oracle_effect)
+    after = fits[added] if added else base_fit
+    top = ranking[0] if ranking else None
+    ev_added = next((e for e in ranking if e.effect == added), None)
+    predicted = None
+    if ev_added is not None:
+        left = max(decomp.structural_chi2 - ev_added.delta_chi2, 0.0)
+        predicted = math.sqrt(left / max(int(cal.sum()), 1))
+    shrink_h = None
+    if after.get("gap_heldout") is not None and base_fit["gap_heldout"]:
+        shrink_h = 1.0 - after["gap_heldout"] / base_fit["gap_heldout"]
+    out = {
+        "gap_before": decomp.gap,
+        "gap_before_heldout": core.rms(z0[~cal]) if (~cal).any() else None,
+        "miscalibration": decomp.miscalibration,
+        "structural_gap": decomp.structural_gap,
+        "structural_p_value": decomp.structural_p,
+        "gap_base_recalibrated": base_fit["gap"],
+        "gap_base_recalibrated_heldout": base_fit["gap_heldout"],
+        "ranking": [{"effect": e.effect, "score": e.score, "explained_fraction": e.explained_fraction,
+                     "identifiable": e.identifiable, "strength_estimate": e.strength_estimate,
+                     "strength_se": e.strength_se, "delta_chi2": e.delta_chi2,
+                     "lr_p_value": e.lr_p_value, "unmimicable_fraction": e.unmimicable_fraction,
+                     "signature_norm_at_typical": e.signature_norm, "reason": e.reason,
+                     "separating_condition": e.separating_condition,
+                     "separation_per_unit_strength": e.separation,
+                     "indistinguishable_from": e.indistinguishable_from} for e in ranking],
+        "verdict": verdict["verdict"] if verdict["verdict"] != "ambiguous" else
+        {"ambiguous": verdict["candidates"]},
+        "verdict_reason": verdict["why"],
+        "added_effect": added,
+        "added_strength": fits[added]["strength"] if added else None,
+        "gap_after": after["gap"],
+        "gap_after_heldout": after["gap_heldout"],
+        "gap_after_predicted": predicted,
+        "heldout_structural_shrinkage": shrink_h,
+        "theta_base": theta0,
+        "theta_after": after["theta"],
+        "tension": tens,
+        "provenance": provenance,
+        "noise": {"replicate_seeds": list(setup.seeds), "sim_sd": sd_sim.tolist(),
+                  "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
+        "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
+        "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
+                  "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
+                  "real": r.value, "sigma_real": r.sigma, "sim_base": float(y0[k]), "z_before": float(z0[k]),
+                  "z_base_recalibrated": float(base_fit["z"][k]), "z_after": float(after["z"][k])}
+                 for k, r in enumerate(rows)],
+        "skipped_records": skipped,
+        "simulations": {"runs": getattr(setup.simulator, "runs", None),
+                        "wall_time_s": getattr(setup.simulator, "wall_time", None)},
+    }
+    if oracle_effect:
+        o = fits[oracle_effect]
+        out["oracle"] = {"effect": oracle_effect, "strength": o["strength"], "gap": o["gap"],
+                         "gap_heldout": o["gap_heldout"]}
+    out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
+                     "labels": [r.label for r in rows]}
+    return out

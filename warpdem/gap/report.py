@@ -1,0 +1,149 @@
+"""Readable reports: report.md with figures (gap map, ranking with evidence, before/after) for a
+diagnosis, validation.md for a twin-experiment study. Files written atomically."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+
+def _save_fig(fig, path: Path):
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    os.replace(tmp, path)
+
+
+def _write(path: Path, text: str):
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def _fmt(v, spec=".3g"):
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return format(v, spec)
+    return str(v)
+
+
+def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = diag["rows"]
+    # gap map: conditions x observables, colour z
+    conds = list(dict.fromkeys(r["label"].rsplit(":", 1)[0] for r in rows))
+    obs = list(dict.fromkeys(r["observable"] + ("" if r["coordinate"] is None else f"@{r['coordinate']:g}")
+                             for r in rows))
+    grid = np.full((len(obs), len(conds)), np.nan)
+    for r in rows:
+        o = r["observable"] + ("" if r["coordinate"] is None else f"@{r['coordinate']:g}")
+        grid[obs.index(o), conds.index(r["label"].rsplit(":", 1)[0])] = r["z_before"]
+    fig, ax = plt.subplots(figsize=(1.2 + 1.1 * len(conds), 1.0 + 0.5 * len(obs)))
+    lim = max(3.0, float(np.nanmax(np.abs(grid))) if np.isfinite(grid).any() else 3.0)
+    im = ax.imshow(grid, cmap="RdBu_r", vmin=-lim, vmax=lim, aspect="auto")
+    ax.set_xticks(range(len(conds)), [c.replace("[", "\n[") for c in conds], rotation=60, fontsize=7, ha="right")
+    ax.set_yticks(range(len(obs)), obs, fontsize=8)
+    held = {r["label"].rsplit(":", 1)[0] for r in rows if r["heldout"]}
+    for j, c in enumerate(conds):
+        if c in held:
+            ax.text(j, -0.7, "held out", ha="center", fontsize=7)
+    fig.colorbar(im, ax=ax, label="z = (sim - real) / sigma")
+    ax.set_title("gap map, base model")
+    _save_fig(fig, out / "gap_map.png")
+    plt.close(fig)
+    # ranking
+    rk = diag["ranking"]
+    fig, ax = plt.subplots(figsize=(6, 0.6 + 0.45 * len(rk)))
+    ys = np.arange(len(rk))[::-1]
+    ax.barh(ys, [r["score"] for r in rk], color=["tab:green" if r["identifiable"] else "tab:gray" for r in rk])
+    ax.set_yticks(ys, [r["effect"] + ("" if r["identifiable"] else " (not identifiable)") for r in rk])
+    ax.axvline(0, color="k", lw=0.8)
+    ax.set_xlabel("score = delta chi2 - ln n  (> 0 supports adding it)")
+    _save_fig(fig, out / "ranking.png")
+    plt.close(fig)
+    # before / after per row
+    fig, ax = plt.subplots(figsize=(max(6, 0.35 * len(rows)), 3.5))
+    x = np.arange(len(rows))
+    for off, key, lab in ((-0.27, "z_before", "base"), (0.0, "z_base_recalibrated", "base re-calibrated"),
+                          (0.27, "z_after", f"with {diag['added_effect']}" if diag["added_effect"] else "after")):
+        ax.bar(x + off, [r[key] for r in rows], width=0.27, label=lab)
+    for k, r in enumerate(rows):
+        if r["heldout"]:
+            ax.axvspan(k - 0.45, k + 0.45, color="k", alpha=0.07)
+    ax.set_xticks(x, [r["label"] for r in rows], rotation=75, fontsize=6, ha="right")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_ylabel("z")
+    ax.legend(fontsize=7)
+    ax.set_title("residuals before / after (shaded: held out)")
+    _save_fig(fig, out / "before_after.png")
+    plt.close(fig)
+
+    lines = ["# Sim-to-real gap diagnosis", "",
+             f"**Verdict: {diag['verdict']}** — {diag['verdict_reason']}", "",
+             "Gaps are RMS standardised residuals (1 = the noise floor of a correct model).", "",
+             "| | calibration | held out |", "|---|---|---|",
+             f"| base model as given | {_fmt(diag['gap_before'])} | {_fmt(diag['gap_before_heldout'])} |",
+             f"| structural gap (not removable by theta, linear) | {_fmt(diag['structural_gap'])} | |",
+             f"| base re-calibrated by simulation | {_fmt(diag['gap_base_recalibrated'])} | "
+             f"{_fmt(diag['gap_base_recalibrated_heldout'])} |",
+             f"| with {diag['added_effect']}, re-calibrated (predicted {_fmt(diag['gap_after_predicted'])}) | "
+             f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", "",
+             f"Held-out structural shrinkage: {_fmt(diag['heldout_structural_shrinkage'])}. "
+             f"Structural gap p-value: {_fmt(diag['structural_p_value'])}.", "",
+             "![gap map](gap_map.png)", "", "## Ranking of candidate effects", "",
+             "| effect | score | explained | identifiable | strength | why | separating condition |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rk:
+        lines.append(f"| {r['effect']} | {_fmt(r['score'])} | {_fmt(r['explained_fraction'], '.2f')} | "
+                     f"{r['identifiable']} | {_fmt(r['strength_estimate'])} ± {_fmt(r['strength_se'])} | "
+                     f"{r['reason']} | {r['separating_condition']} |")
+    lines += ["", "![ranking](ranking.png)", "", "## Before / after", "", "![before/after](before_after.png)", "",
+              "## Provenance check", ""]
+    if diag["provenance"]:
+        for p in diag["provenance"]:
+            lines.append(f"- **{p['path']}** used {p['used']:g}, measured {p['measured']:g} "
+                         f"({100 * p['relative_difference']:+.2f} %): {p['note']}")
+    else:
+        lines.append("- every checked parameter equals its own measurement")
+    t = diag["tension"]
+    lines += ["", "## Tension between experiments", "",
+              f"groups {t['groups']}; statistic {_fmt(t['statistic'])} on {t['dof']} dof, "
+              f"p = {_fmt(t['p_value'])}, tension: {t['tension']}", "",
+              "## Theta", "", f"base {json.dumps(diag['theta_base'])}", "", f"after {json.dumps(diag['theta_after'])}",
+              "", f"Simulations: {diag['simulations']}", ""]
+    _write(out / "report.md", "\n".join(lines))
+
+
+def write_validation_report(out: Path, doc: dict):
+    out = Path(out)
+    s = doc["summary"]
+    lines = ["# Twin-experiment validation of the gap diagnosis", "",
+             f"{s['cases']} cases; scale {doc['inputs']['scale']}; wall time {doc['inputs']['wall_time_s']:.0f} s; "
+             f"{doc['inputs']['simulations']} simulations.", "",
+             "| figure | value | bar | met |", "|---|---|---|---|",
+             f"| identification rate ({s['identifiable_cases']} identifiable cases) | {_fmt(s['identification_rate'])} | >= 0.9 | {s['bars']['identification_rate>=0.9']} |",
+             f"| false-alarm rate ({s['null_cases']} null cases) | {_fmt(s['false_alarm_rate'])} | <= 0.1 | {s['bars']['false_alarm_rate<=0.1']} |",
+             f"| median abs strength error | {_fmt(s['median_abs_strength_error'])} | <= 0.3 | {s['bars']['median_abs_strength_error<=0.3']} |",
+             f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
+             f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
+             f"| mimicable effect reported not identifiable ({s['mimic_cases']} cases) | {_fmt(s['mimic_reported_not_identifiable_rate'])} | 1 | {s['bars']['mimic_reported_not_identifiable']} |",
+             "", "| case | effect | strength | verdict | rank | recovered | gap before | held-out: base recal / after / oracle |",
+             "|---|---|---|---|---|---|---|---|"]
+    for c in doc["cases"]:
+        lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {c['verdict']} | "
+                     f"{c['rank_of_true_effect']} | {_fmt(c.get('recovered_strength'))} | {_fmt(c['gap_before'])} | "
+                     f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "
+                     f"{_fmt(c.get('oracle_gap_heldout'))} |")
+    _write(out / "validation.md", "\n".join(lines) + "\n")

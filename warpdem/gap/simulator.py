@@ -1,0 +1,200 @@
+"""Simulators the diagnosis calls: the real one (warpdem's experiments through the Hydra config,
+conditions as config overrides) and a pure-NumPy toy with a known answer (for fast tests).
+
+Interface: `simulate(experiment, condition, theta, strengths, seed) -> {observable: value}` where
+condition is a measurement record's condition dict, theta {parameter name: value}, strengths
+{effect name: strength}; value is a float or, for a profile, (coordinate (k,), value (k,)).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from warpdem.errors import ConfigError
+
+#: record condition key -> config override path, per experiment. None: descriptive only (fixed by
+#: the experiment as configured; the key is recorded but not varied).
+CONDITION_OVERRIDES = {
+    "inclined_plate": {"partner": "experiment.partner", "drop_height": "experiment.drop_height",
+                       "particle": "experiment.particle", "body": None, "plate_angle": None},
+    "incline_sliding": {"partner": "experiment.partner", "particle": "experiment.particle", "body": None},
+    "cylinder_lift": {"lift_speed": "experiment.lift_speed", "diameter": "scale.cylinder_lift.diameter",
+                      "cylinder_diameter": None, "cylinder_height": None, "base": None},
+}
+
+#: a record's `body: stem | leaf` names the particle type the experiment throws
+BODY_PARTICLE = {"stem": "long_stem", "leaf": "broken_leaf"}
+
+
+def _nanmean(a) -> float:
+    a = np.asarray(a, float)
+    a = a[np.isfinite(a)]
+    return float(a.mean()) if a.size else float("nan")
+
+
+def extract_observables(experiment: str, observables: dict, details: dict) -> dict:
+    """Map an experiment's result to the measurement-record observables (warpdem.measure.records)."""
+    o, d = observables, details
+    if experiment == "inclined_plate":
+        th = d.get("throws", {})
+        keep1 = np.asarray(th.get("in_band_1", []), bool)
+        keep2 = np.asarray(th.get("in_band_2", []), bool)
+        s1, s2 = np.asarray(th.get("s1", []), float), np.asarray(th.get("s2", []), float)
+        return {"restitution": o.get("restitution_measured"),
+                "landing_distance_s1": _nanmean(s1[keep1]) if keep1.size else float("nan"),
+                "landing_distance_s2": _nanmean(s2[keep2]) if keep2.size else float("nan")}
+    if experiment == "incline_sliding":
+        return {"friction": o.get("friction_measured"), "slide_onset_angle": o.get("friction_angle")}
+    if experiment == "cylinder_lift":
+        out = {k: o.get(k) for k in ("angle_of_repose", "pile_height", "base_radius", "bulk_density",
+                                      "time_to_rest")}
+        toe = [v for k, v in o.items() if k.startswith("toe_fraction_") and "leaf" in k]
+        core = [v for k, v in o.items() if k.startswith("core_fraction_") and "leaf" in k]
+        out["toe_leaf_fraction"] = float(np.nansum(toe)) if toe else float("nan")
+        out["core_leaf_fraction"] = float(np.nansum(core)) if core else float("nan")
+        prof = d.get("height_profile")
+        if prof:
+            out["height_profile"] = (np.asarray(prof["r"], float), np.asarray(prof["h"], float))
+        return out
+    raise ConfigError(f"experiment = {experiment!r} has no observable mapping; allowed: "
+                      f"{sorted(CONDITION_OVERRIDES)}")
+
+
+class HydraSimulator:
+    """Runs warpdem experiments (warpdem.app) at a scale.
+
+    parameters: {name: config path} of the base parameters theta; overrides: extra Hydra overrides
+    for every run; experiment_overrides: {experiment: [overrides]}; effect_settings: {effect:
+    {key: value}} extra settings of an effect when it is switched on. Results are cached in
+    memory by their full override list, so a repeated point is never re-simulated.
+    """
+
+    def __init__(self, scale: str = "ci", parameters: dict | None = None, overrides=(),
+                 experiment_overrides: dict | None = None, effect_settings: dict | None = None,
+                 log=None):
+        self.scale = scale
+        self.parameters = dict(parameters or {})
+        self.overrides = list(overrides)
+        self.experiment_overrides = {k: list(v) for k, v in (experiment_overrides or {}).items()}
+        self.effect_settings = dict(effect_settings or {})
+        self.cache: dict = {}
+        self.runs = 0
+        self.wall_time = 0.0
+        self.log = log or (lambda msg: None)
+
+    def condition_overrides(self, experiment: str, condition: dict) -> list[str]:
+        if experiment not in CONDITION_OVERRIDES:
+            raise ConfigError(f"record experiment = {experiment!r} cannot be simulated; allowed: "
+                              f"{sorted(CONDITION_OVERRIDES)}")
+        table = CONDITION_OVERRIDES[experiment]
+        out = []
+        for key, value in condition.items():
+            if key not in table:
+                raise ConfigError(f"condition.{key} = {value!r} of experiment {experiment!r} is not a "
+                                  f"condition the simulator knows; allowed: {sorted(table)}")
+            if key == "body" and "particle" not in condition:
+                if value not in BODY_PARTICLE:
+                    raise ConfigError(f"condition.body = {value!r}; allowed: {sorted(BODY_PARTICLE)}")
+                out.append(f"experiment.particle={BODY_PARTICLE[value]}")
+            elif table[key] is not None:
+                out.append(f"{table[key]}={value}")
+        return out
+
+    def overrides_for(self, experiment, condition, theta, strengths, seed) -> list[str]:
+        ov = [f"experiment={experiment}", f"scale={self.scale}", "progress=false", f"seed={int(seed)}"]
+        ov += self.overrides + self.experiment_overrides.get(experiment, [])
+        ov += self.condition_overrides(experiment, condition)
+        for name, value in (theta or {}).items():
+            if name not in self.parameters:
+                raise ConfigError(f"parameter {name!r} is not one of {sorted(self.parameters)}")
+            ov.append(f"{self.parameters[name]}={float(value)!r}")
+        for name, s in sorted((strengths or {}).items()):
+            if s == 0.0:
+                continue  # strength 0 is the base model: leave the effect out entirely
+            ov += [f"+effect@effects.{name}={name}", f"effects.{name}.strength={float(s)!r}"]
+            for key, value in self.effect_settings.get(name, {}).items():
+                ov.append(f"effects.{name}.{key}={value}")
+        return ov
+
+    def compose(self, overrides):
+        from hydra import compose, initialize_config_dir
+
+        from warpdem.app import CONF_DIR
+
+        with initialize_config_dir(CONF_DIR, version_base="1.3"):
+            return compose("config", overrides=list(overrides))
+
+    def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
+        ov = self.overrides_for(experiment, condition, theta, strengths, seed)
+        key = tuple(ov)
+        if key in self.cache:
+            return self.cache[key]
+        import warp as wp
+        from hydra.utils import instantiate
+
+        from warpdem.app import build_context
+
+        wp.config.quiet = True
+        cfg = self.compose(ov)
+        t0 = time.perf_counter()
+        ctx = build_context(cfg, None)
+        result = instantiate(cfg.experiment).run(ctx)
+        dt = time.perf_counter() - t0
+        self.runs += 1
+        self.wall_time += dt
+        out = extract_observables(experiment, result.observables, result.details)
+        self.log(f"    sim {experiment} {condition} theta={theta} effects={strengths} seed={seed}: {dt:.1f} s")
+        self.cache[key] = out
+        return out
+
+    def used_value(self, path: str, experiment: str = "cylinder_lift"):
+        """The value a config path takes in the base configuration (for provenance checks)."""
+        from omegaconf import OmegaConf
+
+        cfg = self.compose([f"experiment={experiment}", f"scale={self.scale}"] + self.overrides)
+        return OmegaConf.select(cfg, path)
+
+
+class ToySimulator:
+    """A closed-form stand-in with the real simulator's interface, for fast pipeline tests.
+
+    One experiment `inclined_plate`, condition drop_height h [m]; theta: restitution e0 and
+    friction mu (the latter inert, like a sphere's sticking impact); effects: velocity_restitution
+    (e = e0 - s v^0.4), cohesion (e = e0 - s / v, s in m/s) and rolling_type (no signature).
+    Observables: restitution and the landing distance s2 = 2 e sqrt(h0 h2) (h2 = 0.2 m), plus
+    seeded noise of sd `noise` on each.
+    """
+
+    parameters = {"e": None, "mu": None}
+
+    def __init__(self, theta0=None, noise: float = 0.0):
+        self.theta0 = {"e": 0.44, "mu": 0.55, **(theta0 or {})}
+        self.noise = noise
+        self.runs = 0
+        self.wall_time = 0.0
+
+    def used_value(self, path, experiment=None):
+        return None
+
+    def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
+        if experiment != "inclined_plate":
+            raise ConfigError(f"ToySimulator: experiment = {experiment!r}; allowed: inclined_plate")
+        self.runs += 1
+        th = {**self.theta0, **(theta or {})}
+        h = float(condition["drop_height"])
+        v = math.sqrt(2 * 9.81 * h)
+        e = th["e"]
+        for name, s in (strengths or {}).items():
+            if name == "velocity_restitution":
+                e -= s * v ** 0.4
+            elif name == "cohesion":
+                e -= s / v
+            elif name != "rolling_type":
+                raise ConfigError(f"ToySimulator: effect {name!r} unknown")
+        rng = np.random.default_rng(int(seed) * 7919 + int(round(h * 1e4)))
+        eps = rng.normal(0.0, self.noise, 2)
+        return {"restitution": e + eps[0], "landing_distance_s2": 2 * e * math.sqrt(h * 0.2) * (1 + eps[1]),
+                "landing_distance_s1": 2 * e * math.sqrt(h * 0.1) * (1 + eps[1])}

@@ -1,0 +1,211 @@
+"""The twin-experiment study: "real" data made by the full simulator *with* an effect (other seeds,
+measurement noise at the stated sigma), diagnosed by a model that lacks it.
+
+Cases file (YAML):
+
+    format: warpdem-gap-cases
+    version: 1
+    simulator: {kind: hydra, scale: ci, overrides: [...], experiment_overrides: {...},
+                effect_settings: {effect: {key: value}}}      # or {kind: toy, noise: 0.0}
+    parameters: [{name, path, step, low, high}]                # base theta (recalibrated)
+    effects: [{name, typical, low, high}]                      # candidates (all withheld from base)
+    seeds: [1, 2]                                              # the diagnosis' seeds
+    gn_steps: 3
+    design:                                                    # the "lab" conditions
+      - {experiment: inclined_plate, condition: {drop_height: 0.05}, observables: [restitution],
+         cv_percent: 3.0, n_repeats: 25, heldout: false}
+    cases:
+      - {name: vr, effect: velocity_restitution, strength: 3.0e-5, seed: 11,
+         expect: identifiable,                # identifiable | not_identifiable | none
+         heldout: [{drop_height: 0.8}],       # optional: replaces the design's held-out flags
+         theta_true: {e: 0.46}}               # optional: truth's theta (default: base)
+
+Per case the truth runs at seeds 100000 + 100 seed + k, never one of the diagnosis' seeds.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from warpdem.errors import ConfigError, check_range
+from warpdem.gap.diagnose import EffectSpec, GapSetup, ParameterSpec, diagnose
+from warpdem.gap.simulator import HydraSimulator, ToySimulator
+from warpdem.measure.records import Record, save_records
+
+FORMAT = "warpdem-gap-cases"
+EXPECT = ("identifiable", "not_identifiable", "none")
+TRUTH_SEED_BASE = 100000
+
+
+def load_cases(path) -> dict:
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cases file {str(path)!r} cannot be read: {exc.strerror}") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise ConfigError(f"{path}: format = {data.get('format') if isinstance(data, dict) else data!r}, "
+                          f"expected {FORMAT!r}")
+    for key in ("simulator", "parameters", "effects", "design", "cases"):
+        if not data.get(key):
+            raise ConfigError(f"{path}: {key} is missing or empty")
+    for i, c in enumerate(data["cases"]):
+        for key in ("name", "effect", "seed"):
+            if key not in c:
+                raise ConfigError(f"{path}: cases[{i}].{key} is missing")
+        if not isinstance(c["name"], str) or not c["name"]:
+            raise ConfigError(f"{path}: cases[{i}].name = {c['name']!r} must be a non-empty string")
+        names = [e["name"] for e in data["effects"]]
+        if c["effect"] != "none" and c["effect"] not in names:
+            raise ConfigError(f"{path}: cases[{i}].effect = {c['effect']!r}; allowed: none or {names}")
+        if c.get("expect", "identifiable" if c["effect"] != "none" else "none") not in EXPECT:
+            raise ConfigError(f"{path}: cases[{i}].expect = {c.get('expect')!r}; allowed: {list(EXPECT)}")
+        if c["effect"] != "none":
+            check_range(f"cases[{i}].strength", c.get("strength"), 0.0, None, low_open=True)
+    return data
+
+
+def make_setup(data: dict, scale: str | None = None, log=None) -> GapSetup:
+    s = dict(data["simulator"])
+    kind = s.pop("kind", "hydra")
+    if kind == "toy":
+        sim = ToySimulator(noise=float(s.get("noise", 0.0)))
+    elif kind == "hydra":
+        if scale:
+            s["scale"] = scale
+        params = {p["name"]: p["path"] for p in data["parameters"]}
+        sim = HydraSimulator(scale=s.get("scale", "ci"), parameters=params, overrides=s.get("overrides", []),
+                             experiment_overrides=s.get("experiment_overrides"),
+                             effect_settings=s.get("effect_settings"), log=log)
+    else:
+        raise ConfigError(f"simulator.kind = {kind!r}; allowed: hydra, toy")
+    params = [ParameterSpec(p["name"], p.get("path"), float(p["step"]), float(p["low"]), float(p["high"]),
+                            p.get("value")) for p in data["parameters"]]
+    if kind == "toy":
+        for p in params:
+            p.value = sim.theta0[p.name] if p.value is None else p.value
+    effects = [EffectSpec(e["name"], float(e["typical"]), float(e.get("low", 0.0)),
+                          None if e.get("high") is None else float(e["high"])) for e in data["effects"]]
+    return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
+                    gn_steps=int(data.get("gn_steps", 3)), log=log)
+
+
+def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator) -> list[Record]:
+    """The case's "real" measurements: full simulator with the effect, truth seeds, noise at sigma."""
+    theta = {p.name: (p.value if p.value is not None else setup.simulator.used_value(p.path))
+             for p in setup.parameters}
+    theta.update(case.get("theta_true") or {})
+    strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
+    recs = []
+    for j, d in enumerate(design):
+        seed = TRUTH_SEED_BASE + 100 * int(case["seed"]) + j
+        if seed in setup.seeds:
+            raise ConfigError(f"truth seed {seed} is one of the diagnosis' seeds {setup.seeds}")
+        obs = setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
+        for name in d["observables"]:
+            v = obs.get(name)
+            if v is None or not math.isfinite(v):
+                raise ConfigError(f"case {case['name']}: the truth gives no {name} at {d['condition']}")
+            cv, n = float(d["cv_percent"]), int(d["n_repeats"])
+            sigma = abs(v) * cv / 100.0 / math.sqrt(n)
+            recs.append(Record(experiment=d["experiment"], condition=dict(d["condition"]), observable=name,
+                               source=f"twin experiment, case {case['name']}: {case['effect']} "
+                                      f"{case.get('strength', 0)}; truth seed {seed}",
+                               value=float(v + rng.normal(0.0, sigma)), cv_percent=cv, n_repeats=n,
+                               id=f"{d['experiment']}_{j}_{name}"))
+    for r in recs:   # what validate_record would derive
+        r.sd = abs(r.value) * r.cv_percent / 100.0
+        r.uncertainty = r.sd / math.sqrt(r.n_repeats)
+    return recs
+
+
+def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> tuple[dict, dict]:
+    rng = np.random.default_rng(TRUTH_SEED_BASE + int(case["seed"]))
+    recs = twin_records(setup, data["design"], case, rng)
+    if out_dir is not None:
+        save_records(out_dir / "measurements.yaml", recs, description=f"twin case {case['name']}")
+    if "heldout" in case:
+        heldout = [dict(h) for h in case["heldout"]]
+    else:
+        heldout = [dict(d["condition"]) for d in data["design"] if d.get("heldout")]
+    true = case["effect"]
+    diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true)
+    names = [r["effect"] for r in diag["ranking"]]
+    ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
+    expect = case.get("expect", "identifiable" if true != "none" else "none")
+    v = diag["verdict"]
+    rec = {"name": case["name"], "effect": true, "strength": case.get("strength", 0.0),
+           "seed": case["seed"], "expect": expect, "verdict": v, "added_effect": diag["added_effect"],
+           "rank_of_true_effect": (names.index(true) + 1) if true in names else None,
+           "true_effect_identifiable": next((r["identifiable"] for r in diag["ranking"] if r["effect"] == true), None),
+           "gap_before": diag["gap_before"], "structural_gap": diag["structural_gap"],
+           "gap_base_recalibrated": diag["gap_base_recalibrated"],
+           "gap_base_recalibrated_heldout": diag["gap_base_recalibrated_heldout"],
+           "gap_after": diag["gap_after"], "gap_after_heldout": diag["gap_after_heldout"],
+           "heldout_structural_shrinkage": diag["heldout_structural_shrinkage"]}
+    if true != "none":
+        if diag["added_effect"] == true:
+            s_hat = diag["added_strength"]
+        else:   # what the linear evidence says about the true effect
+            s_hat = next(r["strength_estimate"] for r in diag["ranking"] if r["effect"] == true)
+        rec["recovered_strength"] = s_hat
+        rec["strength_error"] = (s_hat - float(case["strength"])) / float(case["strength"])
+        o = diag["oracle"]
+        rec["oracle_strength"] = o["strength"]
+        rec["oracle_gap"] = o["gap"]
+        rec["oracle_gap_heldout"] = o["gap_heldout"]
+        if o["gap_heldout"] is not None and diag["gap_base_recalibrated_heldout"]:
+            rec["oracle_heldout_shrinkage"] = 1.0 - o["gap_heldout"] / diag["gap_base_recalibrated_heldout"]
+    rec["identified"] = (v == true) if expect == "identifiable" else None
+    rec["false_alarm"] = (v != "none") if expect == "none" else None
+    # a mimicable effect must not be claimed confidently: reported not identifiable, verdict not it
+    rec["mimic_reported_correctly"] = (not rec["true_effect_identifiable"] and v != true) \
+        if expect == "not_identifiable" else None
+    rec["rank_among_identifiable"] = (ident_names.index(true) + 1) if true in ident_names else None
+    return rec, diag
+
+
+def summarize(cases: list[dict]) -> dict:
+    ident = [c for c in cases if c["expect"] == "identifiable"]
+    null = [c for c in cases if c["expect"] == "none"]
+    mimic = [c for c in cases if c["expect"] == "not_identifiable"]
+
+    def med(vals):
+        vals = [v for v in vals if v is not None and math.isfinite(v)]
+        return float(np.median(vals)) if vals else None
+
+    return {
+        "cases": len(cases),
+        "identifiable_cases": len(ident),
+        "identification_rate": (sum(c["identified"] for c in ident) / len(ident)) if ident else None,
+        "null_cases": len(null),
+        "false_alarm_rate": (sum(c["false_alarm"] for c in null) / len(null)) if null else None,
+        "mimic_cases": len(mimic),
+        "mimic_reported_not_identifiable_rate": (sum(c["mimic_reported_correctly"] for c in mimic) / len(mimic))
+        if mimic else None,
+        "median_abs_strength_error": med([abs(c["strength_error"]) for c in ident if "strength_error" in c]),
+        "median_heldout_shrinkage": med([c["heldout_structural_shrinkage"] for c in ident]),
+        "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
+        "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
+                 "median_abs_strength_error<=0.3": None, "median_heldout_shrinkage>=0.7": None},
+    }
+
+
+def check_bars(summary: dict) -> dict:
+    s = summary
+    bars = {
+        "identification_rate>=0.9": None if s["identification_rate"] is None else s["identification_rate"] >= 0.9,
+        "false_alarm_rate<=0.1": None if s["false_alarm_rate"] is None else s["false_alarm_rate"] <= 0.1,
+        "median_abs_strength_error<=0.3": None if s["median_abs_strength_error"] is None
+        else s["median_abs_strength_error"] <= 0.3,
+        "median_heldout_shrinkage>=0.7": None if s["median_heldout_shrinkage"] is None
+        else s["median_heldout_shrinkage"] >= 0.7,
+        "mimic_reported_not_identifiable": None if s["mimic_reported_not_identifiable_rate"] is None
+        else s["mimic_reported_not_identifiable_rate"] == 1.0,
+    }
+    s["bars"] = bars
+    return s
