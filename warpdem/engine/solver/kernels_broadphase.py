@@ -2,6 +2,9 @@
 
 import warp as wp
 
+from warpdem.engine.solver.kernels_walls import sphere_wall_contact
+from warpdem.types import MOTION_STATIC, WallData
+
 
 @wp.kernel
 def update_sphere_positions(
@@ -94,3 +97,32 @@ def build_neighbours(
         else:
             shear[base + k] = wp.vec3(0.0)
             roll[base + k] = wp.vec3(0.0)
+
+
+@wp.kernel
+def build_wall_mask(
+    walls: wp.array(dtype=WallData),
+    wall_count: int,
+    time: float,
+    skin: float,
+    sphere_position: wp.array(dtype=wp.vec3),
+    sphere_radius: wp.array(dtype=float),
+    wall_mask: wp.array(dtype=wp.int32),
+):
+    """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
+    it moves (always checked) or it is static and within the skin now. A static wall further
+    away cannot be reached before a sphere has moved skin/2, which triggers a rebuild."""
+    i = wp.tid()
+    p = sphere_position[i]
+    r = sphere_radius[i] + skin
+    mask = int(0)
+    for k in range(wp.min(wall_count, 32)):
+        w = walls[k]
+        near = int(1)
+        if w.motion == MOTION_STATIC:
+            delta, n, c, v, om = sphere_wall_contact(w, time, p, r)
+            if delta <= 0.0:
+                near = 0
+        if near != 0:
+            mask = mask | (1 << k)
+    wall_mask[i] = mask

@@ -86,6 +86,7 @@ def contact_kernel(law: ContactLaw):
         roll: wp.array(dtype=wp.vec3),
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
+        wall_mask: wp.array(dtype=wp.int32),
         # out
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -142,9 +143,14 @@ def contact_kernel(law: ContactLaw):
                 torque += wp.cross(c - xi, f) + t
                 contacts += 1
             wbase = i * wall_count
+            mask = wall_mask[i]
             for k in range(wall_count):
-                w = walls[k]
                 s = wbase + k
+                # a static wall beyond the skin at the last rebuild cannot touch before the next
+                # one (build_wall_mask); its history is already zero (it was apart at the build)
+                if k < 32 and ((mask >> k) & 1) == 0:
+                    continue
+                w = walls[k]
                 delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
                 if delta <= 0.0:
                     wall_shear[s] = wp.vec3(0.0)

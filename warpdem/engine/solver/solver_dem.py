@@ -86,7 +86,11 @@ class SolverDEM:
         cell = 2.0 * model.max_radius + self.skin
         self._grid = wp.HashGrid(128, 128, 128, device=model.device)
         self._cell = cell
-        self._force_rebuild = True
+        # per-sphere bit set of the walls to evaluate (build_wall_mask); all bits set until
+        # the first rebuild, so contacts loaded from a checkpoint see every wall
+        self._wall_mask = wp.full(model.sphere_count, -1, dtype=wp.int32, device=model.device)
+        self._walls_at_build = None
+        self._rebuild_pending = True
         self.timings = {"broadphase": 0.0, "contact": 0.0, "integrate": 0.0}
         self.profile = False
         self._bad = wp.zeros(1, dtype=wp.int32, device=model.device)
@@ -128,6 +132,19 @@ class SolverDEM:
         """Force a neighbour-list rebuild at the next step (after particles were inserted)."""
         self._force_rebuild = True
 
+    @property
+    def _force_rebuild(self) -> bool:
+        return self._rebuild_pending
+
+    @_force_rebuild.setter
+    def _force_rebuild(self, value: bool):
+        """False from outside means "the contacts were restored as they are" (a checkpoint):
+        the wall mask of the last build may not match them, so every wall is evaluated until
+        the next rebuild."""
+        self._rebuild_pending = bool(value)
+        if not value:
+            self._wall_mask.fill_(-1)
+
     def update_spheres(self, state: State):
         m = self.model
         self._checked_state = None
@@ -138,7 +155,9 @@ class SolverDEM:
 
     def _maybe_rebuild(self, state: State, contacts: Contacts):
         m = self.model
-        if not self._force_rebuild:
+        if self._walls_at_build is not None and m.walls is not self._walls_at_build:
+            self._rebuild_pending = True  # walls replaced (set_wall_motion): rebuild the mask
+        if not self._rebuild_pending:
             if self._checked_state is not state:
                 contacts.rebuild_flag.zero_()
                 self._recorded(("check", id(state.sphere_position), id(contacts.reference_position)),
@@ -147,7 +166,7 @@ class SolverDEM:
                                [contacts.rebuild_flag]).launch()
             if int(contacts.rebuild_flag.numpy()[0]) == 0:
                 return
-        self._force_rebuild = False
+        self._rebuild_pending = False
         contacts.rebuild_flag.zero_()
         # swap current -> previous so history carries over
         c = contacts
@@ -162,6 +181,10 @@ class SolverDEM:
                           c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
                   outputs=[c.neighbour_count, c.neighbour_index, c.shear, c.roll,
                            c.reference_position, c.overflow], device=m.device)
+        wp.launch(kb.build_wall_mask, dim=m.sphere_count,
+                  inputs=[m.walls, m.wall_count, float(state.time), self.skin, state.sphere_position,
+                          m.sphere_radius], outputs=[self._wall_mask], device=m.device)
+        self._walls_at_build = m.walls
         c.rebuilds += 1
         if int(c.overflow.numpy()[0]) > 0:
             raise ConfigError(
@@ -177,7 +200,7 @@ class SolverDEM:
                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
                 state.clump_active, state.sphere_position, float(state.time), float(dt), offset,
                 contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
-                contacts.wall_shear, contacts.wall_roll]
+                contacts.wall_shear, contacts.wall_roll, self._wall_mask]
 
     def compute_forces(self, state: State, contacts: Contacts, dt: float):
         """Contact forces and torques on every sphere of `state` (stored in the state)."""
