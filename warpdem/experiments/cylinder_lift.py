@@ -140,6 +140,7 @@ class CylinderLift(Experiment):
                 stop_when=lambda s: v_rms(s) < rest_v, desc="rest")
         rested = v_rms(sim) < rest_v
         t_rest = sim.state.time - (t_lift + lift_h / self.lift_speed)
+        self.measure_fallback = None
         pile = self._measure(sim)
         sim.close()
         if sim.output_dir is not None:
@@ -159,7 +160,7 @@ class CylinderLift(Experiment):
         info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
                 "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
                 "settled_at": t_settled, "lift_started_at": t_lift, "rested": bool(rested),
-                "wall_time_s": time.perf_counter() - wall0,
+                "wall_time_s": time.perf_counter() - wall0, "measure_fallback": self.measure_fallback,
                 "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
                 "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
         return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
@@ -188,7 +189,18 @@ class CylinderLift(Experiment):
         counts = h["clump_sphere_count"][h["sphere_clump"]][sph_act]
         masses = h["clump_mass"][h["sphere_clump"]][sph_act] / counts
         types = np.array(sim.model.type_names)[h["clump_type"][h["sphere_clump"]][sph_act]]
-        return measure_pile(centres, radii, masses, types, z0=0.0, **self.measure)
+        try:
+            return measure_pile(centres, radii, masses, types, z0=0.0, **self.measure)
+        except ConfigError as err:
+            if "pile too small" not in str(err):
+                raise
+            # a flat pile (a few particle diameters high) has too few surface points per
+            # sector at the default bin width: halve the bins and the sectors, and say so
+            params = dict(self.measure)
+            params["n_sectors"] = max(4, int(params.get("n_sectors", 16)) // 2)
+            params["bin_width"] = 0.5 * float(np.median(2 * radii))
+            self.measure_fallback = {"reason": str(err), "params": params}
+            return measure_pile(centres, radii, masses, types, z0=0.0, **params)
 
     @staticmethod
     def _write_pile_lines(sim: Simulation, pile):
