@@ -154,7 +154,9 @@ class HydraSimulator:
         """The value a config path takes in the base configuration (for provenance checks)."""
         from omegaconf import OmegaConf
 
-        cfg = self.compose([f"experiment={experiment}", f"scale={self.scale}"] + self.overrides)
+        # experiment-specific overrides do not apply to another experiment's config
+        common = [o for o in self.overrides if not o.lstrip("+~").startswith("experiment.")]
+        cfg = self.compose([f"experiment={experiment}", f"scale={self.scale}"] + common)
         return OmegaConf.select(cfg, path)
 
 
