@@ -19,7 +19,7 @@ effects:
   - {name: cohesion, typical: 2.0e+4, low: 0.0, high: 1.0e+6}
   - {name: rolling_type, typical: 1.0, low: 0.0, high: 1.0}
 seeds: [1, 2]
-gn_steps: 2
+gn_steps: 3
 design:
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.02}, observables: [restitution, landing_distance_s2], cv_percent: 3.0, n_repeats: 25}
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.1}, observables: [restitution, landing_distance_s2], cv_percent: 3.0, n_repeats: 25}

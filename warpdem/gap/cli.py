@@ -56,7 +56,7 @@ def cmd_diagnose(args) -> int:
     from warpdem.measure.records import load_records
     from warpdem.run_info import run_metadata
 
-    base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_base_study.yaml"
+    base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_cases_ci.yaml"
     base = yaml.safe_load(base_path.read_text())
     if args.effects:
         wanted = [e.strip() for e in args.effects.split(",") if e.strip()]

@@ -65,7 +65,9 @@ def load_cases(path) -> dict:
         if c.get("expect", "identifiable" if c["effect"] != "none" else "none") not in EXPECT:
             raise ConfigError(f"{path}: cases[{i}].expect = {c.get('expect')!r}; allowed: {list(EXPECT)}")
         if c["effect"] != "none":
-            check_range(f"cases[{i}].strength", c.get("strength"), 0.0, None, low_open=True)
+            if check_range(f"cases[{i}].strength", c.get("strength")) == 0.0:
+                raise ConfigError(f"{path}: cases[{i}].strength = 0 with effect {c['effect']!r}: "
+                                  "a case with an effect needs a non-zero strength (use effect: none)")
     return data
 
 
@@ -153,7 +155,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         else:   # what the linear evidence says about the true effect
             s_hat = next(r["strength_estimate"] for r in diag["ranking"] if r["effect"] == true)
         rec["recovered_strength"] = s_hat
-        rec["strength_error"] = (s_hat - float(case["strength"])) / float(case["strength"])
+        rec["strength_error"] = (s_hat - float(case["strength"])) / abs(float(case["strength"]))
         o = diag["oracle"]
         rec["oracle_strength"] = o["strength"]
         rec["oracle_gap"] = o["gap"]

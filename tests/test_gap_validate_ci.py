@@ -1,0 +1,32 @@
+"""The shipped twin-experiment cases (warpdem/data/gap_cases_ci.yaml) through `warpdem gap validate`
+with the real simulator at scale=ci: ~3-4 minutes on 2 cores, hence slow (but part of the suite)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from warpdem.gap import cli
+
+CASES = Path(__file__).resolve().parent.parent / "warpdem" / "data" / "gap_cases_ci.yaml"
+# the spec's strength bar: recovered within +-30 % of the truth
+STRENGTH_BAR = 0.3
+
+
+@pytest.mark.slow
+def test_shipped_ci_cases(tmp_path):
+    assert cli.main(["validate", "--cases", str(CASES), "--out", str(tmp_path), "--scale", "ci"]) == 0
+    doc = json.loads((tmp_path / "validation.json").read_text())
+    by = {c["name"]: c for c in doc["cases"]}
+    for name in ("velocity_restitution", "cohesion"):
+        c = by[name]
+        assert c["verdict"] == name and c["rank_of_true_effect"] == 1
+        assert abs(c["strength_error"]) <= STRENGTH_BAR, c
+        # adding the effect shrinks the held-out gap left by re-calibrating the base alone
+        assert c["gap_after_heldout"] < c["gap_base_recalibrated_heldout"]
+    assert by["null_case"]["verdict"] == "none"
+    mimic = by["velocity_restitution_one_height"]
+    assert mimic["true_effect_identifiable"] is False and mimic["verdict"] != "velocity_restitution"
+    s = doc["summary"]
+    assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
+    assert (tmp_path / "validation.md").exists() and (tmp_path / "cohesion" / "measurements.yaml").exists()

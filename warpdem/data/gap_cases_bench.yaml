@@ -1,0 +1,65 @@
+# Twin-experiment cases for `warpdem gap validate --cases warpdem/data/gap_cases_bench.yaml
+# --out DIR --scale bench`: the spec's full set (each effect at two strengths, null cases, a case
+# whose effect the base parameters can mimic). Real stems (long_stem clumps, 16 throws, the study's
+# group pairing) on three plate materials and five drop heights, plus the incline-sliding test of a
+# leaf piece on steel and on leaf (leaf curl and cohesion act there). Base parameters: the stem
+# restitutions and the stem-steel and leaf-steel static friction.
+# NOT YET RUN: at ~10-20 s per stem run on one CPU core this is hours of CPU; run it on a
+# workstation or GPU and put the summary in the README. Noise: a stem's e is noisy (16 throws),
+# so the diagnosis uses 3 replicates.
+format: warpdem-gap-cases
+version: 1
+simulator:
+  kind: hydra
+  scale: bench
+  overrides: [experiment.particle=long_stem, scale.inclined_plate.throws=16]
+  experiment_overrides:
+    incline_sliding: [experiment.particle=broken_leaf]
+  effect_settings: {cohesion: {pairs: "[stem_steel,stem_stem,stem_leaf,leaf_steel,leaf_leaf]"}}
+parameters:
+  - {name: e_stem_steel, path: interaction.stem_steel.restitution, step: 0.02, low: 0.05, high: 0.95}
+  - {name: e_stem_stem, path: interaction.stem_stem.restitution, step: 0.02, low: 0.05, high: 0.95}
+  - {name: e_stem_leaf, path: interaction.stem_leaf.restitution, step: 0.02, low: 0.05, high: 0.95}
+  - {name: mu_leaf_steel, path: interaction.leaf_steel.static_friction, step: 0.03, low: 0.05, high: 1.5}
+  - {name: mu_leaf_leaf, path: interaction.leaf_leaf.static_friction, step: 0.03, low: 0.05, high: 1.5}
+effects:
+  - {name: velocity_restitution, typical: 2.0e-5, low: 0.0, high: 1.0e-3}
+  - {name: cohesion, typical: 2.0e+4, low: 0.0, high: 1.0e+6}
+  - {name: rolling_type, typical: 1.0, low: 0.0, high: 1.0}
+  - {name: polydispersity, typical: 0.15, low: 0.0, high: 0.5}
+  - {name: leaf_curl, typical: 60.0, low: 0.0, high: 140.0}
+  - {name: clump_resolution, typical: 0.5, low: -0.5, high: 2.0}
+seeds: [1, 2, 3]
+gn_steps: 3
+design:
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.2}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.5}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: stem, drop_height: 0.2}, observables: [restitution, landing_distance_s2], cv_percent: 6.33, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: leaf, drop_height: 0.2}, observables: [restitution, landing_distance_s2], cv_percent: 8.36, n_repeats: 25}
+  - {experiment: incline_sliding, condition: {partner: steel}, observables: [friction], cv_percent: 5.0, n_repeats: 10}
+  - {experiment: incline_sliding, condition: {partner: leaf}, observables: [friction], cv_percent: 5.0, n_repeats: 10}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.8}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25, heldout: true}
+  - {experiment: inclined_plate, condition: {partner: stem, drop_height: 0.5}, observables: [restitution, landing_distance_s2], cv_percent: 6.33, n_repeats: 25, heldout: true}
+cases:
+  - {name: vr_weak, effect: velocity_restitution, strength: 1.5e-5, seed: 1}
+  - {name: vr_strong, effect: velocity_restitution, strength: 4.0e-5, seed: 2}
+  - {name: coh_weak, effect: cohesion, strength: 1.5e+4, seed: 3}
+  - {name: coh_strong, effect: cohesion, strength: 4.0e+4, seed: 4}
+  - {name: rolling_half, effect: rolling_type, strength: 0.5, seed: 5}
+  - {name: rolling_full, effect: rolling_type, strength: 1.0, seed: 6}
+  - {name: poly_weak, effect: polydispersity, strength: 0.1, seed: 7}
+  - {name: poly_strong, effect: polydispersity, strength: 0.25, seed: 8}
+  - {name: curl_weak, effect: leaf_curl, strength: 40.0, seed: 9}
+  - {name: curl_strong, effect: leaf_curl, strength: 100.0, seed: 10}
+  - {name: res_coarse, effect: clump_resolution, strength: -0.4, seed: 11}
+  - {name: res_fine, effect: clump_resolution, strength: 1.0, seed: 12}
+  - {name: null_1, effect: none, seed: 13}
+  - {name: null_2, effect: none, seed: 14}
+  - {name: null_3, effect: none, seed: 15}
+  - name: vr_one_height
+    effect: velocity_restitution
+    strength: 4.0e-5
+    seed: 16
+    expect: not_identifiable
+    heldout: [{drop_height: 0.05}, {drop_height: 0.5}, {drop_height: 0.8}, {partner: stem}, {partner: leaf}, {partner: steel, drop_height: 0.8}]
