@@ -126,3 +126,34 @@ def build_wall_mask(
         if near != 0:
             mask = mask | (1 << k)
     wall_mask[i] = mask
+
+
+@wp.kernel
+def build_reverse_slots(
+    slots: int,
+    count: wp.array(dtype=wp.int32),
+    index: wp.array(dtype=wp.int32),
+    reverse: wp.array(dtype=wp.int32),
+):
+    """reverse[i*K + k] = the slot of i in the list of its partner j = index[i*K + k] when j < i
+    (the slot that holds the pair's result in pair-once evaluation), -1 otherwise. The lists
+    are symmetric (the same distance test from both sides) and sorted, so a bisection finds it."""
+    i = wp.tid()
+    base = i * slots
+    for k in range(count[i]):
+        j = index[base + k]
+        r = int(-1)
+        if j < i:
+            lo = int(0)
+            hi = count[j]
+            jb = j * slots
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if index[jb + mid] < i:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            if lo < count[j]:
+                if index[jb + lo] == i:
+                    r = jb + lo
+        reverse[base + k] = r

@@ -175,3 +175,255 @@ def contact_kernel(law: ContactLaw):
         sphere_contact_count[i] = contacts
 
     return compute_contact_forces
+
+
+@functools.cache
+def pair_once_kernels(law: ContactLaw):
+    """(pair_kernel, gather_kernel) for `law`: each particle pair evaluated once, deterministically.
+
+    pair_kernel (one thread per sphere i) evaluates the contacts of i with its listed partners
+    j > i and stores, in i's slot s, the force on i, the torques on i and on j (about their
+    centres of mass) and whether they touch; it alone owns the pair's history in slot s.
+    gather_kernel (one thread per sphere) sums its slots in list order: its own entries for
+    j > i, and the negated force and the partner's torque on it from the partner's slot
+    `reverse[s]` for j < i; then its walls, as the gather-only kernel does. Each thread writes
+    only its own sphere and its own slots, so the result does not depend on how the sphere
+    range is split over threads, and forces on the two bodies are exactly opposite.
+    Both sides' rolling torque use their own lever, as in the gather-only kernel.
+    """
+    normal_f = law.normal.make()
+    tangential_f = law.tangential.make()
+    rolling_f = law.rolling.make()
+    cohesion_f = law.cohesion.make()
+
+    @wp.func
+    def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
+                 m_star: float, lever_i: float, lever_j: float, i_roll: float, e_star: float,
+                 g_star: float, beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
+                 shear: wp.vec3, roll: wp.vec3, dt: float):
+        vn = wp.dot(v_rel, n)
+        vt = v_rel - vn * n
+        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
+        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
+                                                f_rep, shear, dt)
+        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
+                                                  i_roll, mu_r, roll, dt)
+        # j's view: normal, relative rotation and history negated (as j's own slot held them)
+        torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
+                                                i_roll, mu_r, -roll, dt)
+        f_coh = wp.static(cohesion_f)(k_coh, area)
+        force = -(f_rep - f_coh) * n + ft
+        return force, torque_i, torque_j, shear_new, roll_new
+
+    @wp.func
+    def wall_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
+                 m_star: float, lever: float, i_roll: float, e_star: float, g_star: float,
+                 beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
+                 shear: wp.vec3, roll: wp.vec3, dt: float):
+        vn = wp.dot(v_rel, n)
+        vt = v_rel - vn * n
+        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
+        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
+                                                f_rep, shear, dt)
+        torque, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll,
+                                                mu_r, roll, dt)
+        f_coh = wp.static(cohesion_f)(k_coh, area)
+        force = -(f_rep - f_coh) * n + ft
+        return force, torque, shear_new, roll_new
+
+    @wp.kernel(module="unique")
+    def pair_forces(
+        # model
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        slots: int,
+        # state in
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        dt: float,
+        offset: int,
+        # contacts (history of slot s owned by this thread)
+        neighbour_count: wp.array(dtype=wp.int32),
+        neighbour_index: wp.array(dtype=wp.int32),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        # out, per slot
+        slot_force: wp.array(dtype=wp.vec3),
+        slot_torque_i: wp.array(dtype=wp.vec3),
+        slot_torque_j: wp.array(dtype=wp.vec3),
+        slot_touch: wp.array(dtype=wp.int32),
+    ):
+        i = wp.tid() + offset
+        ci = sphere_clump[i]
+        base = i * slots
+        if clump_active[ci] == 0:
+            # deactivated since the last build: none of its pairs act (its partners read these)
+            for k in range(neighbour_count[i]):
+                slot_touch[base + k] = 0
+            return
+        pi = sphere_position[i]
+        ri = sphere_radius[i]
+        xi = clump_position[ci]
+        vi = clump_velocity[ci]
+        wi = clump_angular_velocity[ci]
+        mi = clump_mass[ci]
+        inert_i = clump_inertia[ci]
+        ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+        mat_i = sphere_material[i]
+        for k in range(neighbour_count[i]):
+            s = base + k
+            j = neighbour_index[s]
+            if j < i:
+                continue
+            rj = sphere_radius[j]
+            cj = sphere_clump[j]
+            dvec = sphere_position[j] - pi
+            dist = wp.length(dvec)
+            delta = ri + rj - dist
+            if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
+                shear[s] = wp.vec3(0.0)
+                roll[s] = wp.vec3(0.0)
+                slot_touch[s] = 0
+                continue
+            n = dvec / dist
+            c = pi + n * (ri - 0.5 * delta)
+            xj = clump_position[cj]
+            wj = clump_angular_velocity[cj]
+            v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
+            mj = clump_mass[cj]
+            inert_j = clump_inertia[cj]
+            ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
+            lever_i = wp.length(c - xi)
+            lever_j = wp.length(c - xj)
+            i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+            pair = mat_i * material_count + sphere_material[j]
+            f, t_i, t_j, sh, ro = pair_law(
+                delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
+                i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
+                shear[s], roll[s], dt)
+            shear[s] = sh
+            roll[s] = ro
+            slot_force[s] = f
+            slot_torque_i[s] = wp.cross(c - xi, f) + t_i
+            slot_torque_j[s] = wp.cross(c - xj, -f) + t_j
+            slot_touch[s] = 1
+
+    @wp.kernel(module="unique")
+    def gather_forces(
+        # model
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        slots: int,
+        # state in
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        time: float,
+        dt: float,
+        offset: int,
+        # contacts
+        neighbour_count: wp.array(dtype=wp.int32),
+        neighbour_index: wp.array(dtype=wp.int32),
+        reverse: wp.array(dtype=wp.int32),
+        slot_force: wp.array(dtype=wp.vec3),
+        slot_torque_i: wp.array(dtype=wp.vec3),
+        slot_torque_j: wp.array(dtype=wp.vec3),
+        slot_touch: wp.array(dtype=wp.int32),
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_mask: wp.array(dtype=wp.int32),
+        # out
+        sphere_force: wp.array(dtype=wp.vec3),
+        sphere_torque: wp.array(dtype=wp.vec3),
+        sphere_contact_count: wp.array(dtype=wp.int32),
+    ):
+        i = wp.tid() + offset
+        ci = sphere_clump[i]
+        force = wp.vec3(0.0)
+        torque = wp.vec3(0.0)
+        contacts = int(0)
+        if clump_active[ci] != 0:
+            base = i * slots
+            for k in range(neighbour_count[i]):
+                s = base + k
+                if neighbour_index[s] > i:
+                    if slot_touch[s] != 0:
+                        force += slot_force[s]
+                        torque += slot_torque_i[s]
+                        contacts += 1
+                else:
+                    r = reverse[s]
+                    if r >= 0:
+                        if slot_touch[r] != 0:
+                            force -= slot_force[r]
+                            torque += slot_torque_j[r]
+                            contacts += 1
+            pi = sphere_position[i]
+            ri = sphere_radius[i]
+            xi = clump_position[ci]
+            vi = clump_velocity[ci]
+            wi = clump_angular_velocity[ci]
+            mi = clump_mass[ci]
+            inert_i = clump_inertia[ci]
+            ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+            mat_i = sphere_material[i]
+            wbase = i * wall_count
+            mask = wall_mask[i]
+            for k in range(wall_count):
+                s = wbase + k
+                # a static wall beyond the skin at the last rebuild cannot touch (build_wall_mask)
+                if k < 32 and ((mask >> k) & 1) == 0:
+                    continue
+                w = walls[k]
+                delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
+                if delta <= 0.0:
+                    wall_shear[s] = wp.vec3(0.0)
+                    wall_roll[s] = wp.vec3(0.0)
+                    continue
+                v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
+                lever_i = wp.length(c - xi)
+                pair = mat_i * material_count + w.material
+                d_centre = ri - delta
+                area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
+                f, t, sh, ro = wall_law(
+                    delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
+                    pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt)
+                wall_shear[s] = sh
+                wall_roll[s] = ro
+                force += f
+                torque += wp.cross(c - xi, f) + t
+                contacts += 1
+        sphere_force[i] = force
+        sphere_torque[i] = torque
+        sphere_contact_count[i] = contacts
+
+    return pair_forces, gather_forces

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import threading
 import time as _time
 
 import numpy as np
@@ -11,7 +10,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
-from warpdem.engine.solver.kernels_contact import contact_kernel
+from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import Contacts, Control, Model, State
 
@@ -65,12 +64,16 @@ class SolverDEM:
         law: the composed ContactLaw.
         skin: [m] Verlet skin; None = 0.4 x the smallest sphere radius.
         slots: neighbour slots per sphere (K); overflow is reported, never silent.
-        threads: CPU host threads that split the gather-only contact kernel (results are
-            bit-identical to threads=1, each thread writes a disjoint sphere range).
+        threads: CPU host threads that split the contact and integration kernels over sphere
+            and clump ranges (results are bit-identical to threads=1, each thread writes a
+            disjoint range; Warp's CPU launches release the GIL, so the ranges run at once).
+        pair_once: evaluate each particle pair once (pair kernel + gather kernel,
+            kernels_contact.pair_once_kernels) instead of from both sides (contact_kernel);
+            deterministic either way.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
-                 slots: int = 24, threads: int = 1):
+                 slots: int = 24, threads: int = 1, pair_once: bool = True):
         self.model = model
         self.law = law or ContactLaw()
         self.skin = float(0.4 * model.min_radius if skin is None else skin)
@@ -83,6 +86,17 @@ class SolverDEM:
         self.slots = int(slots)
         self.threads = int(threads) if wp.get_device(model.device).is_cpu else 1
         self._kernel = contact_kernel(self.law)
+        self.pair_once = bool(pair_once)
+        if self.pair_once:
+            self._pair_kernel, self._gather_kernel = pair_once_kernels(self.law)
+            nk = model.sphere_count * self.slots
+            d = model.device
+            self._slot_force = wp.zeros(nk, dtype=wp.vec3, device=d)
+            self._slot_torque_i = wp.zeros(nk, dtype=wp.vec3, device=d)
+            self._slot_torque_j = wp.zeros(nk, dtype=wp.vec3, device=d)
+            self._slot_touch = wp.zeros(nk, dtype=wp.int32, device=d)
+            self._reverse = wp.full(nk, -1, dtype=wp.int32, device=d)
+        self._pool = None
         cell = 2.0 * model.max_radius + self.skin
         self._grid = wp.HashGrid(128, 128, 128, device=model.device)
         self._cell = cell
@@ -185,6 +199,10 @@ class SolverDEM:
                   inputs=[m.walls, m.wall_count, float(state.time), self.skin, state.sphere_position,
                           m.sphere_radius], outputs=[self._wall_mask], device=m.device)
         self._walls_at_build = m.walls
+        if self.pair_once:
+            wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
+                      inputs=[self.slots, c.neighbour_count, c.neighbour_index],
+                      outputs=[self._reverse], device=m.device)
         c.rebuilds += 1
         if int(c.overflow.numpy()[0]) > 0:
             raise ConfigError(
@@ -210,8 +228,9 @@ class SolverDEM:
         # the arrays that identify a distinct packing (history arrays swap on rebuild)
         ident = (id(state.clump_position), id(state.sphere_position), id(contacts.neighbour_index),
                  id(contacts.shear), id(m.walls))
-        threads = self.threads if ns >= 2 * self.threads else 1
-        bounds = np.linspace(0, ns, threads + 1).astype(int)
+        if self.pair_once:
+            self._pair_once_forces(state, contacts, dt, ident)
+            return
 
         def run(lo, hi):
             cmd = self._recorded(("contact", lo, hi) + ident, self._kernel, hi - lo,
@@ -220,17 +239,62 @@ class SolverDEM:
             cmd.set("dt", float(dt))
             cmd.launch()
 
-        if threads == 1:
-            run(0, ns)
-            return
+        self._split(run, ns)
 
-        workers = [threading.Thread(target=run, args=(bounds[t], bounds[t + 1]))
-                   for t in range(1, self.threads)]
-        for w in workers:
-            w.start()
-        run(bounds[0], bounds[1])
-        for w in workers:
-            w.join()
+    def _split(self, run, n: int):
+        """run(lo, hi) over [0, n) cut into self.threads ranges, the first on this thread and the
+        others on a persistent pool (Warp's CPU launch is a ctypes call that releases the GIL)."""
+        threads = self.threads if n >= 2 * self.threads else 1
+        if threads == 1:
+            run(0, n)
+            return
+        if self._pool is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._pool = ThreadPoolExecutor(max_workers=self.threads - 1,
+                                            thread_name_prefix="warpdem-solver")
+        bounds = np.linspace(0, n, threads + 1).astype(int)
+        futures = [self._pool.submit(run, int(bounds[t]), int(bounds[t + 1]))
+                   for t in range(1, threads)]
+        run(int(bounds[0]), int(bounds[1]))
+        for f in futures:
+            f.result()
+
+    def _pair_once_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
+        m = self.model
+        c = contacts
+        slots_out = [self._slot_force, self._slot_torque_i, self._slot_torque_j, self._slot_touch]
+
+        def pairs(lo, hi):
+            cmd = self._recorded(
+                ("pairs", lo, hi) + ident, self._pair_kernel, hi - lo,
+                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
+                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
+                 m.pair_mu_r, m.pair_cohesion, self.slots, state.clump_position,
+                 state.clump_velocity, state.clump_angular_velocity, state.clump_active,
+                 state.sphere_position, float(dt), lo, c.neighbour_count, c.neighbour_index,
+                 c.shear, c.roll], slots_out)
+            cmd.set("dt", float(dt))
+            cmd.launch()
+
+        def gather(lo, hi):
+            cmd = self._recorded(
+                ("gather", lo, hi) + ident, self._gather_kernel, hi - lo,
+                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
+                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
+                 m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
+                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+                 state.clump_active, state.sphere_position, float(state.time), float(dt), lo,
+                 c.neighbour_count, c.neighbour_index, self._reverse] + slots_out
+                + [c.wall_shear, c.wall_roll, self._wall_mask],
+                [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
+            cmd.set("time", float(state.time))
+            cmd.set("dt", float(dt))
+            cmd.launch()
+
+        ns = m.sphere_count
+        self._split(pairs, ns)  # every pair's slot is written before any sphere gathers
+        self._split(gather, ns)
 
     def step(self, state_in: State, state_out: State, control: Control | None, contacts: Contacts,
              dt: float):
@@ -249,20 +313,23 @@ class SolverDEM:
             t2 = _time.perf_counter()
             self.timings["contact"] += t2 - t1
         # one pass: integrate, place the spheres of the new pose, flag a half-skin move
-        cmd = self._recorded(
-            ("integrate", id(state_in.clump_position), id(state_out.clump_position),
-             id(contacts.reference_position)),
-            ki.integrate_clumps, m.clump_capacity,
-            [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
-             m.gravity, state_in.clump_position, state_in.clump_orientation,
-             state_in.clump_velocity, state_in.clump_angular_velocity,
-             state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt), 0,
-             m.sphere_offset, contacts.reference_position, 0.5 * self.skin],
-            [state_out.clump_position, state_out.clump_orientation,
-             state_out.clump_velocity, state_out.clump_angular_velocity,
-             state_out.sphere_position, contacts.rebuild_flag])
-        cmd.set("dt", float(dt))
-        cmd.launch()
+        def integrate(lo, hi):
+            cmd = self._recorded(
+                ("integrate", lo, hi, id(state_in.clump_position), id(state_out.clump_position),
+                 id(contacts.reference_position)),
+                ki.integrate_clumps, hi - lo,
+                [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
+                 m.gravity, state_in.clump_position, state_in.clump_orientation,
+                 state_in.clump_velocity, state_in.clump_angular_velocity,
+                 state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt),
+                 lo, m.sphere_offset, contacts.reference_position, 0.5 * self.skin],
+                [state_out.clump_position, state_out.clump_orientation,
+                 state_out.clump_velocity, state_out.clump_angular_velocity,
+                 state_out.sphere_position, contacts.rebuild_flag])
+            cmd.set("dt", float(dt))
+            cmd.launch()
+
+        self._split(integrate, m.clump_capacity)
         if state_out.clump_active is not state_in.clump_active:
             wp.copy(state_out.clump_active, state_in.clump_active)
         self._checked_state = state_out
