@@ -66,3 +66,40 @@ def test_run_records_config_provenance_and_frames(lifted):
     with h5py.File(out / "results.h5", "r") as f:
         assert "lift_speed: 0.05" in f.attrs["config"]
         assert int(f.attrs["seed"]) == 3
+
+
+def _sphere_pile(tmp_path, mu_s, mu_r):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[
+            "experiment=cylinder_lift", "scale=ci", "progress=false", "seed=5",
+            "experiment.particles=[sphere]",
+            f"interaction.stem_stem.static_friction={mu_s}", f"interaction.stem_steel.static_friction={mu_s}",
+            f"interaction.stem_stem.rolling_friction={mu_r}", f"interaction.stem_steel.rolling_friction={mu_r}"])
+    return run(cfg, tmp_path)
+
+
+def test_pile_falls_when_friction_falls(tmp_path):
+    """Spheres (a pile with a well-defined slope at this scale): less sliding and rolling
+    friction gives a lower angle, by far more than the run-to-run spread (~1 deg)."""
+    high = _sphere_pile(tmp_path / "high", 0.6, 0.3)
+    low = _sphere_pile(tmp_path / "low", 0.3, 0.05)
+    assert high["angle_of_repose"] > low["angle_of_repose"] + 8.0
+    assert high["pile_height"] > low["pile_height"]
+    assert low["base_radius"] > high["base_radius"]
+
+
+@pytest.mark.parametrize("override,match", [
+    ("experiment.lift_speed=-0.05", r"experiment\.lift_speed = -0\.05 .*\(0\.0, inf\)"),
+    ("scale.cylinder_lift.diameter=0", r"scale\.cylinder_lift\.diameter = 0"),
+    ("+scale.cylinder_lift.diamter=0.1", r"unknown keys \['diamter'\]"),
+    ("experiment.particles=[stalk]", r"shape 'stalk'"),
+])
+def test_bad_config_fails_before_simulating(tmp_path, override, match):
+    from warpdem.errors import ConfigError
+
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["experiment=cylinder_lift", "scale=ci",
+                                                       "progress=false", override])
+    with pytest.raises(ConfigError, match=match):
+        run(cfg, tmp_path)
+    assert not (tmp_path / "results.h5").exists()

@@ -252,7 +252,10 @@ class Simulation:
         if self.progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=n_total, desc=desc, unit="step", leave=False, mininterval=1.0)
+            # simulated time on the bar (the ETA follows it), solver steps per second beside it
+            bar = tqdm(total=round(n_total * self.dt, 9), desc=desc, unit="sim-s", leave=False,
+                       mininterval=1.0, bar_format="{desc}: {percentage:3.0f}%|{bar}| "
+                       "{n:.4f}/{total:.4f} s simulated [{elapsed}<{remaining}{postfix}]")
         t_start = self.state.time
         done = 0
         wall0 = _time.perf_counter()
@@ -268,7 +271,9 @@ class Simulation:
                 self.step(n)
                 done += n
                 if bar is not None:
-                    bar.update(n)
+                    bar.update(n * self.dt)
+                    el = _time.perf_counter() - wall0
+                    bar.set_postfix_str(f"{done / max(el, 1e-9):.0f} steps/s", refresh=False)
                 if frame_every and self.step_count % frame_every == 0:
                     self.write_frame(observables(self) if observables else None)
                 if self.viewer is not None:

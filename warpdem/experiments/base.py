@@ -50,8 +50,24 @@ class ExperimentResult:
     info: dict = field(default_factory=dict)
 
 
+# Units of observables by name pattern (first match wins), for metrics.json.
+OBSERVABLE_UNITS = (
+    ("angle", "deg"), ("height", "m"), ("radius", "m"), ("density", "kg/m^3"), ("time", "s"),
+    ("spin", "rad/s"), ("throws", "count"), ("fraction", "-"), ("restitution", "-"),
+    ("friction", "-"),
+)
+
+
+def observable_unit(name: str) -> str:
+    for key, unit in OBSERVABLE_UNITS:
+        if key in name:
+            return unit
+    return "-"
+
+
 class Experiment:
     name = "experiment"
+    main_observable = ""  # what the app returns to a sweeper (e.g. Optuna wants one float)
 
     def run(self, ctx: RunContext) -> ExperimentResult:  # pragma: no cover - interface
         raise NotImplementedError

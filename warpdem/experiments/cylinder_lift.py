@@ -45,6 +45,7 @@ class CylinderLift(Experiment):
     """
 
     name = "cylinder_lift"
+    main_observable = "angle_of_repose"
 
     def __init__(self, particles=("long_stem", "short_stem", "broken_leaf", "fine_leaf"),
                  lift_speed: float = 0.05, wall_material: str = "steel", measure: dict | None = None):

@@ -69,6 +69,7 @@ class InclineSliding(Experiment):
     """
 
     name = "incline_sliding"
+    main_observable = "friction_measured"
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", max_angle: float = 60.0,
                  settle_time: float = 0.1, stop_distance: float = 5.0e-3, detection: dict | None = None):

@@ -83,6 +83,7 @@ class InclinedPlate(Experiment):
     """
 
     name = "inclined_plate"
+    main_observable = "restitution_measured"
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", drop_height: float = 0.2,
                  depths=(0.1, 0.2), pairing: str = "groups", band_half_width: float = 0.02,

@@ -8,6 +8,7 @@ JobReturns into outcomes (a raised exception is a failed point, recorded with it
 from __future__ import annotations
 
 import logging
+from pathlib import Path
 from typing import Any, List, Optional, Sequence
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -48,6 +49,12 @@ class DoeSweeper(Sweeper):
                 obs = {}
                 if isinstance(rv, dict):
                     obs = rv.get("observables", rv) if isinstance(rv.get("observables", rv), dict) else {}
+                elif r.working_dir and (Path(r.working_dir) / "result.json").is_file():
+                    # apps that return their main observable (a float, as Optuna wants) keep
+                    # the full set in result.json (the job protocol)
+                    from warpdem.doe.sweep import read_result_file
+
+                    obs = read_result_file(Path(r.working_dir) / "result.json")
                 out.append(Outcome("ok", dict(obs), "", str(r.working_dir or ""), "run"))
             else:
                 err = r._return_value
