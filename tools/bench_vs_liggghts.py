@@ -45,7 +45,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
+# BLAS worker threads spin while idle and would take the second core from the timed runs
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import numpy as np  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 TEMPLATE = HERE / "liggghts" / "box_pour.in"
@@ -133,8 +137,8 @@ def run_liggghts(exe: str, template: Path, variables: dict, procs: int, workdir:
                  timeout: float = 3600.0) -> dict:
     """Run LIGGGHTS on `template` with -var NAME VALUE for each variable, on `procs` MPI ranks.
     Returns the parsed log plus the log text; raises RuntimeError with the log tail on failure."""
-    cmd = [exe, "-in", str(template), "-echo", "none", "-screen", "none",
-           "-log", str(workdir / "log.liggghts")]
+    # (no "-screen none": some LIGGGHTS warnings fprintf to the screen stream and crash on NULL)
+    cmd = [exe, "-in", str(template), "-echo", "none", "-log", str(workdir / "log.liggghts")]
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
     if procs > 1:
@@ -290,6 +294,122 @@ def physics_checks(w: dict, lg: dict, box) -> dict:
                       "tolerance": REST_FRACTION,
                       "ok": bool(max(fw["final_ke_fraction"], fl["final_ke_fraction"]) < REST_FRACTION)}
     return out
+
+
+# ------------------------------------------------------------------ cylinder-lift repose
+CYL_TEMPLATE = HERE / "liggghts" / "cylinder_lift.in"
+# E = 2 MPa (the `ci` scale's cap) and dt = 0.26 of the Rayleigh time keep three seeded repeats
+# in both codes within a few minutes on two cores; the comparison needs only the same inputs
+CYL = dict(radius=0.035, height=0.13, fill_top=0.12, young=2.0e6, dt=8.0e-5, lift_speed=0.5,
+           settle_s=0.25, rest_s=0.35, segments=64, mu_r=0.2)
+
+
+def cylinder_fill(seed: int, radius: float = RADIUS, cyl_radius: float = CYL["radius"],
+                  top: float = CYL["fill_top"]) -> np.ndarray:
+    """Sphere centres (n,3) [m]: a square lattice (pitch 2.15 R, layers 2.2 R apart) inside the
+    cylinder, each layer shifted and every sphere jittered by the seed."""
+    rng = np.random.default_rng(seed)
+    pitch, out, z = 2.15 * radius, [], 1.1 * radius
+    g = np.arange(-cyl_radius, cyl_radius + pitch, pitch)
+    while z < top:
+        sx, sy = rng.uniform(0, pitch, 2)
+        xx, yy = np.meshgrid(g + sx - pitch / 2, g + sy - pitch / 2)
+        pts = np.stack([xx.ravel(), yy.ravel()], 1)
+        pts = pts[np.hypot(pts[:, 0], pts[:, 1]) < cyl_radius - 1.1 * radius]
+        pts = pts + rng.uniform(-0.05, 0.05, pts.shape) * radius
+        out.append(np.column_stack([pts, np.full(len(pts), z)]))
+        z += 2.2 * radius
+    return np.concatenate(out)
+
+
+def write_cylinder_stl(path: Path, radius: float, height: float, segments: int,
+                       centre=(0.0, 0.0)) -> None:
+    """ASCII STL of the open lateral surface of a cylinder (axis z through `centre`, bottom
+    circle at z = 0), vertices on the circle, written atomically."""
+    a = np.linspace(0, 2 * np.pi, segments + 1)
+    cx, cy = centre
+    lines = ["solid cylinder\n"]
+    for k in range(segments):
+        p0 = (float(cx + radius * np.cos(a[k])), float(cy + radius * np.sin(a[k])))
+        p1 = (float(cx + radius * np.cos(a[k + 1])), float(cy + radius * np.sin(a[k + 1])))
+        mid = 0.5 * (a[k] + a[k + 1])
+        nx, ny = float(-np.cos(mid)), float(-np.sin(mid))
+        for tri in (((p0, 0), (p1, 0), (p1, height)), ((p0, 0), (p1, height), (p0, height))):
+            lines.append(f"facet normal {nx!r} {ny!r} 0.0\n outer loop\n")
+            lines += [f"  vertex {p[0]!r} {p[1]!r} {z!r}\n" for p, z in tri]
+            lines.append(" endloop\nendfacet\n")
+    lines.append("endsolid cylinder\n")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.writelines(lines)
+    os.replace(tmp, path)
+
+
+def _cyl_steps():
+    lift_h = CYL["height"] + 0.01
+    return (int(round(CYL["settle_s"] / CYL["dt"])), int(round(lift_h / CYL["lift_speed"] / CYL["dt"])),
+            int(round(CYL["rest_s"] / CYL["dt"])))
+
+
+def cylinder_lift_liggghts(exe: str, positions: np.ndarray) -> np.ndarray:
+    """Final sphere centres (n,3) after the LIGGGHTS cylinder lift (cylinder as a moving mesh)."""
+    settle, lift, rest = _cyl_steps()
+    with tempfile.TemporaryDirectory(prefix="warpdem_liggghts_cyl_") as tmp:
+        wd = Path(tmp)
+        box = (0.5, 0.5, CYL["height"] * 3)
+        # LIGGGHTS boxes start at the origin here: shift x, y by half the box
+        shift = np.array([box[0] / 2, box[1] / 2, 0.0])
+        write_data_file(wd / "spheres.data", positions + shift, RADIUS, DENSITY, box)
+        write_cylinder_stl(wd / "cyl.stl", CYL["radius"], CYL["height"], CYL["segments"],
+                           centre=shift[:2])
+        variables = dict(data="spheres.data", stl="cyl.stl", dt=CYL["dt"], young=CYL["young"],
+                         poisson=POISSON, rest=RESTITUTION, mu=MU_S, mur_pp=2 * CYL["mu_r"],
+                         mur_pw=CYL["mu_r"], skin=SKIN, settle_steps=settle, vlift=CYL["lift_speed"], lift_steps=lift,
+                         rest_steps=rest, dump="final.dump")
+        run_liggghts(exe, CYL_TEMPLATE, variables, 1, wd)
+        return read_dump(wd / "final.dump")["position"] - shift
+
+
+def cylinder_lift_warpdem(positions: np.ndarray, threads: int = 1) -> np.ndarray:
+    """Final sphere centres (n,3) after the same cylinder lift in warpdem (CylinderWall)."""
+    import warp as wp
+
+    from warpdem.engine.builder import ModelBuilder
+    from warpdem.engine.contact.models import ContactLaw, RollingTypeA
+    from warpdem.engine.materials import Material, MaterialTable, PairProperties
+    from warpdem.engine.motion import Translation
+    from warpdem.engine.simulation import Simulation
+    from warpdem.engine.walls import CylinderWall, PlaneWall
+
+    wp.config.quiet = True
+    mt = MaterialTable()
+    mt.add_material(Material("sphere", density=DENSITY, youngs_modulus=CYL["young"], poisson_ratio=POISSON))
+    mt.set_pair("sphere", "sphere", PairProperties(restitution=RESTITUTION, static_friction=MU_S,
+                                                   rolling_friction=CYL["mu_r"]))
+    b = ModelBuilder(mt)
+    tid = b.sphere_template(RADIUS, "sphere")
+    for p in positions:
+        b.add_clump(tid, p)
+    b.add_wall(PlaneWall("sphere", origin=(0, 0, 0), normal=(0, 0, 1), name="floor"))
+    b.add_wall(CylinderWall("sphere", origin=(0, 0, 0), axis=(0, 0, 1), radius=CYL["radius"],
+                            height=CYL["height"], name="cylinder"))
+    model = b.finalize(damping="edem")
+    sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=CYL["dt"],
+                     solver_options={"threads": threads, "skin": SKIN})
+    settle, lift, rest = _cyl_steps()
+    sim.step(settle)
+    t0 = sim.state.time
+    sim.set_wall_motion(1, Translation(velocity=(0, 0, CYL["lift_speed"]), t_start=t0,
+                                       t_end=t0 + lift * CYL["dt"]))
+    sim.step(lift + rest)
+    return sim.state.numpy()["clump_position"].astype(np.float64)
+
+
+def repose_angle(positions: np.ndarray) -> float:
+    """Angle of repose [deg] by warpdem.measure.pile.measure_pile (the experiments' method)."""
+    from warpdem.measure.pile import measure_pile
+
+    return float(measure_pile(positions, RADIUS, z0=0.0).angle_deg)
 
 
 # -------------------------------------------------------------------------------- driver
