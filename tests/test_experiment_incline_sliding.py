@@ -5,7 +5,7 @@ its shape, as long as it cannot roll (a flat leaf raft). A rod across the slope 
 rolling model C (torque limit mu_r R |Fn|, R the sphere radius) it starts rolling at
 tan(alpha) = mu_r, long before it would slide. The detector backtracks to where the slip began;
 at the ci tilt rate (10 deg/s) what is left of its lag is a few tenths of a degree.
-Rolling model C is used where the closed forms are checked: see the xfail below for type A.
+Rolling model C is used where the closed forms are checked; type A has its own raft test.
 """
 
 from __future__ import annotations
@@ -64,12 +64,10 @@ def test_stem_across_the_slope_rolls_and_is_left_out(tmp_path):
     assert rec["metadata"]["seed"] == 0 and (tmp_path / "results.h5").exists()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "rolling type A (the default contact) lets a many-contact clump chatter: each contact's "
-    "guard may stop the whole clump's relative rotation in one step, so with N contacts the "
-    "torque overshoots N-fold and the angular velocity flips every step; the raft then creeps "
-    "off at ~20 deg instead of atan(0.5) = 26.6 deg at scale=ci (engine issue, reported)"))
 def test_leaf_raft_slides_at_atan_mu_s_with_rolling_type_a():
+    """The default contact (rolling type A) on a many-contact clump: its chatter guard shares
+    the one-step stopping torque among the clump's contacts (it used to overshoot n-fold and
+    let the raft creep off at ~20 deg)."""
     obs = _run(["experiment.particle=broken_leaf", "scale.incline_sliding.orientations=1"])
     assert obs["friction_angle"] == pytest.approx(math.degrees(math.atan(0.5)), abs=SLIDE_TOL_DEG)
 

@@ -203,6 +203,8 @@ class Contacts:
         reference_position: (ns,) vec3 sphere positions at the last rebuild.
         rebuild_flag: (1,) int32 set when a sphere moved more than skin/2.
         overflow: (1,) int32 count of neighbours dropped because K was too small.
+        clump_contact_count: (nc,) int32 contacts of each clump at the previous step (the
+            type A rolling guard shares its one-step stopping torque among them).
     """
 
     slots: int
@@ -221,6 +223,7 @@ class Contacts:
     prev_neighbour_index: wp.array
     prev_shear: wp.array
     prev_roll: wp.array
+    clump_contact_count: wp.array = None
     rebuilds: int = 0
 
 

@@ -6,7 +6,9 @@ signature, so the kernel factory composes any combination with `wp.static`:
 
     normal(delta, vn, r_star, m_star, e_star, beta) -> (f_repulsive >= 0, k_secant)
     tangential(vt, n, delta, r_star, m_star, g_star, beta, mu_s, f_rep, shear, dt) -> (ft, shear)
-    rolling(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt) -> (torque, roll)
+    rolling(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt, i_guard)
+        -> (torque, roll); i_roll is Ai et al.'s equivalent rolling inertia, i_guard the
+        inertia one contact may use to stop the relative rotation in a step
     cohesion(k, area) -> attractive force magnitude
 
 Conventions: n is the unit normal from body i to body j, vn = (v_i - v_j) . n > 0 approaching,
@@ -108,19 +110,24 @@ class NullTangential:
 # --------------------------------------------------------------------------------------- rolling
 @wp.func
 def _null_rolling(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
-                  r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float):
+                  r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float,
+                  i_guard: float):
     return wp.vec3(0.0), wp.vec3(0.0)
 
 
 @wp.func
 def _rolling_type_a(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
-                    r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float):
+                    r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float,
+                  i_guard: float):
     w_mag = wp.length(w_rel)
     if w_mag <= 0.0 or mu_r <= 0.0:
         return wp.vec3(0.0), wp.vec3(0.0)
     torque_mag = mu_r * f_rep * lever
     # Guard against chatter: never more torque than stops the relative rotation in this step.
-    torque_mag = wp.min(torque_mag, w_mag * i_roll / dt)
+    # i_guard is the smallest principal inertia of the pair shared among the contacts of the
+    # more-contacted body: each contact alone stopping the rotation would together overshoot
+    # n-fold (the rotation then flips sign every step and a resting clump creeps).
+    torque_mag = wp.min(torque_mag, w_mag * i_guard / dt)
     return -torque_mag * (w_rel / w_mag), wp.vec3(0.0)
 
 
@@ -148,7 +155,8 @@ class RollingTypeC:
 
         @wp.func
         def _rolling_type_c(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
-                            r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float):
+                            r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float,
+                  i_guard: float):
             w_r = w_rel - wp.dot(w_rel, n) * n
             th = rotate_into_tangent_plane(roll, n) + w_r * dt
             k_r = 2.25 * k_secant * mu_r * mu_r * r_star * r_star

@@ -61,9 +61,12 @@ class BlendedRolling:
 
         @wp.func
         def _blended_rolling(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
-                             r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float):
-            t_a, r_a = wp.static(base_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt)
-            t_c, r_c = wp.static(target_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt)
+                             r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float,
+                             i_guard: float):
+            t_a, r_a = wp.static(base_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt,
+                                         i_guard)
+            t_c, r_c = wp.static(target_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt,
+                                           i_guard)
             return (1.0 - wp.static(w)) * t_a + wp.static(w) * t_c, r_c
 
         return _blended_rolling

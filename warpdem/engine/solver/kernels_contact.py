@@ -28,6 +28,15 @@ def pair_contact_area(ri: float, rj: float, dist: float):
     return wp.pi * wp.max(a2, 0.0)
 
 
+@wp.func
+def guard_inertia(imin_i: float, inert_j: wp.vec3, n_i: float, count_j: int):
+    """Inertia one contact may use to stop a pair's relative rotation within a step: the
+    pair's smallest principal inertias in series, shared among the contacts of the
+    more-contacted clump."""
+    imin_j = wp.min(inert_j[0], wp.min(inert_j[1], inert_j[2]))
+    return 1.0 / (1.0 / imin_i + 1.0 / imin_j) / wp.max(n_i, float(wp.max(count_j, 1)))
+
+
 @functools.cache
 def contact_kernel(law: ContactLaw):
     """Compile (once per law) the contact kernel calling each sub-model through wp.static."""
@@ -40,14 +49,14 @@ def contact_kernel(law: ContactLaw):
     def composed_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
                      m_star: float, lever: float, i_roll: float, e_star: float, g_star: float,
                      beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                     shear: wp.vec3, roll: wp.vec3, dt: float):
+                     shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
         vn = wp.dot(v_rel, n)
         vt = v_rel - vn * n
         f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
         ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
                                                 f_rep, shear, dt)
         torque, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll,
-                                                mu_r, roll, dt)
+                                                mu_r, roll, dt, i_guard)
         f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque, shear_new, roll_new
@@ -75,6 +84,7 @@ def contact_kernel(law: ContactLaw):
         clump_velocity: wp.array(dtype=wp.vec3),
         clump_angular_velocity: wp.array(dtype=wp.vec3),
         clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
         sphere_position: wp.array(dtype=wp.vec3),
         time: float,
         dt: float,
@@ -106,6 +116,8 @@ def contact_kernel(law: ContactLaw):
             mi = clump_mass[ci]
             inert_i = clump_inertia[ci]
             ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+            n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+            imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
             mat_i = sphere_material[i]
             base = i * slots
             for k in range(neighbour_count[i]):
@@ -136,7 +148,8 @@ def contact_kernel(law: ContactLaw):
                     delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i,
                     i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                     pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                    shear[s], roll[s], dt)
+                    shear[s], roll[s], dt,
+                    guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
                 shear[s] = sh
                 roll[s] = ro
                 force += f
@@ -164,7 +177,8 @@ def contact_kernel(law: ContactLaw):
                 f, t, sh, ro = composed_law(
                     delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
                     pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt)
+                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
+                    imin_i / n_i)
                 wall_shear[s] = sh
                 wall_roll[s] = ro
                 force += f
@@ -200,17 +214,17 @@ def pair_once_kernels(law: ContactLaw):
     def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
                  m_star: float, lever_i: float, lever_j: float, i_roll: float, e_star: float,
                  g_star: float, beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                 shear: wp.vec3, roll: wp.vec3, dt: float):
+                 shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
         vn = wp.dot(v_rel, n)
         vt = v_rel - vn * n
         f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
         ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
                                                 f_rep, shear, dt)
         torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
-                                                  i_roll, mu_r, roll, dt)
+                                                  i_roll, mu_r, roll, dt, i_guard)
         # j's view: normal, relative rotation and history negated (as j's own slot held them)
         torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
-                                                i_roll, mu_r, -roll, dt)
+                                                i_roll, mu_r, -roll, dt, i_guard)
         f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque_i, torque_j, shear_new, roll_new
@@ -219,14 +233,14 @@ def pair_once_kernels(law: ContactLaw):
     def wall_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
                  m_star: float, lever: float, i_roll: float, e_star: float, g_star: float,
                  beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                 shear: wp.vec3, roll: wp.vec3, dt: float):
+                 shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
         vn = wp.dot(v_rel, n)
         vt = v_rel - vn * n
         f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
         ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
                                                 f_rep, shear, dt)
         torque, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll,
-                                                mu_r, roll, dt)
+                                                mu_r, roll, dt, i_guard)
         f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque, shear_new, roll_new
@@ -252,6 +266,7 @@ def pair_once_kernels(law: ContactLaw):
         clump_velocity: wp.array(dtype=wp.vec3),
         clump_angular_velocity: wp.array(dtype=wp.vec3),
         clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
         sphere_position: wp.array(dtype=wp.vec3),
         dt: float,
         offset: int,
@@ -282,6 +297,8 @@ def pair_once_kernels(law: ContactLaw):
         mi = clump_mass[ci]
         inert_i = clump_inertia[ci]
         ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+        n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+        imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
         mat_i = sphere_material[i]
         for k in range(neighbour_count[i]):
             s = base + k
@@ -314,7 +331,8 @@ def pair_once_kernels(law: ContactLaw):
                 delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
                 i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                 pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                shear[s], roll[s], dt)
+                shear[s], roll[s], dt,
+                    guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
             shear[s] = sh
             roll[s] = ro
             slot_force[s] = f
@@ -345,6 +363,7 @@ def pair_once_kernels(law: ContactLaw):
         clump_velocity: wp.array(dtype=wp.vec3),
         clump_angular_velocity: wp.array(dtype=wp.vec3),
         clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
         sphere_position: wp.array(dtype=wp.vec3),
         time: float,
         dt: float,
@@ -394,6 +413,8 @@ def pair_once_kernels(law: ContactLaw):
             mi = clump_mass[ci]
             inert_i = clump_inertia[ci]
             ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+            n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+            imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
             mat_i = sphere_material[i]
             wbase = i * wall_count
             mask = wall_mask[i]
@@ -416,7 +437,8 @@ def pair_once_kernels(law: ContactLaw):
                 f, t, sh, ro = wall_law(
                     delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
                     pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt)
+                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
+                    imin_i / n_i)
                 wall_shear[s] = sh
                 wall_roll[s] = ro
                 force += f

@@ -55,6 +55,7 @@ def integrate_clumps(
     clump_active: wp.array(dtype=wp.int32),
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
+    sphere_contact_count: wp.array(dtype=wp.int32),
     dt: float,
     offset: int,
     # sphere placement and the Verlet displacement check, fused into this pass
@@ -68,6 +69,7 @@ def integrate_clumps(
     angular_velocity_out: wp.array(dtype=wp.vec3),
     sphere_position_out: wp.array(dtype=wp.vec3),
     rebuild_flag: wp.array(dtype=wp.int32),
+    clump_contact_count: wp.array(dtype=wp.int32),
 ):
     c = wp.tid() + offset
     x = position_in[c]
@@ -79,9 +81,13 @@ def integrate_clumps(
         f = gravity * m
         t = wp.vec3(0.0)
         start = clump_sphere_start[c]
+        n_contacts = int(0)
         for s in range(start, start + clump_sphere_count[c]):
             f += sphere_force[s]
             t += sphere_torque[s]
+            n_contacts += sphere_contact_count[s]
+        # read by the next step's rolling guard (its torque is shared by all contacts)
+        clump_contact_count[c] = n_contacts
         v = v + f * (dt / m)
         x = x + v * dt
         inert = clump_inertia[c]

@@ -137,7 +137,7 @@ class SolverDEM:
             slots=k, skin=self.skin,
             neighbour_count=zi(ns), neighbour_index=zi(ns * k), shear=z3(ns * k), roll=z3(ns * k),
             wall_shear=z3(ns * nw), wall_roll=z3(ns * nw), reference_position=z3(ns),
-            rebuild_flag=zi(1), overflow=zi(1),
+            rebuild_flag=zi(1), overflow=zi(1), clump_contact_count=zi(m.clump_capacity),
             prev_neighbour_count=zi(ns), prev_neighbour_index=zi(ns * k), prev_shear=z3(ns * k),
             prev_roll=z3(ns * k),
         )
@@ -216,7 +216,8 @@ class SolverDEM:
                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s, m.pair_mu_r,
                 m.pair_cohesion, m.walls, m.wall_count, self.slots,
                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-                state.clump_active, state.sphere_position, float(state.time), float(dt), offset,
+                state.clump_active, contacts.clump_contact_count, state.sphere_position,
+                float(state.time), float(dt), offset,
                 contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
                 contacts.wall_shear, contacts.wall_roll, self._wall_mask]
 
@@ -272,7 +273,7 @@ class SolverDEM:
                  m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
                  m.pair_mu_r, m.pair_cohesion, self.slots, state.clump_position,
                  state.clump_velocity, state.clump_angular_velocity, state.clump_active,
-                 state.sphere_position, float(dt), lo, c.neighbour_count, c.neighbour_index,
+                 c.clump_contact_count, state.sphere_position, float(dt), lo, c.neighbour_count, c.neighbour_index,
                  c.shear, c.roll], slots_out)
             cmd.set("dt", float(dt))
             cmd.launch()
@@ -284,7 +285,8 @@ class SolverDEM:
                  m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
                  m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
                  state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-                 state.clump_active, state.sphere_position, float(state.time), float(dt), lo,
+                 state.clump_active, c.clump_contact_count, state.sphere_position,
+                 float(state.time), float(dt), lo,
                  c.neighbour_count, c.neighbour_index, self._reverse] + slots_out
                 + [c.wall_shear, c.wall_roll, self._wall_mask],
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
@@ -321,11 +323,12 @@ class SolverDEM:
                 [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
                  m.gravity, state_in.clump_position, state_in.clump_orientation,
                  state_in.clump_velocity, state_in.clump_angular_velocity,
-                 state_in.clump_active, state_in.sphere_force, state_in.sphere_torque, float(dt),
+                 state_in.clump_active, state_in.sphere_force, state_in.sphere_torque,
+                 state_in.sphere_contact_count, float(dt),
                  lo, m.sphere_offset, contacts.reference_position, 0.5 * self.skin],
                 [state_out.clump_position, state_out.clump_orientation,
                  state_out.clump_velocity, state_out.clump_angular_velocity,
-                 state_out.sphere_position, contacts.rebuild_flag])
+                 state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count])
             cmd.set("dt", float(dt))
             cmd.launch()
 
