@@ -71,8 +71,9 @@ def _ascent_figure(res, path):
 def liggghts_snippet(card: dict, calibrated_paths: list[str]) -> str:
     """`fix property/global` lines from the card's material/interaction sections (atom types in
     the order of `material`). Pairs missing from the config are flagged, never invented silently."""
-    mats = list(card.get("material", {}))
-    inter = card.get("interaction", {})
+    # config groups carry `_target_` and `name` beside the materials / pairs: keep the mappings
+    mats = [k for k, v in card.get("material", {}).items() if isinstance(v, dict)]
+    inter = {k: v for k, v in card.get("interaction", {}).items() if isinstance(v, dict)}
     lines = ["# LIGGGHTS material parameters from warpdem calibration",
              f"# atom types: " + ", ".join(f"{i + 1}={m}" for i, m in enumerate(mats)),
              f"# calibrated: {', '.join(calibrated_paths)}"]
@@ -161,16 +162,17 @@ def write_outputs(res: dict, out_dir, app_cfg: dict, seed: int) -> dict:
     md = [f"# Calibration report: {resp} → {res['target']:g}", "",
           f"App: `{app_cfg.get('name')}` ({app_cfg.get('module') or app_cfg.get('command')}); "
           f"warpdem {prov['warpdem_version']}, git {prov['git_revision']}, seed {seed}, {prov['created_utc']}.", "",
-          "| stage | runs | wall time [s] | jobs launched now |", "|---|---|---|---|"]
+          "| stage | runs | wall time of this invocation [s] | jobs launched now |", "|---|---|---|---|"]
     for key, name in [("screening", "Plackett-Burman screening"), ("ascent", "steepest ascent"),
                       ("box_behnken", "Box-Behnken"), ("verification", "verification")]:
         md.append(f"| {name} | {len(st[key].y)} | {res['timings'][st[key].name]:.1f} | {st[key].launched} |")
-    md += [f"\nTotal chain wall time: {res['timings']['total']:.1f} s.", "",
+    md += [f"\nTotal chain wall time of this invocation: {res['timings']['total']:.1f} s (a resumed "
+           "chain only counts what it ran now).", "",
            "## 1. Plackett-Burman screening", "",
            _md_table(["code", "config path", "low", "high"], [[f.name, f.path, f.low, f.high] for f in sp]), "",
            _stage_table(st["screening"], resp), "",
            _anova_md(scr.fit, [["curvature", scr.curvature["ss"], 1, scr.curvature["F"], scr.curvature["p"]]]
-                     if scr.curvature else []), "",
+                     if scr.curvature and "curvature" not in scr.fit.summary()["terms"] else []), "",
            _md_table(["factor", "effect", "p", "significant"],
                      [[n, scr.effects[n], scr.pvalues[n], n in scr.significant] for n in scr.ranking]), "",
            f"Significant at alpha = {res['alpha']}: **{', '.join(sig)}**; the others are held at their mid levels: "
