@@ -33,7 +33,49 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
-def run_size(n: int, device: str, steps: int, warmup: int) -> dict:
+def device_bytes(*objects) -> int:
+    """Bytes of every distinct wp.array held (as attributes, or in lists/dicts) by `objects`."""
+    import warp as wp
+
+    seen, total = set(), 0
+    stack = list(objects)
+    while stack:
+        o = stack.pop()
+        if isinstance(o, wp.array):
+            if id(o) not in seen:
+                seen.add(id(o))
+                total += o.capacity if getattr(o, "capacity", None) else o.size * wp.types.type_size_in_bytes(o.dtype)
+        elif isinstance(o, (list, tuple)):
+            stack.extend(o)
+        elif isinstance(o, dict):
+            stack.extend(o.values())
+        elif hasattr(o, "__dict__") and not isinstance(o, type) and id(o) not in seen:
+            seen.add(id(o))
+            stack.extend(v for k, v in vars(o).items() if k not in ("_launches", "host"))
+    return total
+
+
+def clump_lattice(n_clumps: int, spheres: int, radius: float):
+    """Rods of `spheres` spheres (centres R apart along x) on a jittered lattice, ten layers
+    deep like initial_lattice; returns (positions (n,3), box, template centres (k,3))."""
+    rng = np.random.default_rng(0)
+    length = (spheres - 1) * radius + 2 * radius
+    px, py, pz = length + 0.4 * radius, 2.4 * radius, 3.0 * radius
+    side = int(np.ceil(np.sqrt(n_clumps / 10.0 * px / py)))
+    nx = max(1, int(side * py / px))
+    k = np.arange(n_clumps)
+    i, j, layer = k % nx, (k // nx) % side, k // (nx * side)
+    x = 0.2 * radius + 0.5 * length + i * px + rng.uniform(-0.1, 0.1, n_clumps) * radius
+    y = 1.2 * radius + j * py + rng.uniform(-0.1, 0.1, n_clumps) * radius
+    z = 1.5 * radius + layer * pz
+    box = (nx * px + 0.2 * radius, side * py, float(z.max() + 10 * radius))
+    centres = np.zeros((spheres, 3))
+    centres[:, 0] = (np.arange(spheres) - 0.5 * (spheres - 1)) * radius
+    return np.stack([x, y, z], 1), box, centres
+
+
+def run_size(n: int, device: str, steps: int, warmup: int, clump_spheres: int = 1) -> dict:
+    """n = number of spheres; with clump_spheres k > 1, n // k rods of k spheres."""
     import warp as wp
 
     import bench_vs_liggghts as bl
@@ -43,14 +85,20 @@ def run_size(n: int, device: str, steps: int, warmup: int) -> dict:
     from warpdem.engine.simulation import Simulation
     from warpdem.engine.walls import PlaneWall
 
-    pos, box = bl.initial_lattice(n, seed=0)
+    if clump_spheres == 1:
+        pos, box = bl.initial_lattice(n, seed=0)
+    else:
+        pos, box, centres = clump_lattice(n // clump_spheres, clump_spheres, bl.RADIUS)
     mt = MaterialTable()
     mt.add_material(Material("sphere", density=bl.DENSITY, youngs_modulus=bl.YOUNG,
                              poisson_ratio=bl.POISSON))
     mt.set_pair("sphere", "sphere", PairProperties(restitution=bl.RESTITUTION,
                                                    static_friction=bl.MU_S, rolling_friction=bl.MU_R))
     b = ModelBuilder(mt, device=device)
-    tid = b.sphere_template(bl.RADIUS, "sphere")
+    if clump_spheres == 1:
+        tid = b.sphere_template(bl.RADIUS, "sphere")
+    else:
+        tid = b.add_template(f"rod{clump_spheres}", centres, [bl.RADIUS] * clump_spheres, "sphere")
     for p in pos:
         b.add_clump(tid, p)
     lx, ly, _ = box
@@ -83,8 +131,12 @@ def run_size(n: int, device: str, steps: int, warmup: int) -> dict:
             mem = (total - free) / 2 ** 20
         except AttributeError:
             mem = None
-    return {"n": n, "device": device, "steps": steps, "seconds": el,
-            "particle_steps_per_s": n * steps / el, "ms_per_step": 1e3 * el / steps,
+    ns = model.sphere_count
+    nbytes = device_bytes(model, sim.state, sim._next, sim.contacts, sim.solver)
+    return {"n": ns, "clumps": model.clump_capacity, "clump_spheres": clump_spheres,
+            "device": device, "steps": steps, "seconds": el,
+            "particle_steps_per_s": ns * steps / el, "ms_per_step": 1e3 * el / steps,
+            "bytes_per_sphere": nbytes / ns,
             "rebuilds": sim.contacts.rebuilds - r0,
             "contacts_per_particle": float(sim.state.sphere_contact_count.numpy().mean()),
             "host_sync_share": sync_s / el, "device_memory_mib": mem, "build_s": t_build}
@@ -97,6 +149,8 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--warmup", type=int, default=1500)
     ap.add_argument("--tiny", action="store_true", help="N = 2,000, 50 + 50 steps (smoke test)")
+    ap.add_argument("--clump-spheres", type=int, nargs="+", default=[1],
+                    help="spheres per clump (rods); N counts spheres")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     import contextlib
@@ -113,15 +167,18 @@ def main(argv=None) -> int:
 
     rows = []
     for n in sizes:
-        with contextlib.redirect_stdout(sys.stderr):
-            r = run_size(n, device, steps, warmup)
-        rows.append(r)
-        if not a.json:
+        for k in a.clump_spheres:
+            with contextlib.redirect_stdout(sys.stderr):
+                r = run_size(n, device, steps, warmup, k)
+            rows.append(r)
+            if a.json:
+                continue
             mem = f"{r['device_memory_mib']:.0f} MiB" if r["device_memory_mib"] is not None else "n/a"
-            print(f"{device} N={n:8d} {r['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
+            print(f"{device} spheres={r['n']:8d} per-clump={k} "
+                  f"{r['particle_steps_per_s'] / 1e6:8.2f} M sphere-steps/s "
                   f"{r['ms_per_step']:8.3f} ms/step  rebuilds {r['rebuilds']:3d}  contacts/particle "
                   f"{r['contacts_per_particle']:.2f}  host-sync {100 * r['host_sync_share']:.1f}%  "
-                  f"memory {mem}", flush=True)
+                  f"arrays {r['bytes_per_sphere']:.0f} B/sphere  device memory {mem}", flush=True)
     if a.json:
         print(json.dumps({"rows": rows, "provenance": run_metadata(0)}, indent=1))
     return 0

@@ -34,6 +34,7 @@ its peak, and that both beds are at rest at the end.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -456,7 +457,9 @@ def main(argv=None) -> int:
         runs = {}
         for p in a.procs:
             lg = liggghts_case(exe, pos, box, p, a.pour_steps, a.bed_steps)
-            w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
+            # Warp reports module loads on stdout; keep stdout for the JSON
+            with contextlib.redirect_stdout(sys.stderr):
+                w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
             runs[p] = (w, lg)
             for code, r in (("warpdem", w), ("liggghts", lg)):
                 key = f"{code}_{p}"

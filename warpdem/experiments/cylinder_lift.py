@@ -160,7 +160,8 @@ class CylinderLift(Experiment):
                    "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
         info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
                 "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
-                "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h, "lift_started_at": t_lift, "rested": bool(rested),
+                "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
+                "lift_started_at": t_lift, "rested": bool(rested),
                 "wall_time_s": time.perf_counter() - wall0, "measure_fallback": self.measure_fallback,
                 "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
                 "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
