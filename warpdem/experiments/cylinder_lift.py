@@ -30,7 +30,8 @@ from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, 
 DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_fraction=0.6,
                        batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
                        max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
-                       frame_interval=0.02, mass_rate=None)
+                       frame_interval=0.02, mass_rate=None, fill_settle_velocity=0.05,
+                       batch_settle_time=0.5)
 
 
 class CylinderLift(Experiment):
@@ -41,7 +42,8 @@ class CylinderLift(Experiment):
         measure: keyword arguments for measure_pile (n_sectors, fit_range, ...).
     Sizes and limits come from the scale's `cylinder_lift` section (diameter, height,
     fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], mass_rate
-    [kg/s] of the factory (None: each batch fills the free space above the bed), ...).
+    [kg/s] of the factory (None: each batch fills the free space above the bed and is let come
+    down until its rms speed is below fill_settle_velocity [m/s], at most batch_settle_time [s]).
     """
 
     name = "cylinder_lift"
@@ -117,6 +119,11 @@ class CylinderLift(Experiment):
             rate = sec["mass_rate"]  # [kg/s] as the study's factory; None: fill what fits
             n_in = factory.insert(max_mass=None if rate is None else float(rate) * sec["batch_interval"])
             sim.run(sec["batch_interval"], frame_interval=frame_dt, desc="fill")
+            if rate is None:
+                # a batch fills the whole free space: let it come down before the bed top is
+                # judged (a falling batch is far above its resting height)
+                sim.run(sec["batch_settle_time"], frame_interval=frame_dt, check_every=0.01,
+                        stop_when=lambda s: v_rms(s) < sec["fill_settle_velocity"], desc="fill settle")
             if n_in == 0 and bed_top(sim) >= fill_h - 2 * clump_extent:
                 break
         # drop what lies above the fill height (the study filled to a level)
