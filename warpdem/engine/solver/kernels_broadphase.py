@@ -131,19 +131,24 @@ def build_wall_mask(
 @wp.kernel
 def build_reverse_slots(
     slots: int,
+    dummy: int,
     count: wp.array(dtype=wp.int32),
     index: wp.array(dtype=wp.int32),
     reverse: wp.array(dtype=wp.int32),
+    lower_count: wp.array(dtype=wp.int32),
 ):
     """reverse[i*K + k] = the slot of i in the list of its partner j = index[i*K + k] when j < i
-    (the slot that holds the pair's result in pair-once evaluation), -1 otherwise. The lists
+    (the slot that holds the pair's result in pair-once evaluation), `dummy` (an always-zero
+    slot) otherwise; lower_count[i] = how many partners j < i lead i's sorted list. The lists
     are symmetric (the same distance test from both sides) and sorted, so a bisection finds it."""
     i = wp.tid()
     base = i * slots
+    n_lower = int(0)
     for k in range(count[i]):
         j = index[base + k]
-        r = int(-1)
+        r = dummy
         if j < i:
+            n_lower += 1
             lo = int(0)
             hi = count[j]
             jb = j * slots
@@ -157,3 +162,4 @@ def build_reverse_slots(
                 if index[jb + lo] == i:
                     r = jb + lo
         reverse[base + k] = r
+    lower_count[i] = n_lower

@@ -273,6 +273,7 @@ def pair_once_kernels(law: ContactLaw):
         # contacts (history of slot s owned by this thread)
         neighbour_count: wp.array(dtype=wp.int32),
         neighbour_index: wp.array(dtype=wp.int32),
+        lower_count: wp.array(dtype=wp.int32),
         shear: wp.array(dtype=wp.vec3),
         roll: wp.array(dtype=wp.vec3),
         # out, per slot
@@ -284,10 +285,16 @@ def pair_once_kernels(law: ContactLaw):
         i = wp.tid() + offset
         ci = sphere_clump[i]
         base = i * slots
+        # the sorted list holds the partners j < i first: i owns slots lower_count[i] ..
+        first = base + lower_count[i]
+        last = base + neighbour_count[i]
         if clump_active[ci] == 0:
             # deactivated since the last build: none of its pairs act (its partners read these)
-            for k in range(neighbour_count[i]):
-                slot_touch[base + k] = 0
+            for s in range(first, last):
+                slot_force[s] = wp.vec3(0.0)
+                slot_torque_i[s] = wp.vec3(0.0)
+                slot_torque_j[s] = wp.vec3(0.0)
+                slot_touch[s] = 0
             return
         pi = sphere_position[i]
         ri = sphere_radius[i]
@@ -300,11 +307,8 @@ def pair_once_kernels(law: ContactLaw):
         n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
         imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
         mat_i = sphere_material[i]
-        for k in range(neighbour_count[i]):
-            s = base + k
+        for s in range(first, last):
             j = neighbour_index[s]
-            if j < i:
-                continue
             rj = sphere_radius[j]
             cj = sphere_clump[j]
             dvec = sphere_position[j] - pi
@@ -313,6 +317,10 @@ def pair_once_kernels(law: ContactLaw):
             if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
                 shear[s] = wp.vec3(0.0)
                 roll[s] = wp.vec3(0.0)
+                # zeros, so the gather adds them without a (mispredicted) branch
+                slot_force[s] = wp.vec3(0.0)
+                slot_torque_i[s] = wp.vec3(0.0)
+                slot_torque_j[s] = wp.vec3(0.0)
                 slot_touch[s] = 0
                 continue
             n = dvec / dist
@@ -370,7 +378,7 @@ def pair_once_kernels(law: ContactLaw):
         offset: int,
         # contacts
         neighbour_count: wp.array(dtype=wp.int32),
-        neighbour_index: wp.array(dtype=wp.int32),
+        lower_count: wp.array(dtype=wp.int32),
         reverse: wp.array(dtype=wp.int32),
         slot_force: wp.array(dtype=wp.vec3),
         slot_torque_i: wp.array(dtype=wp.vec3),
@@ -390,21 +398,19 @@ def pair_once_kernels(law: ContactLaw):
         torque = wp.vec3(0.0)
         contacts = int(0)
         if clump_active[ci] != 0:
+            # branch-free sums in list order: partners j < i (their slots, via reverse; a
+            # slot that does not touch holds zeros), then i's own slots
             base = i * slots
-            for k in range(neighbour_count[i]):
-                s = base + k
-                if neighbour_index[s] > i:
-                    if slot_touch[s] != 0:
-                        force += slot_force[s]
-                        torque += slot_torque_i[s]
-                        contacts += 1
-                else:
-                    r = reverse[s]
-                    if r >= 0:
-                        if slot_touch[r] != 0:
-                            force -= slot_force[r]
-                            torque += slot_torque_j[r]
-                            contacts += 1
+            split = base + lower_count[i]
+            for s in range(base, split):
+                r = reverse[s]
+                force -= slot_force[r]
+                torque += slot_torque_j[r]
+                contacts += slot_touch[r]
+            for s in range(split, base + neighbour_count[i]):
+                force += slot_force[s]
+                torque += slot_torque_i[s]
+                contacts += slot_touch[s]
             pi = sphere_position[i]
             ri = sphere_radius[i]
             xi = clump_position[ci]
@@ -418,7 +424,11 @@ def pair_once_kernels(law: ContactLaw):
             mat_i = sphere_material[i]
             wbase = i * wall_count
             mask = wall_mask[i]
-            for k in range(wall_count):
+            # most spheres are near no wall: one predictable test instead of a loop over walls
+            n_walls = wall_count
+            if mask == 0 and wall_count <= 32:
+                n_walls = 0
+            for k in range(n_walls):
                 s = wbase + k
                 # a static wall beyond the skin at the last rebuild cannot touch (build_wall_mask)
                 if k < 32 and ((mask >> k) & 1) == 0:

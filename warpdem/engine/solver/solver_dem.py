@@ -91,11 +91,14 @@ class SolverDEM:
             self._pair_kernel, self._gather_kernel = pair_once_kernels(self.law)
             nk = model.sphere_count * self.slots
             d = model.device
-            self._slot_force = wp.zeros(nk, dtype=wp.vec3, device=d)
-            self._slot_torque_i = wp.zeros(nk, dtype=wp.vec3, device=d)
-            self._slot_torque_j = wp.zeros(nk, dtype=wp.vec3, device=d)
-            self._slot_touch = wp.zeros(nk, dtype=wp.int32, device=d)
-            self._reverse = wp.full(nk, -1, dtype=wp.int32, device=d)
+            # one extra, never written slot (index nk) of zeros: the reverse of a slot without
+            # a partner slot points there, so the gather needs no branch
+            self._slot_force = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
+            self._slot_torque_i = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
+            self._slot_torque_j = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
+            self._slot_touch = wp.zeros(nk + 1, dtype=wp.int32, device=d)
+            self._reverse = wp.full(nk, nk, dtype=wp.int32, device=d)
+            self._lower_count = wp.zeros(model.sphere_count, dtype=wp.int32, device=d)
         self._pool = None
         cell = 2.0 * model.max_radius + self.skin
         self._grid = wp.HashGrid(128, 128, 128, device=model.device)
@@ -201,8 +204,9 @@ class SolverDEM:
         self._walls_at_build = m.walls
         if self.pair_once:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
-                      inputs=[self.slots, c.neighbour_count, c.neighbour_index],
-                      outputs=[self._reverse], device=m.device)
+                      inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
+                              c.neighbour_index],
+                      outputs=[self._reverse, self._lower_count], device=m.device)
         c.rebuilds += 1
         if int(c.overflow.numpy()[0]) > 0:
             raise ConfigError(
@@ -273,8 +277,8 @@ class SolverDEM:
                  m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
                  m.pair_mu_r, m.pair_cohesion, self.slots, state.clump_position,
                  state.clump_velocity, state.clump_angular_velocity, state.clump_active,
-                 c.clump_contact_count, state.sphere_position, float(dt), lo, c.neighbour_count, c.neighbour_index,
-                 c.shear, c.roll], slots_out)
+                 c.clump_contact_count, state.sphere_position, float(dt), lo, c.neighbour_count,
+                 c.neighbour_index, self._lower_count, c.shear, c.roll], slots_out)
             cmd.set("dt", float(dt))
             cmd.launch()
 
@@ -287,7 +291,7 @@ class SolverDEM:
                  state.clump_position, state.clump_velocity, state.clump_angular_velocity,
                  state.clump_active, c.clump_contact_count, state.sphere_position,
                  float(state.time), float(dt), lo,
-                 c.neighbour_count, c.neighbour_index, self._reverse] + slots_out
+                 c.neighbour_count, self._lower_count, self._reverse] + slots_out
                 + [c.wall_shear, c.wall_roll, self._wall_mask],
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
             cmd.set("time", float(state.time))
