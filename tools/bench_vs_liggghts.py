@@ -3,6 +3,7 @@
 
     python tools/bench_vs_liggghts.py [--n 2000 10000 50000] [--pour-steps 5000] [--bed-steps 1000]
                                       [--procs 1 2] [--json] [--no-install]
+    python tools/bench_vs_liggghts.py --repose-seeds 1 2 3   # the cylinder-lift cross-check
 
 The problem, identical in both codes: N monodisperse spheres (R = 2.5 mm, rho = 1000 kg/m^3,
 E = 15 MPa, nu = 0.28; e = 0.5, mu_s = 0.5, constant-torque rolling friction mu_r = 0.1) start
@@ -441,6 +442,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
+    ap.add_argument("--repose-seeds", type=int, nargs="*", default=None,
+                    help="instead of the box: the cylinder-lift angle of repose for these seeds")
     a = ap.parse_args(argv)
     from warpdem.run_info import run_metadata
 
@@ -449,6 +452,8 @@ def main(argv=None) -> int:
         print("liggghts is not installed and could not be installed (apt-get install liggghts)",
               file=sys.stderr)
         return 2
+    if a.repose_seeds is not None:
+        return repose_comparison(exe, a.repose_seeds or [1, 2, 3], a.json)
     results = []
     for n in a.n:
         pos, box = initial_lattice(n, a.seed)
@@ -476,6 +481,30 @@ def main(argv=None) -> int:
             print_row(row, a.procs)
     if a.json:
         print(json.dumps(results, indent=1, default=float))
+    return 0
+
+
+def repose_comparison(exe: str, seeds, as_json: bool) -> int:
+    """Cylinder-lift angle of repose in both codes from the same seeded fills (the test's case)."""
+    from warpdem.run_info import run_metadata
+
+    rows = []
+    for seed in seeds:
+        start = cylinder_fill(seed)
+        with contextlib.redirect_stdout(sys.stderr):
+            w = repose_angle(cylinder_lift_warpdem(start))
+        lg = repose_angle(cylinder_lift_liggghts(exe, start))
+        rows.append({"seed": seed, "spheres": len(start), "warpdem_deg": w, "liggghts_deg": lg})
+        if not as_json:
+            print(f"seed {seed}: {len(start)} spheres, angle of repose warpdem {w:.2f} deg, "
+                  f"LIGGGHTS {lg:.2f} deg", flush=True)
+    mw = float(np.mean([r["warpdem_deg"] for r in rows]))
+    ml = float(np.mean([r["liggghts_deg"] for r in rows]))
+    if as_json:
+        print(json.dumps({"case": CYL, "runs": rows, "mean_warpdem_deg": mw, "mean_liggghts_deg": ml,
+                          "provenance": run_metadata(seeds[0])}, indent=1))
+    else:
+        print(f"mean warpdem {mw:.2f} deg, LIGGGHTS {ml:.2f} deg, difference {abs(mw - ml):.2f} deg")
     return 0
 
 
