@@ -15,7 +15,7 @@ import math
 
 import warp as wp
 
-from warpdem.engine.contact.models import ContactLaw
+from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.types import WallData
 
@@ -209,6 +209,9 @@ def pair_once_kernels(law: ContactLaw):
     tangential_f = law.tangential.make()
     rolling_f = law.rolling.make()
     cohesion_f = law.cohesion.make()
+    # type A and no rolling resistance keep no rolling history (they return zero): the roll
+    # slots then stay zero and are neither read nor written (24 bytes less per contact)
+    roll_history = type(law.rolling) not in (RollingTypeA, NullRolling)
 
     @wp.func
     def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
@@ -316,7 +319,8 @@ def pair_once_kernels(law: ContactLaw):
             delta = ri + rj - dist
             if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
                 shear[s] = wp.vec3(0.0)
-                roll[s] = wp.vec3(0.0)
+                if wp.static(roll_history):
+                    roll[s] = wp.vec3(0.0)
                 # zeros, so the gather adds them without a (mispredicted) branch
                 slot_force[s] = wp.vec3(0.0)
                 slot_torque_i[s] = wp.vec3(0.0)
@@ -335,14 +339,18 @@ def pair_once_kernels(law: ContactLaw):
             lever_j = wp.length(c - xj)
             i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
             pair = mat_i * material_count + sphere_material[j]
+            roll_old = wp.vec3(0.0)
+            if wp.static(roll_history):
+                roll_old = roll[s]
             f, t_i, t_j, sh, ro = pair_law(
                 delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
                 i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                 pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                shear[s], roll[s], dt,
+                shear[s], roll_old, dt,
                     guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
             shear[s] = sh
-            roll[s] = ro
+            if wp.static(roll_history):
+                roll[s] = ro
             slot_force[s] = f
             slot_torque_i[s] = wp.cross(c - xi, f) + t_i
             slot_torque_j[s] = wp.cross(c - xj, -f) + t_j
