@@ -242,16 +242,18 @@ class SolverDEM:
                                  self._contact_inputs(state, contacts, dt, lo), outs)
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
-            cmd.launch()
+            return cmd
 
         self._split(run, ns)
 
-    def _split(self, run, n: int):
-        """run(lo, hi) over [0, n) cut into self.threads ranges, the first on this thread and the
-        others on a persistent pool (Warp's CPU launch is a ctypes call that releases the GIL)."""
+    def _split(self, record, n: int):
+        """Launch record(lo, hi) -> recorded launch over [0, n) cut into self.threads ranges,
+        the first on this thread and the others on a persistent pool (Warp's CPU launch is a
+        ctypes call that releases the GIL). Every range is recorded here first: recording loads
+        the kernel's module, and two threads loading one module at once crashed Warp."""
         threads = self.threads if n >= 2 * self.threads else 1
         if threads == 1:
-            run(0, n)
+            record(0, n).launch()
             return
         if self._pool is None:
             from concurrent.futures import ThreadPoolExecutor
@@ -259,9 +261,9 @@ class SolverDEM:
             self._pool = ThreadPoolExecutor(max_workers=self.threads - 1,
                                             thread_name_prefix="warpdem-solver")
         bounds = np.linspace(0, n, threads + 1).astype(int)
-        futures = [self._pool.submit(run, int(bounds[t]), int(bounds[t + 1]))
-                   for t in range(1, threads)]
-        run(int(bounds[0]), int(bounds[1]))
+        cmds = [record(int(bounds[t]), int(bounds[t + 1])) for t in range(threads)]
+        futures = [self._pool.submit(c.launch) for c in cmds[1:]]
+        cmds[0].launch()
         for f in futures:
             f.result()
 
@@ -280,7 +282,7 @@ class SolverDEM:
                  c.clump_contact_count, state.sphere_position, float(dt), lo, c.neighbour_count,
                  c.neighbour_index, self._lower_count, c.shear, c.roll], slots_out)
             cmd.set("dt", float(dt))
-            cmd.launch()
+            return cmd
 
         def gather(lo, hi):
             cmd = self._recorded(
@@ -296,7 +298,7 @@ class SolverDEM:
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
-            cmd.launch()
+            return cmd
 
         ns = m.sphere_count
         self._split(pairs, ns)  # every pair's slot is written before any sphere gathers
@@ -334,7 +336,7 @@ class SolverDEM:
                  state_out.clump_velocity, state_out.clump_angular_velocity,
                  state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count])
             cmd.set("dt", float(dt))
-            cmd.launch()
+            return cmd
 
         self._split(integrate, m.clump_capacity)
         if state_out.clump_active is not state_in.clump_active:
