@@ -11,7 +11,6 @@ The kernel is composed from the contact sub-models by `contact_kernel(law)`, cac
 from __future__ import annotations
 
 import functools
-import math
 
 import warp as wp
 
@@ -38,8 +37,10 @@ def guard_inertia(imin_i: float, inert_j: wp.vec3, n_i: float, count_j: int):
 
 
 @functools.cache
-def contact_kernel(law: ContactLaw):
-    """Compile (once per law) the contact kernel calling each sub-model through wp.static."""
+def composed_law_func(law: ContactLaw):
+    """The composed contact law as one wp.func, cached per law (the same for particle pairs and
+    particle-wall): sub-models called through wp.static. Returns (force on i, rolling torque
+    on i, new shear history, new rolling history)."""
     normal_f = law.normal.make()
     tangential_f = law.tangential.make()
     rolling_f = law.rolling.make()
@@ -60,6 +61,14 @@ def contact_kernel(law: ContactLaw):
         f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque, shear_new, roll_new
+
+    return composed_law
+
+
+@functools.cache
+def contact_kernel(law: ContactLaw):
+    """Compile (once per law) the gather-only contact kernel (pair_once=False)."""
+    composed_law = composed_law_func(law)
 
     @wp.kernel(module="unique")
     def compute_contact_forces(
@@ -232,21 +241,7 @@ def pair_once_kernels(law: ContactLaw):
         force = -(f_rep - f_coh) * n + ft
         return force, torque_i, torque_j, shear_new, roll_new
 
-    @wp.func
-    def wall_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
-                 m_star: float, lever: float, i_roll: float, e_star: float, g_star: float,
-                 beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                 shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
-        vn = wp.dot(v_rel, n)
-        vt = v_rel - vn * n
-        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
-        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
-                                                f_rep, shear, dt)
-        torque, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll,
-                                                mu_r, roll, dt, i_guard)
-        f_coh = wp.static(cohesion_f)(k_coh, area)
-        force = -(f_rep - f_coh) * n + ft
-        return force, torque, shear_new, roll_new
+    wall_law = composed_law_func(law)  # the same law as for particle pairs
 
     @wp.kernel(module="unique")
     def pair_forces(
