@@ -64,7 +64,15 @@ class DevTools:
     def screenshot(self) -> np.ndarray:
         from PIL import Image
 
-        data = base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
+        for attempt in range(10):
+            try:
+                data = base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
+                break
+            except RuntimeError as err:
+                # the page is still being (re)attached while it loads: wait real time and retry
+                if "Not attached" not in str(err) or attempt == 9:
+                    raise
+                time.sleep(0.5)
         return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
 
     def close(self):
@@ -160,8 +168,9 @@ def test_replay_viewer_draws_particles_and_the_slider_changes_the_picture(tmp_pa
     proc, port = _launch(chromium, profile)
     dev = None
     try:
-        dev = _new_tab(port, "about:blank")
-        dev.call("Page.navigate", url=viewer.url)
+        # open the tab at the viewer's URL: navigating an about:blank tab there can move the page
+        # to another renderer and detach the DevTools session ("Not attached to an active page")
+        dev = _new_tab(port, viewer.url)
         # Expected region: the middle of the 3D canvas, where the camera (looking at the particles)
         # puts them: between viser's control panel (right ~330 px) and the notification toasts
         # (left ~330 px), central 80 % of the height.
