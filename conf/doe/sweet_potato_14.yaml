@@ -2,7 +2,9 @@
 # Config paths follow warpdem's material/interaction layout; SI units (shear modulus in Pa).
 # Use directly:  python -m APP --multirun hydra/sweeper=doe hydra.sweeper.spec=conf/doe/sweet_potato_pb.yaml
 factors:
-  - {name: x1, path: material.leaf.poisson_ratio, low: 0.20, high: 0.50, label: "Poisson's ratio of leaf"}
+  # x1 high: the study's 0.50 is the incompressible limit, outside the open range (-1, 0.5) the
+  # engine accepts for a Poisson's ratio; 0.49 is the nearest admissible level (coded +1)
+  - {name: x1, path: material.leaf.poisson_ratio, low: 0.20, high: 0.49, label: "Poisson's ratio of leaf"}
   - {name: x2, path: material.leaf.shear_modulus, low: 6.0e6, high: 5.0e8, label: shear modulus of leaf, units: Pa}
   - {name: x3, path: interaction.stem_stem.static_friction, low: 0.30, high: 0.60, label: static friction stem-stem}
   - {name: x4, path: interaction.stem_leaf.static_friction, low: 0.20, high: 0.80, label: static friction stem-leaf}
