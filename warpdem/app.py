@@ -10,7 +10,6 @@ the full set from result.json.
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 

@@ -75,7 +75,7 @@ def liggghts_snippet(card: dict, calibrated_paths: list[str]) -> str:
     mats = [k for k, v in card.get("material", {}).items() if isinstance(v, dict)]
     inter = {k: v for k, v in card.get("interaction", {}).items() if isinstance(v, dict)}
     lines = ["# LIGGGHTS material parameters from warpdem calibration",
-             f"# atom types: " + ", ".join(f"{i + 1}={m}" for i, m in enumerate(mats)),
+             "# atom types: " + ", ".join(f"{i + 1}={m}" for i, m in enumerate(mats)),
              f"# calibrated: {', '.join(calibrated_paths)}"]
     if not mats:
         return "\n".join(lines + ["# (the app config has no `material` section; nothing to write)"]) + "\n"

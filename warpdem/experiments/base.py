@@ -73,6 +73,16 @@ class Experiment:
         raise NotImplementedError
 
 
+def check_particle_and_partner(ctx: RunContext, particle: str, partner: str):
+    """A single-particle test's body and plate material must be configured (before any build)."""
+    if particle not in ctx.shapes:
+        raise ConfigError(f"experiment.particle = {particle!r} is not a configured shape; "
+                          f"allowed: {sorted(ctx.shapes)}")
+    if partner not in ctx.materials.materials:
+        raise ConfigError(f"experiment.partner = {partner!r} is not a material; "
+                          f"allowed: {sorted(ctx.materials.materials)}")
+
+
 def material_table(ctx: RunContext) -> tuple[MaterialTable, dict]:
     mt, reduced = ctx.materials.table(ctx.scale.stiffness_cap)
     ctx.interactions.apply(mt)

@@ -177,7 +177,6 @@ class CylinderLift(Experiment):
 
     @staticmethod
     def _trim_above(sim: Simulation, z_max: float):
-        h = sim.model.host
         s = sim.state
         act = s.clump_active.numpy().copy()
         z = s.clump_position.numpy()[:, 2]

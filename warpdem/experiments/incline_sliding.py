@@ -42,8 +42,9 @@ from warpdem.engine.simulation import Simulation
 from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import RectangleWall
 from warpdem.errors import ConfigError, check_range
-from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, finite_or_none,
-                                      material_table, shape_templates)
+from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext,
+                                      check_particle_and_partner, finite_or_none, material_table,
+                                      shape_templates)
 from warpdem.measure.friction import (along_plate_coordinate, cumulative_rotation, detect_slide_onset,
                                       friction_from_angles)
 
@@ -112,12 +113,7 @@ class InclineSliding(Experiment):
     def run(self, ctx: RunContext) -> ExperimentResult:
         wall0 = time.perf_counter()
         sec = self._section(ctx)
-        if self.particle not in ctx.shapes:
-            raise ConfigError(f"experiment.particle = {self.particle!r} is not a configured shape; "
-                              f"allowed: {sorted(ctx.shapes)}")
-        if self.partner not in ctx.materials.materials:
-            raise ConfigError(f"experiment.partner = {self.partner!r} is not a material; "
-                              f"allowed: {sorted(ctx.materials.materials)}")
+        check_particle_and_partner(ctx, self.particle, self.partner)
         mt, reduced = material_table(ctx)
         mat = ctx.shapes[self.particle].material
         mu_input = mt.pair(mat, self.partner).static_friction  # raises naming the pair if undefined

@@ -51,11 +51,11 @@ from warpdem.engine.simulation import Simulation
 from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import RectangleWall
 from warpdem.errors import ConfigError, check_range
-from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, finite_or_none,
-                                      material_table, shape_templates)
+from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext,
+                                      check_particle_and_partner, finite_or_none, material_table,
+                                      shape_templates)
 from warpdem.measure.restitution import (G, band_mask, restitution_from_distances,
                                          restitution_mean_of_groups, restitution_pairs)
-from warpdem.measure.stats import summarize
 
 DEFAULT_SECTION = dict(throws=10, spacing=0.15, sample_interval=2.0e-4, frame_interval=0.01,
                        max_flight_time=None)
@@ -123,12 +123,7 @@ class InclinedPlate(Experiment):
     def run(self, ctx: RunContext) -> ExperimentResult:
         wall0 = time.perf_counter()
         sec = self._section(ctx)
-        if self.particle not in ctx.shapes:
-            raise ConfigError(f"experiment.particle = {self.particle!r} is not a configured shape; "
-                              f"allowed: {sorted(ctx.shapes)}")
-        if self.partner not in ctx.materials.materials:
-            raise ConfigError(f"experiment.partner = {self.partner!r} is not a material; "
-                              f"allowed: {sorted(ctx.materials.materials)}")
+        check_particle_and_partner(ctx, self.particle, self.partner)
         rng = np.random.default_rng(ctx.seed)
         mt, reduced = material_table(ctx)
         mat = ctx.shapes[self.particle].material

@@ -11,7 +11,7 @@ for all differences: common random numbers). Twin-experiment truths use other se
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
