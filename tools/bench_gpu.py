@@ -83,7 +83,6 @@ def run_size(n: int, device: str, steps: int, warmup: int, clump_spheres: int = 
     from warpdem.engine.contact.models import ContactLaw, RollingTypeA
     from warpdem.engine.materials import Material, MaterialTable, PairProperties
     from warpdem.engine.simulation import Simulation
-    from warpdem.engine.walls import PlaneWall
 
     if clump_spheres == 1:
         pos, box = bl.initial_lattice(n, seed=0)
@@ -101,11 +100,7 @@ def run_size(n: int, device: str, steps: int, warmup: int, clump_spheres: int = 
         tid = b.add_template(f"rod{clump_spheres}", centres, [bl.RADIUS] * clump_spheres, "sphere")
     for p in pos:
         b.add_clump(tid, p)
-    lx, ly, _ = box
-    for name, origin, normal in (("floor", (0, 0, 0), (0, 0, 1)), ("x0", (0, 0, 0), (1, 0, 0)),
-                                 ("x1", (lx, 0, 0), (-1, 0, 0)), ("y0", (0, 0, 0), (0, 1, 0)),
-                                 ("y1", (0, ly, 0), (0, -1, 0))):
-        b.add_wall(PlaneWall("sphere", origin=origin, normal=normal, name=name))
+    bl.add_box_walls(b, box)
     t_build = time.perf_counter()
     model = b.finalize(damping="edem", allow_initial_overlap=True)
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=bl.DT,

@@ -77,6 +77,17 @@ REST_FRACTION = 0.05        # "at rest": final KE below this fraction of the pea
 
 
 # ------------------------------------------------------------------------------ LIGGGHTS
+
+def add_box_walls(b, box):
+    """Floor and four side planes of the open box (lx, ly, lz) [m], material "sphere"."""
+    from warpdem.engine.walls import PlaneWall
+
+    lx, ly, _ = box
+    for name, origin, normal in (("floor", (0, 0, 0), (0, 0, 1)), ("x0", (0, 0, 0), (1, 0, 0)),
+                                 ("x1", (lx, 0, 0), (-1, 0, 0)), ("y0", (0, 0, 0), (0, 1, 0)),
+                                 ("y1", (0, ly, 0), (0, -1, 0))):
+        b.add_wall(PlaneWall("sphere", origin=origin, normal=normal, name=name))
+
 def liggghts_binary(install: bool = True) -> str | None:
     """Path of the liggghts binary; installs the Debian package (as root) when missing."""
     exe = shutil.which("liggghts") or shutil.which("lmp_auto")
@@ -191,7 +202,6 @@ def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_s
     from warpdem.engine.contact.models import ContactLaw, RollingTypeA
     from warpdem.engine.materials import Material, MaterialTable, PairProperties
     from warpdem.engine.simulation import Simulation
-    from warpdem.engine.walls import PlaneWall
 
     wp.config.quiet = True
     mt = MaterialTable()
@@ -202,11 +212,7 @@ def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_s
     tid = b.sphere_template(RADIUS, "sphere")
     for p in positions:
         b.add_clump(tid, p)
-    lx, ly, _ = box
-    for name, origin, normal in (("floor", (0, 0, 0), (0, 0, 1)), ("x0", (0, 0, 0), (1, 0, 0)),
-                                 ("x1", (lx, 0, 0), (-1, 0, 0)), ("y0", (0, 0, 0), (0, 1, 0)),
-                                 ("y1", (0, ly, 0), (0, -1, 0))):
-        b.add_wall(PlaneWall("sphere", origin=origin, normal=normal, name=name))
+    add_box_walls(b, box)
     model = b.finalize(damping="edem")
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
                      solver_options={"threads": threads, "skin": SKIN})
