@@ -119,3 +119,29 @@ def run(model, law, dt, n, callback=None, **solver_kwargs) -> Sim:
     sim = Sim(model, law, **solver_kwargs)
     sim.run(dt, n, callback)
     return sim
+
+
+def granular_box(seed=5, n_side=4, rolling_friction=0.0, cohesion=0.0):
+    """n_side^3 spheres (R = 1 cm, soft: E = 1 MPa) on a jittered lattice in a cylinder on a
+    floor, random velocities towards each other, gravity on: many simultaneous contacts within
+    a few hundred steps of dt = 1e-4 s."""
+    from warpdem.engine.builder import ModelBuilder
+    from warpdem.engine.walls import CylinderWall, PlaneWall
+
+    R = 0.01
+    SOFT = dict(density=2500.0, youngs_modulus=1e6, poisson_ratio=0.3)
+    rng = np.random.default_rng(seed)
+    mt = one_material_table(restitution=0.5, static_friction=0.5, rolling_friction=rolling_friction,
+                            cohesion=cohesion, **SOFT)
+    b = ModelBuilder(mt, gravity=(0, 0, -9.81))
+    spacing = 2.1 * R
+    for i in range(n_side):
+        for j in range(n_side):
+            for k in range(n_side):
+                pos = np.array([i, j, k], float) * spacing - (n_side - 1) / 2 * spacing * np.array([1, 1, 0])
+                pos += np.array([0, 0, 1.05 * R]) + rng.uniform(-0.02 * R, 0.02 * R, 3)
+                b.add_sphere(R * rng.uniform(0.9, 1.0), "m", pos, velocity=rng.normal(0, 0.3, 3),
+                             angular_velocity=rng.normal(0, 10, 3))
+    b.add_wall(PlaneWall("m"))
+    b.add_wall(CylinderWall("m", radius=0.06, height=0.2))
+    return b.finalize()

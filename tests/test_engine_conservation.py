@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from engine_helpers import Sim, effective_modulus, hertz_impact, one_material_table
+from engine_helpers import Sim, effective_modulus, granular_box, hertz_impact, one_material_table
 from warpdem.engine.builder import ModelBuilder
-from warpdem.engine.walls import CylinderWall, PlaneWall
+from warpdem.engine.walls import PlaneWall
 
 BOUNCE_ENERGY_RTOL = 0.005     # energy over ten bounces (issue 2)
 MOMENTUM_RTOL = 1e-5           # |dp| / |p| of the two-body collision, float32 (issue 2)
@@ -110,27 +110,8 @@ def test_two_body_oblique_collision_conserves_momentum():
     assert dl < ANGULAR_MOMENTUM_RTOL
 
 
-def granular_box(seed=5, n_side=4):
-    """n_side^3 spheres on a jittered lattice in a cylinder on a floor, random velocities
-    towards each other, gravity on: many simultaneous contacts within a few hundred steps."""
-    rng = np.random.default_rng(seed)
-    mt = one_material_table(restitution=0.5, static_friction=0.5, rolling_friction=0.0, **SOFT)
-    b = ModelBuilder(mt, gravity=(0, 0, -G))
-    spacing = 2.1 * R
-    for i in range(n_side):
-        for j in range(n_side):
-            for k in range(n_side):
-                pos = np.array([i, j, k], float) * spacing - (n_side - 1) / 2 * spacing * np.array([1, 1, 0])
-                pos += np.array([0, 0, 1.05 * R]) + rng.uniform(-0.02 * R, 0.02 * R, 3)
-                b.add_sphere(R * rng.uniform(0.9, 1.0), "m", pos, velocity=rng.normal(0, 0.3, 3),
-                             angular_velocity=rng.normal(0, 10, 3))
-    b.add_wall(PlaneWall("m"))
-    b.add_wall(CylinderWall("m", radius=0.06, height=0.2))
-    return b.finalize()
-
-
-def run_box(threads, steps=400):
-    sim = Sim(granular_box(), threads=threads)
+def run_box(threads, steps=400, law=None, box=None, **solver_kwargs):
+    sim = Sim(granular_box(**(box or {})), law, threads=threads, **solver_kwargs)
     contacts = 0
     for _ in range(steps // 50):
         sim.run(1e-4, 50)  # dt = 0.04 x the Rayleigh time of the soft material
@@ -151,3 +132,21 @@ def test_runs_are_bit_identical_and_thread_count_does_not_matter():
     for name in a:
         assert np.array_equal(a[name], b[name]), f"{name} differs between identical runs"
         assert np.array_equal(a[name], c[name]), f"{name} differs between threads=1 and threads=2"
+
+
+@pytest.mark.parametrize("rolling", ["type_a", "type_c_sjkr"])
+def test_scatter_kernel_is_bit_identical_to_pair_and_gather(rolling):
+    """One CPU thread adds each pair's reaction to the partner at once (scatter); two threads
+    store it per slot and gather. Warp's CPU backend runs a launch's threads in ascending order,
+    so the sums are taken in the same order: the two must agree to the last bit, with and
+    without rolling history (type C) and with cohesion."""
+    from warpdem.engine.contact.models import ContactLaw, RollingTypeA, RollingTypeC, SJKRCohesion
+
+    law = (ContactLaw(rolling=RollingTypeA()) if rolling == "type_a"
+           else ContactLaw(rolling=RollingTypeC(), cohesion=SJKRCohesion()))
+    box = dict(rolling_friction=0.3, cohesion=2e4)
+    a, contacts, _ = run_box(threads=1, law=law, box=box, scatter=True)
+    c, _, _ = run_box(threads=1, law=law, box=box, scatter=False)
+    assert contacts > 50
+    for name in a:
+        assert np.array_equal(a[name], c[name]), f"{name} differs between scatter and pair+gather"

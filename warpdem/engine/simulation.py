@@ -203,7 +203,8 @@ class Simulation:
         arrays.update(time=np.array(self.state.time), step=np.array(self.step_count),
                       nb_count=c.neighbour_count.numpy(), nb_index=c.neighbour_index.numpy(),
                       shear=c.shear.numpy(), roll=c.roll.numpy(), wall_shear=c.wall_shear.numpy(),
-                      wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy())
+                      wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy(),
+                      clump_contacts=c.clump_contact_count.numpy())
         with atomic_open(path, "wb") as fh:
             np.savez(fh, **arrays)
         return path
@@ -224,7 +225,9 @@ class Simulation:
         c.wall_shear.assign(z["wall_shear"])
         c.wall_roll.assign(z["wall_roll"])
         c.reference_position.assign(z["ref"])
-        self.solver._force_rebuild = False
+        if "clump_contacts" in z:  # the rolling guard's contact counts of the last step
+            c.clump_contact_count.assign(z["clump_contacts"])
+        self.solver.contacts_restored(c)
 
     # --------------------------------------------------------------------- run
     def step(self, n: int = 1):

@@ -5,6 +5,9 @@ import warp as wp
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.types import MOTION_STATIC, WallData
 
+# forward only (no autodiff): the adjoint code doubled build time and code size
+wp.set_module_options({"enable_backward": False})
+
 
 @wp.kernel
 def update_sphere_positions(
@@ -162,4 +165,22 @@ def build_reverse_slots(
                 if index[jb + lo] == i:
                     r = jb + lo
         reverse[base + k] = r
+    lower_count[i] = n_lower
+
+
+@wp.kernel
+def count_lower_partners(
+    slots: int,
+    count: wp.array(dtype=wp.int32),
+    index: wp.array(dtype=wp.int32),
+    lower_count: wp.array(dtype=wp.int32),
+):
+    """lower_count[i] = how many partners j < i lead i's sorted list (the scatter kernel owns
+    the rest)."""
+    i = wp.tid()
+    base = i * slots
+    n_lower = int(0)
+    for k in range(count[i]):
+        if index[base + k] < i:
+            n_lower += 1
     lower_count[i] = n_lower

@@ -6,6 +6,7 @@ evaluated from both sides with exactly negated inputs. `offset` lets the solver 
 sphere range over several host threads on the CPU.
 
 The kernel is composed from the contact sub-models by `contact_kernel(law)`, cached per law.
+Kernels are forward only (enable_backward=False): no autodiff, half the code to build.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ def contact_kernel(law: ContactLaw):
     """Compile (once per law) the gather-only contact kernel (pair_once=False)."""
     composed_law = composed_law_func(law)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def compute_contact_forces(
         # model
         sphere_clump: wp.array(dtype=wp.int32),
@@ -202,7 +203,8 @@ def contact_kernel(law: ContactLaw):
 
 @functools.cache
 def pair_once_kernels(law: ContactLaw):
-    """(pair_kernel, gather_kernel) for `law`: each particle pair evaluated once, deterministically.
+    """(pair_kernel, gather_kernel, scatter_kernel) for `law`: each particle pair evaluated once,
+    deterministically.
 
     pair_kernel (one thread per sphere i) evaluates the contacts of i with its listed partners
     j > i and stores, in i's slot s, the force on i, the torques on i and on j (about their
@@ -213,6 +215,14 @@ def pair_once_kernels(law: ContactLaw):
     only its own sphere and its own slots, so the result does not depend on how the sphere
     range is split over threads, and forces on the two bodies are exactly opposite.
     Both sides' rolling torque use their own lever, as in the gather-only kernel.
+
+    scatter_kernel fuses the two for one CPU thread (Newton's third law applied at once, as
+    LIGGGHTS does with `newton on`): sphere i's loads start from what its partners j < i have
+    already added, then it adds its own pairs (and scatters the reaction to each j > i) and its
+    walls. Warp's CPU backend runs a launch's threads in ascending order, so every sum is taken
+    in the same order as the gather's: the result is bit-identical to pair_kernel +
+    gather_kernel, without their slot arrays. Only for a single CPU range (a GPU or two host
+    threads would race on the partner's sums); the loads must be zeroed before the launch.
     """
     normal_f = law.normal.make()
     tangential_f = law.tangential.make()
@@ -243,7 +253,139 @@ def pair_once_kernels(law: ContactLaw):
 
     wall_law = composed_law_func(law)  # the same law as for particle pairs
 
-    @wp.kernel(module="unique")
+    @wp.func
+    def evaluate_pair(
+        s: int, j: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float,
+        ii: float, imin_i: float, n_i: float, mat_i: int,
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        dt: float,
+    ):
+        """Pair (i, j) of slot s, owned by i: updates the slot's history in place and returns
+        (touch, force on i, torque on i, torque on j); zeros when apart."""
+        rj = sphere_radius[j]
+        cj = sphere_clump[j]
+        dvec = sphere_position[j] - pi
+        dist = wp.length(dvec)
+        delta = ri + rj - dist
+        touch = int(0)
+        f = wp.vec3(0.0)
+        t_i = wp.vec3(0.0)
+        t_j = wp.vec3(0.0)
+        if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
+            shear[s] = wp.vec3(0.0)
+            if wp.static(roll_history):
+                roll[s] = wp.vec3(0.0)
+        else:
+            n = dvec / dist
+            c = pi + n * (ri - 0.5 * delta)
+            xj = clump_position[cj]
+            wj = clump_angular_velocity[cj]
+            v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
+            mj = clump_mass[cj]
+            inert_j = clump_inertia[cj]
+            ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
+            lever_i = wp.length(c - xi)
+            lever_j = wp.length(c - xj)
+            i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+            pair = mat_i * material_count + sphere_material[j]
+            roll_old = wp.vec3(0.0)
+            if wp.static(roll_history):
+                roll_old = roll[s]
+            fp, tp_i, tp_j, sh, ro = pair_law(
+                delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
+                i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
+                shear[s], roll_old, dt,
+                guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
+            shear[s] = sh
+            if wp.static(roll_history):
+                roll[s] = ro
+            f = fp
+            t_i = wp.cross(c - xi, fp) + tp_i
+            t_j = wp.cross(c - xj, -fp) + tp_j
+            touch = 1
+        return touch, f, t_i, t_j
+
+    @wp.func
+    def add_walls(
+        i: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float, ii: float,
+        imin_i: float, n_i: float, mat_i: int,
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_mask: wp.array(dtype=wp.int32),
+        time: float,
+        dt: float,
+        force_in: wp.vec3,
+        torque_in: wp.vec3,
+        contacts_in: int,
+    ):
+        """Sphere i's wall contacts added to (force, torque, contacts), wall after wall."""
+        force = force_in
+        torque = torque_in
+        contacts = contacts_in
+        wbase = i * wall_count
+        mask = wall_mask[i]
+        # most spheres are near no wall: one predictable test instead of a loop over walls
+        n_walls = wall_count
+        if mask == 0 and wall_count <= 32:
+            n_walls = 0
+        for k in range(n_walls):
+            s = wbase + k
+            # a static wall beyond the skin at the last rebuild cannot touch (build_wall_mask)
+            if k < 32 and ((mask >> k) & 1) == 0:
+                continue
+            w = walls[k]
+            delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
+            if delta <= 0.0:
+                wall_shear[s] = wp.vec3(0.0)
+                wall_roll[s] = wp.vec3(0.0)
+                continue
+            v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
+            lever_i = wp.length(c - xi)
+            pair = mat_i * material_count + w.material
+            d_centre = ri - delta
+            area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
+            f, t, sh, ro = wall_law(
+                delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
+                pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
+                imin_i / n_i)
+            wall_shear[s] = sh
+            wall_roll[s] = ro
+            force += f
+            torque += wp.cross(c - xi, f) + t
+            contacts += 1
+        return force, torque, contacts
+
+    @wp.kernel(module="unique", enable_backward=False)
     def pair_forces(
         # model
         sphere_clump: wp.array(dtype=wp.int32),
@@ -306,52 +448,19 @@ def pair_once_kernels(law: ContactLaw):
         imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
         mat_i = sphere_material[i]
         for s in range(first, last):
-            j = neighbour_index[s]
-            rj = sphere_radius[j]
-            cj = sphere_clump[j]
-            dvec = sphere_position[j] - pi
-            dist = wp.length(dvec)
-            delta = ri + rj - dist
-            if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
-                shear[s] = wp.vec3(0.0)
-                if wp.static(roll_history):
-                    roll[s] = wp.vec3(0.0)
-                # zeros, so the gather adds them without a (mispredicted) branch
-                slot_force[s] = wp.vec3(0.0)
-                slot_torque_i[s] = wp.vec3(0.0)
-                slot_torque_j[s] = wp.vec3(0.0)
-                slot_touch[s] = 0
-                continue
-            n = dvec / dist
-            c = pi + n * (ri - 0.5 * delta)
-            xj = clump_position[cj]
-            wj = clump_angular_velocity[cj]
-            v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
-            mj = clump_mass[cj]
-            inert_j = clump_inertia[cj]
-            ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
-            lever_i = wp.length(c - xi)
-            lever_j = wp.length(c - xj)
-            i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
-            pair = mat_i * material_count + sphere_material[j]
-            roll_old = wp.vec3(0.0)
-            if wp.static(roll_history):
-                roll_old = roll[s]
-            f, t_i, t_j, sh, ro = pair_law(
-                delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
-                i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                shear[s], roll_old, dt,
-                    guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
-            shear[s] = sh
-            if wp.static(roll_history):
-                roll[s] = ro
+            # a slot that does not touch stores zeros, so the gather adds it without a branch
+            touch, f, t_i, t_j = evaluate_pair(
+                s, neighbour_index[s], pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                clump_active, clump_contact_count, sphere_position, shear, roll, dt)
             slot_force[s] = f
-            slot_torque_i[s] = wp.cross(c - xi, f) + t_i
-            slot_torque_j[s] = wp.cross(c - xj, -f) + t_j
-            slot_touch[s] = 1
+            slot_torque_i[s] = t_i
+            slot_torque_j[s] = t_j
+            slot_touch[s] = touch
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def gather_forces(
         # model
         sphere_clump: wp.array(dtype=wp.int32),
@@ -414,6 +523,71 @@ def pair_once_kernels(law: ContactLaw):
                 force += slot_force[s]
                 torque += slot_torque_i[s]
                 contacts += slot_touch[s]
+            inert_i = clump_inertia[ci]
+            force, torque, contacts = add_walls(
+                i, sphere_position[i], sphere_radius[i], clump_position[ci], clump_velocity[ci],
+                clump_angular_velocity[ci], clump_mass[ci], (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0,
+                wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2])),
+                float(wp.max(clump_contact_count[ci], 1)), sphere_material[i], material_count,
+                pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
+        sphere_force[i] = force
+        sphere_torque[i] = torque
+        sphere_contact_count[i] = contacts
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def scatter_forces(
+        # model
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        slots: int,
+        # state in
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        time: float,
+        dt: float,
+        # contacts (history of slot s owned by this thread)
+        neighbour_count: wp.array(dtype=wp.int32),
+        neighbour_index: wp.array(dtype=wp.int32),
+        lower_count: wp.array(dtype=wp.int32),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_mask: wp.array(dtype=wp.int32),
+        # out: zeroed before the launch; partners j > i receive their reactions here
+        sphere_force: wp.array(dtype=wp.vec3),
+        sphere_torque: wp.array(dtype=wp.vec3),
+        sphere_contact_count: wp.array(dtype=wp.int32),
+    ):
+        i = wp.tid()
+        ci = sphere_clump[i]
+        # the reactions of i's partners j < i, added in ascending j (the gather's order)
+        force = sphere_force[i]
+        torque = sphere_torque[i]
+        contacts = sphere_contact_count[i]
+        if clump_active[ci] == 0:
+            # none of its pairs act: its partners j < i found it inactive and added zeros
+            force = wp.vec3(0.0)
+            torque = wp.vec3(0.0)
+            contacts = 0
+        else:
             pi = sphere_position[i]
             ri = sphere_radius[i]
             xi = clump_position[ci]
@@ -425,40 +599,28 @@ def pair_once_kernels(law: ContactLaw):
             n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
             imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
             mat_i = sphere_material[i]
-            wbase = i * wall_count
-            mask = wall_mask[i]
-            # most spheres are near no wall: one predictable test instead of a loop over walls
-            n_walls = wall_count
-            if mask == 0 and wall_count <= 32:
-                n_walls = 0
-            for k in range(n_walls):
-                s = wbase + k
-                # a static wall beyond the skin at the last rebuild cannot touch (build_wall_mask)
-                if k < 32 and ((mask >> k) & 1) == 0:
-                    continue
-                w = walls[k]
-                delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
-                if delta <= 0.0:
-                    wall_shear[s] = wp.vec3(0.0)
-                    wall_roll[s] = wp.vec3(0.0)
-                    continue
-                v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
-                lever_i = wp.length(c - xi)
-                pair = mat_i * material_count + w.material
-                d_centre = ri - delta
-                area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
-                f, t, sh, ro = wall_law(
-                    delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
-                    pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
-                    imin_i / n_i)
-                wall_shear[s] = sh
-                wall_roll[s] = ro
+            base = i * slots
+            for s in range(base + lower_count[i], base + neighbour_count[i]):
+                j = neighbour_index[s]
+                touch, f, t_i, t_j = evaluate_pair(
+                    s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                    sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                    material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                    pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                    clump_active, clump_contact_count, sphere_position, shear, roll, dt)
                 force += f
-                torque += wp.cross(c - xi, f) + t
-                contacts += 1
+                torque += t_i
+                contacts += touch
+                # j > i has not run yet: plain read-modify-write, no other writer (one range)
+                sphere_force[j] = sphere_force[j] - f
+                sphere_torque[j] = sphere_torque[j] + t_j
+                sphere_contact_count[j] = sphere_contact_count[j] + touch
+            force, torque, contacts = add_walls(
+                i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
+                pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
         sphere_force[i] = force
         sphere_torque[i] = torque
         sphere_contact_count[i] = contacts
 
-    return pair_forces, gather_forces
+    return pair_forces, gather_forces, scatter_forces

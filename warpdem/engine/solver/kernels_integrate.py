@@ -11,6 +11,9 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
+# forward only (no autodiff): the adjoint code doubled build time and code size
+wp.set_module_options({"enable_backward": False})
+
 
 @wp.func
 def world_angular_velocity(q: wp.quatd, inertia: wp.vec3d, angular_momentum: wp.vec3d):
@@ -32,10 +35,26 @@ def rotate_by(q: wp.quatd, omega: wp.vec3d, dt: wp.float64):
 
 @wp.func
 def rotate_by_f32(q: wp.quat, omega: wp.vec3, dt: float):
+    """q turned by the rotation vector omega dt: the exact rotation quaternion
+    (omega/|omega| sin(h), cos(h)) with h = |omega| dt / 2. Below h = 0.01 sin and cos are their
+    Taylor polynomials (truncation < 1e-10 relative, far below float32 rounding): a DEM step
+    turns a particle by far less than that, and two sinf/cosf calls were most of the
+    integration pass."""
     w = wp.length(omega)
     out = q
     if w > 0.0:
-        out = wp.normalize(wp.quat_from_axis_angle(omega / w, w * dt) * q)
+        h = 0.5 * w * dt
+        h2 = h * h
+        sin_h = float(0.0)
+        cos_h = float(1.0)
+        if h < 0.01:
+            sin_h = h * (1.0 - h2 / 6.0)
+            cos_h = 1.0 - h2 * (0.5 - h2 / 24.0)
+        else:
+            sin_h = wp.sin(h)
+            cos_h = wp.cos(h)
+        v = omega * (sin_h / w)
+        out = wp.normalize(wp.quat(v[0], v[1], v[2], cos_h) * q)
     return out
 
 

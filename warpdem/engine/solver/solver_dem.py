@@ -67,13 +67,16 @@ class SolverDEM:
         threads: CPU host threads that split the contact and integration kernels over sphere
             and clump ranges (results are bit-identical to threads=1, each thread writes a
             disjoint range; Warp's CPU launches release the GIL, so the ranges run at once).
-        pair_once: evaluate each particle pair once (pair kernel + gather kernel,
-            kernels_contact.pair_once_kernels) instead of from both sides (contact_kernel);
-            deterministic either way.
+        pair_once: evaluate each particle pair once (kernels_contact.pair_once_kernels)
+            instead of from both sides (contact_kernel); deterministic either way.
+        scatter: with pair_once, add each pair's reaction to its partner at once (one fused
+            kernel, no per-slot results; bit-identical to the pair + gather kernels) instead of
+            storing it for a gather pass. None: when it can be used (CPU, one thread).
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
-                 slots: int = 24, threads: int = 1, pair_once: bool = True):
+                 slots: int = 24, threads: int = 1, pair_once: bool = True,
+                 scatter: bool | None = None):
         self.model = model
         self.law = law or ContactLaw()
         self.skin = float(0.4 * model.min_radius if skin is None else skin)
@@ -87,10 +90,17 @@ class SolverDEM:
         self.threads = int(threads) if wp.get_device(model.device).is_cpu else 1
         self._kernel = contact_kernel(self.law)
         self.pair_once = bool(pair_once)
+        scatter_ok = self.pair_once and self.threads == 1 and wp.get_device(model.device).is_cpu
+        if scatter and not scatter_ok:
+            raise ConfigError(f"solver.scatter = True needs pair_once, one thread and a CPU device "
+                              f"(pair_once = {pair_once}, threads = {threads}, device = {model.device})")
+        self.scatter = scatter_ok if scatter is None else bool(scatter)
         if self.pair_once:
-            self._pair_kernel, self._gather_kernel = pair_once_kernels(self.law)
+            self._pair_kernel, self._gather_kernel, self._scatter_kernel = pair_once_kernels(self.law)
             nk = model.sphere_count * self.slots
             d = model.device
+            self._lower_count = wp.zeros(model.sphere_count, dtype=wp.int32, device=d)
+        if self.pair_once and not self.scatter:
             # one extra, never written slot (index nk) of zeros: the reverse of a slot without
             # a partner slot points there, so the gather needs no branch
             self._slot_force = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
@@ -98,7 +108,6 @@ class SolverDEM:
             self._slot_torque_j = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
             self._slot_touch = wp.zeros(nk + 1, dtype=wp.int32, device=d)
             self._reverse = wp.full(nk, nk, dtype=wp.int32, device=d)
-            self._lower_count = wp.zeros(model.sphere_count, dtype=wp.int32, device=d)
         self._pool = None
         cell = 2.0 * model.max_radius + self.skin
         self._grid = wp.HashGrid(128, 128, 128, device=model.device)
@@ -147,20 +156,29 @@ class SolverDEM:
 
     def request_rebuild(self):
         """Force a neighbour-list rebuild at the next step (after particles were inserted)."""
-        self._force_rebuild = True
+        self._rebuild_pending = True
 
-    @property
-    def _force_rebuild(self) -> bool:
-        return self._rebuild_pending
+    def contacts_restored(self, contacts: Contacts):
+        """`contacts` were restored as they were saved (a checkpoint): use them as the current
+        list. The wall mask of the last build may not match them, so every wall is evaluated
+        until the next rebuild; the pair-once maps are derived from the restored list now."""
+        self._rebuild_pending = False
+        self._wall_mask.fill_(-1)
+        self._build_pair_maps(contacts)
 
-    @_force_rebuild.setter
-    def _force_rebuild(self, value: bool):
-        """False from outside means "the contacts were restored as they are" (a checkpoint):
-        the wall mask of the last build may not match them, so every wall is evaluated until
-        the next rebuild."""
-        self._rebuild_pending = bool(value)
-        if not value:
-            self._wall_mask.fill_(-1)
+    def _build_pair_maps(self, c: Contacts):
+        """What pair-once evaluation derives from the sorted lists: each sphere's count of
+        partners j < i and, for the gather, each slot's partner slot."""
+        m = self.model
+        if self.scatter:
+            wp.launch(kb.count_lower_partners, dim=m.sphere_count,
+                      inputs=[self.slots, c.neighbour_count, c.neighbour_index],
+                      outputs=[self._lower_count], device=m.device)
+        elif self.pair_once:
+            wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
+                      inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
+                              c.neighbour_index],
+                      outputs=[self._reverse, self._lower_count], device=m.device)
 
     def update_spheres(self, state: State):
         m = self.model
@@ -202,11 +220,7 @@ class SolverDEM:
                   inputs=[m.walls, m.wall_count, float(state.time), self.skin, state.sphere_position,
                           m.sphere_radius], outputs=[self._wall_mask], device=m.device)
         self._walls_at_build = m.walls
-        if self.pair_once:
-            wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
-                      inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
-                              c.neighbour_index],
-                      outputs=[self._reverse, self._lower_count], device=m.device)
+        self._build_pair_maps(c)
         c.rebuilds += 1
         if int(c.overflow.numpy()[0]) > 0:
             raise ConfigError(
@@ -233,6 +247,9 @@ class SolverDEM:
         # the arrays that identify a distinct packing (history arrays swap on rebuild)
         ident = (id(state.clump_position), id(state.sphere_position), id(contacts.neighbour_index),
                  id(contacts.shear), id(m.walls))
+        if self.scatter:
+            self._scatter_forces(state, contacts, dt, ident)
+            return
         if self.pair_once:
             self._pair_once_forces(state, contacts, dt, ident)
             return
@@ -266,6 +283,27 @@ class SolverDEM:
         cmds[0].launch()
         for f in futures:
             f.result()
+
+    def _scatter_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
+        m = self.model
+        c = contacts
+        cmd = self._recorded(
+            ("scatter",) + ident, self._scatter_kernel, m.sphere_count,
+            [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
+             m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
+             m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
+             state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+             state.clump_active, c.clump_contact_count, state.sphere_position,
+             float(state.time), float(dt), c.neighbour_count, c.neighbour_index,
+             self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_mask],
+            [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
+        cmd.set("time", float(state.time))
+        cmd.set("dt", float(dt))
+        # the kernel adds partners' reactions into these before each sphere's own turn
+        state.sphere_force.zero_()
+        state.sphere_torque.zero_()
+        state.sphere_contact_count.zero_()
+        cmd.launch()
 
     def _pair_once_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
         m = self.model

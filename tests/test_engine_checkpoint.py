@@ -1,0 +1,41 @@
+"""A run resumed from a checkpoint continues exactly as if it had never stopped.
+
+The checkpoint holds the state, the neighbour list with its contact history and the rolling
+guard's contact counts; what the solver derives from the list (the pair-once maps, the wall mask)
+is rebuilt on load. Both CPU contact paths: one thread (scatter) and two (pair + gather).
+"""
+
+import numpy as np
+import pytest
+
+from engine_helpers import granular_box
+from warpdem.engine.contact.models import ContactLaw, RollingTypeA
+from warpdem.engine.simulation import Simulation
+
+DT = 1e-4  # 0.04 x the Rayleigh time of granular_box's soft spheres
+
+
+def make_sim(threads):
+    return Simulation(granular_box(rolling_friction=0.2), ContactLaw(rolling=RollingTypeA()), dt=DT,
+                      solver_options={"threads": threads})
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads):
+    whole = make_sim(threads)
+    whole.step(300)
+
+    first = make_sim(threads)
+    first.step(150)
+    path = first.save_checkpoint(tmp_path / "checkpoint.npz")
+    contacts_at_save = int(first.state.sphere_contact_count.numpy().sum())
+    resumed = make_sim(threads)  # a new process would start here
+    resumed.load_checkpoint(path)
+    resumed.step(150)
+
+    assert contacts_at_save > 20  # the checkpoint was taken with contacts carrying history
+    assert resumed.step_count == whole.step_count == 300
+    a, b = whole.state.numpy(), resumed.state.numpy()
+    for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity"):
+        assert np.array_equal(a[name], b[name]), f"{name} differs after resuming"
+    assert np.array_equal(whole.contacts.shear.numpy(), resumed.contacts.shear.numpy())
