@@ -137,6 +137,10 @@ class RollingTypeA:
     tau = -mu_r |Fn| R_i w_rel/|w_rel|, R_i = contact point to centre of mass. The torque is
     limited to what stops the relative rotation within one step (the tiny-w guard)."""
 
+    # which of the pair quantities the kernels compute for this model (the others are skipped)
+    uses_roll_inertia = False
+    uses_guard = True
+
     def make(self):
         return _rolling_type_a
 
@@ -149,6 +153,8 @@ class RollingTypeC:
     eta_r 2 sqrt(I_r kr) applied while the spring is below its limit (Ai et al., f = 0)."""
 
     damping_ratio: float = 0.3
+    uses_roll_inertia = True
+    uses_guard = False
 
     def make(self):
         eta = float(self.damping_ratio)
@@ -181,6 +187,9 @@ class RollingTypeC:
 @dataclass(frozen=True)
 class NullRolling:
     """No rolling resistance."""
+
+    uses_roll_inertia = False
+    uses_guard = False
 
     def make(self):
         return _null_rolling

@@ -231,6 +231,9 @@ def pair_once_kernels(law: ContactLaw):
     # type A and no rolling resistance keep no rolling history (they return zero): the roll
     # slots then stay zero and are neither read nor written (24 bytes less per contact)
     roll_history = type(law.rolling) not in (RollingTypeA, NullRolling)
+    # pair quantities only some rolling models use (a model that does not say gets both)
+    needs_roll_inertia = getattr(law.rolling, "uses_roll_inertia", True)
+    needs_guard = getattr(law.rolling, "uses_guard", True)
 
     @wp.func
     def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
@@ -284,13 +287,21 @@ def pair_once_kernels(law: ContactLaw):
         rj = sphere_radius[j]
         cj = sphere_clump[j]
         dvec = sphere_position[j] - pi
-        dist = wp.length(dvec)
-        delta = ri + rj - dist
+        r_sum = ri + rj
+        d2 = wp.dot(dvec, dvec)
         touch = int(0)
+        dist = float(0.0)
+        delta = float(0.0)
+        # about half the listed pairs are apart (within the skin only): no square root for them
+        if d2 < r_sum * r_sum:
+            dist = wp.sqrt(d2)
+            delta = r_sum - dist
+            if delta > 0.0 and dist > 0.0 and clump_active[cj] != 0:
+                touch = 1
         f = wp.vec3(0.0)
         t_i = wp.vec3(0.0)
         t_j = wp.vec3(0.0)
-        if delta <= 0.0 or dist <= 0.0 or clump_active[cj] == 0:
+        if touch == 0:
             shear[s] = wp.vec3(0.0)
             if wp.static(roll_history):
                 roll[s] = wp.vec3(0.0)
@@ -301,11 +312,16 @@ def pair_once_kernels(law: ContactLaw):
             wj = clump_angular_velocity[cj]
             v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
             mj = clump_mass[cj]
-            inert_j = clump_inertia[cj]
-            ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
             lever_i = wp.length(c - xi)
             lever_j = wp.length(c - xj)
-            i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+            i_roll = float(0.0)
+            if wp.static(needs_roll_inertia):
+                inert_j = clump_inertia[cj]
+                ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
+                i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+            i_guard = float(0.0)
+            if wp.static(needs_guard):
+                i_guard = guard_inertia(imin_i, clump_inertia[cj], n_i, clump_contact_count[cj])
             pair = mat_i * material_count + sphere_material[j]
             roll_old = wp.vec3(0.0)
             if wp.static(roll_history):
@@ -314,15 +330,13 @@ def pair_once_kernels(law: ContactLaw):
                 delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
                 i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                 pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                shear[s], roll_old, dt,
-                guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
+                shear[s], roll_old, dt, i_guard)
             shear[s] = sh
             if wp.static(roll_history):
                 roll[s] = ro
             f = fp
             t_i = wp.cross(c - xi, fp) + tp_i
             t_j = wp.cross(c - xj, -fp) + tp_j
-            touch = 1
         return touch, f, t_i, t_j
 
     @wp.func

@@ -36,26 +36,27 @@ def rotate_by(q: wp.quatd, omega: wp.vec3d, dt: wp.float64):
 @wp.func
 def rotate_by_f32(q: wp.quat, omega: wp.vec3, dt: float):
     """q turned by the rotation vector omega dt: the exact rotation quaternion
-    (omega/|omega| sin(h), cos(h)) with h = |omega| dt / 2. Below h = 0.01 sin and cos are their
-    Taylor polynomials (truncation < 1e-10 relative, far below float32 rounding): a DEM step
-    turns a particle by far less than that, and two sinf/cosf calls were most of the
-    integration pass."""
-    w = wp.length(omega)
-    out = q
-    if w > 0.0:
+    (omega/|omega| sin(h), cos(h)) with h = |omega| dt / 2, then one Newton step back to unit
+    length. Below h = 0.01 sin(h)/|omega| and cos(h) are their Taylor polynomials in h^2
+    (truncation < 1e-10 relative, far below float32 rounding), which needs no square root,
+    division or trigonometry: a DEM step turns a particle by far less than that, and that
+    chain of dependent sqrt/div/sin/cos was half of the integration pass."""
+    h2 = 0.25 * dt * dt * wp.dot(omega, omega)
+    sin_over_w = float(0.0)  # sin(h) / |omega|
+    cos_h = float(1.0)
+    if h2 < 1.0e-4:
+        sin_over_w = 0.5 * dt * (1.0 - h2 / 6.0)
+        cos_h = 1.0 - h2 * (0.5 - h2 / 24.0)
+    else:
+        w = wp.sqrt(wp.dot(omega, omega))
         h = 0.5 * w * dt
-        h2 = h * h
-        sin_h = float(0.0)
-        cos_h = float(1.0)
-        if h < 0.01:
-            sin_h = h * (1.0 - h2 / 6.0)
-            cos_h = 1.0 - h2 * (0.5 - h2 / 24.0)
-        else:
-            sin_h = wp.sin(h)
-            cos_h = wp.cos(h)
-        v = omega * (sin_h / w)
-        out = wp.normalize(wp.quat(v[0], v[1], v[2], cos_h) * q)
-    return out
+        sin_over_w = wp.sin(h) / w
+        cos_h = wp.cos(h)
+    v = omega * sin_over_w
+    out = wp.quat(v[0], v[1], v[2], cos_h) * q
+    # |out|^2 = 1 + eps with eps ~ float32 rounding: x (3 - |x|^2) / 2 is a Newton step for
+    # x / |x| with error O(eps^2)
+    return out * (1.5 - 0.5 * wp.dot(out, out))
 
 
 @wp.kernel
