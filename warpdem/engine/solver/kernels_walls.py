@@ -2,8 +2,8 @@
 
 import warp as wp
 
-from warpdem.types import (MOTION_ROTATION, MOTION_TILT_RAMP, MOTION_TRANSLATION, WALL_CYLINDER,
-                           WALL_DISC, WALL_MESH, WALL_PLANE, WALL_RECTANGLE, WallData)
+from warpdem.types import (MOTION_ROTATION, MOTION_STATIC, MOTION_TILT_RAMP, MOTION_TRANSLATION,
+                           WALL_CYLINDER, WALL_DISC, WALL_MESH, WALL_PLANE, WALL_RECTANGLE, WallData)
 
 
 @wp.func
@@ -106,24 +106,41 @@ def sphere_wall_contact(w: WallData, t: float, p: wp.vec3, r: float):
     Returns (delta, n, contact_point, wall_velocity, wall_omega): overlap [m] (<= 0: none),
     unit normal from the sphere towards the wall, the contact point (on the wall surface),
     the wall's velocity there and its angular velocity."""
-    d, q = wall_pose(w, t)
-    p_ref = w.pivot + wp.quat_rotate_inv(q, p - d - w.pivot)
-    found, c_ref = closest_point_reference(w, p_ref, r)
     delta = float(-1.0)
     n = wp.vec3(0.0, 0.0, 1.0)
     c = p
-    if found == 1:
-        c = w.pivot + wp.quat_rotate(q, c_ref - w.pivot) + d
-        if w.kind == WALL_PLANE:
-            dist = wp.dot(p_ref - w.origin, w.normal)
-            delta = r - dist
-            n = -wp.quat_rotate(q, w.normal)
-        else:
-            diff = c - p
-            dist = wp.length(diff)
-            delta = r - dist
-            if dist > 0.0:
-                n = diff / dist
-    v = wall_point_velocity(w, t, c)
-    om = wall_angular_velocity(w, t)
+    v = wp.vec3(0.0)
+    om = wp.vec3(0.0)
+    if w.motion == MOTION_STATIC:
+        # most walls never move: no pose transform (it cost more than the contact itself)
+        found, c_ref = closest_point_reference(w, p, r)
+        if found == 1:
+            c = c_ref
+            if w.kind == WALL_PLANE:
+                delta = r - wp.dot(p - w.origin, w.normal)
+                n = -w.normal
+            else:
+                diff = c - p
+                dist = wp.length(diff)
+                delta = r - dist
+                if dist > 0.0:
+                    n = diff / dist
+    else:
+        d, q = wall_pose(w, t)
+        p_ref = w.pivot + wp.quat_rotate_inv(q, p - d - w.pivot)
+        found, c_ref = closest_point_reference(w, p_ref, r)
+        if found == 1:
+            c = w.pivot + wp.quat_rotate(q, c_ref - w.pivot) + d
+            if w.kind == WALL_PLANE:
+                dist = wp.dot(p_ref - w.origin, w.normal)
+                delta = r - dist
+                n = -wp.quat_rotate(q, w.normal)
+            else:
+                diff = c - p
+                dist = wp.length(diff)
+                delta = r - dist
+                if dist > 0.0:
+                    n = diff / dist
+        v = wall_point_velocity(w, t, c)
+        om = wall_angular_velocity(w, t)
     return delta, n, c, v, om
