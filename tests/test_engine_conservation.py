@@ -118,8 +118,19 @@ def run_box(threads, steps=400, law=None, box=None, **solver_kwargs):
         contacts = max(contacts, int(sim.previous.sphere_contact_count.numpy().sum()))
     arrays = {**sim.state.numpy(), "sphere_force": sim.previous.sphere_force.numpy().copy(),
               "sphere_torque": sim.previous.sphere_torque.numpy().copy(),
-              "shear": sim.contacts.shear.numpy().copy(), "wall_shear": sim.contacts.wall_shear.numpy().copy()}
+              "pair_shear": pair_shear(sim.contacts), "wall_shear": sim.contacts.wall_shear.numpy().copy()}
     return {k: np.array(a, copy=True) for k, a in arrays.items()}, contacts, sim.contacts.rebuilds
+
+
+def pair_shear(contacts):
+    """(n, 5) rows (i, j, shear) of every listed pair j > i, the history its owner i keeps
+    (one CPU thread lists only j > i, two threads list both sides: compare pairs, not slots)."""
+    k = contacts.slots
+    count, index = contacts.neighbour_count.numpy(), contacts.neighbour_index.numpy()
+    shear = contacts.shear.numpy()
+    rows = [(i, index[i * k + s], *shear[i * k + s]) for i in range(len(count))
+            for s in range(count[i]) if index[i * k + s] > i]
+    return np.array(rows, dtype=np.float64).reshape(-1, 5)
 
 
 def test_runs_are_bit_identical_and_thread_count_does_not_matter():

@@ -196,7 +196,9 @@ class Contacts:
         skin: [m] Verlet skin; the list holds pairs closer than r_i + r_j + skin.
         neighbour_count: (ns,) int32.
         neighbour_index: (ns*K,) int32 partner sphere of slot k of sphere i at i*K + k,
-            sorted ascending so force sums are order-independent of the broadphase.
+            sorted ascending so force sums are order-independent of the broadphase. A solver
+            that scatters (one CPU thread) lists only partners j > i (a half list); one that
+            gathers lists both sides. The history of a pair is kept by its lower sphere.
         shear: (ns*K,) vec3 [m] accumulated tangential displacement of each pair contact.
         roll: (ns*K,) vec3 [rad] accumulated relative rolling rotation (type C).
         wall_shear, wall_roll: (ns*nw,) vec3 the same for sphere-wall contacts.

@@ -46,6 +46,9 @@ def build_neighbours(
     max_radius: float,
     skin: float,
     slots: int,
+    half_list: int,
+    item_count: int,
+    block: int,
     # state in
     sphere_position: wp.array(dtype=wp.vec3),
     clump_active: wp.array(dtype=wp.int32),
@@ -61,45 +64,49 @@ def build_neighbours(
     reference_position: wp.array(dtype=wp.vec3),
     overflow: wp.array(dtype=wp.int32),
 ):
-    i = wp.tid()
-    ci = sphere_clump[i]
-    pi = sphere_position[i]
-    reference_position[i] = pi
-    base = i * slots
-    n = int(0)
-    if clump_active[ci] != 0:
-        ri = sphere_radius[i]
-        query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
-        j = int(0)
-        while wp.hash_grid_query_next(query, j):
-            cj = sphere_clump[j]
-            if j != i and cj != ci and clump_active[cj] != 0:
-                if wp.length(sphere_position[j] - pi) < ri + sphere_radius[j] + skin:
-                    if n < slots:
-                        # insertion sort keeps the list ascending: force sums then do not depend
-                        # on the grid's traversal order (bit-identical across rebuild layouts)
-                        k = n
-                        while k > 0 and index[base + k - 1] > j:
-                            index[base + k] = index[base + k - 1]
-                            k -= 1
-                        index[base + k] = j
-                        n += 1
-                    else:
-                        wp.atomic_add(overflow, 0, 1)
-    count[i] = n
-    # carry history: both lists are sorted, merge
-    m = prev_count[i]
-    a = int(0)
-    for k in range(n):
-        j = index[base + k]
-        while a < m and prev_index[base + a] < j:
-            a += 1
-        if a < m and prev_index[base + a] == j:
-            shear[base + k] = prev_shear[base + a]
-            roll[base + k] = prev_roll[base + a]
-        else:
-            shear[base + k] = wp.vec3(0.0)
-            roll[base + k] = wp.vec3(0.0)
+    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
+    first_i = wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, item_count)):
+        ci = sphere_clump[i]
+        pi = sphere_position[i]
+        reference_position[i] = pi
+        base = i * slots
+        n = int(0)
+        if clump_active[ci] != 0:
+            ri = sphere_radius[i]
+            query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
+            j = int(0)
+            while wp.hash_grid_query_next(query, j):
+                cj = sphere_clump[j]
+                # a half list (half_list != 0) keeps only partners j > i: the scatter kernel
+                # evaluates each pair from its lower sphere and never looks at the rest
+                if j != i and cj != ci and clump_active[cj] != 0 and (half_list == 0 or j > i):
+                    if wp.length(sphere_position[j] - pi) < ri + sphere_radius[j] + skin:
+                        if n < slots:
+                            # insertion sort keeps the list ascending: force sums then do not depend
+                            # on the grid's traversal order (bit-identical across rebuild layouts)
+                            k = n
+                            while k > 0 and index[base + k - 1] > j:
+                                index[base + k] = index[base + k - 1]
+                                k -= 1
+                            index[base + k] = j
+                            n += 1
+                        else:
+                            wp.atomic_add(overflow, 0, 1)
+        count[i] = n
+        # carry history: both lists are sorted, merge
+        m = prev_count[i]
+        a = int(0)
+        for k in range(n):
+            j = index[base + k]
+            while a < m and prev_index[base + a] < j:
+                a += 1
+            if a < m and prev_index[base + a] == j:
+                shear[base + k] = prev_shear[base + a]
+                roll[base + k] = prev_roll[base + a]
+            else:
+                shear[base + k] = wp.vec3(0.0)
+                roll[base + k] = wp.vec3(0.0)
 
 
 @wp.kernel
@@ -108,6 +115,8 @@ def build_wall_mask(
     wall_count: int,
     time: float,
     skin: float,
+    item_count: int,
+    block: int,
     sphere_position: wp.array(dtype=wp.vec3),
     sphere_radius: wp.array(dtype=float),
     wall_mask: wp.array(dtype=wp.int32),
@@ -115,20 +124,22 @@ def build_wall_mask(
     """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
     it moves (always checked) or it is static and within the skin now. A static wall further
     away cannot be reached before a sphere has moved skin/2, which triggers a rebuild."""
-    i = wp.tid()
-    p = sphere_position[i]
-    r = sphere_radius[i] + skin
-    mask = int(0)
-    for k in range(wp.min(wall_count, 32)):
-        w = walls[k]
-        near = int(1)
-        if w.motion == MOTION_STATIC:
-            delta, n, c, v, om = sphere_wall_contact(w, time, p, r)
-            if delta <= 0.0:
-                near = 0
-        if near != 0:
-            mask = mask | (1 << k)
-    wall_mask[i] = mask
+    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
+    first_i = wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, item_count)):
+        p = sphere_position[i]
+        r = sphere_radius[i] + skin
+        mask = int(0)
+        for k in range(wp.min(wall_count, 32)):
+            w = walls[k]
+            near = int(1)
+            if w.motion == MOTION_STATIC:
+                delta, n, c, v, om = sphere_wall_contact(w, time, p, r)
+                if delta <= 0.0:
+                    near = 0
+            if near != 0:
+                mask = mask | (1 << k)
+        wall_mask[i] = mask
 
 
 @wp.kernel
@@ -171,16 +182,20 @@ def build_reverse_slots(
 @wp.kernel
 def count_lower_partners(
     slots: int,
+    item_count: int,
+    block: int,
     count: wp.array(dtype=wp.int32),
     index: wp.array(dtype=wp.int32),
     lower_count: wp.array(dtype=wp.int32),
 ):
     """lower_count[i] = how many partners j < i lead i's sorted list (the scatter kernel owns
     the rest)."""
-    i = wp.tid()
-    base = i * slots
-    n_lower = int(0)
-    for k in range(count[i]):
-        if index[base + k] < i:
-            n_lower += 1
-    lower_count[i] = n_lower
+    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
+    first_i = wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, item_count)):
+        base = i * slots
+        n_lower = int(0)
+        for k in range(count[i]):
+            if index[base + k] < i:
+                n_lower += 1
+        lower_count[i] = n_lower

@@ -576,6 +576,8 @@ def pair_once_kernels(law: ContactLaw):
         sphere_position: wp.array(dtype=wp.vec3),
         time: float,
         dt: float,
+        sphere_count: int,
+        block: int,
         # contacts (history of slot s owned by this thread)
         neighbour_count: wp.array(dtype=wp.int32),
         neighbour_index: wp.array(dtype=wp.int32),
@@ -590,51 +592,58 @@ def pair_once_kernels(law: ContactLaw):
         sphere_torque: wp.array(dtype=wp.vec3),
         sphere_contact_count: wp.array(dtype=wp.int32),
     ):
-        i = wp.tid()
-        ci = sphere_clump[i]
-        # the reactions of i's partners j < i, added in ascending j (the gather's order)
-        force = sphere_force[i]
-        torque = sphere_torque[i]
-        contacts = sphere_contact_count[i]
-        if clump_active[ci] == 0:
-            # none of its pairs act: its partners j < i found it inactive and added zeros
-            force = wp.vec3(0.0)
-            torque = wp.vec3(0.0)
-            contacts = 0
-        else:
-            pi = sphere_position[i]
-            ri = sphere_radius[i]
-            xi = clump_position[ci]
-            vi = clump_velocity[ci]
-            wi = clump_angular_velocity[ci]
-            mi = clump_mass[ci]
-            inert_i = clump_inertia[ci]
-            ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
-            n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
-            imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
-            mat_i = sphere_material[i]
+        # one launch thread per block of spheres (the whole range on the CPU): Warp copies
+        # every argument per launch thread, which cost as much as a free sphere's work
+        first_i = wp.tid() * block
+        for i in range(first_i, wp.min(first_i + block, sphere_count)):
+            ci = sphere_clump[i]
+            # the reactions of i's partners j < i, added in ascending j (the gather's order)
+            force = sphere_force[i]
+            torque = sphere_torque[i]
+            contacts = sphere_contact_count[i]
             base = i * slots
-            for s in range(base + lower_count[i], base + neighbour_count[i]):
-                j = neighbour_index[s]
-                touch, f, t_i, t_j = evaluate_pair(
-                    s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
-                    sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
-                    material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
-                    pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
-                    clump_active, clump_contact_count, sphere_position, shear, roll, dt)
-                force += f
-                torque += t_i
-                contacts += touch
-                # j > i has not run yet: plain read-modify-write, no other writer (one range)
-                sphere_force[j] = sphere_force[j] - f
-                sphere_torque[j] = sphere_torque[j] + t_j
-                sphere_contact_count[j] = sphere_contact_count[j] + touch
-            force, torque, contacts = add_walls(
-                i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
-                pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
-        sphere_force[i] = force
-        sphere_torque[i] = torque
-        sphere_contact_count[i] = contacts
+            first = base + lower_count[i]
+            last = base + neighbour_count[i]
+            if clump_active[ci] == 0:
+                # none of its pairs act: its partners j < i found it inactive and added zeros
+                force = wp.vec3(0.0)
+                torque = wp.vec3(0.0)
+                contacts = 0
+            elif first < last or wall_mask[i] != 0 or wall_count > 32:
+                # (a sphere with no partner of its own and no wall near keeps what it received:
+                # most spheres in free flight, which then load nothing more)
+                pi = sphere_position[i]
+                ri = sphere_radius[i]
+                xi = clump_position[ci]
+                vi = clump_velocity[ci]
+                wi = clump_angular_velocity[ci]
+                mi = clump_mass[ci]
+                inert_i = clump_inertia[ci]
+                ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+                n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+                imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
+                mat_i = sphere_material[i]
+                for s in range(first, last):
+                    j = neighbour_index[s]
+                    touch, f, t_i, t_j = evaluate_pair(
+                        s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                        sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                        material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                        pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                        clump_active, clump_contact_count, sphere_position, shear, roll, dt)
+                    force += f
+                    torque += t_i
+                    contacts += touch
+                    # j > i has not run yet: plain read-modify-write, no other writer (one range)
+                    sphere_force[j] = sphere_force[j] - f
+                    sphere_torque[j] = sphere_torque[j] + t_j
+                    sphere_contact_count[j] = sphere_contact_count[j] + touch
+                force, torque, contacts = add_walls(
+                    i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
+                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                    wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
+            sphere_force[i] = force
+            sphere_torque[i] = torque
+            sphere_contact_count[i] = contacts
 
     return pair_forces, gather_forces, scatter_forces

@@ -78,6 +78,8 @@ def integrate_clumps(
     sphere_contact_count: wp.array(dtype=wp.int32),
     dt: float,
     offset: int,
+    end: int,
+    block: int,
     # sphere placement and the Verlet displacement check, fused into this pass
     sphere_offset: wp.array(dtype=wp.vec3),
     reference_position: wp.array(dtype=wp.vec3),
@@ -91,60 +93,67 @@ def integrate_clumps(
     rebuild_flag: wp.array(dtype=wp.int32),
     clump_contact_count: wp.array(dtype=wp.int32),
 ):
-    c = wp.tid() + offset
-    x = position_in[c]
-    q = orientation_in[c]
-    v = velocity_in[c]
-    w = angular_velocity_in[c]
-    if clump_active[c] != 0:
-        m = clump_mass[c]
-        f = gravity * m
-        t = wp.vec3(0.0)
+    # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
+    # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
+    # once per launch instead of once per clump
+    first = offset + wp.tid() * block
+    for c in range(first, wp.min(first + block, end)):
+        x = position_in[c]
+        q = orientation_in[c]
+        v = velocity_in[c]
+        w = angular_velocity_in[c]
+        if clump_active[c] != 0:
+            m = clump_mass[c]
+            f = gravity * m
+            t = wp.vec3(0.0)
+            start = clump_sphere_start[c]
+            n_contacts = int(0)
+            for s in range(start, start + clump_sphere_count[c]):
+                f += sphere_force[s]
+                t += sphere_torque[s]
+                n_contacts += sphere_contact_count[s]
+            # read by the next step's rolling guard (its torque is shared by all contacts)
+            clump_contact_count[c] = n_contacts
+            v = v + f * (dt / m)
+            x = x + v * dt
+            inert = clump_inertia[c]
+            if inert[0] == inert[1] and inert[1] == inert[2]:
+                # isotropic body (a sphere): omega = L / I in any frame, so the general update
+                # below reduces to omega += tau dt / I and one exact rotation; no frame round trip,
+                # hence no float32 bias and no need for float64
+                w = w + t * (dt / inert[0])
+                q = rotate_by_f32(q, w, dt)
+            else:
+                inertia = wp.vec3d(inert)
+                qd = wp.quatd(q)
+                s2 = wp.length_sq(qd)
+                body_w = wp.quat_rotate_inv(qd, wp.vec3d(w))
+                dtd = wp.float64(dt)
+                ang_mom = wp.quat_rotate(qd, wp.cw_mul(inertia, body_w)) / (s2 * s2) + wp.vec3d(t) * dtd
+                w0 = world_angular_velocity(qd, inertia, ang_mom)
+                q_half = rotate_by(qd, w0, wp.float64(0.5) * dtd)
+                w_half = world_angular_velocity(q_half, inertia, ang_mom)
+                qd = rotate_by(qd, w_half, dtd)
+                q = wp.quat(qd)
+                w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
+        position_out[c] = x
+        orientation_out[c] = q
+        velocity_out[c] = v
+        angular_velocity_out[c] = w
+        # world sphere centres of the new pose, and whether one moved half the skin since the
+        # last neighbour-list build (a benign race: every writer stores 1)
         start = clump_sphere_start[c]
-        n_contacts = int(0)
+        moved = int(0)
         for s in range(start, start + clump_sphere_count[c]):
-            f += sphere_force[s]
-            t += sphere_torque[s]
-            n_contacts += sphere_contact_count[s]
-        # read by the next step's rolling guard (its torque is shared by all contacts)
-        clump_contact_count[c] = n_contacts
-        v = v + f * (dt / m)
-        x = x + v * dt
-        inert = clump_inertia[c]
-        if inert[0] == inert[1] and inert[1] == inert[2]:
-            # isotropic body (a sphere): omega = L / I in any frame, so the general update
-            # below reduces to omega += tau dt / I and one exact rotation; no frame round trip,
-            # hence no float32 bias and no need for float64
-            w = w + t * (dt / inert[0])
-            q = rotate_by_f32(q, w, dt)
-        else:
-            inertia = wp.vec3d(inert)
-            qd = wp.quatd(q)
-            s2 = wp.length_sq(qd)
-            body_w = wp.quat_rotate_inv(qd, wp.vec3d(w))
-            dtd = wp.float64(dt)
-            ang_mom = wp.quat_rotate(qd, wp.cw_mul(inertia, body_w)) / (s2 * s2) + wp.vec3d(t) * dtd
-            w0 = world_angular_velocity(qd, inertia, ang_mom)
-            q_half = rotate_by(qd, w0, wp.float64(0.5) * dtd)
-            w_half = world_angular_velocity(q_half, inertia, ang_mom)
-            qd = rotate_by(qd, w_half, dtd)
-            q = wp.quat(qd)
-            w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
-    position_out[c] = x
-    orientation_out[c] = q
-    velocity_out[c] = v
-    angular_velocity_out[c] = w
-    # world sphere centres of the new pose, and whether one moved half the skin since the
-    # last neighbour-list build (a benign race: every writer stores 1)
-    start = clump_sphere_start[c]
-    moved = int(0)
-    for s in range(start, start + clump_sphere_count[c]):
-        p = x + wp.quat_rotate(q, sphere_offset[s])
-        sphere_position_out[s] = p
-        if wp.length_sq(p - reference_position[s]) > half_skin * half_skin:
-            moved = 1
-    if moved != 0:
-        rebuild_flag[0] = 1
+            offset_s = sphere_offset[s]
+            p = x
+            if offset_s[0] != 0.0 or offset_s[1] != 0.0 or offset_s[2] != 0.0:
+                p = x + wp.quat_rotate(q, offset_s)  # (a lone sphere sits at its clump's centre)
+            sphere_position_out[s] = p
+            if wp.length_sq(p - reference_position[s]) > half_skin * half_skin:
+                moved = 1
+        if moved != 0:
+            rebuild_flag[0] = 1
 
 
 @wp.kernel

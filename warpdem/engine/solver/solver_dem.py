@@ -87,7 +87,8 @@ class SolverDEM:
         if threads < 1:
             raise ConfigError(f"solver.threads = {threads} must be >= 1")
         self.slots = int(slots)
-        self.threads = int(threads) if wp.get_device(model.device).is_cpu else 1
+        self._cpu = wp.get_device(model.device).is_cpu
+        self.threads = int(threads) if self._cpu else 1
         self._kernel = contact_kernel(self.law)
         self.pair_once = bool(pair_once)
         scatter_ok = self.pair_once and self.threads == 1 and wp.get_device(model.device).is_cpu
@@ -171,8 +172,10 @@ class SolverDEM:
         partners j < i and, for the gather, each slot's partner slot."""
         m = self.model
         if self.scatter:
-            wp.launch(kb.count_lower_partners, dim=m.sphere_count,
-                      inputs=[self.slots, c.neighbour_count, c.neighbour_index],
+            # restored contacts may hold a full list (saved by a solver that gathers)
+            ns = m.sphere_count
+            wp.launch(kb.count_lower_partners, dim=self._tasks(ns),
+                      inputs=[self.slots, ns, self._block(ns), c.neighbour_count, c.neighbour_index],
                       outputs=[self._lower_count], device=m.device)
         elif self.pair_once:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
@@ -210,14 +213,16 @@ class SolverDEM:
         c.prev_shear, c.shear = c.shear, c.prev_shear
         c.prev_roll, c.roll = c.roll, c.prev_roll
         self._grid.build(state.sphere_position, self._cell)
-        wp.launch(kb.build_neighbours, dim=m.sphere_count,
+        ns = m.sphere_count
+        wp.launch(kb.build_neighbours, dim=self._tasks(ns),
                   inputs=[self._grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin,
-                          self.slots, state.sphere_position, state.clump_active,
+                          self.slots, int(self.scatter), ns, self._block(ns), state.sphere_position, state.clump_active,
                           c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
                   outputs=[c.neighbour_count, c.neighbour_index, c.shear, c.roll,
                            c.reference_position, c.overflow], device=m.device)
-        wp.launch(kb.build_wall_mask, dim=m.sphere_count,
-                  inputs=[m.walls, m.wall_count, float(state.time), self.skin, state.sphere_position,
+        wp.launch(kb.build_wall_mask, dim=self._tasks(ns),
+                  inputs=[m.walls, m.wall_count, float(state.time), self.skin, ns, self._block(ns),
+                          state.sphere_position,
                           m.sphere_radius], outputs=[self._wall_mask], device=m.device)
         self._walls_at_build = m.walls
         self._build_pair_maps(c)
@@ -263,6 +268,14 @@ class SolverDEM:
 
         self._split(run, ns)
 
+    def _block(self, n: int) -> int:
+        """Items per launch thread: a CPU launch runs its threads one after another and copies
+        every kernel argument per thread, so one thread takes the whole range; a GPU one item."""
+        return max(n, 1) if self._cpu else 1
+
+    def _tasks(self, n: int) -> int:
+        return -(-n // self._block(n))
+
     def _split(self, record, n: int):
         """Launch record(lo, hi) -> recorded launch over [0, n) cut into self.threads ranges,
         the first on this thread and the others on a persistent pool (Warp's CPU launch is a
@@ -288,14 +301,14 @@ class SolverDEM:
         m = self.model
         c = contacts
         cmd = self._recorded(
-            ("scatter",) + ident, self._scatter_kernel, m.sphere_count,
+            ("scatter",) + ident, self._scatter_kernel, self._tasks(m.sphere_count),
             [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
              m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
              m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
              state.clump_position, state.clump_velocity, state.clump_angular_velocity,
              state.clump_active, c.clump_contact_count, state.sphere_position,
-             float(state.time), float(dt), c.neighbour_count, c.neighbour_index,
-             self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_mask],
+             float(state.time), float(dt), m.sphere_count, self._block(m.sphere_count),
+             c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_mask],
             [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
         cmd.set("time", float(state.time))
         cmd.set("dt", float(dt))
@@ -363,13 +376,14 @@ class SolverDEM:
             cmd = self._recorded(
                 ("integrate", lo, hi, id(state_in.clump_position), id(state_out.clump_position),
                  id(contacts.reference_position)),
-                ki.integrate_clumps, hi - lo,
+                ki.integrate_clumps, self._tasks(hi - lo),
                 [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
                  m.gravity, state_in.clump_position, state_in.clump_orientation,
                  state_in.clump_velocity, state_in.clump_angular_velocity,
                  state_in.clump_active, state_in.sphere_force, state_in.sphere_torque,
                  state_in.sphere_contact_count, float(dt),
-                 lo, m.sphere_offset, contacts.reference_position, 0.5 * self.skin],
+                 lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
+                 0.5 * self.skin],
                 [state_out.clump_position, state_out.clump_orientation,
                  state_out.clump_velocity, state_out.clump_angular_velocity,
                  state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count])
