@@ -161,3 +161,17 @@ def test_scatter_kernel_is_bit_identical_to_pair_and_gather(rolling):
     assert contacts > 50
     for name in a:
         assert np.array_equal(a[name], c[name]), f"{name} differs between scatter and pair+gather"
+
+
+def test_gather_only_kernel_agrees_with_pair_once():
+    """The gather-only kernel (each pair from both sides, pair_once=False) is the reference the
+    pair-once paths were checked against: after 100 steps with up to ~100 contacts the two
+    trajectories agree to float32 rounding amplified by the contacts (positions within 1e-6 of
+    the box size, velocities within 1e-4 of their largest)."""
+    a, contacts, _ = run_box(threads=1, steps=100)
+    g, _, _ = run_box(threads=1, steps=100, pair_once=False)
+    assert contacts > 20
+    dx = np.abs(a["clump_position"] - g["clump_position"]).max()
+    dv = np.abs(a["clump_velocity"] - g["clump_velocity"]).max() / np.abs(a["clump_velocity"]).max()
+    print(f"gather-only vs pair-once after 100 steps: |dx| {dx:.2e} m, |dv|/max|v| {dv:.2e}")
+    assert dx < 1e-6 * 0.12 and dv < 1e-4

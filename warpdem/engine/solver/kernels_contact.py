@@ -99,6 +99,8 @@ def contact_kernel(law: ContactLaw):
         time: float,
         dt: float,
         offset: int,
+        end: int,
+        block: int,
         # contacts (history updated in place, each slot owned by one thread)
         neighbour_count: wp.array(dtype=wp.int32),
         neighbour_index: wp.array(dtype=wp.int32),
@@ -112,91 +114,93 @@ def contact_kernel(law: ContactLaw):
         sphere_torque: wp.array(dtype=wp.vec3),
         sphere_contact_count: wp.array(dtype=wp.int32),
     ):
-        i = wp.tid() + offset
-        ci = sphere_clump[i]
-        force = wp.vec3(0.0)
-        torque = wp.vec3(0.0)
-        contacts = int(0)
-        if clump_active[ci] != 0:
-            pi = sphere_position[i]
-            ri = sphere_radius[i]
-            xi = clump_position[ci]
-            vi = clump_velocity[ci]
-            wi = clump_angular_velocity[ci]
-            mi = clump_mass[ci]
-            inert_i = clump_inertia[ci]
-            ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
-            n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
-            imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
-            mat_i = sphere_material[i]
-            base = i * slots
-            for k in range(neighbour_count[i]):
-                s = base + k
-                j = neighbour_index[s]
-                cj = sphere_clump[j]
-                rj = sphere_radius[j]
-                dvec = sphere_position[j] - pi
-                dist = wp.length(dvec)
-                delta = ri + rj - dist
-                if delta <= 0.0 or dist <= 0.0:
-                    shear[s] = wp.vec3(0.0)
-                    roll[s] = wp.vec3(0.0)
-                    continue
-                n = dvec / dist
-                c = pi + n * (ri - 0.5 * delta)
-                xj = clump_position[cj]
-                wj = clump_angular_velocity[cj]
-                v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
-                mj = clump_mass[cj]
-                inert_j = clump_inertia[cj]
-                ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
-                lever_i = wp.length(c - xi)
-                lever_j = wp.length(c - xj)
-                i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
-                pair = mat_i * material_count + sphere_material[j]
-                f, t, sh, ro = composed_law(
-                    delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i,
-                    i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                    pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                    shear[s], roll[s], dt,
-                    guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
-                shear[s] = sh
-                roll[s] = ro
-                force += f
-                torque += wp.cross(c - xi, f) + t
-                contacts += 1
-            wbase = i * wall_count
-            mask = wall_mask[i]
-            for k in range(wall_count):
-                s = wbase + k
-                # a static wall beyond the skin at the last rebuild cannot touch before the next
-                # one (build_wall_mask); its history is already zero (it was apart at the build)
-                if k < 32 and ((mask >> k) & 1) == 0:
-                    continue
-                w = walls[k]
-                delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
-                if delta <= 0.0:
-                    wall_shear[s] = wp.vec3(0.0)
-                    wall_roll[s] = wp.vec3(0.0)
-                    continue
-                v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
-                lever_i = wp.length(c - xi)
-                pair = mat_i * material_count + w.material
-                d_centre = ri - delta
-                area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
-                f, t, sh, ro = composed_law(
-                    delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
-                    pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                    pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
-                    imin_i / n_i)
-                wall_shear[s] = sh
-                wall_roll[s] = ro
-                force += f
-                torque += wp.cross(c - xi, f) + t
-                contacts += 1
-        sphere_force[i] = force
-        sphere_torque[i] = torque
-        sphere_contact_count[i] = contacts
+        # a block of spheres per launch thread (a whole range on the CPU: SolverDEM._block)
+        first_i = offset + wp.tid() * block
+        for i in range(first_i, wp.min(first_i + block, end)):
+            ci = sphere_clump[i]
+            force = wp.vec3(0.0)
+            torque = wp.vec3(0.0)
+            contacts = int(0)
+            if clump_active[ci] != 0:
+                pi = sphere_position[i]
+                ri = sphere_radius[i]
+                xi = clump_position[ci]
+                vi = clump_velocity[ci]
+                wi = clump_angular_velocity[ci]
+                mi = clump_mass[ci]
+                inert_i = clump_inertia[ci]
+                ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+                n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+                imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
+                mat_i = sphere_material[i]
+                base = i * slots
+                for k in range(neighbour_count[i]):
+                    s = base + k
+                    j = neighbour_index[s]
+                    cj = sphere_clump[j]
+                    rj = sphere_radius[j]
+                    dvec = sphere_position[j] - pi
+                    dist = wp.length(dvec)
+                    delta = ri + rj - dist
+                    if delta <= 0.0 or dist <= 0.0:
+                        shear[s] = wp.vec3(0.0)
+                        roll[s] = wp.vec3(0.0)
+                        continue
+                    n = dvec / dist
+                    c = pi + n * (ri - 0.5 * delta)
+                    xj = clump_position[cj]
+                    wj = clump_angular_velocity[cj]
+                    v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
+                    mj = clump_mass[cj]
+                    inert_j = clump_inertia[cj]
+                    ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
+                    lever_i = wp.length(c - xi)
+                    lever_j = wp.length(c - xj)
+                    i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+                    pair = mat_i * material_count + sphere_material[j]
+                    f, t, sh, ro = composed_law(
+                        delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i,
+                        i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                        pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
+                        shear[s], roll[s], dt,
+                        guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
+                    shear[s] = sh
+                    roll[s] = ro
+                    force += f
+                    torque += wp.cross(c - xi, f) + t
+                    contacts += 1
+                wbase = i * wall_count
+                mask = wall_mask[i]
+                for k in range(wall_count):
+                    s = wbase + k
+                    # a static wall beyond the skin at the last rebuild cannot touch before the next
+                    # one (build_wall_mask); its history is already zero (it was apart at the build)
+                    if k < 32 and ((mask >> k) & 1) == 0:
+                        continue
+                    w = walls[k]
+                    delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
+                    if delta <= 0.0:
+                        wall_shear[s] = wp.vec3(0.0)
+                        wall_roll[s] = wp.vec3(0.0)
+                        continue
+                    v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
+                    lever_i = wp.length(c - xi)
+                    pair = mat_i * material_count + w.material
+                    d_centre = ri - delta
+                    area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
+                    f, t, sh, ro = composed_law(
+                        delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
+                        pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                        pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
+                        imin_i / n_i)
+                    wall_shear[s] = sh
+                    wall_roll[s] = ro
+                    force += f
+                    torque += wp.cross(c - xi, f) + t
+                    contacts += 1
+            sphere_force[i] = force
+            sphere_torque[i] = torque
+            sphere_contact_count[i] = contacts
 
     return compute_contact_forces
 
@@ -424,6 +428,8 @@ def pair_once_kernels(law: ContactLaw):
         sphere_position: wp.array(dtype=wp.vec3),
         dt: float,
         offset: int,
+        end: int,
+        block: int,
         # contacts (history of slot s owned by this thread)
         neighbour_count: wp.array(dtype=wp.int32),
         neighbour_index: wp.array(dtype=wp.int32),
@@ -436,43 +442,45 @@ def pair_once_kernels(law: ContactLaw):
         slot_torque_j: wp.array(dtype=wp.vec3),
         slot_touch: wp.array(dtype=wp.int32),
     ):
-        i = wp.tid() + offset
-        ci = sphere_clump[i]
-        base = i * slots
-        # the sorted list holds the partners j < i first: i owns slots lower_count[i] ..
-        first = base + lower_count[i]
-        last = base + neighbour_count[i]
-        if clump_active[ci] == 0:
-            # deactivated since the last build: none of its pairs act (its partners read these)
+        # a block of spheres per launch thread (a whole range on the CPU: SolverDEM._block)
+        first_i = offset + wp.tid() * block
+        for i in range(first_i, wp.min(first_i + block, end)):
+            ci = sphere_clump[i]
+            base = i * slots
+            # the sorted list holds the partners j < i first: i owns slots lower_count[i] ..
+            first = base + lower_count[i]
+            last = base + neighbour_count[i]
+            if clump_active[ci] == 0:
+                # deactivated since the last build: none of its pairs act (its partners read these)
+                for s in range(first, last):
+                    slot_force[s] = wp.vec3(0.0)
+                    slot_torque_i[s] = wp.vec3(0.0)
+                    slot_torque_j[s] = wp.vec3(0.0)
+                    slot_touch[s] = 0
+                continue
+            pi = sphere_position[i]
+            ri = sphere_radius[i]
+            xi = clump_position[ci]
+            vi = clump_velocity[ci]
+            wi = clump_angular_velocity[ci]
+            mi = clump_mass[ci]
+            inert_i = clump_inertia[ci]
+            ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+            n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+            imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
+            mat_i = sphere_material[i]
             for s in range(first, last):
-                slot_force[s] = wp.vec3(0.0)
-                slot_torque_i[s] = wp.vec3(0.0)
-                slot_torque_j[s] = wp.vec3(0.0)
-                slot_touch[s] = 0
-            return
-        pi = sphere_position[i]
-        ri = sphere_radius[i]
-        xi = clump_position[ci]
-        vi = clump_velocity[ci]
-        wi = clump_angular_velocity[ci]
-        mi = clump_mass[ci]
-        inert_i = clump_inertia[ci]
-        ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
-        n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
-        imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
-        mat_i = sphere_material[i]
-        for s in range(first, last):
-            # a slot that does not touch stores zeros, so the gather adds it without a branch
-            touch, f, t_i, t_j = evaluate_pair(
-                s, neighbour_index[s], pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
-                sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
-                material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
-                pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
-                clump_active, clump_contact_count, sphere_position, shear, roll, dt)
-            slot_force[s] = f
-            slot_torque_i[s] = t_i
-            slot_torque_j[s] = t_j
-            slot_touch[s] = touch
+                # a slot that does not touch stores zeros, so the gather adds it without a branch
+                touch, f, t_i, t_j = evaluate_pair(
+                    s, neighbour_index[s], pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                    sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                    material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                    pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                    clump_active, clump_contact_count, sphere_position, shear, roll, dt)
+                slot_force[s] = f
+                slot_torque_i[s] = t_i
+                slot_torque_j[s] = t_j
+                slot_touch[s] = touch
 
     @wp.kernel(module="unique", enable_backward=False)
     def gather_forces(
@@ -502,6 +510,8 @@ def pair_once_kernels(law: ContactLaw):
         time: float,
         dt: float,
         offset: int,
+        end: int,
+        block: int,
         # contacts
         neighbour_count: wp.array(dtype=wp.int32),
         lower_count: wp.array(dtype=wp.int32),
@@ -518,36 +528,38 @@ def pair_once_kernels(law: ContactLaw):
         sphere_torque: wp.array(dtype=wp.vec3),
         sphere_contact_count: wp.array(dtype=wp.int32),
     ):
-        i = wp.tid() + offset
-        ci = sphere_clump[i]
-        force = wp.vec3(0.0)
-        torque = wp.vec3(0.0)
-        contacts = int(0)
-        if clump_active[ci] != 0:
-            # branch-free sums in list order: partners j < i (their slots, via reverse; a
-            # slot that does not touch holds zeros), then i's own slots
-            base = i * slots
-            split = base + lower_count[i]
-            for s in range(base, split):
-                r = reverse[s]
-                force -= slot_force[r]
-                torque += slot_torque_j[r]
-                contacts += slot_touch[r]
-            for s in range(split, base + neighbour_count[i]):
-                force += slot_force[s]
-                torque += slot_torque_i[s]
-                contacts += slot_touch[s]
-            inert_i = clump_inertia[ci]
-            force, torque, contacts = add_walls(
-                i, sphere_position[i], sphere_radius[i], clump_position[ci], clump_velocity[ci],
-                clump_angular_velocity[ci], clump_mass[ci], (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0,
-                wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2])),
-                float(wp.max(clump_contact_count[ci], 1)), sphere_material[i], material_count,
-                pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
-        sphere_force[i] = force
-        sphere_torque[i] = torque
-        sphere_contact_count[i] = contacts
+        # a block of spheres per launch thread (a whole range on the CPU: SolverDEM._block)
+        first_i = offset + wp.tid() * block
+        for i in range(first_i, wp.min(first_i + block, end)):
+            ci = sphere_clump[i]
+            force = wp.vec3(0.0)
+            torque = wp.vec3(0.0)
+            contacts = int(0)
+            if clump_active[ci] != 0:
+                # branch-free sums in list order: partners j < i (their slots, via reverse; a
+                # slot that does not touch holds zeros), then i's own slots
+                base = i * slots
+                split = base + lower_count[i]
+                for s in range(base, split):
+                    r = reverse[s]
+                    force -= slot_force[r]
+                    torque += slot_torque_j[r]
+                    contacts += slot_touch[r]
+                for s in range(split, base + neighbour_count[i]):
+                    force += slot_force[s]
+                    torque += slot_torque_i[s]
+                    contacts += slot_touch[s]
+                inert_i = clump_inertia[ci]
+                force, torque, contacts = add_walls(
+                    i, sphere_position[i], sphere_radius[i], clump_position[ci], clump_velocity[ci],
+                    clump_angular_velocity[ci], clump_mass[ci], (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0,
+                    wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2])),
+                    float(wp.max(clump_contact_count[ci], 1)), sphere_material[i], material_count,
+                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                    wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
+            sphere_force[i] = force
+            sphere_torque[i] = torque
+            sphere_contact_count[i] = contacts
 
     @wp.kernel(module="unique", enable_backward=False)
     def scatter_forces(

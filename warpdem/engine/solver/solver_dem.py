@@ -233,14 +233,14 @@ class SolverDEM:
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
 
     # ---------------------------------------------------------------------- step
-    def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int):
+    def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int, end: int):
         m = self.model
         return [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s, m.pair_mu_r,
                 m.pair_cohesion, m.walls, m.wall_count, self.slots,
                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
                 state.clump_active, contacts.clump_contact_count, state.sphere_position,
-                float(state.time), float(dt), offset,
+                float(state.time), float(dt), offset, end, self._block(end - offset),
                 contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
                 contacts.wall_shear, contacts.wall_roll, self._wall_mask]
 
@@ -260,8 +260,8 @@ class SolverDEM:
             return
 
         def run(lo, hi):
-            cmd = self._recorded(("contact", lo, hi) + ident, self._kernel, hi - lo,
-                                 self._contact_inputs(state, contacts, dt, lo), outs)
+            cmd = self._recorded(("contact", lo, hi) + ident, self._kernel, self._tasks(hi - lo),
+                                 self._contact_inputs(state, contacts, dt, lo, hi), outs)
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
             return cmd
@@ -325,25 +325,26 @@ class SolverDEM:
 
         def pairs(lo, hi):
             cmd = self._recorded(
-                ("pairs", lo, hi) + ident, self._pair_kernel, hi - lo,
+                ("pairs", lo, hi) + ident, self._pair_kernel, self._tasks(hi - lo),
                 [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
                  m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
                  m.pair_mu_r, m.pair_cohesion, self.slots, state.clump_position,
                  state.clump_velocity, state.clump_angular_velocity, state.clump_active,
-                 c.clump_contact_count, state.sphere_position, float(dt), lo, c.neighbour_count,
+                 c.clump_contact_count, state.sphere_position, float(dt), lo, hi,
+                 self._block(hi - lo), c.neighbour_count,
                  c.neighbour_index, self._lower_count, c.shear, c.roll], slots_out)
             cmd.set("dt", float(dt))
             return cmd
 
         def gather(lo, hi):
             cmd = self._recorded(
-                ("gather", lo, hi) + ident, self._gather_kernel, hi - lo,
+                ("gather", lo, hi) + ident, self._gather_kernel, self._tasks(hi - lo),
                 [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
                  m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
                  m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
                  state.clump_position, state.clump_velocity, state.clump_angular_velocity,
                  state.clump_active, c.clump_contact_count, state.sphere_position,
-                 float(state.time), float(dt), lo,
+                 float(state.time), float(dt), lo, hi, self._block(hi - lo),
                  c.neighbour_count, self._lower_count, self._reverse] + slots_out
                 + [c.wall_shear, c.wall_roll, self._wall_mask],
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
