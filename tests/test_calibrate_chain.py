@@ -9,8 +9,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import pytest
 import yaml
 
 from warpdem.calibrate.toy_objective import true_angle

@@ -2,7 +2,6 @@
 and against an independent float64 reference written from textbook formulas (normal equations,
 leave-one-out refits, explicit group means), not from the implementation."""
 
-import itertools
 
 import numpy as np
 import pytest

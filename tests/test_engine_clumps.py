@@ -3,7 +3,6 @@ Carlo integration of the sphere union, and torque-free rotation of an asymmetric
 conservation laws and a float64 reference solution of Euler's equations.
 """
 
-import math
 
 import numpy as np
 import pytest

@@ -77,9 +77,9 @@ def test_sjkr_settles_at_force_balance(kind):
     sim.run(DT, int(round(SETTLED_WINDOW / DT)), lambda s: late.append(overlap()))
     late = np.array(late)
     spread = float(np.ptp(late) / late.mean())
-    overlap = float(late.mean())
+    settled = float(late.mean())
     ref = balance_overlap(kind)
-    print(f"{kind}: settled overlap {overlap:.6g} m vs balance {ref:.6g} m ({overlap / ref - 1:+.3%}), "
+    print(f"{kind}: settled overlap {settled:.6g} m vs balance {ref:.6g} m ({settled / ref - 1:+.3%}), "
           f"range over the last {SETTLED_WINDOW} s {spread:.1e} of it")
     assert spread < SETTLED_RANGE
-    assert overlap == pytest.approx(ref, rel=OVERLAP_RTOL)
+    assert settled == pytest.approx(ref, rel=OVERLAP_RTOL)

@@ -7,7 +7,6 @@ R* = R/2. Sphere-wall: 10 m/s onto a plane of the same glass, m* = m, R* = R. E*
 here in float64 from E and nu, independently of the engine's material table.
 """
 
-import math
 
 import numpy as np
 import pytest

@@ -287,7 +287,6 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         log(f"gap: oracle re-calibration with {oracle_effect}")
         fits[oracle_effect] = recalibrate(oracle_effect)
     after = fits[added] if added else base_fit
-    top = ranking[0] if ranking else None
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
     if ev_added is not None:
