@@ -205,6 +205,37 @@ def contact_kernel(law: ContactLaw):
     return compute_contact_forces
 
 
+@wp.kernel(enable_backward=False)
+def sum_thread_loads(
+    sphere_count: int,
+    threads: int,
+    offset: int,
+    end: int,
+    block: int,
+    thread_force: wp.array(dtype=wp.vec3),
+    thread_torque: wp.array(dtype=wp.vec3),
+    thread_count: wp.array(dtype=wp.int32),
+    sphere_force: wp.array(dtype=wp.vec3),
+    sphere_torque: wp.array(dtype=wp.vec3),
+    sphere_contact_count: wp.array(dtype=wp.int32),
+):
+    """Loads of each sphere = the sum, in thread order, of what each host thread's scatter
+    kernel added into its own buffers (thread t's buffer is [t*ns, (t+1)*ns); zero where that
+    thread wrote nothing). Deterministic for a given thread count."""
+    first_i = offset + wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, end)):
+        f = thread_force[i]
+        t = thread_torque[i]
+        n = thread_count[i]
+        for k in range(1, threads):
+            f += thread_force[k * sphere_count + i]
+            t += thread_torque[k * sphere_count + i]
+            n += thread_count[k * sphere_count + i]
+        sphere_force[i] = f
+        sphere_torque[i] = t
+        sphere_contact_count[i] = n
+
+
 @functools.cache
 def pair_once_kernels(law: ContactLaw):
     """(pair_kernel, gather_kernel, scatter_kernel) for `law`: each particle pair evaluated once,
@@ -225,8 +256,10 @@ def pair_once_kernels(law: ContactLaw):
     already added, then it adds its own pairs (and scatters the reaction to each j > i) and its
     walls. Warp's CPU backend runs a launch's threads in ascending order, so every sum is taken
     in the same order as the gather's: the result is bit-identical to pair_kernel +
-    gather_kernel, without their slot arrays. Only for a single CPU range (a GPU or two host
-    threads would race on the partner's sums); the loads must be zeroed before the launch.
+    gather_kernel, without their slot arrays. CPU only (GPU threads would race on the partner's
+    sums); the loads must be zeroed before the launch. With several host threads each range
+    scatters into its own buffers and sum_thread_loads adds them (deterministic, but the sums
+    are then grouped by thread, so not bit-identical to one thread).
     """
     normal_f = law.normal.make()
     tangential_f = law.tangential.make()
@@ -588,7 +621,8 @@ def pair_once_kernels(law: ContactLaw):
         sphere_position: wp.array(dtype=wp.vec3),
         time: float,
         dt: float,
-        sphere_count: int,
+        offset: int,
+        end: int,
         block: int,
         # contacts (history of slot s owned by this thread)
         neighbour_count: wp.array(dtype=wp.int32),
@@ -606,8 +640,8 @@ def pair_once_kernels(law: ContactLaw):
     ):
         # one launch thread per block of spheres (the whole range on the CPU): Warp copies
         # every argument per launch thread, which cost as much as a free sphere's work
-        first_i = wp.tid() * block
-        for i in range(first_i, wp.min(first_i + block, sphere_count)):
+        first_i = offset + wp.tid() * block
+        for i in range(first_i, wp.min(first_i + block, end)):
             ci = sphere_clump[i]
             # the reactions of i's partners j < i, added in ascending j (the gather's order)
             force = sphere_force[i]

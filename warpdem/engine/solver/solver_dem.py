@@ -10,7 +10,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
-from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels
+from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import Contacts, Control, Model, State
 
@@ -70,8 +70,10 @@ class SolverDEM:
         pair_once: evaluate each particle pair once (kernels_contact.pair_once_kernels)
             instead of from both sides (contact_kernel); deterministic either way.
         scatter: with pair_once, add each pair's reaction to its partner at once (one fused
-            kernel, no per-slot results; bit-identical to the pair + gather kernels) instead of
-            storing it for a gather pass. None: when it can be used (CPU, one thread).
+            kernel, no per-slot results) instead of storing it for a gather pass. With one
+            thread it is bit-identical to pair + gather; with several, each thread scatters
+            into its own buffers that are then summed (deterministic for a thread count, equal
+            to one thread's result to float32 rounding). None: on the CPU.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
@@ -91,16 +93,22 @@ class SolverDEM:
         self.threads = int(threads) if self._cpu else 1
         self._kernel = contact_kernel(self.law)
         self.pair_once = bool(pair_once)
-        scatter_ok = self.pair_once and self.threads == 1 and wp.get_device(model.device).is_cpu
+        scatter_ok = self.pair_once and self._cpu
         if scatter and not scatter_ok:
-            raise ConfigError(f"solver.scatter = True needs pair_once, one thread and a CPU device "
-                              f"(pair_once = {pair_once}, threads = {threads}, device = {model.device})")
+            raise ConfigError(f"solver.scatter = True needs pair_once and a CPU device "
+                              f"(pair_once = {pair_once}, device = {model.device})")
         self.scatter = scatter_ok if scatter is None else bool(scatter)
         if self.pair_once:
             self._pair_kernel, self._gather_kernel, self._scatter_kernel = pair_once_kernels(self.law)
             nk = model.sphere_count * self.slots
             d = model.device
             self._lower_count = wp.zeros(model.sphere_count, dtype=wp.int32, device=d)
+        if self.scatter and self.threads > 1:
+            nt = model.sphere_count * self.threads
+            self._thread_views = None  # per thread: range, its buffers, the part it writes
+            self._thread_loads = (wp.zeros(nt, dtype=wp.vec3, device=model.device),
+                                  wp.zeros(nt, dtype=wp.vec3, device=model.device),
+                                  wp.zeros(nt, dtype=wp.int32, device=model.device))
         if self.pair_once and not self.scatter:
             # one extra, never written slot (index nk) of zeros: the reverse of a slot without
             # a partner slot points there, so the gather needs no branch
@@ -285,38 +293,77 @@ class SolverDEM:
         if threads == 1:
             record(0, n).launch()
             return
+        bounds = np.linspace(0, n, threads + 1).astype(int)
+        cmds = [record(int(bounds[t]), int(bounds[t + 1])) for t in range(threads)]
+        self._run_parallel(cmds, lambda c: c.launch())
+
+    def _scatter_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
+        m = self.model
+        c = contacts
+        ns = m.sphere_count
+        threads = self.threads if ns >= 2 * self.threads else 1
+
+        def record(t, lo, hi, loads):
+            cmd = self._recorded(
+                ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
+                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
+                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
+                 m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
+                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+                 state.clump_active, c.clump_contact_count, state.sphere_position,
+                 float(state.time), float(dt), lo, hi, self._block(hi - lo),
+                 c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
+                 c.wall_shear, c.wall_roll, self._wall_mask], list(loads))
+            cmd.set("time", float(state.time))
+            cmd.set("dt", float(dt))
+            return cmd
+
+        if threads == 1:
+            loads = (state.sphere_force, state.sphere_torque, state.sphere_contact_count)
+            cmd = record(0, 0, ns, loads)
+            # the kernel adds partners' reactions into these before each sphere's own turn
+            for a in loads:
+                a.zero_()
+            cmd.launch()
+            return
+        # thread t scatters into its own buffers; it writes spheres >= its range's start only
+        if self._thread_views is None:
+            bounds = np.linspace(0, ns, threads + 1).astype(int)
+            self._thread_views = [
+                (int(bounds[t]), int(bounds[t + 1]),
+                 tuple(a[t * ns:(t + 1) * ns] for a in self._thread_loads),
+                 tuple(a[t * ns + int(bounds[t]):(t + 1) * ns] for a in self._thread_loads))
+                for t in range(threads)]
+        tasks = [(record(t, lo, hi, views), tails)
+                 for t, (lo, hi, views, tails) in enumerate(self._thread_views)]
+
+        def run(task):
+            cmd, tails = task
+            for a in tails:
+                a.zero_()
+            cmd.launch()
+
+        self._run_parallel(tasks, run)
+
+        def reduce(lo, hi):
+            return self._recorded(
+                ("sum_loads", lo, hi, id(state.sphere_force)), sum_thread_loads, self._tasks(hi - lo),
+                [ns, threads, lo, hi, self._block(hi - lo), *self._thread_loads],
+                [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
+
+        self._split(reduce, ns)
+
+    def _run_parallel(self, tasks, fn):
+        """fn(task) for each task, the first on this thread, the others on the pool."""
         if self._pool is None:
             from concurrent.futures import ThreadPoolExecutor
 
             self._pool = ThreadPoolExecutor(max_workers=self.threads - 1,
                                             thread_name_prefix="warpdem-solver")
-        bounds = np.linspace(0, n, threads + 1).astype(int)
-        cmds = [record(int(bounds[t]), int(bounds[t + 1])) for t in range(threads)]
-        futures = [self._pool.submit(c.launch) for c in cmds[1:]]
-        cmds[0].launch()
+        futures = [self._pool.submit(fn, t) for t in tasks[1:]]
+        fn(tasks[0])
         for f in futures:
             f.result()
-
-    def _scatter_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
-        m = self.model
-        c = contacts
-        cmd = self._recorded(
-            ("scatter",) + ident, self._scatter_kernel, self._tasks(m.sphere_count),
-            [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
-             m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
-             m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
-             state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-             state.clump_active, c.clump_contact_count, state.sphere_position,
-             float(state.time), float(dt), m.sphere_count, self._block(m.sphere_count),
-             c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_mask],
-            [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
-        cmd.set("time", float(state.time))
-        cmd.set("dt", float(dt))
-        # the kernel adds partners' reactions into these before each sphere's own turn
-        state.sphere_force.zero_()
-        state.sphere_torque.zero_()
-        state.sphere_contact_count.zero_()
-        cmd.launch()
 
     def _pair_once_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
         m = self.model
