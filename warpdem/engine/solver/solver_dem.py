@@ -65,8 +65,8 @@ class SolverDEM:
         skin: [m] Verlet skin; None = 0.4 x the smallest sphere radius.
         slots: neighbour slots per sphere (K); overflow is reported, never silent.
         threads: CPU host threads that split the contact and integration kernels over sphere
-            and clump ranges (results are bit-identical to threads=1, each thread writes a
-            disjoint range; Warp's CPU launches release the GIL, so the ranges run at once).
+            and clump ranges (Warp's CPU launches release the GIL, so the ranges run at once);
+            deterministic for a thread count (see scatter for how it compares to one thread).
         pair_once: evaluate each particle pair once (kernels_contact.pair_once_kernels)
             instead of from both sides (contact_kernel); deterministic either way.
         scatter: with pair_once, add each pair's reaction to its partner at once (one fused
