@@ -12,7 +12,8 @@ from engine_helpers import GLASS, Sim, one_material_table
 from warpdem.engine.builder import ModelBuilder
 from warpdem.engine.materials import Material, PairProperties
 from warpdem.engine.simulation import Simulation
-from warpdem.engine.timestep import choose_dt, hertz_time, rayleigh_time
+from warpdem.engine.damping import exact_beta
+from warpdem.engine.timestep import choose_dt, damping_reduction, hertz_time, rayleigh_time
 from warpdem.engine.walls import PlaneWall
 from warpdem.errors import ConfigError, SimulationDiverged
 
@@ -90,7 +91,9 @@ def test_dt_above_the_stability_bound_names_both_numbers():
     assert rayleigh_time(R, GLASS["density"], g, GLASS["poisson_ratio"]) == pytest.approx(t_r, rel=1e-12)
     assert hertz_time(m / 2, R / 2, e_star, v_max) == pytest.approx(t_h, rel=1e-12)
     ok = choose_dt(model, v_max)
-    assert ok.dt == pytest.approx(0.2 * min(t_r, t_h), rel=1e-6)
+    # the fraction 0.2 of the smaller time, lowered for the dashpot of e = 0.5 (restitution_exact)
+    zeta = math.sqrt(5 / 6) * abs(exact_beta(0.5))
+    assert ok.dt == pytest.approx(0.2 * min(t_r, t_h) * (math.sqrt(1 + zeta ** 2) - zeta), rel=1e-6)
     too_big = 1.5 * min(t_r, t_h)
     with pytest.raises(ConfigError) as err:
         choose_dt(model, v_max, dt=too_big)
@@ -139,3 +142,41 @@ def test_simulation_check_reports_finite_last_values():
     assert "step 8" in msg and "clump 1" in msg, msg
     last_values = msg.split("last finite values:")[1]
     assert "inf" not in last_values.lower() and "nan" not in last_values.lower(), msg
+
+
+def test_damping_reduction_is_the_stability_limit_of_the_integrator():
+    """The solver's update (v += a(x, v) dt, then x += v dt) of a damped linear contact
+    x'' = -w^2 x - 2 zeta w x' is stable while the amplification matrix's spectral radius stays
+    <= 1; bisecting for that limit (float64 NumPy) must give h = w dt = 2 damping_reduction."""
+    for e in (0.9, 0.5, 0.3, 0.1, 0.05):
+        beta = exact_beta(e)
+        zeta = math.sqrt(5 / 6) * abs(beta)
+
+        def radius(h):
+            m = np.array([[1 - h * h, h * (1 - 2 * zeta * h)], [-h, 1 - 2 * zeta * h]])
+            return max(abs(np.linalg.eigvals(m)))
+
+        lo, hi = 1e-6, 2.0
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if radius(mid) <= 1 + 1e-12 else (lo, mid)
+        assert lo == pytest.approx(2 * damping_reduction(beta), rel=1e-6), e
+
+
+def test_a_clump_faster_than_max_speed_stops_the_run_with_a_clear_error():
+    """An unstable explicit step shows as clumps flying off at absurd speeds long before the
+    numbers overflow (the cylinder lift blew up to 1e4 m/s at a too large step for its damped,
+    face-to-face leaf rafts). With max_speed set, the first check that sees a faster clump
+    stops the run, naming the speed, the limit, dt and the knob to turn."""
+    b = ModelBuilder(one_material_table("glass", **GLASS), gravity=(0, 0, 0))
+    b.add_sphere(R, "glass", (0, 0, 0), velocity=(0, 0, 2.0))
+    b.add_sphere(R, "glass", (0.1, 0, 0), velocity=(30.0, 0, 0))  # the "exploded" one
+    sim = Simulation(b.finalize(), dt=1e-6, check_interval=20, max_speed=10.0)
+    with pytest.raises(SimulationDiverged) as err:
+        sim.step(1000)
+    msg = str(err.value)
+    print(msg)
+    assert sim.step_count == 20  # the first check
+    assert "clump 1 moves at 30 m/s" in msg and "max_speed = 10" in msg and "dt_fraction" in msg
+    ok = Simulation(b.finalize(), dt=1e-6, check_interval=20, max_speed=50.0)
+    ok.step(100)  # below the limit: runs on

@@ -18,7 +18,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.motion import wall_pose_host
 from warpdem.engine.solver import SolverDEM
-from warpdem.errors import ConfigError
+from warpdem.errors import ConfigError, SimulationDiverged, check_range
 from warpdem.fileio import atomic_open
 from warpdem.run_info import run_metadata
 from warpdem.types import Model, WallData
@@ -68,6 +68,8 @@ class Simulation:
         seed: recorded in the results file.
         solver_options: passed to SolverDEM (skin, slots, threads).
         check_interval: steps between NaN checks (the state is never written unchecked).
+        max_speed: [m/s] a clump faster than this at a check stops the run as diverged (None:
+            only non-finite states are caught).
         checkpoint_interval_s: wall seconds between checkpoints (None: never).
         progress: show a tqdm progress bar on runs.
     """
@@ -76,7 +78,7 @@ class Simulation:
                  output_dir: str | os.PathLike | None = None, config_yaml: str = "",
                  seed: int | None = None, solver_options: dict | None = None,
                  check_interval: int = 200, checkpoint_interval_s: float | None = None,
-                 progress: bool = False, viewer=None):
+                 progress: bool = False, viewer=None, max_speed: float | None = None):
         if not dt > 0:
             raise ConfigError(f"dt = {dt!r} must be > 0")
         self.model = model
@@ -89,6 +91,8 @@ class Simulation:
         self.solver.update_spheres(self.state)
         self.step_count = 0
         self.check_interval = int(check_interval)
+        self.max_speed = None if max_speed is None else check_range("simulation.max_speed", max_speed, 0.0,
+                                                                    None, low_open=True)
         self.progress = progress
         self.viewer = viewer
         self.output_dir = Path(output_dir) if output_dir is not None else None
@@ -169,9 +173,27 @@ class Simulation:
 
     # ------------------------------------------------------------------ checks
     def check(self):
-        """Raise SimulationDiverged (step, clump, last finite values) if the state is not finite."""
+        """Raise SimulationDiverged (step, clump, last finite values) if the state is not finite
+        or, with max_speed set, if an active clump moves faster than max_speed (an unstable
+        explicit step blows energy up long before it overflows to inf)."""
         self.solver.check_finite(self.state, self.step_count, self._last_good)
         s = self.state
+        if self.max_speed is not None:
+            act = s.clump_active.numpy() == 1
+            speed = np.linalg.norm(s.clump_velocity.numpy(), axis=1)
+            speed = np.where(act, speed, 0.0)
+            worst = int(np.argmax(speed)) if len(speed) else 0
+            if len(speed) and speed[worst] > self.max_speed:
+                last = ""
+                if self._last_good is not None:
+                    last = (f"; {self._last_good['time']:.6g} s earlier it moved at "
+                            f"{float(np.linalg.norm(self._last_good['clump_velocity'][worst])):.3g} m/s")
+                raise SimulationDiverged(
+                    f"clump {worst} moves at {speed[worst]:.3g} m/s at step {self.step_count} "
+                    f"(t = {s.time:.6g} s), above max_speed = {self.max_speed:.3g} m/s{last}: the "
+                    f"explicit step is unstable (dt = {self.dt:.3g} s); lower the time-step "
+                    f"fraction (scale.dt_fraction), e.g. multi-sphere clumps pressed face to "
+                    f"face act as several springs in parallel")
         # copies: on the CPU .numpy() is a view of a ping-pong buffer the next steps overwrite
         self._last_good = {"clump_position": s.clump_position.numpy().copy(),
                            "clump_velocity": s.clump_velocity.numpy().copy(),

@@ -1,4 +1,5 @@
-"""Critical time steps: Rayleigh and Hertz times, and the chosen dt with its safety fraction."""
+"""Critical time steps: Rayleigh and Hertz times, the damping's reduction of the explicit
+stability limit, and the chosen dt with its safety fraction."""
 
 from __future__ import annotations
 
@@ -18,6 +19,16 @@ def hertz_time(m_star: float, r_star: float, e_star: float, v_max: float) -> flo
     return 2.87 * (m_star ** 2 / (r_star * e_star ** 2 * v_max)) ** 0.2
 
 
+def damping_reduction(beta: float) -> float:
+    """Factor (<= 1) by which contact damping lowers the explicit (central-difference) stability
+    limit: dt_crit = (2 / omega) (sqrt(1 + zeta^2) - zeta) (Belytschko), with the damping ratio of
+    the Hertz-Mindlin dashpot -2 sqrt(5/6) beta sqrt(Sn m*) being zeta = sqrt(5/6) |beta|. For
+    e = 0.5 / 0.3 / 0.1 (restitution_exact) it is 0.79 / 0.64 / 0.38: a strongly damped contact
+    needs a much smaller step than the Rayleigh time suggests."""
+    zeta = math.sqrt(5.0 / 6.0) * abs(float(beta))
+    return math.sqrt(1.0 + zeta * zeta) - zeta
+
+
 @dataclass
 class TimeStep:
     dt: float
@@ -25,16 +36,19 @@ class TimeStep:
     hertz: float
     fraction: float
     bound: float  # the smaller critical time: dt must stay below it
+    damping_factor: float = 1.0  # applied to `bound` when dt was chosen by the fraction
 
     def as_dict(self) -> dict:
         return dict(dt=self.dt, rayleigh_time=self.rayleigh, hertz_time=self.hertz,
-                    safety_fraction=self.fraction, stability_bound=self.bound)
+                    safety_fraction=self.fraction, stability_bound=self.bound,
+                    damping_factor=self.damping_factor)
 
 
 def choose_dt(model, v_max: float, fraction: float = 0.2, dt: float | None = None,
               max_fraction: float = 1.0) -> TimeStep:
-    """The time step for `model`: `fraction` of min(tR, tH) unless `dt` is given, in which case it
-    is checked against `max_fraction` x min(tR, tH) and rejected with both numbers if above.
+    """The time step for `model`: `fraction` of min(tR, tH), lowered by the damping of the most
+    damped pair (damping_reduction), unless `dt` is given, in which case it is checked against
+    `max_fraction` x min(tR, tH) and rejected with both numbers if above.
 
     tR uses the smallest sphere of the stiffest material among those of spheres; tH the
     smallest and lightest pair with the stiffest E* at impact speed v_max [m/s].
@@ -58,7 +72,10 @@ def choose_dt(model, v_max: float, fraction: float = 0.2, dt: float | None = Non
     t_h = hertz_time(0.5 * m_min, 0.5 * r_min, e_star, v_max)
     bound = min(t_r, t_h)
     if dt is None:
-        return TimeStep(fraction * bound, t_r, t_h, fraction, bound)
+        # the most damped pair that can occur (particle-particle and particle-wall)
+        beta = max((abs(b) for b in _pair_values(model, model.pair_beta, used)), default=0.0)
+        factor = damping_reduction(beta)
+        return TimeStep(fraction * factor * bound, t_r, t_h, fraction, bound, factor)
     dt = check_range("timestep.dt", dt, 0.0, None, low_open=True)
     if dt > max_fraction * bound:
         raise ConfigError(
@@ -67,10 +84,16 @@ def choose_dt(model, v_max: float, fraction: float = 0.2, dt: float | None = Non
     return TimeStep(dt, t_r, t_h, dt / bound, bound)
 
 
-def _e_stars(model, used):
+def _pair_values(model, table, used):
+    """A per-pair table's entries for the pairs that can touch: particle materials `used` with
+    each other and with the walls' materials."""
     nm = model.material_count
-    e = model.pair_e_star.numpy()
+    v = table.numpy()
     wall_mats = [model.materials.index(w.material) for w in model.wall_specs]
     for a in used:
         for b in list(used) + wall_mats:
-            yield e[a * nm + b]
+            yield v[a * nm + b]
+
+
+def _e_stars(model, used):
+    return _pair_values(model, model.pair_e_star, used)

@@ -51,6 +51,10 @@ class ExperimentResult:
 
 
 # Units of observables by name pattern (first match wins), for metrics.json.
+# a clump this many times faster than the fastest physical speed of a test means the explicit
+# step went unstable (Simulation.max_speed): stop the run rather than measure garbage
+DIVERGED_SPEED_FACTOR = 20.0
+
 OBSERVABLE_UNITS = (
     ("angle", "deg"), ("height", "m"), ("radius", "m"), ("density", "kg/m^3"), ("time", "s"),
     ("spin", "rad/s"), ("throws", "count"), ("fraction", "-"), ("restitution", "-"),

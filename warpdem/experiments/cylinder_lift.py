@@ -24,7 +24,7 @@ from warpdem.engine.simulation import Simulation
 from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import CylinderWall, PlaneWall
 from warpdem.errors import ConfigError, check_range
-from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext, clump_counts,
+from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext, clump_counts,
                                       finite_or_none, material_table, shape_templates)
 
 DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_fraction=0.6,
@@ -90,7 +90,8 @@ class CylinderLift(Experiment):
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
-                         checkpoint_interval_s=None)
+                         checkpoint_interval_s=None,
+                         max_speed=DIVERGED_SPEED_FACTOR * v_max)
         masses = model.host["clump_mass"]
         r_max = float(model.host["sphere_radius"].max())
         clump_extent = float(max(np.linalg.norm(model.host["sphere_offset"], axis=1).max() + r_max, r_max))
@@ -149,7 +150,11 @@ class CylinderLift(Experiment):
         rested = v_rms(sim) < rest_v
         t_rest = sim.state.time - (t_lift + lift_h / self.lift_speed)
         self.measure_fallback = None
-        pile = self._measure(sim)
+        # clumps still inside the raised cylinder (jammed: long stems arch across a narrow
+        # tube) left with it in the real test, which removes the cylinder: not part of the pile
+        carried = self._carried(sim, radius, lift_h)
+        pile = self._measure(sim, exclude=carried)
+        carried_fraction = float(masses[carried].sum() / masses[act].sum()) if act.any() else 0.0
         sim.close()
         if sim.output_dir is not None:
             self._write_pile_lines(sim, pile)
@@ -158,6 +163,7 @@ class CylinderLift(Experiment):
             "angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
             "pile_height": pile.height, "base_radius": pile.base_radius,
             "bulk_density": bulk.bulk_density, "time_to_rest": t_rest,
+            "carried_fraction": carried_fraction,
         }
         for tname in self.particles:
             if tname in pile.toe_type_fraction:
@@ -169,6 +175,7 @@ class CylinderLift(Experiment):
                 "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
                 "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
                 "lift_started_at": t_lift, "rested": bool(rested),
+                "carried_clumps": int(carried.sum()),
                 "wall_time_s": time.perf_counter() - wall0, "measure_fallback": self.measure_fallback,
                 "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
                 "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
@@ -186,12 +193,23 @@ class CylinderLift(Experiment):
             s.clump_active.assign(act)
             sim.solver.request_rebuild()
 
-    def _measure(self, sim: Simulation):
+    @staticmethod
+    def _carried(sim: Simulation, radius: float, rim_z: float) -> np.ndarray:
+        """(nc,) bool: active clumps whose centre is inside the raised cylinder, above its rim."""
+        s = sim.state
+        x = s.clump_position.numpy()
+        inside = (np.hypot(x[:, 0], x[:, 1]) < radius) & (x[:, 2] > rim_z)
+        return (s.clump_active.numpy() == 1) & inside
+
+    def _measure(self, sim: Simulation, exclude: np.ndarray | None = None):
         from warpdem.measure.pile import measure_pile
 
         h = sim.model.host
         s = sim.state
-        sph_act = s.clump_active.numpy()[h["sphere_clump"]] == 1
+        on_plate = s.clump_active.numpy() == 1
+        if exclude is not None:
+            on_plate = on_plate & ~exclude
+        sph_act = on_plate[h["sphere_clump"]]
         centres = s.sphere_position.numpy()[sph_act]
         radii = h["sphere_radius"][sph_act]
         counts = h["clump_sphere_count"][h["sphere_clump"]][sph_act]
@@ -202,13 +220,21 @@ class CylinderLift(Experiment):
         except ConfigError as err:
             if "pile too small" not in str(err):
                 raise
-            # a flat pile (a few particle diameters high) has too few surface points per
-            # sector at the default bin width: halve the bins and the sectors, and say so
-            params = dict(self.measure)
-            params["n_sectors"] = max(4, int(params.get("n_sectors", 16)) // 2)
-            params["bin_width"] = 0.5 * float(np.median(2 * radii))
-            self.measure_fallback = {"reason": str(err), "params": params}
-            return measure_pile(centres, radii, masses, types, z0=0.0, **params)
+            first_error = str(err)
+        # a flat pile (a few particle diameters high) has too few surface points per sector at
+        # the default bin width: halve the bins and the sectors (down to 4), up to three times,
+        # and say so in info.measure_fallback
+        params = dict(self.measure)
+        d_med = float(np.median(2 * radii))
+        for level in (1, 2, 3):
+            params["n_sectors"] = max(4, int(self.measure.get("n_sectors", 16)) >> level)
+            params["bin_width"] = d_med / 2 ** level
+            self.measure_fallback = {"reason": first_error, "params": dict(params)}
+            try:
+                return measure_pile(centres, radii, masses, types, z0=0.0, **params)
+            except ConfigError as err:
+                if "pile too small" not in str(err) or level == 3:
+                    raise
 
     @staticmethod
     def _write_pile_lines(sim: Simulation, pile):

@@ -51,7 +51,7 @@ from warpdem.engine.simulation import Simulation
 from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import RectangleWall
 from warpdem.errors import ConfigError, check_range
-from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext,
+from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext,
                                       check_particle_and_partner, finite_or_none, material_table,
                                       shape_templates)
 from warpdem.measure.restitution import (G, band_mask, restitution_from_distances,
@@ -171,7 +171,8 @@ class InclinedPlate(Experiment):
             ts = choose_dt(model, 1.5 * v0, dt=t_contact / self.steps_per_contact)
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
-                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer)
+                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0))
         h_max = max(self.depths)
         t_max = sec["max_flight_time"] or (2.0 * math.sqrt(2.0 * h_max / G) + 0.1)
         rec = _FlightRecorder(model, impact, self.depths)
