@@ -103,3 +103,27 @@ def test_bad_config_fails_before_simulating(tmp_path, override, match):
     with pytest.raises(ConfigError, match=match):
         run(cfg, tmp_path)
     assert not (tmp_path / "results.h5").exists()
+
+
+def test_clumps_jammed_in_the_raised_cylinder_are_not_pile():
+    """Long stems can arch across a narrow tube and ride up with it; the real test removes the
+    cylinder, so clumps inside its radius above its raised rim are carried, not piled."""
+    from types import SimpleNamespace
+
+    from warpdem.experiments.cylinder_lift import CylinderLift
+
+    class Host:  # what Simulation.state's arrays give: .numpy()
+        def __init__(self, a):
+            self.a = np.asarray(a)
+
+        def numpy(self):
+            return self.a
+
+    x = [[0.0, 0.0, 0.01],    # on the plate, under the rim: pile
+         [0.01, 0.0, 0.07],   # inside, above the rim (0.06): carried
+         [0.05, 0.0, 0.07],   # above the rim but outside the radius (0.04): not carried
+         [0.0, 0.02, 0.08],   # inside and above, but inactive: not counted
+         [0.0, -0.03, 0.065]]  # inside and above: carried
+    sim = SimpleNamespace(state=SimpleNamespace(clump_position=Host(x), clump_active=Host([1, 1, 1, 0, 1])))
+    carried = CylinderLift._carried(sim, radius=0.04, rim_z=0.06)
+    assert carried.tolist() == [False, True, False, False, True]
