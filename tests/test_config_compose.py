@@ -69,3 +69,20 @@ def test_bad_material_value_names_field():
 
     with pytest.raises(ConfigError, match=r"material\.stem\.poisson_ratio = 0\.5 .*\(-1\.0, 0\.5\)"):
         MaterialSet(stem={"density": 1000, "shear_modulus": 1e6, "poisson_ratio": 0.5})
+
+
+CALIBRATE_APPS = sorted(p.stem for p in (Path(CONF_DIR) / "calibrate" / "app").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("app", CALIBRATE_APPS)
+def test_every_calibration_app_composes_with_valid_overrides(app):
+    """warpdem-calibrate's app options compose, and their app overrides compose with the app's
+    own config (a typo in a scale or experiment name fails here, not hours into a chain)."""
+    with initialize_config_dir(config_dir=str(Path(CONF_DIR) / "calibrate"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"app={app}"])
+    assert cfg.app.name and cfg.app.response
+    if cfg.app.module != "warpdem":
+        return  # the toy objective has its own config
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        run_cfg = compose(config_name="config", overrides=list(cfg.app.overrides))
+    assert run_cfg.experiment is not None and run_cfg.scale is not None

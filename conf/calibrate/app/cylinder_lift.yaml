@@ -1,6 +1,5 @@
 # The real virtual experiment: angle of repose by lifting a cylinder (python -m warpdem
 # experiment=cylinder_lift), which follows the same job protocol (result.json observables).
-# Check factors_file's config paths against the experiment's config once it has landed.
 name: cylinder_lift
 module: warpdem
 command: null
