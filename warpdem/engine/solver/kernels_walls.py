@@ -111,20 +111,13 @@ def sphere_wall_contact(w: WallData, t: float, p: wp.vec3, r: float):
     c = p
     v = wp.vec3(0.0)
     om = wp.vec3(0.0)
+    found = int(0)
     if w.motion == MOTION_STATIC:
         # most walls never move: no pose transform (it cost more than the contact itself)
-        found, c_ref = closest_point_reference(w, p, r)
-        if found == 1:
-            c = c_ref
-            if w.kind == WALL_PLANE:
-                delta = r - wp.dot(p - w.origin, w.normal)
-                n = -w.normal
-            else:
-                diff = c - p
-                dist = wp.length(diff)
-                delta = r - dist
-                if dist > 0.0:
-                    n = diff / dist
+        found, c = closest_point_reference(w, p, r)
+        if found == 1 and w.kind == WALL_PLANE:
+            delta = r - wp.dot(p - w.origin, w.normal)
+            n = -w.normal
     else:
         d, q = wall_pose(w, t)
         p_ref = w.pivot + wp.quat_rotate_inv(q, p - d - w.pivot)
@@ -132,15 +125,17 @@ def sphere_wall_contact(w: WallData, t: float, p: wp.vec3, r: float):
         if found == 1:
             c = w.pivot + wp.quat_rotate(q, c_ref - w.pivot) + d
             if w.kind == WALL_PLANE:
-                dist = wp.dot(p_ref - w.origin, w.normal)
-                delta = r - dist
+                delta = r - wp.dot(p_ref - w.origin, w.normal)
                 n = -wp.quat_rotate(q, w.normal)
-            else:
-                diff = c - p
-                dist = wp.length(diff)
-                delta = r - dist
-                if dist > 0.0:
-                    n = diff / dist
         v = wall_point_velocity(w, t, c)
         om = wall_angular_velocity(w, t)
+    if found == 1 and w.kind != WALL_PLANE:
+        # a curved or bounded wall: the normal points from the centre to the closest point
+        diff = c - p
+        dist = wp.length(diff)
+        delta = r - dist
+        if dist > 0.0:
+            n = diff / dist
+    if found == 0:
+        c = p
     return delta, n, c, v, om
