@@ -241,14 +241,28 @@ class SolverDEM:
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
 
     # ---------------------------------------------------------------------- step
-    def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int, end: int):
+    def _law_inputs(self) -> list:
+        """The model arrays every contact kernel starts with (spheres, clumps, pair tables)."""
         m = self.model
         return [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s, m.pair_mu_r,
-                m.pair_cohesion, m.walls, m.wall_count, self.slots,
-                state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-                state.clump_active, contacts.clump_contact_count, state.sphere_position,
-                float(state.time), float(dt), offset, end, self._block(end - offset),
+                m.pair_cohesion]
+
+    @staticmethod
+    def _body_inputs(state: State, contacts: Contacts) -> list:
+        """The clump and sphere state every contact kernel reads."""
+        return [state.clump_position, state.clump_velocity, state.clump_angular_velocity,
+                state.clump_active, contacts.clump_contact_count, state.sphere_position]
+
+    def _common_inputs(self, state: State, contacts: Contacts, dt: float, lo: int, hi: int) -> list:
+        """Arguments shared by the kernels that also evaluate walls, up to their sphere range."""
+        m = self.model
+        return (self._law_inputs() + [m.walls, m.wall_count, self.slots]
+                + self._body_inputs(state, contacts)
+                + [float(state.time), float(dt), lo, hi, self._block(hi - lo)])
+
+    def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int, end: int):
+        return self._common_inputs(state, contacts, dt, offset, end) + [
                 contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
                 contacts.wall_shear, contacts.wall_roll, self._wall_mask]
 
@@ -306,12 +320,7 @@ class SolverDEM:
         def record(t, lo, hi, loads):
             cmd = self._recorded(
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
-                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
-                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
-                 m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
-                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-                 state.clump_active, c.clump_contact_count, state.sphere_position,
-                 float(state.time), float(dt), lo, hi, self._block(hi - lo),
+                self._common_inputs(state, c, dt, lo, hi) + [
                  c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
                  c.wall_shear, c.wall_roll, self._wall_mask], list(loads))
             cmd.set("time", float(state.time))
@@ -373,11 +382,7 @@ class SolverDEM:
         def pairs(lo, hi):
             cmd = self._recorded(
                 ("pairs", lo, hi) + ident, self._pair_kernel, self._tasks(hi - lo),
-                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
-                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
-                 m.pair_mu_r, m.pair_cohesion, self.slots, state.clump_position,
-                 state.clump_velocity, state.clump_angular_velocity, state.clump_active,
-                 c.clump_contact_count, state.sphere_position, float(dt), lo, hi,
+                self._law_inputs() + [self.slots] + self._body_inputs(state, c) + [float(dt), lo, hi,
                  self._block(hi - lo), c.neighbour_count,
                  c.neighbour_index, self._lower_count, c.shear, c.roll], slots_out)
             cmd.set("dt", float(dt))
@@ -386,12 +391,7 @@ class SolverDEM:
         def gather(lo, hi):
             cmd = self._recorded(
                 ("gather", lo, hi) + ident, self._gather_kernel, self._tasks(hi - lo),
-                [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia,
-                 m.material_count, m.pair_e_star, m.pair_g_star, m.pair_beta, m.pair_mu_s,
-                 m.pair_mu_r, m.pair_cohesion, m.walls, m.wall_count, self.slots,
-                 state.clump_position, state.clump_velocity, state.clump_angular_velocity,
-                 state.clump_active, c.clump_contact_count, state.sphere_position,
-                 float(state.time), float(dt), lo, hi, self._block(hi - lo),
+                self._common_inputs(state, c, dt, lo, hi) + [
                  c.neighbour_count, self._lower_count, self._reverse] + slots_out
                 + [c.wall_shear, c.wall_roll, self._wall_mask],
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
