@@ -3,6 +3,7 @@
 
 import json
 
+import numpy as np
 import pytest
 import yaml
 
@@ -63,3 +64,35 @@ def test_bad_cases_file_names_the_field(tmp_path):
     with pytest.raises(ConfigError, match=r"cases\[0\]\.effect = 'gravity_waves'"):
         from warpdem.gap.validate import load_cases
         load_cases(path)
+
+
+def test_worker_processes_give_the_same_diagnosis(tmp_path):
+    """--jobs 2 runs the independent simulations in two spawned workers: the same numbers as one
+    process, every point simulated once (the cache), and the same count of simulations."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.01})
+    out = {}
+    for jobs in (1, 2):
+        setup = make_setup(data, jobs=jobs)
+        try:
+            recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5))
+            d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+        finally:
+            setup.simulator.close()
+        d.pop("arrays")
+        assert d["simulations"].pop("simulation_time_s") > 0   # the one field that may differ
+        out[jobs] = (d, setup.simulator.runs, [r.value for r in recs])
+    (d1, runs1, v1), (d2, runs2, v2) = out[1], out[2]
+    assert v1 == v2 and runs1 == runs2
+    assert json.dumps(d1, sort_keys=True, default=str) == json.dumps(d2, sort_keys=True, default=str)
+    assert d1["verdict"] == "velocity_restitution"
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 2.5, True])
+def test_bad_jobs_names_the_field(jobs):
+    from warpdem.gap.simulator import ToySimulator
+
+    with pytest.raises(ConfigError, match=r"jobs = .*allowed: an integer in \[1, "):
+        ToySimulator(jobs=jobs)

@@ -4,6 +4,9 @@
         [--scale ci|bench] [--heldout key=value[,key=value]] ...
     warpdem gap validate --cases FILE.yaml --out DIR [--scale ci|bench]
 
+Both take --jobs N: independent simulations (replicates, finite differences, the conditions of
+one evaluation, a case's truth runs) then run in N worker processes; results do not depend on N.
+
 --base is a YAML with the `simulator`, `parameters`, `effects`, `seeds`, `gn_steps` sections of a
 cases file (warpdem.gap.validate); a cases file itself works. Outputs are written atomically:
 diagnosis.json + report.md + figures, or validation.json + validation.md + one folder per case.
@@ -67,13 +70,16 @@ def cmd_diagnose(args) -> int:
                 raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
         base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
     records = load_records(args.measurements)
-    setup = make_setup(base, scale=args.scale, log=_log)
+    setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     t0 = time.perf_counter()
-    diag = diagnose(records, setup, heldout=_parse_heldout(args.heldout))
+    try:
+        diag = diagnose(records, setup, heldout=_parse_heldout(args.heldout))
+    finally:
+        setup.simulator.close()
     arrays = diag.pop("arrays")
     diag["metadata"] = run_metadata(setup.seeds[0])
     diag["inputs"] = {"measurements": str(args.measurements), "base": str(base_path), "scale": args.scale,
-                      "wall_time_s": time.perf_counter() - t0}
+                      "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0}
     out = Path(args.out)
     write_json_atomic(out / "diagnosis.json", finite_or_none(diag))
     write_diagnosis_report(out, diag, arrays)
@@ -81,17 +87,11 @@ def cmd_diagnose(args) -> int:
     return 0
 
 
-def cmd_validate(args) -> int:
+def _validate_cases(setup, data, out: Path, results: list):
     from warpdem.experiments.base import finite_or_none, write_json_atomic
-    from warpdem.gap.report import write_diagnosis_report, write_validation_report
-    from warpdem.gap.validate import check_bars, load_cases, make_setup, run_case, summarize
-    from warpdem.run_info import run_metadata
+    from warpdem.gap.report import write_diagnosis_report
+    from warpdem.gap.validate import run_case
 
-    data = load_cases(args.cases)
-    setup = make_setup(data, scale=args.scale, log=_log)
-    out = Path(args.out)
-    t0 = time.perf_counter()
-    results = []
     for case in data["cases"]:
         _log(f"[gap validate] case {case['name']}: {case['effect']} {case.get('strength', '')}")
         tc = time.perf_counter()
@@ -103,11 +103,29 @@ def cmd_validate(args) -> int:
         results.append(rec)
         _log(f"[gap validate]   verdict {rec['verdict']}, rank {rec['rank_of_true_effect']}, "
              f"{rec['wall_time_s']:.0f} s")
+
+
+def cmd_validate(args) -> int:
+    from warpdem.experiments.base import finite_or_none, write_json_atomic
+    from warpdem.gap.report import write_validation_report
+    from warpdem.gap.validate import check_bars, load_cases, make_setup, summarize
+    from warpdem.run_info import run_metadata
+
+    data = load_cases(args.cases)
+    setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
+    out = Path(args.out)
+    t0 = time.perf_counter()
+    results = []
+    try:
+        _validate_cases(setup, data, out, results)
+    finally:
+        setup.simulator.close()
     summary = check_bars(summarize(results))
     doc = {"summary": summary, "cases": results, "metadata": run_metadata(setup.seeds[0]),
            "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
-                      "wall_time_s": time.perf_counter() - t0,
-                      "simulations": getattr(setup.simulator, "runs", None)}}
+                      "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0,
+                      "simulations": getattr(setup.simulator, "runs", None),
+                      "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
     write_json_atomic(out / "validation.json", finite_or_none(doc))
     write_validation_report(out, doc)
     print(f"[gap validate] {summary}")
@@ -125,10 +143,12 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--out", required=True)
     d.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     d.add_argument("--heldout", action="append", help="key=value[,key=value]: hold out matching records")
+    d.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
     v = sub.add_parser("validate", help="twin-experiment study on a cases file")
     v.add_argument("--cases", required=True)
     v.add_argument("--out", required=True)
     v.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
+    v.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
     args = ap.parse_args(argv)
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)

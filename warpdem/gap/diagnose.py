@@ -123,7 +123,16 @@ class Evaluator:
         self.rows = rows
         self.conditions = list(dict.fromkeys((r.experiment, tuple(sorted(r.condition.items()))) for r in rows))
 
+    def prefetch(self, points):
+        """Let the simulator run every condition of the (theta, strengths, seed) points at once
+        (in parallel where it has workers); __call__ then reads them from its cache."""
+        prefetch = getattr(self.setup.simulator, "prefetch", None)
+        if prefetch is not None:
+            prefetch([(exp, dict(cond), theta, strengths, seed) for theta, strengths, seed in points
+                      for exp, cond in self.conditions])
+
     def __call__(self, theta: dict, strengths: dict, seed: int) -> np.ndarray:
+        self.prefetch([(theta, strengths, seed)])
         sims = {}
         for exp, cond in self.conditions:
             sims[(exp, cond)] = self.setup.simulator.simulate(exp, dict(cond), theta, strengths, seed)
@@ -193,6 +202,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     log(f"gap: {len(rows)} rows ({int(cal.sum())} calibration, {int((~cal).sum())} held out) at "
         f"{len(ev.conditions)} conditions; replicates at seeds {list(setup.seeds)}")
+    # every point before the fits is known now: replicates, one step per parameter, one typical
+    # strength per effect (all independent, so a simulator with workers runs them at once)
+    steps = {p.name: (p.step if theta0[p.name] + p.step <= p.high else -p.step) for p in setup.parameters}
+    jac_points = [({**theta0, p.name: theta0[p.name] + steps[p.name]}, {}) for p in setup.parameters]
+    effect_points = [(theta0, {e.name: e.typical}) for e in setup.effects]
+    ev.prefetch([(theta0, {}, s) for s in setup.seeds]
+                + [(th, st, seed0) for th, st in jac_points + effect_points])
     reps = np.array([ev(theta0, {}, s) for s in setup.seeds])
     finite = np.all(np.isfinite(reps), axis=0)
     if not finite.all():
@@ -214,14 +230,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     # --- sensitivities by simulation, common random numbers (seed0 for both ends)
     jac = np.zeros((len(rows), len(setup.parameters)))
-    for j, p in enumerate(setup.parameters):
-        th = dict(theta0)
-        step = p.step if theta0[p.name] + p.step <= p.high else -p.step
-        th[p.name] = theta0[p.name] + step
-        jac[:, j] = (vec(th, {}) - y_base_seed0) / step
+    for j, (p, (th, _)) in enumerate(zip(setup.parameters, jac_points)):
+        jac[:, j] = (vec(th, {}) - y_base_seed0) / steps[p.name]
     gsig = np.zeros((len(rows), len(setup.effects)))
-    for k, e in enumerate(setup.effects):
-        gsig[:, k] = (vec(theta0, {e.name: e.typical}) - y_base_seed0) / e.typical
+    for k, (e, (th, st)) in enumerate(zip(setup.effects, effect_points)):
+        gsig[:, k] = (vec(th, st) - y_base_seed0) / e.typical
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
@@ -334,7 +347,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                  for k, r in enumerate(rows)],
         "skipped_records": skipped,
         "simulations": {"runs": getattr(setup.simulator, "runs", None),
-                        "wall_time_s": getattr(setup.simulator, "wall_time", None)},
+                        "simulation_time_s": getattr(setup.simulator, "wall_time", None)},
     }
     if oracle_effect:
         o = fits[oracle_effect]

@@ -9,6 +9,7 @@ condition is a measurement record's condition dict, theta {parameter name: value
 from __future__ import annotations
 
 import math
+import os
 import time
 
 import numpy as np
@@ -63,27 +64,119 @@ def extract_observables(experiment: str, observables: dict, details: dict) -> di
                       f"{sorted(CONDITION_OVERRIDES)}")
 
 
-class HydraSimulator:
+def _compute_timed(sim, request):
+    """Worker-process entry: one uncached simulation and its wall time."""
+    t0 = time.perf_counter()
+    out = sim.compute(*request)
+    return out, time.perf_counter() - t0
+
+
+class CachedSimulator:
+    """Caching and process-parallel prefetch shared by the simulators.
+
+    A subclass defines `key(request)` (what makes two simulations the same) and
+    `compute(experiment, condition, theta, strengths, seed)` (one simulation, deterministic for
+    its arguments). `simulate` serves a repeated point from the cache; `prefetch(requests)` runs
+    the points not yet cached in `jobs` worker processes (spawned, so each has its own Warp
+    runtime) and caches them, so the sequential code that follows only reads the cache. Results
+    do not depend on `jobs`: each simulation is the same deterministic run wherever it executes.
+    """
+
+    def __init__(self, jobs: int = 1, log=None):
+        self.jobs = int(check_jobs(jobs))
+        self.cache: dict = {}
+        self.runs = 0
+        self.wall_time = 0.0     # summed over simulations (with jobs > 1 more than the elapsed time)
+        self.log = log or (lambda msg: None)
+        self._pool = None
+
+    def __getstate__(self):
+        # what a worker needs: the configuration, not the cache, the pool or the log callback
+        state = dict(self.__dict__)
+        state.update(cache={}, _pool=None, log=None)
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.log = lambda msg: None
+
+    def key(self, experiment, condition, theta, strengths, seed):
+        raise NotImplementedError
+
+    def compute(self, experiment, condition, theta, strengths, seed) -> dict:
+        raise NotImplementedError
+
+    def _store(self, request, key, out, dt):
+        self.runs += 1
+        self.wall_time += dt
+        self.cache[key] = out
+        experiment, condition, theta, strengths, seed = request
+        self.log(f"    sim {experiment} {condition} theta={theta} effects={strengths} seed={seed}: {dt:.1f} s")
+
+    def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
+        request = (experiment, dict(condition), theta, strengths, seed)
+        key = self.key(*request)
+        if key not in self.cache:
+            out, dt = _compute_timed(self, request)
+            self._store(request, key, out, dt)
+        return self.cache[key]
+
+    def prefetch(self, requests):
+        """Simulate the distinct uncached requests (experiment, condition, theta, strengths, seed)
+        in parallel when jobs > 1; with jobs = 1 nothing happens here (simulate does the work)."""
+        if self.jobs <= 1:
+            return
+        todo = {}
+        for req in requests:
+            req = (req[0], dict(req[1]), req[2], req[3], req[4])
+            k = self.key(*req)
+            if k not in self.cache and k not in todo:
+                todo[k] = req
+        if len(todo) < 2:
+            return
+        if self._pool is None:
+            import multiprocessing as mp
+            from concurrent.futures import ProcessPoolExecutor
+
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=mp.get_context("spawn"))
+        futures = [(k, req, self._pool.submit(_compute_timed, self, req)) for k, req in todo.items()]
+        for k, req, fut in futures:          # stored in request order, whatever finishes first
+            out, dt = fut.result()
+            self._store(req, k, out, dt)
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+
+def check_jobs(jobs) -> int:
+    cpus = os.cpu_count() or 1
+    if not isinstance(jobs, int) or isinstance(jobs, bool) or not 1 <= jobs <= 4 * cpus:
+        raise ConfigError(f"jobs = {jobs!r}: worker processes for the simulations; allowed: an integer "
+                          f"in [1, {4 * cpus}] (this machine has {cpus} CPUs)")
+    return jobs
+
+
+class HydraSimulator(CachedSimulator):
     """Runs warpdem experiments (warpdem.app) at a scale.
 
     parameters: {name: config path} of the base parameters theta; overrides: extra Hydra overrides
     for every run; experiment_overrides: {experiment: [overrides]}; effect_settings: {effect:
-    {key: value}} extra settings of an effect when it is switched on. Results are cached in
-    memory by their full override list, so a repeated point is never re-simulated.
+    {key: value}} extra settings of an effect when it is switched on; jobs: worker processes for
+    prefetched points. Results are cached in memory by their full override list, so a repeated
+    point is never re-simulated.
     """
 
     def __init__(self, scale: str = "ci", parameters: dict | None = None, overrides=(),
                  experiment_overrides: dict | None = None, effect_settings: dict | None = None,
-                 log=None):
+                 log=None, jobs: int = 1):
+        super().__init__(jobs=jobs, log=log)
         self.scale = scale
         self.parameters = dict(parameters or {})
         self.overrides = list(overrides)
         self.experiment_overrides = {k: list(v) for k, v in (experiment_overrides or {}).items()}
         self.effect_settings = dict(effect_settings or {})
-        self.cache: dict = {}
-        self.runs = 0
-        self.wall_time = 0.0
-        self.log = log or (lambda msg: None)
 
     def condition_overrides(self, experiment: str, condition: dict) -> list[str]:
         if experiment not in CONDITION_OVERRIDES:
@@ -127,28 +220,20 @@ class HydraSimulator:
         with initialize_config_dir(CONF_DIR, version_base="1.3"):
             return compose("config", overrides=list(overrides))
 
-    def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
-        ov = self.overrides_for(experiment, condition, theta, strengths, seed)
-        key = tuple(ov)
-        if key in self.cache:
-            return self.cache[key]
+    def key(self, experiment, condition, theta, strengths, seed):
+        return tuple(self.overrides_for(experiment, condition, theta, strengths, seed))
+
+    def compute(self, experiment, condition, theta, strengths, seed) -> dict:
         import warp as wp
         from hydra.utils import instantiate
 
         from warpdem.app import build_context
 
         wp.config.quiet = True
-        cfg = self.compose(ov)
-        t0 = time.perf_counter()
+        cfg = self.compose(self.overrides_for(experiment, condition, theta, strengths, seed))
         ctx = build_context(cfg, None)
         result = instantiate(cfg.experiment).run(ctx)
-        dt = time.perf_counter() - t0
-        self.runs += 1
-        self.wall_time += dt
-        out = extract_observables(experiment, result.observables, result.details)
-        self.log(f"    sim {experiment} {condition} theta={theta} effects={strengths} seed={seed}: {dt:.1f} s")
-        self.cache[key] = out
-        return out
+        return extract_observables(experiment, result.observables, result.details)
 
     def used_value(self, path: str, experiment: str = "cylinder_lift"):
         """The value a config path takes in the base configuration (for provenance checks)."""
@@ -160,7 +245,7 @@ class HydraSimulator:
         return OmegaConf.select(cfg, path)
 
 
-class ToySimulator:
+class ToySimulator(CachedSimulator):
     """A closed-form stand-in with the real simulator's interface, for fast pipeline tests.
 
     One experiment `inclined_plate`, condition drop_height h [m]; theta: restitution e0 and
@@ -172,19 +257,21 @@ class ToySimulator:
 
     parameters = {"e": None, "mu": None}
 
-    def __init__(self, theta0=None, noise: float = 0.0):
+    def __init__(self, theta0=None, noise: float = 0.0, jobs: int = 1):
+        super().__init__(jobs=jobs)
         self.theta0 = {"e": 0.44, "mu": 0.55, **(theta0 or {})}
         self.noise = noise
-        self.runs = 0
-        self.wall_time = 0.0
 
     def used_value(self, path, experiment=None):
         return None
 
-    def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
+    def key(self, experiment, condition, theta, strengths, seed):
+        return (experiment, tuple(sorted(condition.items())), tuple(sorted((theta or {}).items())),
+                tuple(sorted((strengths or {}).items())), int(seed))
+
+    def compute(self, experiment, condition, theta, strengths, seed) -> dict:
         if experiment != "inclined_plate":
             raise ConfigError(f"ToySimulator: experiment = {experiment!r}; allowed: inclined_plate")
-        self.runs += 1
         th = {**self.theta0, **(theta or {})}
         h = float(condition["drop_height"])
         v = math.sqrt(2 * 9.81 * h)

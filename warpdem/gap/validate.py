@@ -71,18 +71,19 @@ def load_cases(path) -> dict:
     return data
 
 
-def make_setup(data: dict, scale: str | None = None, log=None) -> GapSetup:
+def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) -> GapSetup:
+    """The GapSetup of a cases (or base) file; jobs: worker processes for the simulations."""
     s = dict(data["simulator"])
     kind = s.pop("kind", "hydra")
     if kind == "toy":
-        sim = ToySimulator(noise=float(s.get("noise", 0.0)))
+        sim = ToySimulator(noise=float(s.get("noise", 0.0)), jobs=jobs)
     elif kind == "hydra":
         if scale:
             s["scale"] = scale
         params = {p["name"]: p["path"] for p in data["parameters"]}
         sim = HydraSimulator(scale=s.get("scale", "ci"), parameters=params, overrides=s.get("overrides", []),
                              experiment_overrides=s.get("experiment_overrides"),
-                             effect_settings=s.get("effect_settings"), log=log)
+                             effect_settings=s.get("effect_settings"), log=log, jobs=jobs)
     else:
         raise ConfigError(f"simulator.kind = {kind!r}; allowed: hydra, toy")
     params = [ParameterSpec(p["name"], p.get("path"), float(p["step"]), float(p["low"]), float(p["high"]),
@@ -102,11 +103,16 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
              for p in setup.parameters}
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
+    seeds = [TRUTH_SEED_BASE + 100 * int(case["seed"]) + j for j in range(len(design))]
+    clash = sorted(set(seeds) & set(setup.seeds))
+    if clash:
+        raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds}")
+    prefetch = getattr(setup.simulator, "prefetch", None)
+    if prefetch is not None:
+        prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)
+                  for d, seed in zip(design, seeds)])
     recs = []
-    for j, d in enumerate(design):
-        seed = TRUTH_SEED_BASE + 100 * int(case["seed"]) + j
-        if seed in setup.seeds:
-            raise ConfigError(f"truth seed {seed} is one of the diagnosis' seeds {setup.seeds}")
+    for j, (d, seed) in enumerate(zip(design, seeds)):
         obs = setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
         for name in d["observables"]:
             v = obs.get(name)
