@@ -6,7 +6,7 @@ Pours the benchmark's box once (5,000 steps), checkpoints it, then, alternating 
 after round so that other load on the machine hits them alike, runs each path from the same
 checkpoint: gather-only (each pair from both sides), pair + gather (each pair once, results per
 slot, then a gather pass), scatter (each pair once, the reaction added to the partner at once;
-one CPU thread only) and optionally pair + gather on two threads. Prints, per path, the best and
+and optionally pair + gather and scatter on two threads. Prints, per path, the best and
 median CPU-time rate in million particle-steps per second, the share of the step in the
 neighbour list / contacts / integration (from SolverDEM.profile, one extra run), and the ratio
 to the pair + gather path (or the first path given). CPU time (time.process_time) of the whole process is used for one
@@ -75,14 +75,16 @@ def main(argv=None) -> int:
     ap.add_argument("--n", type=int, default=10_000, help="spheres")
     ap.add_argument("--steps", type=int, default=1000, help="timed bed steps per run")
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--two-threads", action="store_true", help="also pair + gather on 2 threads")
+    ap.add_argument("--two-threads", action="store_true",
+                    help="also pair + gather and scatter on 2 threads")
     ap.add_argument("--paths", nargs="+", choices=list(PATHS), default=list(PATHS))
     args = ap.parse_args(argv)
 
     positions, box = bench.initial_lattice(args.n)
     runs = [(name, PATHS[name], 1) for name in args.paths]
     if args.two_threads:
-        runs.append(("pair+gather, 2 threads", PATHS["pair+gather"], 2))
+        runs += [(f"{name}, 2 threads", PATHS[name], 2) for name in ("pair+gather", "scatter")
+                 if name in args.paths]
     with tempfile.TemporaryDirectory() as tmp:
         pour = make_sim(positions, box, {})
         t0 = time.perf_counter()
@@ -103,16 +105,20 @@ def main(argv=None) -> int:
             sim.step(20)
             sim.solver.profile = True
             sim.solver.timings = {k: 0.0 for k in sim.solver.timings}
-            sim.step(min(args.steps, 300))
+            n_prof = min(args.steps, 300)
+            sim.step(n_prof)
             total = sum(sim.solver.timings.values())
             shares[name] = {k: v / total for k, v in sim.solver.timings.items()}
+            shares[name]["ms"] = {k: 1e3 * v / n_prof for k, v in sim.solver.timings.items()}
     ref = statistics.median(rates["pair+gather" if "pair+gather" in rates else runs[0][0]])
-    print(f"\n{'path':26s} {'best':>6s} {'median':>7s} {'ratio':>6s}  list / contact / integrate")
+    print(f"\n{'path':26s} {'best':>6s} {'median':>7s} {'ratio':>6s}  list / contact / integrate "
+          "(share; ms per step)")
     for name, _, _ in runs:
         med = statistics.median(rates[name])
         sh = shares[name]
         print(f"{name:26s} {max(rates[name]):6.2f} {med:7.2f} {med / ref:6.2f}  "
-              f"{sh['broadphase']:.0%} / {sh['contact']:.0%} / {sh['integrate']:.0%}")
+              f"{sh['broadphase']:.0%} / {sh['contact']:.0%} / {sh['integrate']:.0%}; "
+              f"{sh['ms']['broadphase']:.3f} / {sh['ms']['contact']:.3f} / {sh['ms']['integrate']:.3f}")
     return 0
 
 

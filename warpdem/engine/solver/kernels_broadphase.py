@@ -47,7 +47,8 @@ def build_neighbours(
     skin: float,
     slots: int,
     half_list: int,
-    item_count: int,
+    offset: int,
+    end: int,
     block: int,
     # state in
     sphere_position: wp.array(dtype=wp.vec3),
@@ -64,9 +65,10 @@ def build_neighbours(
     reference_position: wp.array(dtype=wp.vec3),
     overflow: wp.array(dtype=wp.int32),
 ):
-    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
-    first_i = wp.tid() * block
-    for i in range(first_i, wp.min(first_i + block, item_count)):
+    # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
+    # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
+    first_i = offset + wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, end)):
         ci = sphere_clump[i]
         pi = sphere_position[i]
         reference_position[i] = pi
@@ -115,7 +117,8 @@ def build_wall_mask(
     wall_count: int,
     time: float,
     skin: float,
-    item_count: int,
+    offset: int,
+    end: int,
     block: int,
     sphere_position: wp.array(dtype=wp.vec3),
     sphere_radius: wp.array(dtype=float),
@@ -124,9 +127,9 @@ def build_wall_mask(
     """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
     it moves (always checked) or it is static and within the skin now. A static wall further
     away cannot be reached before a sphere has moved skin/2, which triggers a rebuild."""
-    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
-    first_i = wp.tid() * block
-    for i in range(first_i, wp.min(first_i + block, item_count)):
+    # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
+    first_i = offset + wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, end)):
         p = sphere_position[i]
         r = sphere_radius[i] + skin
         mask = int(0)
@@ -182,7 +185,8 @@ def build_reverse_slots(
 @wp.kernel
 def count_lower_partners(
     slots: int,
-    item_count: int,
+    offset: int,
+    end: int,
     block: int,
     count: wp.array(dtype=wp.int32),
     index: wp.array(dtype=wp.int32),
@@ -190,9 +194,9 @@ def count_lower_partners(
 ):
     """lower_count[i] = how many partners j < i lead i's sorted list (the scatter kernel owns
     the rest)."""
-    # a block of spheres per launch thread (all of them on the CPU: see SolverDEM._block)
-    first_i = wp.tid() * block
-    for i in range(first_i, wp.min(first_i + block, item_count)):
+    # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
+    first_i = offset + wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, end)):
         base = i * slots
         n_lower = int(0)
         for k in range(count[i]):

@@ -181,10 +181,10 @@ class SolverDEM:
         m = self.model
         if self.scatter:
             # restored contacts may hold a full list (saved by a solver that gathers)
-            ns = m.sphere_count
-            wp.launch(kb.count_lower_partners, dim=self._tasks(ns),
-                      inputs=[self.slots, ns, self._block(ns), c.neighbour_count, c.neighbour_index],
-                      outputs=[self._lower_count], device=m.device)
+            self._split(lambda lo, hi: self._recorded(
+                ("count_lower", lo, hi, id(c.neighbour_index)), kb.count_lower_partners,
+                self._tasks(hi - lo), [self.slots, lo, hi, self._block(hi - lo), c.neighbour_count,
+                                       c.neighbour_index], [self._lower_count]), m.sphere_count)
         elif self.pair_once:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
                       inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
@@ -222,16 +222,25 @@ class SolverDEM:
         c.prev_roll, c.roll = c.roll, c.prev_roll
         self._grid.build(state.sphere_position, self._cell)
         ns = m.sphere_count
-        wp.launch(kb.build_neighbours, dim=self._tasks(ns),
-                  inputs=[self._grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin,
-                          self.slots, int(self.scatter), ns, self._block(ns), state.sphere_position, state.clump_active,
-                          c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
-                  outputs=[c.neighbour_count, c.neighbour_index, c.shear, c.roll,
-                           c.reference_position, c.overflow], device=m.device)
-        wp.launch(kb.build_wall_mask, dim=self._tasks(ns),
-                  inputs=[m.walls, m.wall_count, float(state.time), self.skin, ns, self._block(ns),
-                          state.sphere_position,
-                          m.sphere_radius], outputs=[self._wall_mask], device=m.device)
+        # each sphere writes only its own list, mask and counts: the ranges run on the threads
+        self._split(lambda lo, hi: self._recorded(
+            ("neighbours", lo, hi, id(state.sphere_position), id(c.neighbour_index)), kb.build_neighbours,
+            self._tasks(hi - lo),
+            [self._grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
+             int(self.scatter), lo, hi, self._block(hi - lo), state.sphere_position, state.clump_active,
+             c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
+            [c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.reference_position, c.overflow]), ns)
+
+        def wall_mask(lo, hi):
+            cmd = self._recorded(
+                ("wall_mask", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_mask,
+                self._tasks(hi - lo), [m.walls, m.wall_count, float(state.time), self.skin, lo, hi,
+                                       self._block(hi - lo), state.sphere_position, m.sphere_radius],
+                [self._wall_mask])
+            cmd.set("time", float(state.time))
+            return cmd
+
+        self._split(wall_mask, ns)
         self._walls_at_build = m.walls
         self._build_pair_maps(c)
         c.rebuilds += 1
