@@ -148,3 +148,20 @@ def test_gauss_newton_recovers_a_quadratic_simulator():
     # exact data: GN with Broyden updates converges to the truth within 1e-4 in each parameter
     np.testing.assert_allclose(out["x"], truth, atol=1e-4)
     assert out["history"][-1]["chi2"] < 1e-3 * out["history"][0]["chi2"]
+
+
+def test_gn_step_is_the_best_linear_step_inside_bounds_and_trust_radius():
+    rng = np.random.default_rng(3)
+    jw = rng.normal(size=(6, 3))
+    r = 10.0 * rng.normal(size=6)
+    x, lo, hi = np.array([0.0, 0.0, 0.9]), np.full(3, -1.0), np.full(3, 1.0)
+    dx = core._gn_step(jw, r, x, lo, hi, trust_radius=0.5)
+    assert np.all(np.abs(dx) <= 0.5 + 1e-12) and x[2] + dx[2] <= 1.0 + 1e-12
+    predicted = np.sum((r - jw @ dx) ** 2)
+    # no point of a fine grid over the same box predicts a lower chi2 (grid spacing 0.025)
+    axes = [np.linspace(-0.5, 0.5, 41), np.linspace(-0.5, 0.5, 41), np.linspace(-0.5, 0.1, 25)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+    assert predicted <= np.min(np.sum((r[None] - grid @ jw.T) ** 2, axis=1)) + 1e-9
+    # a free step inside the box is the plain least-squares step
+    small = jw @ np.array([0.1, -0.2, 0.05])
+    np.testing.assert_allclose(core._gn_step(jw, small, x, lo, hi, 0.5), [0.1, -0.2, 0.05], atol=1e-12)

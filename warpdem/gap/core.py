@@ -275,14 +275,36 @@ def verdict(decomp: Decomposition, ranking: list[EffectEvidence]) -> dict:
     return {"verdict": top.effect, "why": top.reason, "candidates": [top.effect]}
 
 
+def _gn_step(jw, r, x, lo, hi, trust_radius):
+    """The Gauss-Newton step dx for the whitened residual r: the minimum-norm least-squares step
+    when it stays inside the bounds and the trust radius; otherwise the best step of the linear
+    model inside that box (bounded least squares). Clipping the free step instead can predict a
+    chi2 above the current one when the Jacobian is noisy and the free step large."""
+    u, sv, vt = np.linalg.svd(jw, full_matrices=False)
+    keep = (sv > RANK_RTOL * (sv.max() if sv.size else 1.0)) & (sv > ABS_RANK_TOL)
+    inv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
+    dx = vt.T @ (inv * (u.T @ r))
+    box_lo, box_hi = lo - x, hi - x
+    if trust_radius is not None:
+        box_lo, box_hi = np.maximum(box_lo, -trust_radius), np.minimum(box_hi, trust_radius)
+    if np.all(dx >= box_lo) and np.all(dx <= box_hi):
+        return dx
+    from scipy.optimize import lsq_linear
+
+    box_hi = np.maximum(box_hi, np.nextafter(box_lo, np.inf))   # at a bound: a zero-width box
+    return lsq_linear(jw, r, bounds=(box_lo, box_hi), method="bvls").x
+
+
 def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 3, halvings: int = 2,
-                 log=None):
+                 trust_radius: float | None = None, log=None):
     """Re-calibrate x (k,) against y_real by simulation: Gauss-Newton on the whitened residual with
     the Jacobian jac (n, k) (by finite differences at x0), updated by Broyden's rule after each
     accepted simulated step; a step that does not lower chi2 is halved up to `halvings` times.
 
-    simulate(x) -> y (n,). bounds: (lo (k,), hi (k,)) clip. Returns dict with x, y, chi2 history,
-    the predicted and achieved chi2 of each step and the number of simulations.
+    simulate(x) -> y (n,). bounds: (lo (k,), hi (k,)); trust_radius: the largest change of any
+    x_k in one step (in x's units), or None. A step that would leave either is the best one of
+    the linear model inside them (_gn_step). Returns dict with x, y, chi2 history, the predicted
+    and achieved chi2 of each step and the number of simulations.
     """
     x = np.asarray(x0, float).copy()
     sigma = np.asarray(sigma, float)
@@ -295,10 +317,7 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
     history = [{"x": x.tolist(), "chi2": chi2, "accepted": True}]
     for _ in range(steps):
         r = (y_real - y) / sigma
-        u, sv, vt = np.linalg.svd(jw, full_matrices=False)
-        keep = (sv > RANK_RTOL * (sv.max() if sv.size else 1.0)) & (sv > ABS_RANK_TOL)
-        inv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
-        dx = vt.T @ (inv * (u.T @ r))
+        dx = _gn_step(jw, r, x, lo, hi, trust_radius)
         accepted = False
         for h in range(halvings + 1):
             x_new = np.clip(x + dx * 0.5 ** h, lo, hi)

@@ -53,11 +53,16 @@ class GapSetup:
     seeds: tuple = (1, 2)
     gn_steps: int = 3
     log: object = None
+    #: the largest change of a parameter (or strength) in one re-calibration step, in units of its
+    #: finite-difference step (or typical strength): a Jacobian from noisy simulations is only
+    #: trusted that far
+    gn_trust_radius: float = 5.0
 
     def __post_init__(self):
         if not self.seeds:
             raise ConfigError("gap setup: seeds is empty; need >= 1 seed")
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
+        check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         self.log = self.log or (lambda msg: None)
 
 
@@ -272,7 +277,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             return y[cal]
 
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_real[cal], sigma[cal],
-                                bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps, log=log)
+                                bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
+                                trust_radius=setup.gn_trust_radius, log=log)
         y_all = seen[tuple(np.round(res["x"], 12))]
         z = (y_all - y_real) / sigma
         x = res["x"] * x_scale

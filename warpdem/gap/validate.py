@@ -11,6 +11,7 @@ Cases file (YAML):
     effects: [{name, typical, low, high}]                      # candidates (all withheld from base)
     seeds: [1, 2]                                              # the diagnosis' seeds
     gn_steps: 3
+    gn_trust_radius: 5.0     # largest re-calibration step, in finite-difference steps
     design:                                                    # the "lab" conditions
       - {experiment: inclined_plate, condition: {drop_height: 0.05}, observables: [restitution],
          cv_percent: 3.0, n_repeats: 25, heldout: false}
@@ -94,7 +95,8 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
     effects = [EffectSpec(e["name"], float(e["typical"]), float(e.get("low", 0.0)),
                           None if e.get("high") is None else float(e["high"])) for e in data["effects"]]
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
-                    gn_steps=int(data.get("gn_steps", 3)), log=log)
+                    gn_steps=int(data.get("gn_steps", 3)),
+                    gn_trust_radius=float(data.get("gn_trust_radius", 5.0)), log=log)
 
 
 def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator) -> list[Record]:
