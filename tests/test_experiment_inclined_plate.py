@@ -102,3 +102,34 @@ def test_bad_config_fails_before_the_simulation():
         _run(["experiment.depths=[0.1,0.1]"])
     with pytest.raises(BAD, match=r"scale\.inclined_plate\.throws = 1 is outside"):
         _run(["scale.inclined_plate.throws=1"])
+
+
+def _analyse_readings(s1, s2):
+    """InclinedPlate's analysis on given landing distances (a recorder stand-in, no simulation):
+    throws 0, 1 read at h1, throws 2, 3 at h2, all in the band."""
+    from types import SimpleNamespace
+
+    from warpdem.experiments.inclined_plate import InclinedPlate
+
+    n = 4
+    rec = SimpleNamespace(distance=np.column_stack([s1, s2]), lateral=np.zeros((n, 2)),
+                          episodes=np.ones(n), spin=np.zeros(n), impact=np.zeros((n, 3)), done=True)
+    sim = SimpleNamespace(model=SimpleNamespace(sphere_count=n), step_count=1,
+                          state=SimpleNamespace(time=0.1), wall_time=1.0)
+    ts = SimpleNamespace(as_dict=lambda: {})
+    return InclinedPlate(drop_height=0.2)._analyse(None, {}, rec, sim, ts, {}, 0.3, np.zeros((n, 4)),
+                                                   np.zeros(n, int), 0.0)
+
+
+def test_inconsistent_mean_distances_leave_e_undefined():
+    """Group means that no 45 deg rebound produces (seen with 50 stem throws on a stem plate at
+    scale=ci: mean s1 = 0.0832, s2 = 0.1477 m) give an undefined reading, not a crash; consistent
+    distances from the forward model give their e back."""
+    from warpdem.measure.restitution import forward_landing_distances
+
+    bad = _analyse_readings(np.full(4, 0.0832), np.full(4, 0.1477))
+    assert bad.observables["restitution_measured"] is None
+    assert "points into the plate" in bad.details["groups"]["undefined"]
+    s1, s2 = forward_landing_distances(0.25, 0.2, 0.1, 0.2)
+    good = _analyse_readings(np.full(4, s1), np.full(4, s2))
+    assert good.observables["restitution_measured"] == pytest.approx(0.25, rel=1e-9)

@@ -1,5 +1,6 @@
 """The shipped twin-experiment cases (warpdem/data/gap_cases_ci.yaml) through `warpdem gap validate`
-with the real simulator at scale=ci: ~3-4 minutes on 2 cores, hence slow (but part of the suite)."""
+with the real simulator at scale=ci, its simulations in two worker processes (--jobs 2, the path
+users take on a multi-core machine): ~2-3 minutes on 2 cores, hence slow (but part of the suite)."""
 
 import json
 from pathlib import Path
@@ -15,7 +16,8 @@ STRENGTH_BAR = 0.3
 
 @pytest.mark.slow
 def test_shipped_ci_cases(tmp_path):
-    assert cli.main(["validate", "--cases", str(CASES), "--out", str(tmp_path), "--scale", "ci"]) == 0
+    assert cli.main(["validate", "--cases", str(CASES), "--out", str(tmp_path), "--scale", "ci",
+                     "--jobs", "2"]) == 0
     doc = json.loads((tmp_path / "validation.json").read_text())
     by = {c["name"]: c for c in doc["cases"]}
     for name in ("velocity_restitution", "cohesion"):
@@ -29,4 +31,5 @@ def test_shipped_ci_cases(tmp_path):
     assert mimic["true_effect_identifiable"] is False and mimic["verdict"] != "velocity_restitution"
     s = doc["summary"]
     assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
+    assert doc["inputs"]["jobs"] == 2 and doc["inputs"]["simulations"] > 0
     assert (tmp_path / "validation.md").exists() and (tmp_path / "cohesion" / "measurements.yaml").exists()

@@ -212,11 +212,17 @@ class InclinedPlate(Experiment):
             details["groups"] = {"h1_throws": g1, "h2_throws": g2, "h1_valid": v1, "h2_valid": v2}
             n_valid = len(v1) + len(v2)
             if len(v1) >= 2 and len(v2) >= 2:
-                grp = restitution_mean_of_groups(h0, h1, s1[v1], h2, s2[v2])
-                sd = _single_pair_sd(h0, h1, h2, grp)
-                obs.update(restitution_measured=grp.e, restitution_measured_sem=grp.sem,
-                           restitution_measured_sd=sd, restitution_measured_cv=100.0 * sd / grp.e)
-                details["groups"]["result"] = grp.to_dict()
+                try:
+                    grp = restitution_mean_of_groups(h0, h1, s1[v1], h2, s2[v2])
+                    sd = _single_pair_sd(h0, h1, h2, grp)
+                except ConfigError as exc:
+                    # mean distances no 45 deg rebound can produce (a body that barely rebounds
+                    # normally): the study's e is undefined here, as it would be in the lab
+                    details["groups"]["undefined"] = str(exc)
+                else:
+                    obs.update(restitution_measured=grp.e, restitution_measured_sem=grp.sem,
+                               restitution_measured_sd=sd, restitution_measured_cv=100.0 * sd / grp.e)
+                    details["groups"]["result"] = grp.to_dict()
         else:
             keep = in1 & in2
             n_valid = int(np.isfinite(e_throw).sum())

@@ -145,8 +145,10 @@ class CachedSimulator:
             self._store(req, k, out, dt)
 
     def close(self):
+        """Stop the workers. Queued simulations are cancelled (after a failed one, the error
+        reaches the user without waiting for the rest of the queue); running ones finish."""
         if self._pool is not None:
-            self._pool.shutdown()
+            self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
 
