@@ -130,6 +130,11 @@ def test_inconsistent_mean_distances_leave_e_undefined():
     bad = _analyse_readings(np.full(4, 0.0832), np.full(4, 0.1477))
     assert bad.observables["restitution_measured"] is None
     assert "points into the plate" in bad.details["groups"]["undefined"]
+    e_signed = bad.observables["restitution_signed"]
+    assert e_signed < 0
+    assert e_signed == pytest.approx(
+        restitution_from_distances(0.2, 0.1, 0.2, 0.0832, 0.1477, on_invalid="signed"), rel=1e-12)
     s1, s2 = forward_landing_distances(0.25, 0.2, 0.1, 0.2)
     good = _analyse_readings(np.full(4, s1), np.full(4, s2))
     assert good.observables["restitution_measured"] == pytest.approx(0.25, rel=1e-9)
+    assert good.observables["restitution_signed"] == pytest.approx(0.25, rel=1e-9)

@@ -134,3 +134,15 @@ def test_mean_of_groups_uncertainty_matches_monte_carlo():
     # propagated sem vs Monte Carlo sd: 400 draws give the sd to ~3.5 %; linearisation adds a little
     assert res.sem == pytest.approx(mc_sd, rel=0.15)
     assert np.mean(draws) == pytest.approx(e, abs=3 * mc_sd / math.sqrt(400) + 0.002)
+
+
+@pytest.mark.parametrize("e", [-0.08, -0.02, 0.02, 0.3])
+def test_signed_mode_inverts_the_forward_model_through_zero(e):
+    """on_invalid="signed" continues the formula below e = 0 (a rebound into the plate, which
+    "raise" rejects and "nan" drops): the forward point-mass model's distances give e back."""
+    s1, s2 = forward_landing_distances(e, 0.2, 0.1, 0.2)
+    assert restitution_from_distances(0.2, 0.1, 0.2, s1, s2, on_invalid="signed") == pytest.approx(e, abs=1e-12)
+    if e < 0:
+        assert np.isnan(restitution_from_distances(0.2, 0.1, 0.2, s1, s2, on_invalid="nan"))
+        with pytest.raises(ConfigError, match="points into the plate"):
+            restitution_from_distances(0.2, 0.1, 0.2, s1, s2)

@@ -202,7 +202,7 @@ class InclinedPlate(Experiment):
         obs = {"restitution_input": e_input}
         nan = float("nan")
         obs.update(restitution_measured=nan, restitution_measured_sem=nan,
-                   restitution_measured_sd=nan, restitution_measured_cv=nan)
+                   restitution_measured_sd=nan, restitution_measured_cv=nan, restitution_signed=nan)
         if self.pairing == "groups":
             # each throw gives one reading: the first half at h1, the rest at h2
             half = (n + 1) // 2
@@ -212,6 +212,10 @@ class InclinedPlate(Experiment):
             details["groups"] = {"h1_throws": g1, "h2_throws": g2, "h1_valid": v1, "h2_valid": v2}
             n_valid = len(v1) + len(v2)
             if len(v1) >= 2 and len(v2) >= 2:
+                # the formula at the group means, negative where the mean rebound points into
+                # the plate: a reading that stays continuous for a fit (warpdem.gap uses it)
+                obs["restitution_signed"] = restitution_from_distances(
+                    h0, h1, h2, float(np.mean(s1[v1])), float(np.mean(s2[v2])), on_invalid="signed")
                 try:
                     grp = restitution_mean_of_groups(h0, h1, s1[v1], h2, s2[v2])
                     sd = _single_pair_sd(h0, h1, h2, grp)

@@ -44,7 +44,10 @@ def extract_observables(experiment: str, observables: dict, details: dict) -> di
         keep1 = np.asarray(th.get("in_band_1", []), bool)
         keep2 = np.asarray(th.get("in_band_2", []), bool)
         s1, s2 = np.asarray(th.get("s1", []), float), np.asarray(th.get("s2", []), float)
-        return {"restitution": o.get("restitution_measured"),
+        # the signed reading equals the measured one where that is defined, and stays continuous
+        # (negative) where the simulated rebound is too weak for the study's formula
+        signed = o.get("restitution_signed")
+        return {"restitution": o.get("restitution_measured") if signed is None else signed,
                 "landing_distance_s1": _nanmean(s1[keep1]) if keep1.size else float("nan"),
                 "landing_distance_s2": _nanmean(s2[keep2]) if keep2.size else float("nan")}
     if experiment == "incline_sliding":

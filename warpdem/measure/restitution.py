@@ -104,10 +104,15 @@ def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str
     else an ndarray of the broadcast shape (one e per throw). A throw where a square root is
     undefined, or whose rebound would point into the plate (e < 0), raises ConfigError naming
     the throw index and values; with on_invalid="nan" it gives NaN instead (for filtering).
+    on_invalid="signed" keeps the formula's negative values (NaN only where a square root is
+    undefined): no reading, but a continuous one for fitting a simulation that barely rebounds.
     """
+    if on_invalid not in ("raise", "nan", "signed"):
+        raise ConfigError(f"on_invalid = {on_invalid!r} is not one of ['raise', 'nan', 'signed']")
     a = _as_arrays(h0=h0, h1=h1, h2=h2, s1=s1, s2=s2)
     scalar = a["h0"].ndim == 0
-    vx, vy = rebound_velocity(a["h1"], a["h2"], a["s1"], a["s2"], g=g, on_invalid=on_invalid)
+    vx, vy = rebound_velocity(a["h1"], a["h2"], a["s1"], a["s2"], g=g,
+                              on_invalid="nan" if on_invalid == "signed" else on_invalid)
     h0 = a["h0"]
     bad_h0 = ~(h0 > 0) | ~np.isfinite(h0)
     if on_invalid == "raise" and bad_h0.any():
@@ -120,7 +125,8 @@ def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str
     if on_invalid == "raise" and into_plate.any():
         raise _first_bad(into_plate, a, "the rebound velocity points into the plate (e < 0): "
                          "the readings are inconsistent with a 45 deg rebound")
-    e = np.where(into_plate, np.nan, e)
+    if on_invalid != "signed":
+        e = np.where(into_plate, np.nan, e)
     return float(e) if scalar else e
 
 
