@@ -73,9 +73,13 @@ def integrate_clumps(
     velocity_in: wp.array(dtype=wp.vec3),
     angular_velocity_in: wp.array(dtype=wp.vec3),
     clump_active: wp.array(dtype=wp.int32),
-    sphere_force: wp.array(dtype=wp.vec3),
-    sphere_torque: wp.array(dtype=wp.vec3),
-    sphere_contact_count: wp.array(dtype=wp.int32),
+    # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
+    # that scattered, summed here in thread order; one buffer, the state's own, otherwise)
+    load_force: wp.array(dtype=wp.vec3),
+    load_torque: wp.array(dtype=wp.vec3),
+    load_count: wp.array(dtype=wp.int32),
+    load_copies: int,
+    load_stride: int,
     dt: float,
     offset: int,
     end: int,
@@ -92,6 +96,10 @@ def integrate_clumps(
     sphere_position_out: wp.array(dtype=wp.vec3),
     rebuild_flag: wp.array(dtype=wp.int32),
     clump_contact_count: wp.array(dtype=wp.int32),
+    # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
+    sphere_force: wp.array(dtype=wp.vec3),
+    sphere_torque: wp.array(dtype=wp.vec3),
+    sphere_contact_count: wp.array(dtype=wp.int32),
 ):
     # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
     # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
@@ -102,16 +110,27 @@ def integrate_clumps(
         q = orientation_in[c]
         v = velocity_in[c]
         w = angular_velocity_in[c]
+        m = clump_mass[c]
+        f = gravity * m
+        t = wp.vec3(0.0)
+        start = clump_sphere_start[c]
+        n_contacts = int(0)
+        for s in range(start, start + clump_sphere_count[c]):
+            fs = load_force[s]
+            ts = load_torque[s]
+            ns = load_count[s]
+            for k in range(1, load_copies):
+                fs += load_force[k * load_stride + s]
+                ts += load_torque[k * load_stride + s]
+                ns += load_count[k * load_stride + s]
+            if load_copies > 1:
+                sphere_force[s] = fs
+                sphere_torque[s] = ts
+                sphere_contact_count[s] = ns
+            f += fs
+            t += ts
+            n_contacts += ns
         if clump_active[c] != 0:
-            m = clump_mass[c]
-            f = gravity * m
-            t = wp.vec3(0.0)
-            start = clump_sphere_start[c]
-            n_contacts = int(0)
-            for s in range(start, start + clump_sphere_count[c]):
-                f += sphere_force[s]
-                t += sphere_torque[s]
-                n_contacts += sphere_contact_count[s]
             # read by the next step's rolling guard (its torque is shared by all contacts)
             clump_contact_count[c] = n_contacts
             v = v + f * (dt / m)

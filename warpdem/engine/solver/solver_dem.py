@@ -117,6 +117,8 @@ class SolverDEM:
             self._slot_torque_j = wp.zeros(nk + 1, dtype=wp.vec3, device=d)
             self._slot_touch = wp.zeros(nk + 1, dtype=wp.int32, device=d)
             self._reverse = wp.full(nk, nk, dtype=wp.int32, device=d)
+        if not (self.scatter and self.threads > 1):
+            self._thread_loads = None
         self._pool = None
         cell = 2.0 * model.max_radius + self.skin
         self._grid = wp.HashGrid(128, 128, 128, device=model.device)
@@ -277,6 +279,25 @@ class SolverDEM:
 
     def compute_forces(self, state: State, contacts: Contacts, dt: float):
         """Contact forces and torques on every sphere of `state` (stored in the state)."""
+        self._contact_loads(state, contacts, dt)
+        if self._loads_in_thread_buffers():
+            ns = self.model.sphere_count
+
+            def reduce(lo, hi):
+                return self._recorded(
+                    ("sum_loads", lo, hi, id(state.sphere_force)), sum_thread_loads, self._tasks(hi - lo),
+                    [ns, self.threads, lo, hi, self._block(hi - lo), *self._thread_loads],
+                    [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
+
+            self._split(reduce, ns)
+
+    def _loads_in_thread_buffers(self) -> bool:
+        """Whether _contact_loads leaves the loads in per-thread buffers (threads that scatter)."""
+        return self._thread_loads is not None and self.model.sphere_count >= 2 * self.threads
+
+    def _contact_loads(self, state: State, contacts: Contacts, dt: float):
+        """The contact loads of every sphere: in the state, or, for threads that scatter, in
+        their buffers (summed by compute_forces, or by step()'s integration pass)."""
         m = self.model
         outs = [state.sphere_force, state.sphere_torque, state.sphere_contact_count]
         ns = m.sphere_count
@@ -362,14 +383,7 @@ class SolverDEM:
             cmd.launch()
 
         self._run_parallel(tasks, run)
-
-        def reduce(lo, hi):
-            return self._recorded(
-                ("sum_loads", lo, hi, id(state.sphere_force)), sum_thread_loads, self._tasks(hi - lo),
-                [ns, threads, lo, hi, self._block(hi - lo), *self._thread_loads],
-                [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
-
-        self._split(reduce, ns)
+        # the integration pass sums the threads' buffers (step(): no pass of its own for it)
 
     def _run_parallel(self, tasks, fn):
         """fn(task) for each task, the first on this thread, the others on the pool."""
@@ -423,27 +437,34 @@ class SolverDEM:
             wp.synchronize_device(m.device)
             t1 = _time.perf_counter()
             self.timings["broadphase"] += t1 - t0
-        self.compute_forces(state_in, contacts, dt)
+        self._contact_loads(state_in, contacts, dt)
         if prof:
             wp.synchronize_device(m.device)
             t2 = _time.perf_counter()
             self.timings["contact"] += t2 - t1
-        # one pass: integrate, place the spheres of the new pose, flag a half-skin move
+        # one pass: integrate, place the spheres of the new pose, flag a half-skin move; after
+        # threads that scattered into their own buffers it also sums those (in thread order)
+        # and stores the sums in state_in's loads
+        loads = (state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count)
+        copies = 1
+        if self._loads_in_thread_buffers():
+            loads, copies = self._thread_loads, self.threads
+
         def integrate(lo, hi):
             cmd = self._recorded(
-                ("integrate", lo, hi, id(state_in.clump_position), id(state_out.clump_position),
+                ("integrate", lo, hi, copies, id(state_in.clump_position), id(state_out.clump_position),
                  id(contacts.reference_position)),
                 ki.integrate_clumps, self._tasks(hi - lo),
                 [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
                  m.gravity, state_in.clump_position, state_in.clump_orientation,
                  state_in.clump_velocity, state_in.clump_angular_velocity,
-                 state_in.clump_active, state_in.sphere_force, state_in.sphere_torque,
-                 state_in.sphere_contact_count, float(dt),
+                 state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
                  lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
                  0.5 * self.skin],
                 [state_out.clump_position, state_out.clump_orientation,
                  state_out.clump_velocity, state_out.clump_angular_velocity,
-                 state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count])
+                 state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
+                 state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count])
             cmd.set("dt", float(dt))
             return cmd
 
