@@ -187,3 +187,35 @@ def test_gather_only_kernel_agrees_with_pair_once():
     dv = np.abs(a["clump_velocity"] - g["clump_velocity"]).max() / np.abs(a["clump_velocity"]).max()
     print(f"gather-only vs pair-once after 100 steps: |dx| {dx:.2e} m, |dv|/max|v| {dv:.2e}")
     assert dx < 1e-6 * 0.12 and dv < 1e-4
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_dense_cell_list_equals_the_hash_grid(threads):
+    """The CPU builds its Verlet lists from a dense cell list (SolverDEM._bin); the hash grid
+    (the GPU path, and the CPU's for very sparse domains) must give the same sorted lists, hence
+    the same run bit for bit, rebuilds included. One clump deactivated: never listed."""
+    def run(dense):
+        model = granular_box(n_side=5)
+        sim = Sim(model, threads=threads)
+        if not dense:
+            sim.solver.MAX_DENSE_CELLS = 0
+        active = sim.state.clump_active.numpy()
+        active[7] = 0
+        sim.state.clump_active.assign(active)
+        lists = []
+        for _ in range(6):
+            sim.run(1e-4, 50)
+            k = sim.contacts.slots
+            count, index = sim.contacts.neighbour_count.numpy(), sim.contacts.neighbour_index.numpy()
+            lists.append([tuple(index[i * k:i * k + count[i]]) for i in range(len(count))])
+        return sim, lists
+
+    a, lists_a = run(True)
+    b, lists_b = run(False)
+    assert a.contacts.rebuilds == b.contacts.rebuilds >= 3
+    assert a.solver._cell_start is not None and b.solver._cell_start is None   # each path ran
+    assert lists_a == lists_b
+    assert all(7 not in row for step in lists_a for row in step) and not any(lists_a[-1][7])
+    assert sum(len(r) for r in lists_a[-1]) > 100   # a real packing, not empty lists
+    for key, value in a.state.numpy().items():
+        np.testing.assert_array_equal(value, b.state.numpy()[key], err_msg=key)

@@ -37,6 +37,63 @@ def check_displacement(
         rebuild_flag[0] = 1
 
 
+@wp.func
+def list_candidate(
+    i: int, j: int, ci: int, pi: wp.vec3, ri: float, half_list: int, skin: float, slots: int,
+    base: int, n: int,
+    sphere_clump: wp.array(dtype=wp.int32),
+    sphere_radius: wp.array(dtype=float),
+    clump_active: wp.array(dtype=wp.int32),
+    sphere_position: wp.array(dtype=wp.vec3),
+    index: wp.array(dtype=wp.int32),
+    overflow: wp.array(dtype=wp.int32),
+):
+    """Add candidate j to sphere i's sorted list if it is a partner (another active clump within
+    the radii plus the skin); returns the new count. A half list (half_list != 0) keeps only
+    j > i: the scatter kernel evaluates each pair from its lower sphere (tested first: it needs
+    no load and rejects half the candidates)."""
+    if j > i or (half_list == 0 and j != i):
+        cj = sphere_clump[j]
+        reach = ri + sphere_radius[j] + skin
+        if cj != ci and clump_active[cj] != 0 and wp.length_sq(sphere_position[j] - pi) < reach * reach:
+            if n < slots:
+                # insertion sort keeps the list ascending: force sums then do not depend on the
+                # traversal order of the grid (bit-identical across rebuild layouts)
+                k = n
+                while k > 0 and index[base + k - 1] > j:
+                    index[base + k] = index[base + k - 1]
+                    k -= 1
+                index[base + k] = j
+                return n + 1
+            wp.atomic_add(overflow, 0, 1)
+    return n
+
+
+@wp.func
+def carry_history(
+    n: int, base: int,
+    prev_count: int,
+    prev_index: wp.array(dtype=wp.int32),
+    prev_shear: wp.array(dtype=wp.vec3),
+    prev_roll: wp.array(dtype=wp.vec3),
+    index: wp.array(dtype=wp.int32),
+    shear: wp.array(dtype=wp.vec3),
+    roll: wp.array(dtype=wp.vec3),
+):
+    """The new list's history from the previous list's (both sorted: a merge); zero for new pairs."""
+    a = int(0)
+    for k in range(n):
+        j = index[base + k]
+        while a < prev_count and prev_index[base + a] < j:
+            a += 1
+        if a < prev_count and prev_index[base + a] == j:
+            shear[base + k] = prev_shear[base + a]
+            roll[base + k] = prev_roll[base + a]
+        else:
+            shear[base + k] = wp.vec3(0.0)
+            roll[base + k] = wp.vec3(0.0)
+
+
 @wp.kernel
 def build_neighbours(
     # model
@@ -65,6 +122,7 @@ def build_neighbours(
     reference_position: wp.array(dtype=wp.vec3),
     overflow: wp.array(dtype=wp.int32),
 ):
+    """Verlet lists from a wp.HashGrid query (the GPU path; see build_neighbours_cells)."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
     # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
     first_i = offset + wp.tid() * block
@@ -79,36 +137,114 @@ def build_neighbours(
             query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
             j = int(0)
             while wp.hash_grid_query_next(query, j):
-                cj = sphere_clump[j]
-                # a half list (half_list != 0) keeps only partners j > i: the scatter kernel
-                # evaluates each pair from its lower sphere and never looks at the rest
-                if j != i and cj != ci and clump_active[cj] != 0 and (half_list == 0 or j > i):
-                    if wp.length(sphere_position[j] - pi) < ri + sphere_radius[j] + skin:
-                        if n < slots:
-                            # insertion sort keeps the list ascending: force sums then do not depend
-                            # on the grid's traversal order (bit-identical across rebuild layouts)
-                            k = n
-                            while k > 0 and index[base + k - 1] > j:
-                                index[base + k] = index[base + k - 1]
-                                k -= 1
-                            index[base + k] = j
-                            n += 1
-                        else:
-                            wp.atomic_add(overflow, 0, 1)
+                n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n, sphere_clump,
+                                   sphere_radius, clump_active, sphere_position, index, overflow)
         count[i] = n
-        # carry history: both lists are sorted, merge
-        m = prev_count[i]
-        a = int(0)
-        for k in range(n):
-            j = index[base + k]
-            while a < m and prev_index[base + a] < j:
-                a += 1
-            if a < m and prev_index[base + a] == j:
-                shear[base + k] = prev_shear[base + a]
-                roll[base + k] = prev_roll[base + a]
-            else:
-                shear[base + k] = wp.vec3(0.0)
-                roll[base + k] = wp.vec3(0.0)
+        carry_history(n, base, prev_count[i], prev_index, prev_shear, prev_roll, index, shear, roll)
+
+
+@wp.func
+def cell_coord(x: float, origin: float, inv_cell: float, dim: int):
+    return wp.clamp(int(wp.floor((x - origin) * inv_cell)), 0, dim - 1)
+
+
+@wp.kernel
+def bin_spheres(
+    origin: wp.vec3,
+    inv_cell: float,
+    nx: int,
+    ny: int,
+    nz: int,
+    sphere_count: int,
+    sphere_clump: wp.array(dtype=wp.int32),
+    clump_active: wp.array(dtype=wp.int32),
+    sphere_position: wp.array(dtype=wp.vec3),
+    # out
+    cell_start: wp.array(dtype=wp.int32),
+    cell_fill: wp.array(dtype=wp.int32),
+    sorted_sphere: wp.array(dtype=wp.int32),
+):
+    """A dense cell list over the box [origin, origin + n cell): a counting sort of the active
+    spheres by cell (one launch thread: O(spheres + cells)). Cell c holds sorted_sphere[
+    cell_start[c] : cell_start[c + 1]], in ascending sphere index."""
+    cells = nx * ny * nz
+    for c in range(cells + 1):
+        cell_start[c] = 0
+    for i in range(sphere_count):
+        if clump_active[sphere_clump[i]] != 0:
+            p = sphere_position[i]
+            c = (cell_coord(p[2], origin[2], inv_cell, nz) * ny
+                 + cell_coord(p[1], origin[1], inv_cell, ny)) * nx + cell_coord(p[0], origin[0], inv_cell, nx)
+            cell_start[c + 1] = cell_start[c + 1] + 1
+    for c in range(cells):
+        cell_start[c + 1] = cell_start[c + 1] + cell_start[c]
+        cell_fill[c] = cell_start[c]
+    for i in range(sphere_count):
+        if clump_active[sphere_clump[i]] != 0:
+            p = sphere_position[i]
+            c = (cell_coord(p[2], origin[2], inv_cell, nz) * ny
+                 + cell_coord(p[1], origin[1], inv_cell, ny)) * nx + cell_coord(p[0], origin[0], inv_cell, nx)
+            sorted_sphere[cell_fill[c]] = i
+            cell_fill[c] = cell_fill[c] + 1
+
+
+@wp.kernel
+def build_neighbours_cells(
+    # the cell list (bin_spheres); cells at least as wide as the largest reach ri + rj + skin
+    origin: wp.vec3,
+    inv_cell: float,
+    nx: int,
+    ny: int,
+    nz: int,
+    cell_start: wp.array(dtype=wp.int32),
+    sorted_sphere: wp.array(dtype=wp.int32),
+    # model
+    sphere_radius: wp.array(dtype=float),
+    sphere_clump: wp.array(dtype=wp.int32),
+    skin: float,
+    slots: int,
+    half_list: int,
+    offset: int,
+    end: int,
+    block: int,
+    # state in
+    sphere_position: wp.array(dtype=wp.vec3),
+    clump_active: wp.array(dtype=wp.int32),
+    prev_count: wp.array(dtype=wp.int32),
+    prev_index: wp.array(dtype=wp.int32),
+    prev_shear: wp.array(dtype=wp.vec3),
+    prev_roll: wp.array(dtype=wp.vec3),
+    # out
+    count: wp.array(dtype=wp.int32),
+    index: wp.array(dtype=wp.int32),
+    shear: wp.array(dtype=wp.vec3),
+    roll: wp.array(dtype=wp.vec3),
+    reference_position: wp.array(dtype=wp.vec3),
+    overflow: wp.array(dtype=wp.int32),
+):
+    """Verlet lists from the dense cell list: the 27 cells around a sphere's own, read as
+    contiguous runs (the CPU path: a hash-grid query cost ~15 ns per candidate here)."""
+    first_i = offset + wp.tid() * block
+    for i in range(first_i, wp.min(first_i + block, end)):
+        ci = sphere_clump[i]
+        pi = sphere_position[i]
+        reference_position[i] = pi
+        base = i * slots
+        n = int(0)
+        if clump_active[ci] != 0:
+            ri = sphere_radius[i]
+            cx = cell_coord(pi[0], origin[0], inv_cell, nx)
+            cy = cell_coord(pi[1], origin[1], inv_cell, ny)
+            cz = cell_coord(pi[2], origin[2], inv_cell, nz)
+            for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
+                for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
+                    row = (z * ny + y) * nx
+                    for k in range(cell_start[row + wp.max(cx - 1, 0)], cell_start[row + wp.min(cx + 2, nx)]):
+                        n = list_candidate(i, sorted_sphere[k], ci, pi, ri, half_list, skin, slots, base, n,
+                                           sphere_clump, sphere_radius, clump_active, sphere_position, index,
+                                           overflow)
+        count[i] = n
+        carry_history(n, base, prev_count[i], prev_index, prev_shear, prev_roll, index, shear, roll)
 
 
 @wp.kernel

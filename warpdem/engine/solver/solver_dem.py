@@ -121,7 +121,12 @@ class SolverDEM:
             self._thread_loads = None
         self._pool = None
         cell = 2.0 * model.max_radius + self.skin
-        self._grid = wp.HashGrid(128, 128, 128, device=model.device)
+        # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid, sized to the
+        # particles at the first rebuild (_sized_grid)
+        self._cell_start = self._cell_fill = None
+        self._sorted_sphere = wp.zeros(max(model.sphere_count, 1), dtype=wp.int32, device=model.device)
+        self._grid = None
+        self._grid_dims = (0, 0, 0)
         self._cell = cell
         # per-sphere bit set of the walls to evaluate (build_wall_mask); all bits set until
         # the first rebuild, so contacts loaded from a checkpoint see every wall
@@ -222,16 +227,25 @@ class SolverDEM:
         c.prev_neighbour_index, c.neighbour_index = c.neighbour_index, c.prev_neighbour_index
         c.prev_shear, c.shear = c.shear, c.prev_shear
         c.prev_roll, c.roll = c.roll, c.prev_roll
-        self._grid.build(state.sphere_position, self._cell)
         ns = m.sphere_count
+        list_args = [state.sphere_position, state.clump_active, c.prev_neighbour_count,
+                     c.prev_neighbour_index, c.prev_shear, c.prev_roll]
+        list_out = [c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.reference_position, c.overflow]
+        cells = self._bin(state) if self._cpu else None
         # each sphere writes only its own list, mask and counts: the ranges run on the threads
-        self._split(lambda lo, hi: self._recorded(
-            ("neighbours", lo, hi, id(state.sphere_position), id(c.neighbour_index)), kb.build_neighbours,
-            self._tasks(hi - lo),
-            [self._grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
-             int(self.scatter), lo, hi, self._block(hi - lo), state.sphere_position, state.clump_active,
-             c.prev_neighbour_count, c.prev_neighbour_index, c.prev_shear, c.prev_roll],
-            [c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.reference_position, c.overflow]), ns)
+        if cells is not None:
+            self._split(lambda lo, hi: wp.launch(
+                kb.build_neighbours_cells, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
+                inputs=[*cells, m.sphere_radius, m.sphere_clump, self.skin, self.slots, int(self.scatter),
+                        lo, hi, self._block(hi - lo), *list_args], outputs=list_out), ns)
+        else:
+            grid = self._sized_grid(state.sphere_position)
+            grid.build(state.sphere_position, self._cell)
+            self._split(lambda lo, hi: self._recorded(
+                ("neighbours", lo, hi, id(grid), id(state.sphere_position), id(c.neighbour_index)),
+                kb.build_neighbours, self._tasks(hi - lo),
+                [grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
+                 int(self.scatter), lo, hi, self._block(hi - lo), *list_args], list_out), ns)
 
         def wall_mask(lo, hi):
             cmd = self._recorded(
@@ -250,6 +264,54 @@ class SolverDEM:
             raise ConfigError(
                 f"solver.slots = {self.slots} is too small: {int(c.overflow.numpy()[0])} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
+
+    #: a dense cell list with more cells than this (a very sparse domain) uses the hash grid
+    MAX_DENSE_CELLS = 1 << 24
+
+    def _bin(self, state: State):
+        """Bin the active spheres into a dense cell list over their bounding box (CPU): returns
+        the cell arguments of build_neighbours_cells, or None (no active sphere, a non-finite
+        position, or a box of more than MAX_DENSE_CELLS cells: the hash grid then)."""
+        m = self.model
+        active = state.clump_active.numpy()[m.sphere_clump.numpy()] != 0
+        if not active.any():
+            return None
+        p = state.sphere_position.numpy()[active]
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
+            return None
+        dims = np.floor((hi - lo) / self._cell).astype(np.int64) + 1
+        n_cells = int(np.prod(dims))
+        if n_cells > self.MAX_DENSE_CELLS:
+            return None
+        if self._cell_start is None or self._cell_start.shape[0] < n_cells + 1:
+            self._cell_start = wp.zeros(2 * n_cells + 1, dtype=wp.int32, device=m.device)
+            self._cell_fill = wp.zeros(2 * n_cells, dtype=wp.int32, device=m.device)
+        origin = wp.vec3(*(float(v) for v in lo))
+        nx, ny, nz = (int(v) for v in dims)
+        wp.launch(kb.bin_spheres, dim=1, device=m.device,
+                  inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, m.sphere_clump,
+                          state.clump_active, state.sphere_position],
+                  outputs=[self._cell_start, self._cell_fill, self._sorted_sphere])
+        return [origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
+
+    def _sized_grid(self, positions) -> wp.HashGrid:
+        """The hash grid for a rebuild. Its cell table (2 int32 per cell) is looked up 27 times per
+        sphere, so on the CPU it is sized to the particles' extent (3 cells of margin per side,
+        at most 128 per axis) instead of a fixed 128^3 (16 MiB, out of cache: the build cleared it
+        in 1.6 ms and every lookup missed). It only grows, so a pile that settles keeps its grid;
+        cells of a larger domain wrap (hash collisions cost extra distance tests, never pairs)."""
+        if self._cpu and self.model.sphere_count:
+            p = positions.numpy()
+            ext = p.max(axis=0) - p.min(axis=0)
+            want = tuple(int(min(128, max(8, np.ceil(e / self._cell) + 6))) for e in ext)
+        else:
+            want = (128, 128, 128)
+        if self._grid is None or any(w > h for w, h in zip(want, self._grid_dims)):
+            dims = tuple(max(w, h) for w, h in zip(want, self._grid_dims))
+            self._grid = wp.HashGrid(*dims, device=self.model.device)
+            self._grid_dims = dims
+        return self._grid
 
     # ---------------------------------------------------------------------- step
     def _law_inputs(self) -> list:
