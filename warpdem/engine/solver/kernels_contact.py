@@ -677,13 +677,15 @@ def pair_once_kernels(law: ContactLaw):
                         material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
                         pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
                         clump_active, clump_contact_count, sphere_position, shear, roll, dt)
-                    force += f
-                    torque += t_i
-                    contacts += touch
-                    # j > i has not run yet: plain read-modify-write, no other writer (one range)
-                    sphere_force[j] = sphere_force[j] - f
-                    sphere_torque[j] = sphere_torque[j] + t_j
-                    sphere_contact_count[j] = sphere_contact_count[j] + touch
+                    if touch != 0:
+                        # (most listed pairs are apart: they add zeros, so skip them)
+                        force += f
+                        torque += t_i
+                        contacts += 1
+                        # j > i has not run yet: plain read-modify-write, no other writer (one range)
+                        sphere_force[j] = sphere_force[j] - f
+                        sphere_torque[j] = sphere_torque[j] + t_j
+                        sphere_contact_count[j] = sphere_contact_count[j] + 1
                 force, torque, contacts = add_walls(
                     i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
                     pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
