@@ -229,9 +229,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
     z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
 
-    def vec(theta, strengths):
-        y = ev(theta, strengths, seed0)
-        return np.where(np.isfinite(y), y, y_base_seed0)   # a lost reading counts as no change
+    def vec(theta, strengths, rep: int = 0):
+        """y at replicate seed setup.seeds[rep]; a lost reading counts as no change from the
+        base model at that seed."""
+        y = ev(theta, strengths, setup.seeds[rep])
+        return np.where(np.isfinite(y), y, reps[rep])
 
     # --- sensitivities by simulation, common random numbers (seed0 for both ends)
     jac = np.zeros((len(rows), len(setup.parameters)))
@@ -280,12 +282,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                                 bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
         y_all = seen[tuple(np.round(res["x"], 12))]
-        z = (y_all - y_real) / sigma
+        z_seed0 = (y_all - y_real) / sigma
         x = res["x"] * x_scale
-        return {"effect": effect, "theta": {p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
-                "strength": float(x[k_par]) if espec else None,
+        theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
+        strengths = {effect: float(x[k_par])} if espec else {}
+        # the fitted point at every replicate seed: its gap is then measured like gap_before
+        # (replicate mean against the same sigma), not on the one seed the fit descended on
+        ev.prefetch([(theta, strengths, sd) for sd in setup.seeds[1:]])
+        y_mean = np.mean([y_all] + [vec(theta, strengths, k) for k in range(1, len(setup.seeds))], axis=0)
+        z = (y_mean - y_real) / sigma
+        return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "gap": core.rms(z[cal]), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
-                "simulations": res["simulations"],
+                "gap_fit_seed": core.rms(z_seed0[cal]),
+                "simulations": res["simulations"] + len(setup.seeds) - 1,
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
                 "z": z}
 
