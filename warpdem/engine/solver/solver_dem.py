@@ -121,12 +121,10 @@ class SolverDEM:
             self._thread_loads = None
         self._pool = None
         cell = 2.0 * model.max_radius + self.skin
-        # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid, sized to the
-        # particles at the first rebuild (_sized_grid)
+        # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid (_hash_grid)
         self._cell_start = self._cell_fill = None
         self._sorted_sphere = wp.zeros(max(model.sphere_count, 1), dtype=wp.int32, device=model.device)
         self._grid = None
-        self._grid_dims = (0, 0, 0)
         self._cell = cell
         # per-sphere bit set of the walls to evaluate (build_wall_mask); all bits set until
         # the first rebuild, so contacts loaded from a checkpoint see every wall
@@ -239,7 +237,7 @@ class SolverDEM:
                 inputs=[*cells, m.sphere_radius, m.sphere_clump, self.skin, self.slots, int(self.scatter),
                         lo, hi, self._block(hi - lo), *list_args], outputs=list_out), ns)
         else:
-            grid = self._sized_grid(state.sphere_position)
+            grid = self._hash_grid()
             grid.build(state.sphere_position, self._cell)
             self._split(lambda lo, hi: self._recorded(
                 ("neighbours", lo, hi, id(grid), id(state.sphere_position), id(c.neighbour_index)),
@@ -295,22 +293,10 @@ class SolverDEM:
                   outputs=[self._cell_start, self._cell_fill, self._sorted_sphere])
         return [origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
 
-    def _sized_grid(self, positions) -> wp.HashGrid:
-        """The hash grid for a rebuild. Its cell table (2 int32 per cell) is looked up 27 times per
-        sphere, so on the CPU it is sized to the particles' extent (3 cells of margin per side,
-        at most 128 per axis) instead of a fixed 128^3 (16 MiB, out of cache: the build cleared it
-        in 1.6 ms and every lookup missed). It only grows, so a pile that settles keeps its grid;
-        cells of a larger domain wrap (hash collisions cost extra distance tests, never pairs)."""
-        if self._cpu and self.model.sphere_count:
-            p = positions.numpy()
-            ext = p.max(axis=0) - p.min(axis=0)
-            want = tuple(int(min(128, max(8, np.ceil(e / self._cell) + 6))) for e in ext)
-        else:
-            want = (128, 128, 128)
-        if self._grid is None or any(w > h for w, h in zip(want, self._grid_dims)):
-            dims = tuple(max(w, h) for w, h in zip(want, self._grid_dims))
-            self._grid = wp.HashGrid(*dims, device=self.model.device)
-            self._grid_dims = dims
+    def _hash_grid(self) -> wp.HashGrid:
+        """The hash grid of the GPU path and of the CPU's rare fallback (made on first use)."""
+        if self._grid is None:
+            self._grid = wp.HashGrid(128, 128, 128, device=self.model.device)
         return self._grid
 
     # ---------------------------------------------------------------------- step
