@@ -96,3 +96,55 @@ def test_bad_jobs_names_the_field(jobs):
 
     with pytest.raises(ConfigError, match=r"jobs = .*allowed: an integer in \[1, "):
         ToySimulator(jobs=jobs)
+
+
+def test_validate_again_into_the_same_directory_reuses_every_simulation(tmp_path):
+    """DIR/simulations keeps each simulation's observables (atomically written JSON): a second
+    run (an interrupted one resumed, say) simulates nothing and gives the same diagnosis."""
+    path = tmp_path / "cases.yaml"
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.01}, cases=CASES["cases"][:2])
+    path.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    docs = []
+    for _ in range(2):
+        assert cli.main(["validate", "--cases", str(path), "--out", str(out)]) == 0
+        docs.append(json.loads((out / "validation.json").read_text()))
+    first, second = docs
+    assert first["inputs"]["simulations"] > 0 and first["inputs"]["simulations_reused"] == 0
+    assert second["inputs"]["simulations"] == 0
+    assert second["inputs"]["simulations_reused"] == first["inputs"]["simulations"]
+    assert len(list((out / "simulations").glob("*.json"))) == first["inputs"]["simulations"]
+    for a, b in zip(first["cases"], second["cases"]):
+        a.pop("wall_time_s"), b.pop("wall_time_s")
+        assert a == b
+
+
+def test_disk_cache_round_trips_profiles_and_missing_values(tmp_path):
+    from warpdem.gap.simulator import ToySimulator
+
+    sim = ToySimulator()
+    sim.use_disk_cache(tmp_path)
+    key = ("x", 1)
+    out = {"a": 0.1 + 0.2, "b": float("nan"), "c": None,
+           "p": (np.array([0.0, 1e-3]), np.array([2.5, 1.0 / 3.0]))}
+    sim._to_disk(key, out)
+    fresh = ToySimulator()
+    fresh.use_disk_cache(tmp_path)
+    assert fresh._from_disk(key) and not fresh._from_disk(("x", 2))
+    back = fresh.cache[key]
+    assert back["a"] == out["a"] and np.isnan(back["b"]) and np.isnan(back["c"])
+    np.testing.assert_array_equal(back["p"][0], out["p"][0])
+    np.testing.assert_array_equal(back["p"][1], out["p"][1])
+
+
+def test_results_of_other_code_are_not_reused(tmp_path):
+    from warpdem.gap.simulator import ToySimulator, code_fingerprint
+
+    assert code_fingerprint() == code_fingerprint() and len(code_fingerprint()) == 16
+    sim = ToySimulator()
+    sim.use_disk_cache(tmp_path)
+    sim._to_disk(("x", 1), {"a": 1.0})
+    other = ToySimulator()
+    other.use_disk_cache(tmp_path)
+    other._code = "another version of the code"
+    assert not other._from_disk(("x", 1))

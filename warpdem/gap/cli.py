@@ -6,6 +6,8 @@
 
 Both take --jobs N: independent simulations (replicates, finite differences, the conditions of
 one evaluation, a case's truth runs) then run in N worker processes; results do not depend on N.
+Every simulation's observables are kept in DIR/simulations/: run the same command again (after
+an interruption, say) and what was simulated is read back, not run again.
 
 --base is a YAML with the `simulator`, `parameters`, `effects`, `seeds`, `gn_steps` sections of a
 cases file (warpdem.gap.validate); a cases file itself works. Outputs are written atomically:
@@ -71,6 +73,7 @@ def cmd_diagnose(args) -> int:
         base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
     records = load_records(args.measurements)
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
+    setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
     try:
         diag = diagnose(records, setup, heldout=_parse_heldout(args.heldout))
@@ -114,6 +117,7 @@ def cmd_validate(args) -> int:
     data = load_cases(args.cases)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
+    setup.simulator.use_disk_cache(out / "simulations")
     t0 = time.perf_counter()
     results = []
     try:
@@ -125,6 +129,7 @@ def cmd_validate(args) -> int:
            "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
                       "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0,
                       "simulations": getattr(setup.simulator, "runs", None),
+                      "simulations_reused": getattr(setup.simulator, "reused", None),
                       "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
     write_json_atomic(out / "validation.json", finite_or_none(doc))
     write_validation_report(out, doc)

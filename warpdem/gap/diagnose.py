@@ -362,6 +362,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                  for k, r in enumerate(rows)],
         "skipped_records": skipped,
         "simulations": {"runs": getattr(setup.simulator, "runs", None),
+                        "reused": getattr(setup.simulator, "reused", None),
                         "simulation_time_s": getattr(setup.simulator, "wall_time", None)},
     }
     if oracle_effect:

@@ -8,9 +8,12 @@ condition is a measurement record's condition dict, theta {parameter name: value
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -88,6 +91,8 @@ class CachedSimulator:
     def __init__(self, jobs: int = 1, log=None):
         self.jobs = int(check_jobs(jobs))
         self.cache: dict = {}
+        self.cache_dir: Path | None = None
+        self.reused = 0          # simulations read back from cache_dir instead of run
         self.runs = 0
         self.wall_time = 0.0     # summed over simulations (with jobs > 1 more than the elapsed time)
         self.log = log or (lambda msg: None)
@@ -96,7 +101,7 @@ class CachedSimulator:
     def __getstate__(self):
         # what a worker needs: the configuration, not the cache, the pool or the log callback
         state = dict(self.__dict__)
-        state.update(cache={}, _pool=None, log=None)
+        state.update(cache={}, _pool=None, log=None, cache_dir=None)
         return state
 
     def __setstate__(self, state):
@@ -109,17 +114,61 @@ class CachedSimulator:
     def compute(self, experiment, condition, theta, strengths, seed) -> dict:
         raise NotImplementedError
 
+    def use_disk_cache(self, directory):
+        """Keep every simulation's observables in `directory` as well (one JSON file each,
+        written atomically), so a diagnosis or validation run again into the same directory,
+        after an interruption say, reuses them instead of simulating again: only results made
+        by the same source and configs (code_fingerprint)."""
+        self.cache_dir = Path(directory)
+        self.cache_dir.mkdir(parents=True, exist_ok=True)
+        self._code = code_fingerprint()   # a result is reused only by the code that made it
+
+    def _disk_path(self, key) -> Path:
+        return self.cache_dir / (hashlib.sha256(repr(key).encode()).hexdigest()[:24] + ".json")
+
+    def _from_disk(self, key) -> bool:
+        """Load key's observables from cache_dir into the cache; False when not there."""
+        if self.cache_dir is None:
+            return False
+        path = self._disk_path(key)
+        try:
+            doc = json.loads(path.read_text())
+        except (OSError, ValueError):
+            return False
+        if doc.get("key") != repr(key) or doc.get("code") != self._code:
+            return False   # another point (a hash collision), or made by other code
+        out = {k: (float("nan") if v is None else v) for k, v in doc["scalars"].items()}
+        out.update({k: (np.asarray(c, float), np.asarray(v, float)) for k, (c, v) in doc["profiles"].items()})
+        self.cache[key] = out
+        self.reused += 1
+        return True
+
+    def _to_disk(self, key, out):
+        if self.cache_dir is None:
+            return
+        from warpdem.fileio import atomic_write_json
+
+        scalars, profiles = {}, {}
+        for k, v in out.items():
+            if isinstance(v, tuple):
+                profiles[k] = [np.asarray(v[0], float).tolist(), np.asarray(v[1], float).tolist()]
+            else:
+                scalars[k] = None if v is None or not math.isfinite(float(v)) else float(v)
+        atomic_write_json(self._disk_path(key), {"key": repr(key), "code": self._code, "scalars": scalars,
+                                                 "profiles": profiles})
+
     def _store(self, request, key, out, dt):
         self.runs += 1
         self.wall_time += dt
         self.cache[key] = out
+        self._to_disk(key, out)
         experiment, condition, theta, strengths, seed = request
         self.log(f"    sim {experiment} {condition} theta={theta} effects={strengths} seed={seed}: {dt:.1f} s")
 
     def simulate(self, experiment, condition, theta, strengths, seed) -> dict:
         request = (experiment, dict(condition), theta, strengths, seed)
         key = self.key(*request)
-        if key not in self.cache:
+        if key not in self.cache and not self._from_disk(key):
             out, dt = _compute_timed(self, request)
             self._store(request, key, out, dt)
         return self.cache[key]
@@ -133,7 +182,7 @@ class CachedSimulator:
         for req in requests:
             req = (req[0], dict(req[1]), req[2], req[3], req[4])
             k = self.key(*req)
-            if k not in self.cache and k not in todo:
+            if k not in self.cache and k not in todo and not self._from_disk(k):
                 todo[k] = req
         if len(todo) < 2:
             return
@@ -153,6 +202,20 @@ class CachedSimulator:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
+
+
+def code_fingerprint() -> str:
+    """sha256 of warpdem's Python sources and shipped configs (path and content of each): what
+    made a simulation's result, whether or not the checkout is committed."""
+    import warpdem
+    from warpdem.app import CONF_DIR
+
+    h = hashlib.sha256(warpdem.__version__.encode())
+    for root, pattern in ((Path(warpdem.__file__).parent, "*.py"), (Path(CONF_DIR), "*.yaml")):
+        for path in sorted(root.rglob(pattern)):
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()[:16]
 
 
 def check_jobs(jobs) -> int:
