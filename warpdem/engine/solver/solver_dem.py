@@ -263,13 +263,18 @@ class SolverDEM:
                 f"solver.slots = {self.slots} is too small: {int(c.overflow.numpy()[0])} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
 
-    #: a dense cell list with more cells than this (a very sparse domain) uses the hash grid
+    #: the dense cell list costs O(cells) per rebuild (clearing and scanning the table): a box
+    #: with more cells than DENSE_CELLS_PER_SPHERE per active sphere (plus DENSE_CELLS_MIN), or
+    #: more than MAX_DENSE_CELLS, uses the hash grid instead (a few particles spread over a long
+    #: incline rebuilt every 15 steps, 2.3 ms each, with a dense table of ~10^5 mostly empty cells)
     MAX_DENSE_CELLS = 1 << 24
+    DENSE_CELLS_PER_SPHERE = 8
+    DENSE_CELLS_MIN = 4096
 
     def _bin(self, state: State):
         """Bin the active spheres into a dense cell list over their bounding box (CPU): returns
         the cell arguments of build_neighbours_cells, or None (no active sphere, a non-finite
-        position, or a box of more than MAX_DENSE_CELLS cells: the hash grid then)."""
+        position, or a sparse box, see DENSE_CELLS_PER_SPHERE: the hash grid then)."""
         m = self.model
         active = state.clump_active.numpy()[m.sphere_clump.numpy()] != 0
         if not active.any():
@@ -280,7 +285,7 @@ class SolverDEM:
             return None
         dims = np.floor((hi - lo) / self._cell).astype(np.int64) + 1
         n_cells = int(np.prod(dims))
-        if n_cells > self.MAX_DENSE_CELLS:
+        if n_cells > min(self.MAX_DENSE_CELLS, self.DENSE_CELLS_PER_SPHERE * len(p) + self.DENSE_CELLS_MIN):
             return None
         if self._cell_start is None or self._cell_start.shape[0] < n_cells + 1:
             self._cell_start = wp.zeros(2 * n_cells + 1, dtype=wp.int32, device=m.device)
@@ -294,9 +299,14 @@ class SolverDEM:
         return [origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
 
     def _hash_grid(self) -> wp.HashGrid:
-        """The hash grid of the GPU path and of the CPU's rare fallback (made on first use)."""
+        """The hash grid of the GPU path (128^3) and of the CPU's sparse domains, where its table
+        is sized to the sphere count (about 8 cells per sphere, 8-128 per axis: it is cleared at
+        every build, 1.6 ms at 128^3 here). Made on first use."""
         if self._grid is None:
-            self._grid = wp.HashGrid(128, 128, 128, device=self.model.device)
+            n = 128
+            if self._cpu:
+                n = int(min(128, max(8, np.ceil((8.0 * self.model.sphere_count) ** (1.0 / 3.0)))))
+            self._grid = wp.HashGrid(n, n, n, device=self.model.device)
         return self._grid
 
     # ---------------------------------------------------------------------- step
