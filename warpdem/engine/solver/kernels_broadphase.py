@@ -94,55 +94,6 @@ def carry_history(
             roll[base + k] = wp.vec3(0.0)
 
 
-@wp.kernel
-def build_neighbours(
-    # model
-    grid: wp.uint64,
-    sphere_radius: wp.array(dtype=float),
-    sphere_clump: wp.array(dtype=wp.int32),
-    max_radius: float,
-    skin: float,
-    slots: int,
-    half_list: int,
-    offset: int,
-    end: int,
-    block: int,
-    # state in
-    sphere_position: wp.array(dtype=wp.vec3),
-    clump_active: wp.array(dtype=wp.int32),
-    prev_count: wp.array(dtype=wp.int32),
-    prev_index: wp.array(dtype=wp.int32),
-    prev_shear: wp.array(dtype=wp.vec3),
-    prev_roll: wp.array(dtype=wp.vec3),
-    # out
-    count: wp.array(dtype=wp.int32),
-    index: wp.array(dtype=wp.int32),
-    shear: wp.array(dtype=wp.vec3),
-    roll: wp.array(dtype=wp.vec3),
-    reference_position: wp.array(dtype=wp.vec3),
-    overflow: wp.array(dtype=wp.int32),
-):
-    """Verlet lists from a wp.HashGrid query (the GPU path; see build_neighbours_cells)."""
-    # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
-    # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
-    first_i = offset + wp.tid() * block
-    for i in range(first_i, wp.min(first_i + block, end)):
-        ci = sphere_clump[i]
-        pi = sphere_position[i]
-        reference_position[i] = pi
-        base = i * slots
-        n = int(0)
-        if clump_active[ci] != 0:
-            ri = sphere_radius[i]
-            query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
-            j = int(0)
-            while wp.hash_grid_query_next(query, j):
-                n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n, sphere_clump,
-                                   sphere_radius, clump_active, sphere_position, index, overflow)
-        count[i] = n
-        carry_history(n, base, prev_count[i], prev_index, prev_shear, prev_roll, index, shear, roll)
-
-
 @wp.func
 def cell_coord(x: float, origin: float, inv_cell: float, dim: int):
     return wp.clamp(int(wp.floor((x - origin) * inv_cell)), 0, dim - 1)
@@ -189,8 +140,10 @@ def bin_spheres(
 
 
 @wp.kernel
-def build_neighbours_cells(
-    # the cell list (bin_spheres); cells at least as wide as the largest reach ri + rj + skin
+def build_neighbours(
+    # where the candidates come from: the dense cell list (use_cells != 0, bin_spheres; cells
+    # at least as wide as the largest reach ri + rj + skin) or a wp.HashGrid query
+    use_cells: int,
     origin: wp.vec3,
     inv_cell: float,
     nx: int,
@@ -198,9 +151,11 @@ def build_neighbours_cells(
     nz: int,
     cell_start: wp.array(dtype=wp.int32),
     sorted_sphere: wp.array(dtype=wp.int32),
+    grid: wp.uint64,
     # model
     sphere_radius: wp.array(dtype=float),
     sphere_clump: wp.array(dtype=wp.int32),
+    max_radius: float,
     skin: float,
     slots: int,
     half_list: int,
@@ -222,8 +177,11 @@ def build_neighbours_cells(
     reference_position: wp.array(dtype=wp.vec3),
     overflow: wp.array(dtype=wp.int32),
 ):
-    """Verlet lists from the dense cell list: the 27 cells around a sphere's own, read as
-    contiguous runs (the CPU path: a hash-grid query cost ~15 ns per candidate here)."""
+    """Verlet lists, sorted, with history carried over. The cell list reads the 3 x 3 contiguous
+    x-runs of cells around a sphere's own (the CPU path: a hash-grid query cost ~15 ns per
+    candidate here); the hash grid is the GPU's (and a sparse box's) path."""
+    # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
+    # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
         ci = sphere_clump[i]
@@ -233,16 +191,23 @@ def build_neighbours_cells(
         n = int(0)
         if clump_active[ci] != 0:
             ri = sphere_radius[i]
-            cx = cell_coord(pi[0], origin[0], inv_cell, nx)
-            cy = cell_coord(pi[1], origin[1], inv_cell, ny)
-            cz = cell_coord(pi[2], origin[2], inv_cell, nz)
-            for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
-                for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
-                    row = (z * ny + y) * nx
-                    for k in range(cell_start[row + wp.max(cx - 1, 0)], cell_start[row + wp.min(cx + 2, nx)]):
-                        n = list_candidate(i, sorted_sphere[k], ci, pi, ri, half_list, skin, slots, base, n,
-                                           sphere_clump, sphere_radius, clump_active, sphere_position, index,
-                                           overflow)
+            if use_cells != 0:
+                cx = cell_coord(pi[0], origin[0], inv_cell, nx)
+                cy = cell_coord(pi[1], origin[1], inv_cell, ny)
+                cz = cell_coord(pi[2], origin[2], inv_cell, nz)
+                for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
+                    for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
+                        row = (z * ny + y) * nx
+                        for k in range(cell_start[row + wp.max(cx - 1, 0)], cell_start[row + wp.min(cx + 2, nx)]):
+                            n = list_candidate(i, sorted_sphere[k], ci, pi, ri, half_list, skin, slots, base,
+                                               n, sphere_clump, sphere_radius, clump_active, sphere_position,
+                                               index, overflow)
+            else:
+                query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
+                j = int(0)
+                while wp.hash_grid_query_next(query, j):
+                    n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n, sphere_clump,
+                                       sphere_radius, clump_active, sphere_position, index, overflow)
         count[i] = n
         carry_history(n, base, prev_count[i], prev_index, prev_shear, prev_roll, index, shear, roll)
 

@@ -16,6 +16,7 @@ import functools
 import warp as wp
 
 from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
+from warpdem.engine.solver.kernels_integrate import summed_loads
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.types import WallData
 
@@ -224,13 +225,7 @@ def sum_thread_loads(
     thread wrote nothing). Deterministic for a given thread count."""
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
-        f = thread_force[i]
-        t = thread_torque[i]
-        n = thread_count[i]
-        for k in range(1, threads):
-            f += thread_force[k * sphere_count + i]
-            t += thread_torque[k * sphere_count + i]
-            n += thread_count[k * sphere_count + i]
+        f, t, n = summed_loads(i, threads, sphere_count, thread_force, thread_torque, thread_count)
         sphere_force[i] = f
         sphere_torque[i] = t
         sphere_contact_count[i] = n

@@ -59,6 +59,21 @@ def rotate_by_f32(q: wp.quat, omega: wp.vec3, dt: float):
     return out * (1.5 - 0.5 * wp.dot(out, out))
 
 
+@wp.func
+def summed_loads(s: int, copies: int, stride: int, load_force: wp.array(dtype=wp.vec3),
+                 load_torque: wp.array(dtype=wp.vec3), load_count: wp.array(dtype=wp.int32)):
+    """Sphere s's force, torque and contact count summed over `copies` buffers `stride` apart,
+    in buffer order (one per host thread that scattered): deterministic for a thread count."""
+    f = load_force[s]
+    t = load_torque[s]
+    n = load_count[s]
+    for k in range(1, copies):
+        f += load_force[k * stride + s]
+        t += load_torque[k * stride + s]
+        n += load_count[k * stride + s]
+    return f, t, n
+
+
 @wp.kernel
 def integrate_clumps(
     # model
@@ -116,13 +131,7 @@ def integrate_clumps(
         start = clump_sphere_start[c]
         n_contacts = int(0)
         for s in range(start, start + clump_sphere_count[c]):
-            fs = load_force[s]
-            ts = load_torque[s]
-            ns = load_count[s]
-            for k in range(1, load_copies):
-                fs += load_force[k * load_stride + s]
-                ts += load_torque[k * load_stride + s]
-                ns += load_count[k * load_stride + s]
+            fs, ts, ns = summed_loads(s, load_copies, load_stride, load_force, load_torque, load_count)
             if load_copies > 1:
                 sphere_force[s] = fs
                 sphere_torque[s] = ts

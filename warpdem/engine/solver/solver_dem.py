@@ -124,6 +124,7 @@ class SolverDEM:
         # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid (_hash_grid)
         self._cell_start = self._cell_fill = None
         self._sorted_sphere = wp.zeros(max(model.sphere_count, 1), dtype=wp.int32, device=model.device)
+        self._no_cells = wp.zeros(1, dtype=wp.int32, device=model.device)   # the hash grid's stand-in
         self._grid = None
         self._cell = cell
         # per-sphere bit set of the walls to evaluate (build_wall_mask); all bits set until
@@ -230,20 +231,17 @@ class SolverDEM:
                      c.prev_neighbour_index, c.prev_shear, c.prev_roll]
         list_out = [c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.reference_position, c.overflow]
         cells = self._bin(state) if self._cpu else None
-        # each sphere writes only its own list, mask and counts: the ranges run on the threads
-        if cells is not None:
-            self._split(lambda lo, hi: wp.launch(
-                kb.build_neighbours_cells, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
-                inputs=[*cells, m.sphere_radius, m.sphere_clump, self.skin, self.slots, int(self.scatter),
-                        lo, hi, self._block(hi - lo), *list_args], outputs=list_out), ns)
-        else:
+        grid_id = 0
+        if cells is None:
             grid = self._hash_grid()
             grid.build(state.sphere_position, self._cell)
-            self._split(lambda lo, hi: self._recorded(
-                ("neighbours", lo, hi, id(grid), id(state.sphere_position), id(c.neighbour_index)),
-                kb.build_neighbours, self._tasks(hi - lo),
-                [grid.id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
-                 int(self.scatter), lo, hi, self._block(hi - lo), *list_args], list_out), ns)
+            grid_id = grid.id
+            cells = [0, wp.vec3(0.0), 1.0, 1, 1, 1, self._no_cells, self._sorted_sphere]
+        # each sphere writes only its own list: the ranges run on the threads
+        self._split(lambda lo, hi: wp.launch(
+            kb.build_neighbours, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
+            inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
+                    int(self.scatter), lo, hi, self._block(hi - lo), *list_args], outputs=list_out), ns)
 
         def wall_mask(lo, hi):
             cmd = self._recorded(
@@ -273,7 +271,7 @@ class SolverDEM:
 
     def _bin(self, state: State):
         """Bin the active spheres into a dense cell list over their bounding box (CPU): returns
-        the cell arguments of build_neighbours_cells, or None (no active sphere, a non-finite
+        the cell arguments of build_neighbours, or None (no active sphere, a non-finite
         position, or a sparse box, see DENSE_CELLS_PER_SPHERE: the hash grid then)."""
         m = self.model
         active = state.clump_active.numpy()[m.sphere_clump.numpy()] != 0
@@ -296,7 +294,7 @@ class SolverDEM:
                   inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, m.sphere_clump,
                           state.clump_active, state.sphere_position],
                   outputs=[self._cell_start, self._cell_fill, self._sorted_sphere])
-        return [origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
+        return [1, origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
 
     def _hash_grid(self) -> wp.HashGrid:
         """The hash grid of the GPU path (128^3) and of the CPU's sparse domains, where its table
