@@ -99,6 +99,13 @@ def cell_coord(x: float, origin: float, inv_cell: float, dim: int):
     return wp.clamp(int(wp.floor((x - origin) * inv_cell)), 0, dim - 1)
 
 
+@wp.func
+def cell_index(p: wp.vec3, origin: wp.vec3, inv_cell: float, nx: int, ny: int, nz: int):
+    """The flat index (x fastest) of the cell holding p, clamped into the box."""
+    return (cell_coord(p[2], origin[2], inv_cell, nz) * ny
+            + cell_coord(p[1], origin[1], inv_cell, ny)) * nx + cell_coord(p[0], origin[0], inv_cell, nx)
+
+
 @wp.kernel
 def bin_spheres(
     origin: wp.vec3,
@@ -123,18 +130,14 @@ def bin_spheres(
         cell_start[c] = 0
     for i in range(sphere_count):
         if clump_active[sphere_clump[i]] != 0:
-            p = sphere_position[i]
-            c = (cell_coord(p[2], origin[2], inv_cell, nz) * ny
-                 + cell_coord(p[1], origin[1], inv_cell, ny)) * nx + cell_coord(p[0], origin[0], inv_cell, nx)
+            c = cell_index(sphere_position[i], origin, inv_cell, nx, ny, nz)
             cell_start[c + 1] = cell_start[c + 1] + 1
     for c in range(cells):
         cell_start[c + 1] = cell_start[c + 1] + cell_start[c]
         cell_fill[c] = cell_start[c]
     for i in range(sphere_count):
         if clump_active[sphere_clump[i]] != 0:
-            p = sphere_position[i]
-            c = (cell_coord(p[2], origin[2], inv_cell, nz) * ny
-                 + cell_coord(p[1], origin[1], inv_cell, ny)) * nx + cell_coord(p[0], origin[0], inv_cell, nx)
+            c = cell_index(sphere_position[i], origin, inv_cell, nx, ny, nz)
             sorted_sphere[cell_fill[c]] = i
             cell_fill[c] = cell_fill[c] + 1
 
