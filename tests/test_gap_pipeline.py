@@ -138,7 +138,8 @@ def test_disk_cache_round_trips_profiles_and_missing_values(tmp_path):
 
 
 def test_results_of_other_code_are_not_reused(tmp_path):
-    from warpdem.gap.simulator import ToySimulator, code_fingerprint
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.run_info import code_fingerprint
 
     assert code_fingerprint() == code_fingerprint() and len(code_fingerprint()) == 16
     sim = ToySimulator()

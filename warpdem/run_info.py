@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import platform
 import subprocess
@@ -36,3 +37,17 @@ def run_metadata(seed: int | None = None) -> dict:
         "python": platform.python_version(),
         "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     }
+
+
+def code_fingerprint() -> str:
+    """sha256 of warpdem's Python sources and shipped configs (path and content of each): what
+    made a simulation's result, whether or not the checkout is committed."""
+    import warpdem
+    from warpdem.app import CONF_DIR
+
+    h = hashlib.sha256(warpdem.__version__.encode())
+    for root, pattern in ((Path(warpdem.__file__).parent, "*.py"), (Path(CONF_DIR), "*.yaml")):
+        for path in sorted(root.rglob(pattern)):
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()[:16]

@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import time as _time
 from dataclasses import asdict, is_dataclass
@@ -104,6 +105,10 @@ class Simulation:
         self._seed = seed
         self.observables: dict[str, float] = {}
         self.wall_time = 0.0
+        #: JSON-able dict saved with each checkpoint (what an experiment needs to resume: its
+        #: phase, the results of earlier phases); load_checkpoint returns it
+        self.checkpoint_meta: dict = {}
+        self._frames_before: tuple[Path, int] | None = None
 
     # ------------------------------------------------------------------ output
     def static_data(self):
@@ -121,9 +126,27 @@ class Simulation:
         from warpdem.io.hdf5 import ResultsWriter
 
         self.output_dir.mkdir(parents=True, exist_ok=True)
+        old = None
+        if self._frames_before is not None:
+            old, upto = self._frames_before
+            self._frames_before = None
+            from warpdem.io.hdf5 import ResultsReader
+
+            old_reader = ResultsReader(old)
+            observable_names = tuple(dict.fromkeys([*old_reader.observable_names, *observable_names]))
         self._writer = ResultsWriter(self.output_dir / "results.h5", config_yaml=self._config_yaml,
                                      metadata=run_metadata(self._seed), static=self.static_data(),
                                      observable_names=observable_names)
+        if old is not None:
+            # the frames the interrupted run wrote up to its checkpoint, then the resumed ones
+            with old_reader:
+                for i in range(len(old_reader)):
+                    if int(old_reader.steps[i]) > upto:
+                        break
+                    self._writer.write_frame(old_reader.frame(i), time=float(old_reader.times[i]),
+                                             step=int(old_reader.steps[i]),
+                                             observables=old_reader.observables_at(i) or None)
+            old.unlink()
 
     def frame(self) -> dict[str, np.ndarray]:
         s = self.state.numpy()
@@ -226,12 +249,17 @@ class Simulation:
                       nb_count=c.neighbour_count.numpy(), nb_index=c.neighbour_index.numpy(),
                       shear=c.shear.numpy(), roll=c.roll.numpy(), wall_shear=c.wall_shear.numpy(),
                       wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy(),
-                      clump_contacts=c.clump_contact_count.numpy())
+                      clump_contacts=c.clump_contact_count.numpy(),
+                      meta=np.array(json.dumps({**self.checkpoint_meta, "wall_time_s": self.wall_time})))
         with atomic_open(path, "wb") as fh:
             np.savez(fh, **arrays)
         return path
 
-    def load_checkpoint(self, path: str | os.PathLike):
+    def load_checkpoint(self, path: str | os.PathLike, keep_frames: bool = True) -> dict:
+        """Restore state and contact history saved by save_checkpoint; returns its
+        checkpoint_meta. With keep_frames (and output on), the frames an earlier run left in
+        results.h5 up to the checkpoint's step are carried into the new results file (the file
+        is set aside as results.interrupted.h5 until then); the later ones are recomputed."""
         z = np.load(path)
         s = self.state
         for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity",
@@ -250,6 +278,15 @@ class Simulation:
         if "clump_contacts" in z:  # the rolling guard's contact counts of the last step
             c.clump_contact_count.assign(z["clump_contacts"])
         self.solver.contacts_restored(c)
+        meta = json.loads(str(z["meta"])) if "meta" in z else {}
+        self.wall_time = float(meta.pop("wall_time_s", 0.0))
+        self.checkpoint_meta = dict(meta)
+        results = self.output_dir / "results.h5" if self.output_dir is not None else None
+        if keep_frames and results is not None and results.exists() and self._writer is None:
+            aside = results.with_name("results.interrupted.h5")
+            os.replace(results, aside)
+            self._frames_before = (aside, self.step_count)
+        return dict(meta)
 
     # --------------------------------------------------------------------- run
     def step(self, n: int = 1):
@@ -263,13 +300,15 @@ class Simulation:
     def run(self, duration: float, *, frame_interval: float | None = None,
             stop_when: Callable[["Simulation"], bool] | None = None, check_every: float | None = None,
             observables: Callable[["Simulation"], dict] | None = None, desc: str = "run",
-            on_step_block: Callable[["Simulation"], None] | None = None) -> float:
-        """Advance by up to `duration` [s]. Frames every `frame_interval` [s] (if output is on);
+            on_step_block: Callable[["Simulation"], None] | None = None,
+            steps: int | None = None) -> float:
+        """Advance by up to `duration` [s] (or exactly `steps` steps, e.g. what is left of a
+        phase resumed from a checkpoint). Frames every `frame_interval` [s] (if output is on);
         `stop_when(sim)` is evaluated every `check_every` [s] (default: frame interval or 1 % of the
         duration) and ends the run early when true. Returns the simulated time advanced."""
         if duration < 0:
             raise ConfigError(f"duration = {duration!r} must be >= 0")
-        n_total = int(round(duration / self.dt))
+        n_total = int(round(duration / self.dt)) if steps is None else int(steps)
         block_t = check_every or frame_interval or max(duration / 100.0, self.dt)
         block = max(1, int(round(block_t / self.dt)))
         frame_every = max(1, int(round(frame_interval / self.dt))) if frame_interval else None
@@ -283,7 +322,7 @@ class Simulation:
                        "{n:.4f}/{total:.4f} s simulated [{elapsed}<{remaining}{postfix}]")
         t_start = self.state.time
         done = 0
-        wall0 = _time.perf_counter()
+        wall0 = bar_t0 = _time.perf_counter()
         try:
             if frame_every and self.step_count == 0:
                 self.write_frame(observables(self) if observables else None)
@@ -297,7 +336,7 @@ class Simulation:
                 done += n
                 if bar is not None:
                     bar.update(n * self.dt)
-                    el = _time.perf_counter() - wall0
+                    el = _time.perf_counter() - bar_t0
                     bar.set_postfix_str(f"{done / max(el, 1e-9):.0f} steps/s", refresh=False)
                 if frame_every and self.step_count % frame_every == 0:
                     self.write_frame(observables(self) if observables else None)
@@ -307,6 +346,8 @@ class Simulation:
                     on_step_block(self)
                 if (self.checkpoint_interval_s is not None and self.output_dir is not None
                         and _time.monotonic() - self._last_checkpoint > self.checkpoint_interval_s):
+                    self.wall_time += _time.perf_counter() - wall0  # saved with the checkpoint
+                    wall0 = _time.perf_counter()
                     self.save_checkpoint()
                     self._last_checkpoint = _time.monotonic()
                 if stop_when is not None and stop_when(self):

@@ -174,3 +174,32 @@ def finite_or_none(x):
     if isinstance(x, (float, np.floating)):
         return float(x) if math.isfinite(x) else None
     return x
+
+
+def json_safe(x):
+    """x with numpy scalars and arrays as plain Python numbers and lists (for JSON)."""
+    if isinstance(x, dict):
+        return {str(k): json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_safe(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return json_safe(x.tolist())
+    if isinstance(x, np.bool_):
+        return bool(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.floating):
+        return float(x)
+    return x
+
+
+def run_fingerprint(ctx: RunContext) -> str:
+    """What makes a run's result: its resolved config, seed and code (code_fingerprint); a
+    checkpoint is resumed only by a run with the same fingerprint."""
+    import hashlib
+
+    from warpdem.run_info import code_fingerprint
+
+    h = hashlib.sha256(ctx.config_yaml.encode())
+    h.update(f"|seed={ctx.seed}|code={code_fingerprint()}".encode())
+    return h.hexdigest()[:16]

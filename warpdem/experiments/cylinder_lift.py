@@ -8,12 +8,23 @@ cylinder is lifted at the set speed until its rim clears the bed; the pile is le
 rest by the same kinetic-energy criterion (not a fixed time); then the pile is measured with
 warpdem.measure.pile.measure_pile (sectors, outermost surface points, line fit between set
 fractions of the height; see that module for the method and parameters).
+
+Checkpoints (with an output directory): the settled bed, then every `checkpoint_interval` wall
+seconds of the lift and the rest, go to checkpoint.npz (state, contact history, phase and its
+remaining steps, the bed's measurements). A run started again in the same directory with the
+same config, seed and code resumes from it, with bit for bit the result of an uninterrupted run
+(the frames up to the checkpoint are kept, the later ones recomputed), and deletes it when done;
+a checkpoint of another config is set aside as checkpoint.stale.npz.
 """
 
 from __future__ import annotations
 
+import json
+import logging
 import math
+import os
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -25,13 +36,16 @@ from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import CylinderWall, PlaneWall
 from warpdem.errors import ConfigError, check_range
 from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext, clump_counts,
-                                      finite_or_none, material_table, shape_templates)
+                                      finite_or_none, json_safe, material_table, run_fingerprint,
+                                      shape_templates)
+
+log = logging.getLogger(__name__)
 
 DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_fraction=0.6,
                        batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
                        max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
                        frame_interval=0.02, mass_rate=None, fill_settle_velocity=0.05,
-                       batch_settle_time=0.5)
+                       batch_settle_time=0.5, checkpoint_interval=120.0)
 
 
 class CylinderLift(Experiment):
@@ -43,7 +57,8 @@ class CylinderLift(Experiment):
     Sizes and limits come from the scale's `cylinder_lift` section (diameter, height,
     fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], mass_rate
     [kg/s] of the factory (None: each batch fills the free space above the bed and is let come
-    down until its rms speed is below fill_settle_velocity [m/s], at most batch_settle_time [s]).
+    down until its rms speed is below fill_settle_velocity [m/s], at most batch_settle_time [s]),
+    checkpoint_interval [s of wall time] (null: no checkpoints).
     """
 
     name = "cylinder_lift"
@@ -108,7 +123,91 @@ class CylinderLift(Experiment):
             return float(np.percentile(z, 98)) if len(z) else 0.0
 
         frame_dt = float(sec["frame_interval"])
-        # ---- fill in batches
+        interval = sec["checkpoint_interval"]
+        if interval is not None:
+            interval = check_range("scale.cylinder_lift.checkpoint_interval", interval, 0.0, None)
+        ckpt = None if (ctx.output_dir is None or interval is None) else Path(ctx.output_dir) / "checkpoint.npz"
+        fingerprint = run_fingerprint(ctx)
+        resumed = None
+        if ckpt is not None and ckpt.exists():
+            resumed = self._resume(sim, ckpt, fingerprint)
+        meta = sim.checkpoint_meta
+        if resumed is None:
+            t_settled, bed_h, bulk = self._fill_and_settle(sim, factory_args=(radius, height, fill_h, sec, rng),
+                                                          bed_top=bed_top, v_rms=v_rms, r_max=r_max,
+                                                          clump_extent=clump_extent, frame_dt=frame_dt)
+            meta.update(fingerprint=fingerprint, phase="lift", phase_start_step=sim.step_count,
+                        t_settled=t_settled, bed_height=bed_h, bulk=bulk)
+            if ckpt is not None:
+                # the settled bed: an interrupted run never redoes the fill
+                sim.save_checkpoint(ckpt)
+        else:
+            t_settled, bed_h, bulk = meta["t_settled"], meta["bed_height"], meta["bulk"]
+        if ckpt is not None:
+            sim.checkpoint_interval_s = interval  # from the lift on (the fill takes minutes at most)
+        act = sim.state.clump_active.numpy() == 1  # the settled bed's clumps (copy: a view otherwise)
+        # ---- lift
+        lift_h = bed_h + 2 * clump_extent
+        t_lift = t_settled
+        sim.set_wall_motion(1, Translation(velocity=(0, 0, self.lift_speed), t_start=t_lift,
+                                           t_end=t_lift + lift_h / self.lift_speed))
+        lift_steps = int(round(lift_h / self.lift_speed / sim.dt))
+        if meta["phase"] == "lift":
+            sim.run(0.0, steps=lift_steps - (sim.step_count - meta["phase_start_step"]),
+                    frame_interval=frame_dt, desc="lift")
+            meta.update(phase="rest", phase_start_step=sim.step_count)
+        rest_steps = int(round(sec["max_rest_time"] / sim.dt))
+        # (a checkpoint is saved before the rest test of its block: a pile found at rest there
+        # stops at once, as the uninterrupted run did)
+        if not (resumed is not None and resumed["phase"] == "rest" and v_rms(sim) < rest_v):
+            sim.run(0.0, steps=rest_steps - (sim.step_count - meta["phase_start_step"]),
+                    frame_interval=frame_dt, check_every=0.01, stop_when=lambda s: v_rms(s) < rest_v,
+                    desc="rest")
+        rested = v_rms(sim) < rest_v
+        t_rest = sim.state.time - (t_lift + lift_h / self.lift_speed)
+        self.measure_fallback = None
+        # clumps still inside the raised cylinder (jammed: long stems arch across a narrow
+        # tube) left with it in the real test, which removes the cylinder: not part of the pile
+        carried = self._carried(sim, radius, lift_h)
+        pile = self._measure(sim, exclude=carried)
+        carried_fraction = float(masses[carried].sum() / masses[act].sum()) if act.any() else 0.0
+        sim.close()
+        if sim.output_dir is not None:
+            self._write_pile_lines(sim, pile)
+        if ckpt is not None and ckpt.exists():
+            ckpt.unlink()  # the run is complete: results.h5 and the result hold everything
+        n_spheres = int(model.host["clump_sphere_count"][act].sum())
+        obs = {
+            "angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
+            "pile_height": pile.height, "base_radius": pile.base_radius,
+            "bulk_density": bulk["bulk_density"], "time_to_rest": t_rest,
+            "carried_fraction": carried_fraction,
+        }
+        for tname in self.particles:
+            if tname in pile.toe_type_fraction:
+                obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]
+                obs[f"core_fraction_{tname}"] = pile.core_type_fraction.get(tname, float("nan"))
+        details = {"pile": pile.to_dict(arrays=True), "bulk_density": bulk,
+                   "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
+        info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
+                "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
+                "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
+                "lift_started_at": t_lift, "rested": bool(rested),
+                "carried_clumps": int(carried.sum()),
+                "wall_time_s": time.perf_counter() - wall0 + (resumed or {}).get("wall_before_s", 0.0),
+                "resumed_from": resumed, "measure_fallback": self.measure_fallback,
+                "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
+                "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
+        return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
+                                info=finite_or_none(info))
+
+    def _fill_and_settle(self, sim: Simulation, factory_args, bed_top, v_rms, r_max: float,
+                         clump_extent: float, frame_dt: float):
+        """Fill in batches, trim to the fill height, settle; returns (settled time [s], bed
+        height [m], bulk density result as a dict)."""
+        from warpdem.measure.density import bulk_density_in_cylinder
+
+        radius, height, fill_h, sec, rng = factory_args
         factory = ParticleFactory(sim, CylinderRegion(radius - 1e-4, 0.0, height), rng,
                                   velocity=(0, 0, -float(sec["insert_speed"])))
         t_fill0 = sim.state.time
@@ -130,57 +229,32 @@ class CylinderLift(Experiment):
         # drop what lies above the fill height (the study filled to a level)
         self._trim_above(sim, fill_h)
         sim.run(sec["max_rest_time"], frame_interval=frame_dt, check_every=0.01,
-                stop_when=lambda s: v_rms(s) < rest_v, desc="settle")
-        t_settled = sim.state.time
-        from warpdem.measure.density import bulk_density_in_cylinder
-
+                stop_when=lambda s: v_rms(s) < float(sec["rest_velocity"]), desc="settle")
         s = sim.state
         act = s.clump_active.numpy() == 1
         bed_h = bed_top(sim)
-        bulk = bulk_density_in_cylinder(s.clump_position.numpy()[act], masses[act], (0, 0), radius,
-                                        0.0, bed_h)
-        # ---- lift
-        lift_h = bed_h + 2 * clump_extent
-        t_lift = sim.state.time
-        sim.set_wall_motion(1, Translation(velocity=(0, 0, self.lift_speed), t_start=t_lift,
-                                           t_end=t_lift + lift_h / self.lift_speed))
-        sim.run(lift_h / self.lift_speed, frame_interval=frame_dt, desc="lift")
-        sim.run(sec["max_rest_time"], frame_interval=frame_dt, check_every=0.01,
-                stop_when=lambda s: v_rms(s) < rest_v, desc="rest")
-        rested = v_rms(sim) < rest_v
-        t_rest = sim.state.time - (t_lift + lift_h / self.lift_speed)
-        self.measure_fallback = None
-        # clumps still inside the raised cylinder (jammed: long stems arch across a narrow
-        # tube) left with it in the real test, which removes the cylinder: not part of the pile
-        carried = self._carried(sim, radius, lift_h)
-        pile = self._measure(sim, exclude=carried)
-        carried_fraction = float(masses[carried].sum() / masses[act].sum()) if act.any() else 0.0
-        sim.close()
-        if sim.output_dir is not None:
-            self._write_pile_lines(sim, pile)
-        n_spheres = int(model.host["clump_sphere_count"][act].sum())
-        obs = {
-            "angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
-            "pile_height": pile.height, "base_radius": pile.base_radius,
-            "bulk_density": bulk.bulk_density, "time_to_rest": t_rest,
-            "carried_fraction": carried_fraction,
-        }
-        for tname in self.particles:
-            if tname in pile.toe_type_fraction:
-                obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]
-                obs[f"core_fraction_{tname}"] = pile.core_type_fraction.get(tname, float("nan"))
-        details = {"pile": pile.to_dict(arrays=True), "bulk_density": bulk.to_dict(),
-                   "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
-        info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
-                "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
-                "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
-                "lift_started_at": t_lift, "rested": bool(rested),
-                "carried_clumps": int(carried.sum()),
-                "wall_time_s": time.perf_counter() - wall0, "measure_fallback": self.measure_fallback,
-                "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),
-                "templates": {k: {"spheres": v["spheres"], "masses": v["masses"]} for k, v in templates.items()}}
-        return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
-                                info=finite_or_none(info))
+        bulk = bulk_density_in_cylinder(s.clump_position.numpy()[act], sim.model.host["clump_mass"][act],
+                                        (0, 0), radius, 0.0, bed_h)
+        return float(sim.state.time), float(bed_h), json_safe(bulk.to_dict())
+
+    @staticmethod
+    def _resume(sim: Simulation, ckpt: Path, fingerprint: str) -> dict | None:
+        """Restore the checkpoint of an interrupted run of this same config (seed, code) and
+        return what it recorded; a checkpoint of another config or revision is set aside
+        (checkpoint.stale.npz) and the run starts afresh."""
+        with np.load(ckpt) as z:
+            meta = json.loads(str(z["meta"])) if "meta" in z else {}
+        if meta.get("fingerprint") != fingerprint or meta.get("phase") not in ("lift", "rest"):
+            log.warning("cylinder_lift: %s is from another config, seed or code revision; set aside "
+                        "as checkpoint.stale.npz, starting afresh", ckpt)
+            os.replace(ckpt, ckpt.with_name("checkpoint.stale.npz"))
+            return None
+        meta = sim.load_checkpoint(ckpt)
+        wall_before = sim.wall_time  # the simulation loops of the earlier runs, up to the checkpoint
+        log.info("cylinder_lift: resumed from %s in phase %s at t = %.4f s (step %d)", ckpt,
+                 meta["phase"], sim.state.time, sim.step_count)
+        return {"phase": meta["phase"], "time": sim.state.time, "step": sim.step_count,
+                "wall_before_s": wall_before}
 
     @staticmethod
     def _trim_above(sim: Simulation, z_max: float):

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from warpdem.errors import ConfigError
+from warpdem.run_info import code_fingerprint
 
 #: record condition key -> config override path, per experiment. None: descriptive only (fixed by
 #: the experiment as configured; the key is recorded but not varied).
@@ -202,20 +203,6 @@ class CachedSimulator:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
-
-
-def code_fingerprint() -> str:
-    """sha256 of warpdem's Python sources and shipped configs (path and content of each): what
-    made a simulation's result, whether or not the checkout is committed."""
-    import warpdem
-    from warpdem.app import CONF_DIR
-
-    h = hashlib.sha256(warpdem.__version__.encode())
-    for root, pattern in ((Path(warpdem.__file__).parent, "*.py"), (Path(CONF_DIR), "*.yaml")):
-        for path in sorted(root.rglob(pattern)):
-            h.update(str(path.relative_to(root)).encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def check_jobs(jobs) -> int:
