@@ -6,7 +6,8 @@ Pours the benchmark's box once (5,000 steps), checkpoints it, then, alternating 
 after round so that other load on the machine hits them alike, runs each path from the same
 checkpoint: gather-only (each pair from both sides), pair + gather (each pair once, results per
 slot, then a gather pass), scatter (each pair once, the reaction added to the partner at once;
-and optionally pair + gather and scatter on two threads. Prints, per path, the best and
+and optionally pair + gather and scatter on two threads (scatter both on the host-thread team and
+on a thread pool). Prints, per path, the best and
 median CPU-time rate in million particle-steps per second, the share of the step in the
 neighbour list / contacts / integration (from SolverDEM.profile, one extra run), and the ratio
 to the pair + gather path (or the first path given). CPU time (time.process_time) of the whole process is used for one
@@ -85,6 +86,8 @@ def main(argv=None) -> int:
     if args.two_threads:
         runs += [(f"{name}, 2 threads", PATHS[name], 2) for name in ("pair+gather", "scatter")
                  if name in args.paths]
+        if "scatter" in args.paths:  # the same ranges handed over by a thread pool (futex waits)
+            runs.append(("scatter, 2 threads, pool", {**PATHS["scatter"], "team": False}, 2))
     with tempfile.TemporaryDirectory() as tmp:
         pour = make_sim(positions, box, {})
         t0 = time.perf_counter()

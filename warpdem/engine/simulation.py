@@ -174,9 +174,12 @@ class Simulation:
                                  observables=observables)
 
     def close(self):
+        """Finish the results file and stop the solver's host threads (stepping again restarts
+        them)."""
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+        self.solver.close()
 
     def set_wall_motion(self, index: int, motion):
         """Give wall `index` a new prescribed motion from now on (e.g. start the cylinder lift

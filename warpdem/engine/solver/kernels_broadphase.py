@@ -3,6 +3,7 @@
 import warp as wp
 
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
+from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import MOTION_STATIC, WallData
 
 # forward only (no autodiff): the adjoint code doubled build time and code size
@@ -179,12 +180,18 @@ def build_neighbours(
     roll: wp.array(dtype=wp.vec3),
     reference_position: wp.array(dtype=wp.vec3),
     overflow: wp.array(dtype=wp.int32),
+    # host-thread team (warpdem.engine.solver.team; role 0: none)
+    sync: wp.array(dtype=wp.int32),
+    sync_epoch: int,
+    sync_role: int,
+    sync_workers: int,
 ):
     """Verlet lists, sorted, with history carried over. The cell list reads the 3 x 3 contiguous
     x-runs of cells around a sphere's own (the CPU path: a hash-grid query cost ~15 ns per
     candidate here); the hash grid is the GPU's (and a sparse box's) path."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
     # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
+    team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
         ci = sphere_clump[i]
@@ -213,6 +220,7 @@ def build_neighbours(
                                        sphere_radius, clump_active, sphere_position, index, overflow)
         count[i] = n
         carry_history(n, base, prev_count[i], prev_index, prev_shear, prev_roll, index, shear, roll)
+    team_end(sync, sync_epoch, sync_role, sync_workers)
 
 
 @wp.kernel
@@ -227,11 +235,17 @@ def build_wall_mask(
     sphere_position: wp.array(dtype=wp.vec3),
     sphere_radius: wp.array(dtype=float),
     wall_mask: wp.array(dtype=wp.int32),
+    # host-thread team (warpdem.engine.solver.team; role 0: none)
+    sync: wp.array(dtype=wp.int32),
+    sync_epoch: int,
+    sync_role: int,
+    sync_workers: int,
 ):
     """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
     it moves (always checked) or it is static and within the skin now. A static wall further
     away cannot be reached before a sphere has moved skin/2, which triggers a rebuild."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
+    team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
         p = sphere_position[i]
@@ -247,6 +261,7 @@ def build_wall_mask(
             if near != 0:
                 mask = mask | (1 << k)
         wall_mask[i] = mask
+    team_end(sync, sync_epoch, sync_role, sync_workers)
 
 
 @wp.kernel
@@ -295,10 +310,16 @@ def count_lower_partners(
     count: wp.array(dtype=wp.int32),
     index: wp.array(dtype=wp.int32),
     lower_count: wp.array(dtype=wp.int32),
+    # host-thread team (warpdem.engine.solver.team; role 0: none)
+    sync: wp.array(dtype=wp.int32),
+    sync_epoch: int,
+    sync_role: int,
+    sync_workers: int,
 ):
     """lower_count[i] = how many partners j < i lead i's sorted list (the scatter kernel owns
     the rest)."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
+    team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
         base = i * slots
@@ -307,3 +328,4 @@ def count_lower_partners(
             if index[base + k] < i:
                 n_lower += 1
         lower_count[i] = n_lower
+    team_end(sync, sync_epoch, sync_role, sync_workers)

@@ -18,6 +18,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.solver.kernels_integrate import summed_loads
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
+from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import WallData
 
 
@@ -632,9 +633,15 @@ def pair_once_kernels(law: ContactLaw):
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
         sphere_contact_count: wp.array(dtype=wp.int32),
+        # host-thread team (warpdem.engine.solver.team; role 0: none)
+        sync: wp.array(dtype=wp.int32),
+        sync_epoch: int,
+        sync_role: int,
+        sync_workers: int,
     ):
         # one launch thread per block of spheres (the whole range on the CPU): Warp copies
         # every argument per launch thread, which cost as much as a free sphere's work
+        team_begin(sync, sync_epoch, sync_role)
         first_i = offset + wp.tid() * block
         for i in range(first_i, wp.min(first_i + block, end)):
             ci = sphere_clump[i]
@@ -688,5 +695,6 @@ def pair_once_kernels(law: ContactLaw):
             sphere_force[i] = force
             sphere_torque[i] = torque
             sphere_contact_count[i] = contacts
+        team_end(sync, sync_epoch, sync_role, sync_workers)
 
     return pair_forces, gather_forces, scatter_forces

@@ -11,6 +11,8 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
+from warpdem.engine.solver.team import team_begin, team_end
+
 # forward only (no autodiff): the adjoint code doubled build time and code size
 wp.set_module_options({"enable_backward": False})
 
@@ -115,10 +117,16 @@ def integrate_clumps(
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
     sphere_contact_count: wp.array(dtype=wp.int32),
+    # host-thread team (warpdem.engine.solver.team; role 0: none)
+    sync: wp.array(dtype=wp.int32),
+    sync_epoch: int,
+    sync_role: int,
+    sync_workers: int,
 ):
     # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
     # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
     # once per launch instead of once per clump
+    team_begin(sync, sync_epoch, sync_role)
     first = offset + wp.tid() * block
     for c in range(first, wp.min(first + block, end)):
         x = position_in[c]
@@ -182,6 +190,7 @@ def integrate_clumps(
                 moved = 1
         if moved != 0:
             rebuild_flag[0] = 1
+    team_end(sync, sync_epoch, sync_role, sync_workers)
 
 
 @wp.kernel

@@ -10,6 +10,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
+from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import Contacts, Control, Model, State
@@ -74,11 +75,15 @@ class SolverDEM:
             thread it is bit-identical to pair + gather; with several, each thread scatters
             into its own buffers that are then summed (deterministic for a thread count, equal
             to one thread's result to float32 rounding). None: on the CPU.
+        team: with several threads on the scatter path, hand each phase's ranges to a team of
+            spinning host threads (solver/team.py, ~3 us a hand-off) instead of a thread pool
+            (~100 us on a VM); the same ranges and sums, so the same bits. The team's threads
+            spin while a run steps (each holds a core) and sleep when it pauses.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
                  slots: int = 24, threads: int = 1, pair_once: bool = True,
-                 scatter: bool | None = None):
+                 scatter: bool | None = None, team: bool = True):
         self.model = model
         self.law = law or ContactLaw()
         self.skin = float(0.4 * model.min_radius if skin is None else skin)
@@ -120,6 +125,12 @@ class SolverDEM:
         if not (self.scatter and self.threads > 1):
             self._thread_loads = None
         self._pool = None
+        # the scatter path's phases (lists, contacts, integration) all run on the host-thread
+        # team (solver/team.py): hand-offs of ~3 us instead of a pool's ~100 us. Its kernels
+        # take the sync array always (role 0 when one thread runs them)
+        self._team = None
+        self._team_wanted = bool(team) and self.scatter and self.threads > 1
+        self._sync = wp.zeros(kt.sync_size(self.threads - 1), dtype=wp.int32, device=model.device)
         cell = 2.0 * model.max_radius + self.skin
         # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid (_hash_grid)
         self._cell_start = self._cell_fill = None
@@ -141,6 +152,26 @@ class SolverDEM:
         # the fused integrate pass already did the half-skin check; any other state (set up or
         # edited outside step()) gets the explicit check kernel
         self._checked_state = None
+
+    def _team_args(self) -> list:
+        """The trailing arguments of a team-capable kernel (epoch and role set per launch)."""
+        return [self._sync, 0, kt.ROLE_NONE, self.threads - 1]
+
+    def close(self):
+        """Stop the host threads (pool and team); the solver can still step afterwards (they
+        are made again on demand)."""
+        if self._team is not None:
+            self._team.close()
+            self._team = None
+        if self._pool is not None:
+            self._pool.shutdown(wait=False)
+            self._pool = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # noqa: BLE001 - interpreter shutdown
+            pass
 
     # ------------------------------------------------------------ launch cache
     def _recorded(self, key, kernel, dim, inputs, outputs=()):
@@ -190,7 +221,8 @@ class SolverDEM:
             self._split(lambda lo, hi: self._recorded(
                 ("count_lower", lo, hi, id(c.neighbour_index)), kb.count_lower_partners,
                 self._tasks(hi - lo), [self.slots, lo, hi, self._block(hi - lo), c.neighbour_count,
-                                       c.neighbour_index], [self._lower_count]), m.sphere_count)
+                                       c.neighbour_index], [self._lower_count, *self._team_args()]),
+                m.sphere_count)
         elif self.pair_once:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
                       inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
@@ -241,14 +273,15 @@ class SolverDEM:
         self._split(lambda lo, hi: wp.launch(
             kb.build_neighbours, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
             inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
-                    int(self.scatter), lo, hi, self._block(hi - lo), *list_args], outputs=list_out), ns)
+                    int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
+            outputs=list_out + self._team_args()), ns)
 
         def wall_mask(lo, hi):
             cmd = self._recorded(
                 ("wall_mask", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_mask,
                 self._tasks(hi - lo), [m.walls, m.wall_count, float(state.time), self.skin, lo, hi,
                                        self._block(hi - lo), state.sphere_position, m.sphere_radius],
-                [self._wall_mask])
+                [self._wall_mask, *self._team_args()])
             cmd.set("time", float(state.time))
             return cmd
 
@@ -345,7 +378,7 @@ class SolverDEM:
                     [ns, self.threads, lo, hi, self._block(hi - lo), *self._thread_loads],
                     [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
 
-            self._split(reduce, ns)
+            self._split(reduce, ns, team=False)  # (sum_thread_loads is not a team kernel)
 
     def _loads_in_thread_buffers(self) -> bool:
         """Whether _contact_loads leaves the loads in per-thread buffers (threads that scatter)."""
@@ -374,7 +407,7 @@ class SolverDEM:
             cmd.set("dt", float(dt))
             return cmd
 
-        self._split(run, ns)
+        self._split(run, ns, team=False)
 
     def _block(self, n: int) -> int:
         """Items per launch thread: a CPU launch runs its threads one after another and copies
@@ -384,18 +417,34 @@ class SolverDEM:
     def _tasks(self, n: int) -> int:
         return -(-n // self._block(n))
 
-    def _split(self, record, n: int):
+    def _split(self, record, n: int, team: bool = True):
         """Launch record(lo, hi) -> recorded launch over [0, n) cut into self.threads ranges,
-        the first on this thread and the others on a persistent pool (Warp's CPU launch is a
+        the first on this thread and the others on the host-thread team (`team`: a kernel
+        with the team arguments, see _team_args) or a persistent pool (Warp's CPU launch is a
         ctypes call that releases the GIL). Every range is recorded here first: recording loads
         the kernel's module, and two threads loading one module at once crashed Warp."""
         threads = self.threads if n >= 2 * self.threads else 1
         if threads == 1:
-            record(0, n).launch()
+            record(0, n).launch()  # (a team kernel's role stays 0: recorded that way)
             return
         bounds = np.linspace(0, n, threads + 1).astype(int)
         cmds = [record(int(bounds[t]), int(bounds[t + 1])) for t in range(threads)]
+        if team and self._team_wanted:
+            cmds = [c if isinstance(c, _Replay) else _Replay(c, fast=False) for c in cmds]
+            self._run_team(cmds, [c.launch for c in cmds])
+            return
         self._run_parallel(cmds, lambda c: c.launch())
+
+    def _run_team(self, cmds, calls):
+        """calls[t]() for each range t at once on the team: cmds[t] is the team kernel launch
+        that call makes (its epoch and role are set here), calls[0] runs on this thread."""
+        if self._team is None:
+            self._team = kt.HostTeam(self.threads - 1, self.model.device, _Replay, sync=self._sync)
+        epoch = self._team.next_epoch()
+        for t, cmd in enumerate(cmds):
+            cmd.set("sync_epoch", epoch)
+            cmd.set("sync_role", kt.ROLE_MAIN if t == 0 else kt.ROLE_MAIN + t)
+        self._team.run_phase(epoch, calls[1:], calls[0])
 
     def _scatter_forces(self, state: State, contacts: Contacts, dt: float, ident: tuple):
         m = self.model
@@ -408,7 +457,7 @@ class SolverDEM:
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
                 self._common_inputs(state, c, dt, lo, hi) + [
                  c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
-                 c.wall_shear, c.wall_roll, self._wall_mask], list(loads))
+                 c.wall_shear, c.wall_roll, self._wall_mask], list(loads) + self._team_args())
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
             return cmd
@@ -438,7 +487,10 @@ class SolverDEM:
                 a.zero_()
             cmd.launch()
 
-        self._run_parallel(tasks, run)
+        if self._team_wanted:
+            self._run_team([cmd for cmd, _ in tasks], [lambda task=task: run(task) for task in tasks])
+        else:
+            self._run_parallel(tasks, run)
         # the integration pass sums the threads' buffers (step(): no pass of its own for it)
 
     def _run_parallel(self, tasks, fn):
@@ -479,8 +531,8 @@ class SolverDEM:
             return cmd
 
         ns = m.sphere_count
-        self._split(pairs, ns)  # every pair's slot is written before any sphere gathers
-        self._split(gather, ns)
+        self._split(pairs, ns, team=False)  # every pair's slot is written before any sphere gathers
+        self._split(gather, ns, team=False)
 
     def step(self, state_in: State, state_out: State, control: Control | None, contacts: Contacts,
              dt: float):
@@ -520,7 +572,8 @@ class SolverDEM:
                 [state_out.clump_position, state_out.clump_orientation,
                  state_out.clump_velocity, state_out.clump_angular_velocity,
                  state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
-                 state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count])
+                 state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
+                 *self._team_args()])
             cmd.set("dt", float(dt))
             return cmd
 

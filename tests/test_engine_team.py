@@ -1,0 +1,83 @@
+"""The host-thread team (warpdem.engine.solver.team): two scattering threads whose phases are
+handed over by spinning instead of by a thread pool must give the pool's bits exactly; an idle
+worker goes to sleep and wakes for the next phase; a worker's error reaches the caller."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+import warp as wp
+from engine_helpers import Sim, granular_box
+
+from warpdem.engine.solver import kernels_broadphase as kb
+from warpdem.engine.solver import team as kt
+from warpdem.engine.solver.solver_dem import _Replay
+
+
+def run(team: bool, steps=400, pause_at=None):
+    sim = Sim(granular_box(), threads=2, team=team)
+    for k in range(steps // 50):
+        sim.run(1e-4, 50)
+        if pause_at is not None and k == pause_at:
+            # long enough for the worker to give up spinning and sleep
+            deadline = time.monotonic() + 10.0
+            while not any(sim.solver._team._sleeping) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            assert any(sim.solver._team._sleeping), "the idle worker did not go to sleep"
+    out = {**sim.state.numpy(), "force": sim.previous.sphere_force.numpy(),
+           "shear": sim.contacts.shear.numpy(), "wall_shear": sim.contacts.wall_shear.numpy()}
+    rebuilds = sim.contacts.rebuilds
+    used_team = sim.solver._team is not None
+    sim.solver.close()
+    return {k: np.array(v, copy=True) for k, v in out.items()}, rebuilds, used_team
+
+
+def test_team_gives_the_thread_pools_bits_also_after_sleeping():
+    pool, rebuilds, used = run(team=False)
+    assert not used and rebuilds > 1
+    team, _, used = run(team=True)
+    assert used
+    slept, _, _ = run(team=True, pause_at=3)
+    for name in pool:
+        assert np.array_equal(team[name], pool[name]), f"{name}: team differs from the pool"
+        assert np.array_equal(slept[name], pool[name]), f"{name}: differs after the worker slept"
+
+
+def test_a_workers_error_reaches_the_caller_and_the_team_goes_on():
+    n, slots = 64, 4
+    count = wp.zeros(n, dtype=wp.int32)
+    index = wp.zeros(n * slots, dtype=wp.int32)
+    lower = wp.zeros(n, dtype=wp.int32)
+    team = kt.HostTeam(1, "cpu", _Replay)
+
+    def launch(lo, hi):
+        return _Replay(wp.launch(kb.count_lower_partners, 1, inputs=[slots, lo, hi, hi - lo, count, index],
+                                 outputs=[lower, team.sync, 0, kt.ROLE_NONE, 1], record_cmd=True))
+
+    main, worker = launch(0, n // 2), launch(n // 2, n)
+
+    def phase(worker_call):
+        epoch = team.next_epoch()
+        main.set("sync_epoch", epoch)
+        main.set("sync_role", kt.ROLE_MAIN)
+        worker.set("sync_epoch", epoch)
+        worker.set("sync_role", kt.ROLE_MAIN + 1)
+        team.run_phase(epoch, [worker_call], main.launch)
+
+    def failing():
+        raise ValueError("worker task failed")
+
+    with pytest.raises(ValueError, match="worker task failed"):
+        phase(failing)
+    phase(worker.launch)  # the next phase runs normally
+    t0 = time.perf_counter()
+    for _ in range(200):
+        phase(worker.launch)
+    per_phase = (time.perf_counter() - t0) / 200
+    print(f"team hand-off + two tiny kernels: {per_phase * 1e6:.1f} us per phase")
+    team.close()
+    for t in team._threads:
+        t.join(timeout=10.0)
+        assert not t.is_alive()
