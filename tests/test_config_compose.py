@@ -71,6 +71,17 @@ def test_bad_material_value_names_field():
         MaterialSet(stem={"density": 1000, "shear_modulus": 1e6, "poisson_ratio": 0.5})
 
 
+@pytest.mark.parametrize("threads", [0, 10_000, 1.5])
+def test_bad_thread_count_names_field_and_range(threads):
+    import os
+
+    from warpdem.config import DeviceSpec
+    from warpdem.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=rf"device\.threads = {threads!r}: .*\[1, {os.cpu_count()}\]"):
+        DeviceSpec(threads=threads)
+
+
 CALIBRATE_APPS = sorted(p.stem for p in (Path(CONF_DIR) / "calibrate" / "app").glob("*.yaml"))
 
 

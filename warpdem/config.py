@@ -158,6 +158,15 @@ class DeviceSpec:
     name: str = "cpu"
     threads: int = 1
 
+    def __post_init__(self):
+        import os
+
+        cpus = os.cpu_count() or 1
+        if isinstance(self.threads, bool) or not isinstance(self.threads, int) or not 1 <= self.threads <= cpus:
+            raise ConfigError(f"device.threads = {self.threads!r}: host threads of one simulation; allowed: "
+                              f"an integer in [1, {cpus}] (this machine's CPUs; with several threads give "
+                              f"each simulation its own cores: parallel jobs x threads <= CPUs)")
+
     def resolve(self) -> str:
         import warp as wp
 

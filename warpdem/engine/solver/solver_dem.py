@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time as _time
 
 import numpy as np
@@ -129,7 +130,9 @@ class SolverDEM:
         # team (solver/team.py): hand-offs of ~3 us instead of a pool's ~100 us. Its kernels
         # take the sync array always (role 0 when one thread runs them)
         self._team = None
-        self._team_wanted = bool(team) and self.scatter and self.threads > 1
+        # spinning threads on shared cores wait for each other for whole time slices: more
+        # threads than CPUs use the pool
+        self._team_wanted = (bool(team) and self.scatter and 1 < self.threads <= (os.cpu_count() or 1))
         self._sync = wp.zeros(kt.sync_size(self.threads - 1), dtype=wp.int32, device=model.device)
         cell = 2.0 * model.max_radius + self.skin
         # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid (_hash_grid)
