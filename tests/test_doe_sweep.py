@@ -155,3 +155,25 @@ def test_plugin_sweeps_a_foreign_app_with_joblib(tmp_path):
     assert all(r["status"] == "ok" for r in rows)
     np.testing.assert_allclose(sorted(float(r["y"]) for r in rows),
                                sorted(3 * a - b for a in (0, 1, 2) for b in (-1, 1)), atol=1e-12)
+
+
+def test_plugin_refuses_more_spinning_threads_than_cores(tmp_path):
+    """Local parallel jobs x solver threads per job above the CPU count is refused before any
+    point runs (the solver's threads spin, and on shared cores they starve each other)."""
+    import os
+
+    (tmp_path / "app.py").write_text(textwrap.dedent(APP))
+    cpus = os.cpu_count() or 1
+    (tmp_path / "cfg.yaml").write_text(f"a: 0.0\nb: 0.0\nmarker: {tmp_path / 'fail'}\ndevice: {{threads: {cpus}}}\n")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("factors:\n  - {name: A, path: a, low: 0.0, high: 2.0}\n"
+                    "design: {type: full-factorial, levels: [2]}\nresponse: y\n")
+    cmd = [sys.executable, str(tmp_path / "app.py"), "--multirun", "hydra/sweeper=doe", "hydra/launcher=joblib",
+           "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path / 'sweep'}", f"hydra.sweeper.spec={spec}"]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode != 0
+    assert f"hydra.launcher.n_jobs = 2 parallel jobs x device.threads = {cpus}" in r.stderr, r.stderr[-2000:]
+    assert not (tmp_path / "sweep" / "doe_table.csv").exists()
+    ok = [c if c != "hydra.launcher.n_jobs=2" else "hydra.launcher.n_jobs=1" for c in cmd]
+    r = subprocess.run(ok, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]

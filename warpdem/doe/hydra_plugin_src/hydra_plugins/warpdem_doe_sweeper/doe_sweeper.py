@@ -62,6 +62,28 @@ class DoeSweeper(Sweeper):
                 out.append(Outcome("failed", {}, msg, str(r.working_dir or ""), "run"))
         return out
 
+    def _check_cores(self, extra: Sequence[str]) -> None:
+        """Local parallel jobs x host threads per job must fit the CPUs: the solver's threads
+        spin while they wait for each other (warpdem.engine.solver.team), and on shared cores
+        they wait for whole time slices."""
+        import os
+
+        from warpdem.errors import ConfigError
+
+        n_jobs = OmegaConf.select(self.config, "hydra.launcher.n_jobs", default=None)
+        if n_jobs is None:
+            return  # a cluster or the basic (one job at a time) launcher
+        cpus = os.cpu_count() or 1
+        n_jobs = cpus if int(n_jobs) < 0 else int(n_jobs)
+        threads = OmegaConf.select(self.config, "device.threads", default=1) or 1
+        for o in extra:
+            if o.lstrip("+").startswith("device.threads="):
+                threads = int(o.split("=", 1)[1])
+        if int(threads) > 1 and min(n_jobs, cpus) * int(threads) > cpus:
+            raise ConfigError(f"hydra.launcher.n_jobs = {n_jobs} parallel jobs x device.threads = {threads} "
+                              f"host threads each need {min(n_jobs, cpus) * int(threads)} CPUs, this machine has "
+                              f"{cpus}; allowed: n_jobs x threads <= {cpus} (e.g. device.threads=1)")
+
     def sweep(self, arguments: List[str]) -> Any:
         from warpdem.doe.sweep import StageSpec, load_spec_file, run_stage
         from warpdem.errors import ConfigError
@@ -78,6 +100,7 @@ class DoeSweeper(Sweeper):
                 raise ConfigError(f"override {o.input_line!r} is a sweep; the doe sweeper takes its "
                                   "points from the design (give plain overrides only)")
         extra = [o.input_line for o in parsed]
+        self._check_cores(extra)
         sweep_dir = str(self.config.hydra.sweep.dir)
 
         def launch(jobs: Sequence[Sequence[str]], initial_job_idx: int):
