@@ -88,6 +88,8 @@ class Simulation:
         self.solver = SolverDEM(model, self.law, **(solver_options or {}))
         self.state = model.state()
         self._next = model.state()
+        # which clumps take part is not stepped: one array for both states (no copy per step)
+        self._next.clump_active = self.state.clump_active
         self.contacts = self.solver.make_contacts()
         self.solver.update_spheres(self.state)
         self.step_count = 0

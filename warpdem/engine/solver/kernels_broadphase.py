@@ -234,6 +234,7 @@ def build_wall_mask(
     block: int,
     sphere_position: wp.array(dtype=wp.vec3),
     sphere_radius: wp.array(dtype=float),
+    mask_moving: int,
     wall_mask: wp.array(dtype=wp.int32),
     # host-thread team (warpdem.engine.solver.team; role 0: none)
     sync: wp.array(dtype=wp.int32),
@@ -242,8 +243,10 @@ def build_wall_mask(
     sync_workers: int,
 ):
     """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
-    it moves (always checked) or it is static and within the skin now. A static wall further
-    away cannot be reached before a sphere has moved skin/2, which triggers a rebuild."""
+    it is within the skin now, or it moves and mask_moving is 0 (always checked). A static wall
+    further away cannot be reached before a sphere has moved skin/2, which triggers a rebuild;
+    with mask_moving the solver also rebuilds before any moving wall's surface near the spheres
+    can have moved skin/2 (SolverDEM: the walls' travel budget)."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
     team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
@@ -254,7 +257,7 @@ def build_wall_mask(
         for k in range(wp.min(wall_count, 32)):
             w = walls[k]
             near = int(1)
-            if w.motion == MOTION_STATIC:
+            if w.motion == MOTION_STATIC or mask_moving != 0:
                 delta, n, c, v, om = sphere_wall_contact(w, time, p, r)
                 if delta <= 0.0:
                     near = 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ctypes
 import os
 import time as _time
 
@@ -145,11 +146,18 @@ class SolverDEM:
         # the first rebuild, so contacts loaded from a checkpoint see every wall
         self._wall_mask = wp.full(model.sphere_count, -1, dtype=wp.int32, device=model.device)
         self._walls_at_build = None
+        # moving walls are masked like static ones when the list is rebuilt before any of them
+        # can have moved skin/2 near the spheres: the simulated time that takes (None: unmasked)
+        self.mask_moving_walls = True
+        self._wall_budget = None
+        self._built_at = 0.0
         self._rebuild_pending = True
         self.timings = {"broadphase": 0.0, "contact": 0.0, "integrate": 0.0}
         self.profile = False
         self._bad = wp.zeros(1, dtype=wp.int32, device=model.device)
         self._launches: dict = {}
+        self._memsets: dict = {}
+        self._flag_views: dict = {}
         self.fast_replay = True  # switch: False uses Warp's public Launch.launch()
         # the state whose sphere positions (and rebuild flag) the last step() computed: for it
         # the fused integrate pass already did the half-skin check; any other state (set up or
@@ -176,12 +184,43 @@ class SolverDEM:
         except Exception:  # noqa: BLE001 - interpreter shutdown
             pass
 
+    # ------------------------------------------------------------ host-side helpers
+    def _zero(self, arrays):
+        """Zero contiguous arrays: on the CPU by one libc memset each (wp.array.zero_() costs
+        ~3 us of Python a call, as much as a small system's contact kernel)."""
+        if not self._cpu:
+            for a in arrays:
+                a.zero_()
+            return
+        for a in arrays:
+            hit = self._memsets.get(id(a))
+            if hit is None or hit[0] is not a:
+                hit = (a, a.ptr, a.size * wp.types.type_size_in_bytes(a.dtype))  # (keeps a alive)
+                self._memsets[id(a)] = hit
+            if hit[2]:
+                ctypes.memset(hit[1], 0, hit[2])
+
+    def _flag(self, flag: wp.array) -> int:
+        """flag[0] read on the host (on the CPU through a kept NumPy view: .numpy() makes a new
+        view object per call, ~2 us)."""
+        if not self._cpu:
+            return int(flag.numpy()[0])
+        hit = self._flag_views.get(id(flag))
+        if hit is None or hit[0] is not flag:
+            hit = (flag, flag.numpy())
+            self._flag_views[id(flag)] = hit
+        return int(hit[1][0])
+
     # ------------------------------------------------------------ launch cache
     def _recorded(self, key, kernel, dim, inputs, outputs=()):
         """A recorded wp.Launch for `key` (packing ~30 arguments costs more than a small
-        system's step, so each distinct set of arrays is packed once and replayed)."""
+        system's step, so each distinct set of arrays is packed once and replayed). `inputs`
+        may be a function returning (inputs, outputs), called only when recording: the hot
+        launches then build no argument lists per step."""
         cmd = self._launches.get(key)
         if cmd is None:
+            if callable(inputs):
+                inputs, outputs = inputs()
             cmd = wp.launch(kernel, dim=dim, inputs=inputs, outputs=list(outputs),
                             device=self.model.device, record_cmd=True)
             cmd = _Replay(cmd, fast=self.fast_replay)
@@ -244,6 +283,8 @@ class SolverDEM:
         m = self.model
         if self._walls_at_build is not None and m.walls is not self._walls_at_build:
             self._rebuild_pending = True  # walls replaced (set_wall_motion): rebuild the mask
+        if self._wall_budget is not None and state.time - self._built_at >= self._wall_budget:
+            self._rebuild_pending = True  # a moving wall may have used up its half skin
         if not self._rebuild_pending:
             if self._checked_state is not state:
                 contacts.rebuild_flag.zero_()
@@ -251,7 +292,7 @@ class SolverDEM:
                                kb.check_displacement, m.sphere_count,
                                [state.sphere_position, contacts.reference_position, 0.5 * self.skin],
                                [contacts.rebuild_flag]).launch()
-            if int(contacts.rebuild_flag.numpy()[0]) == 0:
+            if self._flag(contacts.rebuild_flag) == 0:
                 return
         self._rebuild_pending = False
         contacts.rebuild_flag.zero_()
@@ -279,13 +320,18 @@ class SolverDEM:
                     int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
             outputs=list_out + self._team_args()), ns)
 
+        self._wall_budget = self._moving_wall_budget(state) if self.mask_moving_walls else None
+        self._built_at = float(state.time)
+        mask_moving = int(self._wall_budget is not None)
+
         def wall_mask(lo, hi):
             cmd = self._recorded(
                 ("wall_mask", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_mask,
                 self._tasks(hi - lo), [m.walls, m.wall_count, float(state.time), self.skin, lo, hi,
-                                       self._block(hi - lo), state.sphere_position, m.sphere_radius],
+                                       self._block(hi - lo), state.sphere_position, m.sphere_radius, 0],
                 [self._wall_mask, *self._team_args()])
             cmd.set("time", float(state.time))
+            cmd.set("mask_moving", mask_moving)
             return cmd
 
         self._split(wall_mask, ns)
@@ -296,6 +342,45 @@ class SolverDEM:
             raise ConfigError(
                 f"solver.slots = {self.slots} is too small: {int(c.overflow.numpy()[0])} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
+
+    def _moving_wall_budget(self, state: State) -> float | None:
+        """Simulated time [s] until a moving wall's surface near the spheres may have moved
+        skin/2 since now: skin/2 over the largest surface speed near them (a translation's
+        speed; a rotation's or tilt's rate times the largest distance from its axis of an active
+        sphere, plus its radius and half the skin, which is as far as it gets before the
+        spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
+        motion kind without a bound here."""
+        m = self.model
+        specs = [w for w in m.wall_specs if getattr(w.motion, "fields", None) and w.motion.fields()["motion"] != 0]
+        if not specs:
+            return float("inf")
+        h = m.host
+        active = state.clump_active.numpy()[h["sphere_clump"]] != 0
+        p = state.sphere_position.numpy()[active].astype(np.float64)
+        reach = float(h["sphere_radius"].max()) + 0.5 * self.skin
+        speed = 0.0
+        t = float(state.time)
+        for w in specs:
+            f = w.motion.fields()
+            # a motion that has ended moves no more (one yet to start counts from now)
+            if f["motion"] in (1, 2) and t >= f["t_end"]:
+                continue
+            if f["motion"] == 3 and f["rate"] > 0 and t >= f["t_start"] + f["max_angle"] / f["rate"]:
+                continue
+            if f["motion"] == 1:
+                speed = max(speed, float(np.linalg.norm(f["velocity"])))
+            elif f["motion"] in (2, 3):
+                if len(p) == 0:
+                    continue
+                a = np.asarray(f["axis"], float)
+                r = p - np.asarray(f["pivot"], float)
+                r -= np.outer(r @ a, a)
+                speed = max(speed, abs(float(f["rate"])) * (float(np.sqrt((r * r).sum(1)).max()) + reach))
+            else:
+                return None
+        if not np.isfinite(speed):
+            return None
+        return float("inf") if speed == 0.0 else 0.5 * self.skin / speed
 
     #: the dense cell list costs O(cells) per rebuild (clearing and scanning the table): a box
     #: with more cells than DENSE_CELLS_PER_SPHERE per active sphere (plus DENSE_CELLS_MIN), or
@@ -458,9 +543,9 @@ class SolverDEM:
         def record(t, lo, hi, loads):
             cmd = self._recorded(
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
-                self._common_inputs(state, c, dt, lo, hi) + [
-                 c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
-                 c.wall_shear, c.wall_roll, self._wall_mask], list(loads) + self._team_args())
+                lambda: (self._common_inputs(state, c, dt, lo, hi) + [
+                    c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
+                    c.wall_shear, c.wall_roll, self._wall_mask], list(loads) + self._team_args()))
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
             return cmd
@@ -469,8 +554,7 @@ class SolverDEM:
             loads = (state.sphere_force, state.sphere_torque, state.sphere_contact_count)
             cmd = record(0, 0, ns, loads)
             # the kernel adds partners' reactions into these before each sphere's own turn
-            for a in loads:
-                a.zero_()
+            self._zero(loads)
             cmd.launch()
             return
         # thread t scatters into its own buffers; it writes spheres >= its range's start only
@@ -486,8 +570,7 @@ class SolverDEM:
 
         def run(task):
             cmd, tails = task
-            for a in tails:
-                a.zero_()
+            self._zero(tails)
             cmd.launch()
 
         if self._team_wanted:
@@ -566,17 +649,17 @@ class SolverDEM:
                 ("integrate", lo, hi, copies, id(state_in.clump_position), id(state_out.clump_position),
                  id(contacts.reference_position)),
                 ki.integrate_clumps, self._tasks(hi - lo),
-                [m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
-                 m.gravity, state_in.clump_position, state_in.clump_orientation,
-                 state_in.clump_velocity, state_in.clump_angular_velocity,
-                 state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
-                 lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
-                 0.5 * self.skin],
-                [state_out.clump_position, state_out.clump_orientation,
-                 state_out.clump_velocity, state_out.clump_angular_velocity,
-                 state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
-                 state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
-                 *self._team_args()])
+                lambda: ([m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
+                          m.gravity, state_in.clump_position, state_in.clump_orientation,
+                          state_in.clump_velocity, state_in.clump_angular_velocity,
+                          state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
+                          lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
+                          0.5 * self.skin],
+                         [state_out.clump_position, state_out.clump_orientation,
+                          state_out.clump_velocity, state_out.clump_angular_velocity,
+                          state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
+                          state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
+                          *self._team_args()]))
             cmd.set("dt", float(dt))
             return cmd
 

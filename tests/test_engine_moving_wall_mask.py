@@ -1,0 +1,67 @@
+"""Moving walls are left out of a sphere's contact loop like static ones when they are beyond
+the skin at the list build, and the list is rebuilt before any moving wall's surface near the
+spheres can have moved half the skin (SolverDEM._moving_wall_budget). A wall left out is apart,
+so the run must be bit for bit the one that evaluates every moving wall at every step, while
+evaluating far fewer wall contacts."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from engine_helpers import Sim, one_material_table
+
+from warpdem.engine.builder import ModelBuilder
+from warpdem.engine.contact.models import ContactLaw, RollingTypeA
+from warpdem.engine.motion import TiltRamp, Translation
+from warpdem.engine.walls import CylinderWall, PlaneWall, RectangleWall
+
+R = 0.004
+
+
+def model():
+    """Rafts sliding on a tilting plate, spheres falling in a cylinder that is lifted, and a
+    wall translating towards a row of resting spheres: three moving walls, one static floor."""
+    mt = one_material_table(density=900.0, youngs_modulus=5e6, poisson_ratio=0.3, restitution=0.4,
+                            static_friction=0.3, rolling_friction=0.05)
+    b = ModelBuilder(mt, gravity=(0, 0, -9.81))
+    raft = b.add_template("raft", [[i * 1.6 * R, j * 1.6 * R, 0] for i in range(3) for j in range(3)],
+                          [R] * 9, "m")
+    for k in range(3):
+        b.add_clump(raft, (0.3 + 0.05 * k, 0.0, 0.2 + 1.02 * R))
+    tilt = TiltRamp(axis=(0, 1, 0), pivot=(0.25, 0, 0.2), rate=math.radians(40.0), max_angle=1.0)
+    b.add_wall(RectangleWall("m", origin=(0.35, 0.0, 0.2), normal=(0, 0, 1), axis_u=(1, 0, 0),
+                             half_extent=(0.1, 0.05), motion=tilt))
+    for k in range(12):
+        b.add_sphere(R, "m", (0.004 * (k % 3) - 0.004, 0.004 * (k // 3 % 2), 0.01 + 0.009 * k))
+    b.add_wall(PlaneWall("m"))
+    b.add_wall(CylinderWall("m", radius=0.02, height=0.2, motion=Translation(velocity=(0, 0, 0.3), t_start=0.05)))
+    for k in range(6):
+        b.add_sphere(R, "m", (-0.2 + 0.0081 * k, 0.1, R))
+    b.add_wall(PlaneWall("m", origin=(-0.25, 0.1, 0), normal=(1, 0, 0), motion=Translation(velocity=(0.4, 0, 0))))
+    return b.finalize()
+
+
+def run(mask_moving: bool, steps=3000, dt=5e-5):
+    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1)
+    sim.solver.mask_moving_walls = mask_moving
+    evaluated = 0
+    for _ in range(steps // 50):
+        sim.run(dt, 50)
+        bits = sim.solver._wall_mask.numpy()
+        evaluated += int(sum(bin(int(b) & 0xFFFFFFFF).count("1") for b in bits))
+    out = {**sim.state.numpy(), "wall_shear": sim.contacts.wall_shear.numpy(),
+           "force": sim.previous.sphere_force.numpy()}
+    return {k: np.array(v, copy=True) for k, v in out.items()}, evaluated, sim.contacts.rebuilds
+
+
+def test_masked_moving_walls_give_the_same_bits_with_fewer_wall_contacts():
+    masked, n_masked, rebuilds_masked = run(True)
+    plain, n_plain, rebuilds_plain = run(False)
+    print(f"wall bits set (sum over checks): {n_masked} masked vs {n_plain}; rebuilds {rebuilds_masked} "
+          f"vs {rebuilds_plain}")
+    # the walls moved and the particles with them: the rafts slid, the row was pushed
+    assert np.abs(plain["clump_velocity"]).max() > 0.1
+    assert n_masked < 0.6 * n_plain and rebuilds_masked > rebuilds_plain
+    for name in plain:
+        assert np.array_equal(masked[name], plain[name]), f"{name} differs with moving walls masked"
