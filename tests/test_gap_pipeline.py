@@ -149,3 +149,40 @@ def test_results_of_other_code_are_not_reused(tmp_path):
     other.use_disk_cache(tmp_path)
     other._code = "another version of the code"
     assert not other._from_disk(("x", 1))
+
+
+def test_a_reading_the_truth_cannot_give_is_left_out_not_fatal():
+    """The study's e is undefined where the group means fit no 45 deg rebound (found on the bench
+    cases: a stem's 0.8 m steel drop with 16 throws). The lab would have no such reading, so the
+    twin data leave it out (named in the case's `truth_missing`) and the diagnosis runs on the
+    rest; only a truth with no reading at all is an error."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case, twin_records
+
+    class NoReadingAt005(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            out = super().compute(experiment, condition, theta, strengths, seed)
+            if condition["drop_height"] == 0.05 and strengths:
+                out["restitution"] = None   # the truth (with its effect) gives no e there
+            return out
+
+    setup = make_setup(CASES)
+    setup.simulator = NoReadingAt005()
+    missing = []
+    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), missing)
+    assert missing == ["inclined_plate restitution at {'drop_height': 0.05}"]
+    assert len(recs) == 2 * len(DESIGN) - 1
+    assert not any(r.observable == "restitution" and r.condition == {"drop_height": 0.05} for r in recs)
+    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    assert d["verdict"] == "velocity_restitution"
+    rec, _ = run_case(setup, CASES, CASES["cases"][0], None)
+    assert rec["truth_missing"] == missing and rec["verdict"] == "velocity_restitution"
+
+    class NoReadingAtAll(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            return {k: None for k in super().compute(experiment, condition, theta, strengths, seed)}
+
+    setup.simulator = NoReadingAtAll()
+    with pytest.raises(ConfigError, match="case vr: the truth gives no reading at all"):
+        twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5))

@@ -99,8 +99,11 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)), log=log)
 
 
-def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator) -> list[Record]:
-    """The case's "real" measurements: full simulator with the effect, truth seeds, noise at sigma."""
+def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator,
+                 missing: list | None = None) -> list[Record]:
+    """The case's "real" measurements: full simulator with the effect, truth seeds, noise at sigma.
+    A reading the truth cannot give (the study's e where its formula is undefined) is left out,
+    as the lab would have none, and named in `missing`."""
     theta = {p.name: (p.value if p.value is not None else setup.simulator.used_value(p.path))
              for p in setup.parameters}
     theta.update(case.get("theta_true") or {})
@@ -114,12 +117,16 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
         prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)
                   for d, seed in zip(design, seeds)])
     recs = []
+    missing = [] if missing is None else missing
     for j, (d, seed) in enumerate(zip(design, seeds)):
         obs = setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
         for name in d["observables"]:
             v = obs.get(name)
             if v is None or not math.isfinite(v):
-                raise ConfigError(f"case {case['name']}: the truth gives no {name} at {d['condition']}")
+                # the lab would have no such reading either (e.g. the study's e where the group
+                # means fit no 45 deg rebound): not a measurement; the other readings stay
+                missing.append(f"{d['experiment']} {name} at {d['condition']}")
+                continue
             cv, n = float(d["cv_percent"]), int(d["n_repeats"])
             sigma = abs(v) * cv / 100.0 / math.sqrt(n)
             recs.append(Record(experiment=d["experiment"], condition=dict(d["condition"]), observable=name,
@@ -127,6 +134,11 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
                                       f"{case.get('strength', 0)}; truth seed {seed}",
                                value=float(v + rng.normal(0.0, sigma)), cv_percent=cv, n_repeats=n,
                                id=f"{d['experiment']}_{j}_{name}"))
+    if missing:
+        log = getattr(setup, "log", None) or (lambda msg: None)
+        log(f"gap: case {case['name']}: the truth gives no reading for {missing}; left out of its data")
+    if not recs:
+        raise ConfigError(f"case {case['name']}: the truth gives no reading at all ({missing})")
     for r in recs:   # what validate_record would derive
         r.sd = abs(r.value) * r.cv_percent / 100.0
         r.uncertainty = r.sd / math.sqrt(r.n_repeats)
@@ -135,7 +147,8 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
 
 def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> tuple[dict, dict]:
     rng = np.random.default_rng(TRUTH_SEED_BASE + int(case["seed"]))
-    recs = twin_records(setup, data["design"], case, rng)
+    missing: list = []
+    recs = twin_records(setup, data["design"], case, rng, missing)
     if out_dir is not None:
         save_records(out_dir / "measurements.yaml", recs, description=f"twin case {case['name']}")
     if "heldout" in case:
@@ -156,7 +169,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
            "gap_base_recalibrated": diag["gap_base_recalibrated"],
            "gap_base_recalibrated_heldout": diag["gap_base_recalibrated_heldout"],
            "gap_after": diag["gap_after"], "gap_after_heldout": diag["gap_after_heldout"],
-           "heldout_structural_shrinkage": diag["heldout_structural_shrinkage"]}
+           "heldout_structural_shrinkage": diag["heldout_structural_shrinkage"],
+           "truth_missing": missing}
     if true != "none":
         if diag["added_effect"] == true:
             s_hat = diag["added_strength"]
