@@ -126,16 +126,22 @@ if __name__ == "__main__":
 '''
 
 
+def foreign_app_sweep(tmp_path, extra_cfg: str, spec_text: str) -> list:
+    """Write APP, its config (plus extra_cfg) and a stage spec; the multirun command (joblib, 2 jobs)."""
+    (tmp_path / "app.py").write_text(textwrap.dedent(APP))
+    (tmp_path / "cfg.yaml").write_text(f"a: 0.0\nb: 0.0\nmarker: {tmp_path / 'fail'}\n{extra_cfg}")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(spec_text)
+    return [sys.executable, str(tmp_path / "app.py"), "--multirun", "hydra/sweeper=doe", "hydra/launcher=joblib",
+            "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path / 'sweep'}", f"hydra.sweeper.spec={spec}"]
+
+
 def test_plugin_sweeps_a_foreign_app_with_joblib(tmp_path):
     """Any Hydra app: its own config dir, no warpdem conf; hydra/sweeper=doe comes from the plugin."""
-    (tmp_path / "app.py").write_text(textwrap.dedent(APP))
-    (tmp_path / "cfg.yaml").write_text(f"a: 0.0\nb: 0.0\nmarker: {tmp_path / 'fail'}\n")
     (tmp_path / "fail").write_text("")
-    spec = tmp_path / "spec.yaml"
-    spec.write_text("factors:\n  - {name: A, path: a, low: 0.0, high: 2.0}\n  - {name: B, path: b, low: -1.0, high: 1.0}\n"
-                    "design: {type: full-factorial, levels: [3, 2]}\nresponse: y\n")
-    cmd = [sys.executable, str(tmp_path / "app.py"), "--multirun", "hydra/sweeper=doe", "hydra/launcher=joblib",
-           "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path / 'sweep'}", f"hydra.sweeper.spec={spec}"]
+    cmd = foreign_app_sweep(tmp_path, "", "factors:\n  - {name: A, path: a, low: 0.0, high: 2.0}\n"
+                            "  - {name: B, path: b, low: -1.0, high: 1.0}\n"
+                            "design: {type: full-factorial, levels: [3, 2]}\nresponse: y\n")
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
     rows = read_csv_rows(tmp_path / "sweep" / "doe_table.csv")
@@ -162,14 +168,10 @@ def test_plugin_refuses_more_spinning_threads_than_cores(tmp_path):
     point runs (the solver's threads spin, and on shared cores they starve each other)."""
     import os
 
-    (tmp_path / "app.py").write_text(textwrap.dedent(APP))
     cpus = os.cpu_count() or 1
-    (tmp_path / "cfg.yaml").write_text(f"a: 0.0\nb: 0.0\nmarker: {tmp_path / 'fail'}\ndevice: {{threads: {cpus}}}\n")
-    spec = tmp_path / "spec.yaml"
-    spec.write_text("factors:\n  - {name: A, path: a, low: 0.0, high: 2.0}\n"
-                    "design: {type: full-factorial, levels: [2]}\nresponse: y\n")
-    cmd = [sys.executable, str(tmp_path / "app.py"), "--multirun", "hydra/sweeper=doe", "hydra/launcher=joblib",
-           "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path / 'sweep'}", f"hydra.sweeper.spec={spec}"]
+    cmd = foreign_app_sweep(tmp_path, f"device: {{threads: {cpus}}}\n",
+                            "factors:\n  - {name: A, path: a, low: 0.0, high: 2.0}\n"
+                            "design: {type: full-factorial, levels: [2]}\nresponse: y\n")
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert r.returncode != 0
     assert f"hydra.launcher.n_jobs = 2 parallel jobs x device.threads = {cpus}" in r.stderr, r.stderr[-2000:]
