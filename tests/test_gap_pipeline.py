@@ -186,3 +186,58 @@ def test_a_reading_the_truth_cannot_give_is_left_out_not_fatal():
     setup.simulator = NoReadingAtAll()
     with pytest.raises(ConfigError, match="case vr: the truth gives no reading at all"):
         twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5))
+
+
+def _null_false_alarms(truth_replicates, n_cases=10):
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3],
+                truth_replicates=truth_replicates)
+    setup = make_setup(data)
+    return [run_case(setup, data, {"name": f"null_{k}", "effect": "none", "seed": 20 + k}, None)[0]["false_alarm"]
+            for k in range(n_cases)]
+
+
+def test_noisy_truth_is_averaged_and_its_sampling_noise_stated():
+    """A truth run is itself a noisy sample (a stem's e from 16 throws has a sd ~20x the lab's
+    sigma of the mean, found on the bench cases). Adding the stated measurement noise to one run
+    and stating only that sigma makes pure noise look like structural gap: with simulation noise
+    0.02 against a sigma of ~0.003, most null cases claim an effect. The truth is now the mean of
+    `truth_replicates` runs and its stated uncertainty includes their sampling noise: the null
+    cases say none (bar: >= 90 %)."""
+    assert sum(_null_false_alarms(1)) >= 3          # the failure this guards against
+    assert sum(_null_false_alarms(4)) <= 1
+
+
+def test_truth_replicates_mean_and_uncertainty():
+    from warpdem.gap.validate import make_setup, truth_seeds, twin_records
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, truth_replicates=5)
+    setup = make_setup(data)
+    case = CASES["cases"][0]
+    recs = twin_records(setup, DESIGN, case, np.random.default_rng(5), replicates=5)
+    seeds = truth_seeds(case, len(DESIGN), 5)
+    assert len({s for row in seeds for s in row}) == 5 * len(DESIGN)
+    for rec in recs:
+        j = next(j for j, d in enumerate(DESIGN) if d["condition"] == rec.condition)
+        runs = np.array([setup.simulator.compute("inclined_plate", DESIGN[j]["condition"], {},
+                                                 {case["effect"]: case["strength"]}, s)[rec.observable]
+                         for s in seeds[j]])
+        stated = abs(rec.value) * 0.03 / 5.0          # cv 3 %, 25 repeats
+        assert rec.uncertainty == pytest.approx(np.hypot(stated, runs.std(ddof=1) / np.sqrt(5)), rel=1e-12)
+        assert abs(rec.value - runs.mean()) < 5 * stated   # the mean plus noise at the stated sigma
+
+
+def test_seed_independent_conditions_are_simulated_at_one_seed():
+    """Where the base model's replicates are identical (the noise-free toy; a single leaf sliding
+    down a plate), every other point is simulated at the first seed only (its replicate mean is
+    that seed's value)."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    setup = make_setup(CASES)
+    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5))
+    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    at_seed2 = [k for k in setup.simulator.cache if k[-1] == 2]
+    assert len(at_seed2) == len(DESIGN)           # the replicates that showed it, nothing more
+    assert d["verdict"] == "velocity_restitution"

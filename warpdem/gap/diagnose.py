@@ -3,9 +3,12 @@ noise, gap map, miscalibration vs structural gap, tension, effect ranking, verdi
 effect added and re-calibrated by simulation, with the gap before/after on calibration and
 held-out conditions. The maths is warpdem.gap.core; this module only decides what to simulate.
 
-Every simulation of the diagnosis uses the seeds `setup.seeds` (replicates for noise; the first
-for all differences: common random numbers). Twin-experiment truths use other seeds
-(warpdem.gap.validate checks they are disjoint).
+Every model value the diagnosis compares with a measurement is the mean over the replicate seeds
+`setup.seeds` (the same statistic whose noise, sd_sim^2 / R, is in the whitening sigma), and every
+difference (sensitivities, signatures, fit steps) is taken seed by seed against the base model at
+that seed: common random numbers. A condition whose replicates at the base model are identical is
+deterministic (a single leaf sliding down a plate): it is simulated at the first seed only.
+Twin-experiment truths use other seeds (warpdem.gap.validate checks they are disjoint).
 """
 
 from __future__ import annotations
@@ -127,20 +130,26 @@ class Evaluator:
         self.setup = setup
         self.rows = rows
         self.conditions = list(dict.fromkeys((r.experiment, tuple(sorted(r.condition.items()))) for r in rows))
+        #: conditions found seed-independent (identical replicates): simulated at seeds[0] only
+        self.deterministic: set = set()
+
+    def _seed(self, condition, seed: int) -> int:
+        return self.setup.seeds[0] if condition in self.deterministic else seed
 
     def prefetch(self, points):
         """Let the simulator run every condition of the (theta, strengths, seed) points at once
         (in parallel where it has workers); __call__ then reads them from its cache."""
         prefetch = getattr(self.setup.simulator, "prefetch", None)
         if prefetch is not None:
-            prefetch([(exp, dict(cond), theta, strengths, seed) for theta, strengths, seed in points
-                      for exp, cond in self.conditions])
+            prefetch([(exp, dict(cond), theta, strengths, self._seed((exp, cond), seed))
+                      for theta, strengths, seed in points for exp, cond in self.conditions])
 
     def __call__(self, theta: dict, strengths: dict, seed: int) -> np.ndarray:
         self.prefetch([(theta, strengths, seed)])
         sims = {}
         for exp, cond in self.conditions:
-            sims[(exp, cond)] = self.setup.simulator.simulate(exp, dict(cond), theta, strengths, seed)
+            sims[(exp, cond)] = self.setup.simulator.simulate(exp, dict(cond), theta, strengths,
+                                                              self._seed((exp, cond), seed))
         y = np.empty(len(self.rows))
         for k, r in enumerate(self.rows):
             v = sims[(r.experiment, tuple(sorted(r.condition.items())))].get(r.observable)
@@ -208,13 +217,23 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: {len(rows)} rows ({int(cal.sum())} calibration, {int((~cal).sum())} held out) at "
         f"{len(ev.conditions)} conditions; replicates at seeds {list(setup.seeds)}")
     # every point before the fits is known now: replicates, one step per parameter, one typical
-    # strength per effect (all independent, so a simulator with workers runs them at once)
+    # strength per effect (all independent, so a simulator with workers runs them at once); the
+    # replicates first, as they tell which conditions need only one seed
     steps = {p.name: (p.step if theta0[p.name] + p.step <= p.high else -p.step) for p in setup.parameters}
     jac_points = [({**theta0, p.name: theta0[p.name] + steps[p.name]}, {}) for p in setup.parameters]
     effect_points = [(theta0, {e.name: e.typical}) for e in setup.effects]
-    ev.prefetch([(theta0, {}, s) for s in setup.seeds]
-                + [(th, st, seed0) for th, st in jac_points + effect_points])
+    ev.prefetch([(theta0, {}, s) for s in setup.seeds])
     reps = np.array([ev(theta0, {}, s) for s in setup.seeds])
+    if len(setup.seeds) > 1:
+        for c in ev.conditions:
+            idx = [k for k, r in enumerate(rows) if (r.experiment, tuple(sorted(r.condition.items()))) == c]
+            block = reps[:, idx]
+            if np.array_equal(block, np.broadcast_to(block[0], block.shape), equal_nan=True):
+                ev.deterministic.add(c)
+        if ev.deterministic:
+            log(f"gap: seed-independent conditions (identical replicates), simulated at seed {seed0} only: "
+                f"{sorted(f'{e}{dict(c)}' for e, c in ev.deterministic)}")
+    ev.prefetch([(th, st, s) for th, st in jac_points + effect_points for s in setup.seeds])
     finite = np.all(np.isfinite(reps), axis=0)
     if not finite.all():
         lost = [rows[k].label for k in np.flatnonzero(~finite)]
@@ -224,7 +243,6 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         rows = [rows[k] for k in keep]
         reps, y_real, cal = reps[:, keep], y_real[keep], cal[keep]
         ev.rows = rows
-    y_base_seed0 = reps[0]
     y0, sd_sim = core.replicate_noise(reps)
     sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
     z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
@@ -235,13 +253,18 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         y = ev(theta, strengths, setup.seeds[rep])
         return np.where(np.isfinite(y), y, reps[rep])
 
-    # --- sensitivities by simulation, common random numbers (seed0 for both ends)
+    def mean_vec(theta, strengths):
+        """y averaged over the replicate seeds: the statistic compared with the measurements."""
+        ev.prefetch([(theta, strengths, s) for s in setup.seeds])
+        return np.mean([vec(theta, strengths, k) for k in range(len(setup.seeds))], axis=0)
+
+    # --- sensitivities by simulation: seed-by-seed differences (common random numbers), averaged
     jac = np.zeros((len(rows), len(setup.parameters)))
     for j, (p, (th, _)) in enumerate(zip(setup.parameters, jac_points)):
-        jac[:, j] = (vec(th, {}) - y_base_seed0) / steps[p.name]
+        jac[:, j] = (mean_vec(th, {}) - y0) / steps[p.name]
     gsig = np.zeros((len(rows), len(setup.effects)))
     for k, (e, (th, st)) in enumerate(zip(setup.effects, effect_points)):
-        gsig[:, k] = (vec(th, st) - y_base_seed0) / e.typical
+        gsig[:, k] = (mean_vec(th, st) - y0) / e.typical
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
@@ -271,30 +294,24 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         seen = {}
 
         def simulate_scaled(u):
+            # the replicate mean, as gap_before: the fit does not chase one seed's noise
             x = u * x_scale
             th = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
             st = {effect: float(x[k_par])} if espec else {}
-            y = vec(th, st)
+            y = mean_vec(th, st)
             seen[tuple(np.round(u, 12))] = y
             return y[cal]
 
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_real[cal], sigma[cal],
                                 bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
-        y_all = seen[tuple(np.round(res["x"], 12))]
-        z_seed0 = (y_all - y_real) / sigma
+        y_mean = seen[tuple(np.round(res["x"], 12))]
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
-        strengths = {effect: float(x[k_par])} if espec else {}
-        # the fitted point at every replicate seed: its gap is then measured like gap_before
-        # (replicate mean against the same sigma), not on the one seed the fit descended on
-        ev.prefetch([(theta, strengths, sd) for sd in setup.seeds[1:]])
-        y_mean = np.mean([y_all] + [vec(theta, strengths, k) for k in range(1, len(setup.seeds))], axis=0)
         z = (y_mean - y_real) / sigma
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "gap": core.rms(z[cal]), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
-                "gap_fit_seed": core.rms(z_seed0[cal]),
-                "simulations": res["simulations"] + len(setup.seeds) - 1,
+                "simulations": res["simulations"],
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
                 "z": z}
 

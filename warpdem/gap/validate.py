@@ -10,6 +10,7 @@ Cases file (YAML):
     parameters: [{name, path, step, low, high}]                # base theta (recalibrated)
     effects: [{name, typical, low, high}]                      # candidates (all withheld from base)
     seeds: [1, 2]                                              # the diagnosis' seeds
+    truth_replicates: 1      # truth runs averaged per condition (>= 2 where a run is noisy)
     gn_steps: 3
     gn_trust_radius: 5.0     # largest re-calibration step, in finite-difference steps
     design:                                                    # the "lab" conditions
@@ -21,7 +22,11 @@ Cases file (YAML):
          heldout: [{drop_height: 0.8}],       # optional: replaces the design's held-out flags
          theta_true: {e: 0.46}}               # optional: truth's theta (default: base)
 
-Per case the truth runs at seeds 100000 + 100 seed + k, never one of the diagnosis' seeds.
+Per case the truth runs at seeds 100000 + 100 seed + k (+ 10000 r for its replicate r), never
+one of the diagnosis' seeds. A "lab" reading is the mean of the truth replicates plus measurement
+noise at the stated sigma; its stated uncertainty is that sigma combined with the replicates'
+own sampling noise (sd / sqrt(R)), as a lab's uncertainty includes its own sampling. With one
+replicate the sampling noise is unknown and left out: right only for deterministic simulations.
 """
 
 from __future__ import annotations
@@ -40,6 +45,8 @@ from warpdem.measure.records import Record, save_records
 FORMAT = "warpdem-gap-cases"
 EXPECT = ("identifiable", "not_identifiable", "none")
 TRUTH_SEED_BASE = 100000
+#: seed offset between truth replicates (case seeds are < 100, design conditions < 100)
+TRUTH_REPLICATE_STRIDE = 10000
 
 
 def load_cases(path) -> dict:
@@ -54,6 +61,11 @@ def load_cases(path) -> dict:
     for key in ("simulator", "parameters", "effects", "design", "cases"):
         if not data.get(key):
             raise ConfigError(f"{path}: {key} is missing or empty")
+    reps = data.get("truth_replicates", 1)
+    if not isinstance(reps, int) or isinstance(reps, bool) or not 1 <= reps <= 20:
+        raise ConfigError(f"{path}: truth_replicates = {reps!r}; allowed: an integer in [1, 20]")
+    if len(data["design"]) > 99:
+        raise ConfigError(f"{path}: design has {len(data['design'])} conditions; allowed: at most 99")
     for i, c in enumerate(data["cases"]):
         for key in ("name", "effect", "seed"):
             if key not in c:
@@ -65,6 +77,7 @@ def load_cases(path) -> dict:
             raise ConfigError(f"{path}: cases[{i}].effect = {c['effect']!r}; allowed: none or {names}")
         if c.get("expect", "identifiable" if c["effect"] != "none" else "none") not in EXPECT:
             raise ConfigError(f"{path}: cases[{i}].expect = {c.get('expect')!r}; allowed: {list(EXPECT)}")
+        check_range(f"{path}: cases[{i}].seed", c["seed"], 0, 99)
         if c["effect"] != "none":
             if check_range(f"cases[{i}].strength", c.get("strength")) == 0.0:
                 raise ConfigError(f"{path}: cases[{i}].strength = 0 with effect {c['effect']!r}: "
@@ -99,56 +112,67 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)), log=log)
 
 
+def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int]]:
+    """seeds[j][r]: the truth's seed for design condition j, replicate r."""
+    return [[TRUTH_SEED_BASE + 100 * int(case["seed"]) + j + TRUTH_REPLICATE_STRIDE * r
+             for r in range(replicates)] for j in range(n_conditions)]
+
+
 def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator,
-                 missing: list | None = None) -> list[Record]:
-    """The case's "real" measurements: full simulator with the effect, truth seeds, noise at sigma.
-    A reading the truth cannot give (the study's e where its formula is undefined) is left out,
-    as the lab would have none, and named in `missing`."""
+                 missing: list | None = None, replicates: int = 1) -> list[Record]:
+    """The case's "real" measurements: full simulator with the effect at the truth seeds, the mean
+    of `replicates` runs per condition plus noise at the stated sigma; the records' uncertainty
+    is that sigma combined with the replicates' sampling noise (sd / sqrt(replicates)). A reading
+    the truth cannot give at some replicate (the study's e where its formula is undefined) is
+    left out, as the lab would have none, and named in `missing`."""
     theta = {p.name: (p.value if p.value is not None else setup.simulator.used_value(p.path))
              for p in setup.parameters}
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
-    seeds = [TRUTH_SEED_BASE + 100 * int(case["seed"]) + j for j in range(len(design))]
-    clash = sorted(set(seeds) & set(setup.seeds))
+    seeds = truth_seeds(case, len(design), replicates)
+    clash = sorted(set(s for row in seeds for s in row) & set(setup.seeds))
     if clash:
         raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds}")
     prefetch = getattr(setup.simulator, "prefetch", None)
     if prefetch is not None:
         prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)
-                  for d, seed in zip(design, seeds)])
+                  for d, row in zip(design, seeds) for seed in row])
     recs = []
     missing = [] if missing is None else missing
-    for j, (d, seed) in enumerate(zip(design, seeds)):
-        obs = setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
+    for j, (d, row) in enumerate(zip(design, seeds)):
+        runs = [setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
+                for seed in row]
         for name in d["observables"]:
-            v = obs.get(name)
-            if v is None or not math.isfinite(v):
+            vals = np.array([np.nan if o.get(name) is None else float(o.get(name)) for o in runs])
+            if not np.all(np.isfinite(vals)):
                 # the lab would have no such reading either (e.g. the study's e where the group
                 # means fit no 45 deg rebound): not a measurement; the other readings stay
                 missing.append(f"{d['experiment']} {name} at {d['condition']}")
                 continue
+            v = float(vals.mean())
             cv, n = float(d["cv_percent"]), int(d["n_repeats"])
             sigma = abs(v) * cv / 100.0 / math.sqrt(n)
+            sampling = float(vals.std(ddof=1)) / math.sqrt(len(vals)) if len(vals) > 1 else 0.0
+            value = float(v + rng.normal(0.0, sigma))
+            sd = abs(value) * cv / 100.0
             recs.append(Record(experiment=d["experiment"], condition=dict(d["condition"]), observable=name,
                                source=f"twin experiment, case {case['name']}: {case['effect']} "
-                                      f"{case.get('strength', 0)}; truth seed {seed}",
-                               value=float(v + rng.normal(0.0, sigma)), cv_percent=cv, n_repeats=n,
+                                      f"{case.get('strength', 0)}; truth seeds {row}",
+                               value=value, cv_percent=cv, n_repeats=n, sd=sd,
+                               uncertainty=math.hypot(sd / math.sqrt(n), sampling),
                                id=f"{d['experiment']}_{j}_{name}"))
     if missing:
         log = getattr(setup, "log", None) or (lambda msg: None)
         log(f"gap: case {case['name']}: the truth gives no reading for {missing}; left out of its data")
     if not recs:
         raise ConfigError(f"case {case['name']}: the truth gives no reading at all ({missing})")
-    for r in recs:   # what validate_record would derive
-        r.sd = abs(r.value) * r.cv_percent / 100.0
-        r.uncertainty = r.sd / math.sqrt(r.n_repeats)
     return recs
 
 
 def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> tuple[dict, dict]:
     rng = np.random.default_rng(TRUTH_SEED_BASE + int(case["seed"]))
     missing: list = []
-    recs = twin_records(setup, data["design"], case, rng, missing)
+    recs = twin_records(setup, data["design"], case, rng, missing, replicates=int(data.get("truth_replicates", 1)))
     if out_dir is not None:
         save_records(out_dir / "measurements.yaml", recs, description=f"twin case {case['name']}")
     if "heldout" in case:
