@@ -39,15 +39,37 @@ def run_metadata(seed: int | None = None) -> dict:
     }
 
 
-def code_fingerprint() -> str:
-    """sha256 of warpdem's Python sources and shipped configs (path and content of each): what
-    made a simulation's result, whether or not the checkout is committed."""
+#: warpdem modules no simulation imports (statistics, the gap diagnosis' maths, reports, command
+#: lines; tests/test_run_info.py checks a simulation loads none of them): a change there changes
+#: no simulated result, so it leaves the fingerprint that cached simulations and checkpoints are
+#: matched by unchanged, and improving an analysis does not re-run hours of simulation
+ANALYSIS_ONLY = ("doe/", "calibrate/chain.py", "calibrate/cli.py", "calibrate/report.py",
+                 "gap/cli.py", "gap/core.py", "gap/diagnose.py", "gap/report.py", "gap/validate.py")
+
+
+def fingerprint_files() -> list[tuple[Path, Path]]:
+    """(root, path) of every file code_fingerprint hashes, in order."""
     import warpdem
     from warpdem.app import CONF_DIR
 
-    h = hashlib.sha256(warpdem.__version__.encode())
-    for root, pattern in ((Path(warpdem.__file__).parent, "*.py"), (Path(CONF_DIR), "*.yaml")):
+    out = []
+    package = Path(warpdem.__file__).parent
+    for root, pattern in ((package, "*.py"), (Path(CONF_DIR), "*.yaml")):
         for path in sorted(root.rglob(pattern)):
-            h.update(str(path.relative_to(root)).encode())
-            h.update(path.read_bytes())
+            rel = path.relative_to(root).as_posix()
+            if root == package and any(rel == a or (a.endswith("/") and rel.startswith(a)) for a in ANALYSIS_ONLY):
+                continue
+            out.append((root, path))
+    return out
+
+
+def code_fingerprint() -> str:
+    """sha256 of warpdem's Python sources (but ANALYSIS_ONLY) and shipped configs (path and content
+    of each): what made a simulation's result, whether or not the checkout is committed."""
+    import warpdem
+
+    h = hashlib.sha256(warpdem.__version__.encode())
+    for root, path in fingerprint_files():
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
     return h.hexdigest()[:16]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from warpdem.doe.table import write_text_atomic
+from warpdem.fileio import atomic_write_text
 from warpdem.run_info import run_metadata
 
 RESULT_FILE = "result.json"
@@ -29,4 +29,4 @@ def write_result(observables: dict, seed: int | None = None, output_dir: str | N
     payload = {"observables": {k: float(v) for k, v in observables.items()},
                "overrides": overrides, "provenance": run_metadata(seed)}
     payload.update(extra or {})
-    return write_text_atomic(Path(output_dir) / RESULT_FILE, json.dumps(payload, indent=2))
+    return atomic_write_text(Path(output_dir) / RESULT_FILE, json.dumps(payload, indent=2), newline="")

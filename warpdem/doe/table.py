@@ -16,7 +16,6 @@ from warpdem.fileio import atomic_write_text
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     return atomic_write_text(path, text, newline="")
-    return path
 
 
 def write_csv_atomic(path, rows: Sequence[Mapping], columns: Sequence[str] | None = None) -> Path:
