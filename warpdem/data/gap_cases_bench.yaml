@@ -1,12 +1,13 @@
 # Twin-experiment cases for `warpdem gap validate --cases warpdem/data/gap_cases_bench.yaml
-# --out DIR --scale bench`: the spec's full set (each effect at two strengths, null cases, a case
-# whose effect the base parameters can mimic). Real stems (long_stem clumps, 16 throws, the study's
-# group pairing) on three plate materials and five drop heights, plus the incline-sliding test of a
-# leaf piece on steel and on leaf (leaf curl and cohesion act there). Base parameters: the stem
-# restitutions and the stem-steel and leaf-steel static friction.
-# NOT YET RUN: at ~10-20 s per stem run on one CPU core this is hours of CPU; run it on a
-# workstation or GPU and put the summary in the README. Noise: a stem's e is noisy (16 throws),
-# so the diagnosis uses 3 replicates.
+# --out DIR --scale bench --jobs 2`: the spec's full set (each effect at two strengths, null cases,
+# a case whose effect the base parameters can mimic). Real stems (long_stem clumps, 16 throws, the
+# study's group pairing) on three plate materials and five drop heights, plus the incline-sliding
+# test of a leaf piece on steel and on leaf (leaf curl and cohesion act there; 4 orientations at
+# 10 deg/s: ~8 s a run instead of ~50 s at the bench default, same onset within 0.01 of tan).
+# Base parameters: the stem restitutions and the leaf-steel and leaf-leaf static friction.
+# Noise: a stem's e from 16 throws has a single-run sd of ~0.1 (20x the lab's sigma of the mean),
+# so the diagnosis averages 3 replicates and each truth reading is the mean of 3 truth runs with
+# their sampling noise in its stated uncertainty. Results: README (section "Gap diagnosis").
 format: warpdem-gap-cases
 version: 1
 simulator:
@@ -14,7 +15,8 @@ simulator:
   scale: bench
   overrides: [experiment.particle=long_stem, scale.inclined_plate.throws=16]
   experiment_overrides:
-    incline_sliding: [experiment.particle=broken_leaf]
+    incline_sliding: [experiment.particle=broken_leaf, scale.incline_sliding.orientations=4,
+                      scale.incline_sliding.tilt_rate=10.0]
   effect_settings: {cohesion: {pairs: "[stem_steel,stem_stem,stem_leaf,leaf_steel,leaf_leaf]"}}
 parameters:
   - {name: e_stem_steel, path: interaction.stem_steel.restitution, step: 0.02, low: 0.05, high: 0.95}
@@ -30,6 +32,7 @@ effects:
   - {name: leaf_curl, typical: 60.0, low: 0.0, high: 140.0}
   - {name: clump_resolution, typical: 0.5, low: -0.5, high: 2.0}
 seeds: [1, 2, 3]
+truth_replicates: 3
 gn_steps: 3
 design:
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
