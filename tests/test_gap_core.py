@@ -165,3 +165,14 @@ def test_gn_step_is_the_best_linear_step_inside_bounds_and_trust_radius():
     # a free step inside the box is the plain least-squares step
     small = jw @ np.array([0.1, -0.2, 0.05])
     np.testing.assert_allclose(core._gn_step(jw, small, x, lo, hi, 0.5), [0.1, -0.2, 0.05], atol=1e-12)
+
+
+def test_excess_over_noise_is_the_structural_part_of_a_gap():
+    from warpdem.gap.core import excess_over_noise
+
+    rng = np.random.default_rng(0)
+    z = rng.normal(size=200_000)
+    assert excess_over_noise(z) < 0.1    # a right model: sqrt(|mean z^2 - 1|) ~ sqrt(3e-3) at most
+    assert excess_over_noise(z + 2.0) == pytest.approx(2.0, abs=0.01)   # offset 2 sigma on top of noise
+    assert excess_over_noise(np.array([0.5, -0.5])) == 0.0    # below the floor: none, not imaginary
+    assert np.isnan(excess_over_noise(np.array([])))

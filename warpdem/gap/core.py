@@ -58,6 +58,14 @@ def rms(z) -> float:
     return float(np.sqrt(np.mean(z ** 2))) if z.size else float("nan")
 
 
+def excess_over_noise(z) -> float:
+    """The part of an RMS standardised residual beyond the noise floor: sqrt(max(mean z^2 - 1, 0)).
+    For a model that is right E[z^2] = 1, so this is the structural gap of records no parameter was
+    fitted to (held-out conditions); a shrinkage of the raw RMS could never pass ~1 - 1/gap."""
+    z = np.asarray(z, float)
+    return float(np.sqrt(max(np.mean(z ** 2) - 1.0, 0.0))) if z.size else float("nan")
+
+
 def replicate_noise(y_reps) -> tuple[np.ndarray, np.ndarray]:
     """Mean (n,) and single-run sd (n,) over seeded replicates y_reps (R, n); sd 0 for R = 1."""
     y = np.asarray(y_reps, float)

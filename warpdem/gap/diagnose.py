@@ -311,6 +311,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         z = (y_mean - y_real) / sigma
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "gap": core.rms(z[cal]), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
+                "structural_gap_heldout": core.excess_over_noise(z[~cal]) if (~cal).any() else None,
                 "simulations": res["simulations"],
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
                 "z": z}
@@ -337,9 +338,12 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     if ev_added is not None:
         left = max(decomp.structural_chi2 - ev_added.delta_chi2, 0.0)
         predicted = math.sqrt(left / max(int(cal.sum()), 1))
-    shrink_h = None
+    shrink_h = shrink_raw = None
     if after.get("gap_heldout") is not None and base_fit["gap_heldout"]:
-        shrink_h = 1.0 - after["gap_heldout"] / base_fit["gap_heldout"]
+        shrink_raw = 1.0 - after["gap_heldout"] / base_fit["gap_heldout"]
+    if after.get("structural_gap_heldout") is not None and base_fit["structural_gap_heldout"]:
+        # the structural (beyond-noise) held-out gap: what an added effect can remove
+        shrink_h = 1.0 - after["structural_gap_heldout"] / base_fit["structural_gap_heldout"]
     out = {
         "gap_before": decomp.gap,
         "gap_before_heldout": core.rms(z0[~cal]) if (~cal).any() else None,
@@ -365,6 +369,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "gap_after_heldout": after["gap_heldout"],
         "gap_after_predicted": predicted,
         "heldout_structural_shrinkage": shrink_h,
+        "heldout_gap_shrinkage": shrink_raw,
+        "structural_gap_base_recalibrated_heldout": base_fit["structural_gap_heldout"],
+        "structural_gap_after_heldout": after["structural_gap_heldout"],
         "theta_base": theta0,
         "theta_after": after["theta"],
         "tension": tens,
@@ -385,7 +392,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     if oracle_effect:
         o = fits[oracle_effect]
         out["oracle"] = {"effect": oracle_effect, "strength": o["strength"], "gap": o["gap"],
-                         "gap_heldout": o["gap_heldout"]}
+                         "gap_heldout": o["gap_heldout"], "structural_gap_heldout": o["structural_gap_heldout"]}
     out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
                      "labels": [r.label for r in rows]}
     return out

@@ -100,7 +100,10 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
              f"{_fmt(diag['gap_base_recalibrated_heldout'])} |",
              f"| with {diag['added_effect']}, re-calibrated (predicted {_fmt(diag['gap_after_predicted'])}) | "
              f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", "",
-             f"Held-out structural shrinkage: {_fmt(diag['heldout_structural_shrinkage'])}. "
+             f"Held-out structural gap (beyond the noise floor, sqrt(mean z^2 - 1)): base re-calibrated "
+             f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "
+             f"{_fmt(diag['structural_gap_after_heldout'])}; shrinkage "
+             f"{_fmt(diag['heldout_structural_shrinkage'])} (of the raw RMS: {_fmt(diag['heldout_gap_shrinkage'])}). "
              f"Structural gap p-value: {_fmt(diag['structural_p_value'])}.", "",
              "![gap map](gap_map.png)", "", "## Ranking of candidate effects", "",
              "| effect | score | explained | identifiable | strength | why | separating condition |",
@@ -138,12 +141,17 @@ def write_validation_report(out: Path, doc: dict):
              f"| median abs strength error | {_fmt(s['median_abs_strength_error'])} | <= 0.3 | {s['bars']['median_abs_strength_error<=0.3']} |",
              f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
              f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
+             f"| (median held-out shrinkage of the raw RMS gap, noise floor included) | {_fmt(s['median_heldout_gap_shrinkage'])} | | |",
              f"| mimicable effect reported not identifiable ({s['mimic_cases']} cases) | {_fmt(s['mimic_reported_not_identifiable_rate'])} | 1 | {s['bars']['mimic_reported_not_identifiable']} |",
-             "", "| case | effect | strength | verdict | rank | recovered | gap before | held-out: base recal / after / oracle |",
-             "|---|---|---|---|---|---|---|---|"]
+             "", "Held-out structural gap: the RMS standardised residual beyond the noise floor, "
+             "sqrt(max(mean z^2 - 1, 0)), on the conditions no fit saw.", "",
+             "| case | effect | strength | verdict | rank | recovered | gap before | held-out RMS: base recal / after / oracle "
+             "| held-out structural: base recal / after | shrinkage |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for c in doc["cases"]:
         lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {c['verdict']} | "
                      f"{c['rank_of_true_effect']} | {_fmt(c.get('recovered_strength'))} | {_fmt(c['gap_before'])} | "
                      f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "
-                     f"{_fmt(c.get('oracle_gap_heldout'))} |")
+                     f"{_fmt(c.get('oracle_gap_heldout'))} | {_fmt(c.get('structural_gap_base_recalibrated_heldout'))} / "
+                     f"{_fmt(c.get('structural_gap_after_heldout'))} | {_fmt(c.get('heldout_structural_shrinkage'))} |")
     _write(out / "validation.md", "\n".join(lines) + "\n")

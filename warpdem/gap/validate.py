@@ -194,6 +194,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
            "gap_base_recalibrated_heldout": diag["gap_base_recalibrated_heldout"],
            "gap_after": diag["gap_after"], "gap_after_heldout": diag["gap_after_heldout"],
            "heldout_structural_shrinkage": diag["heldout_structural_shrinkage"],
+           "heldout_gap_shrinkage": diag["heldout_gap_shrinkage"],
+           "structural_gap_base_recalibrated_heldout": diag["structural_gap_base_recalibrated_heldout"],
+           "structural_gap_after_heldout": diag["structural_gap_after_heldout"],
            "truth_missing": missing}
     if true != "none":
         if diag["added_effect"] == true:
@@ -206,8 +209,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         rec["oracle_strength"] = o["strength"]
         rec["oracle_gap"] = o["gap"]
         rec["oracle_gap_heldout"] = o["gap_heldout"]
-        if o["gap_heldout"] is not None and diag["gap_base_recalibrated_heldout"]:
-            rec["oracle_heldout_shrinkage"] = 1.0 - o["gap_heldout"] / diag["gap_base_recalibrated_heldout"]
+        base_h = diag["structural_gap_base_recalibrated_heldout"]
+        if o["structural_gap_heldout"] is not None and base_h:
+            rec["oracle_heldout_shrinkage"] = 1.0 - o["structural_gap_heldout"] / base_h
     rec["identified"] = (v == true) if expect == "identifiable" else None
     rec["false_alarm"] = (v != "none") if expect == "none" else None
     # a mimicable effect must not be claimed confidently: reported not identifiable, verdict not it
@@ -237,6 +241,7 @@ def summarize(cases: list[dict]) -> dict:
         if mimic else None,
         "median_abs_strength_error": med([abs(c["strength_error"]) for c in ident if "strength_error" in c]),
         "median_heldout_shrinkage": med([c["heldout_structural_shrinkage"] for c in ident]),
+        "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
         "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
                  "median_abs_strength_error<=0.3": None, "median_heldout_shrinkage>=0.7": None},
