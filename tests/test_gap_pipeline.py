@@ -241,3 +241,44 @@ def test_seed_independent_conditions_are_simulated_at_one_seed():
     at_seed2 = [k for k in setup.simulator.cache if k[-1] == 2]
     assert len(at_seed2) == len(DESIGN)           # the replicates that showed it, nothing more
     assert d["verdict"] == "velocity_restitution"
+
+
+def test_a_nonlinear_effect_is_differenced_at_a_strength_its_records_can_take(monkeypatch):
+    """A saturating effect (e -= 0.1 (1 - exp(-s / 0.002)) at a 0.5 m/s^-scale: cohesion-like, a
+    typical strength far past saturation) differenced at its typical strength gives a secant ten
+    times too flat: the linear evidence that ranks the effects misjudges its strength ~9-fold (the
+    re-calibration by simulation of this noise-free toy still finds it; on the bench stems it did
+    not). The diagnosis cuts the step until the signature moves the records by at most
+    ~2 SIGNATURE_CAP sigma: the evidence is then right within 30 %."""
+    import math
+
+    from warpdem.gap import diagnose as diag_mod
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case
+
+    class Saturating(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            st = dict(strengths or {})
+            s = st.pop("cohesion", 0.0)
+            out = super().compute(experiment, condition, theta, st, seed)
+            v = math.sqrt(2 * 9.81 * float(condition["drop_height"]))
+            de = 0.1 * (1.0 - math.exp(-s / 0.002)) / v
+            out["restitution"] -= de
+            for k in ("landing_distance_s1", "landing_distance_s2"):
+                out[k] *= 1.0 - de / (out["restitution"] + de)
+            return out
+
+    data = dict(CASES, cases=[{"name": "coh", "effect": "cohesion", "strength": 0.0005, "seed": 2}])
+    errors = {}
+    for cap in (float("inf"), diag_mod.SIGNATURE_CAP):
+        monkeypatch.setattr(diag_mod, "SIGNATURE_CAP", cap)
+        setup = make_setup(data)
+        setup.simulator = Saturating()
+        rec, d = run_case(setup, data, data["cases"][0], None)
+        coh = next(r for r in d["ranking"] if r["effect"] == "cohesion")
+        errors[cap] = (rec["verdict"], abs(rec["strength_error"]), coh["signature_strength"],
+                       abs(coh["strength_estimate"] / 0.0005 - 1.0))
+    flat, cut = errors[float("inf")], errors[diag_mod.SIGNATURE_CAP]
+    assert flat[2] == 0.02 and cut[2] < 0.002          # the step was cut
+    assert cut[0] == "cohesion" and cut[1] < 0.3
+    assert cut[3] < 0.3 < flat[3]    # the linear evidence's strength: right only with the cut step

@@ -23,6 +23,11 @@ from warpdem.gap import core
 
 #: the record observables each simulated experiment produces
 SIMULATED = {"inclined_plate", "incline_sliding", "cylinder_lift"}
+#: an effect's finite-difference strength is cut (up to 3 times) until its signature moves the
+#: calibration records by at most ~2x this much (whitened norm): a secant across a larger change
+#: misstates a nonlinear response (cohesion at 2e4 J/m^3 moves the bench records by ~140 sigma,
+#: most of it the leaf sliding, and its secant predicts a tenth of the change at 2.6e3)
+SIGNATURE_CAP = 10.0
 
 
 @dataclass
@@ -57,7 +62,7 @@ class GapSetup:
     gn_steps: int = 3
     log: object = None
     #: the largest change of a parameter (or strength) in one re-calibration step, in units of its
-    #: finite-difference step (or typical strength): a Jacobian from noisy simulations is only
+    #: finite-difference step (or signature strength): a Jacobian from noisy simulations is only
     #: trusted that far
     gn_trust_radius: float = 5.0
 
@@ -263,8 +268,20 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     for j, (p, (th, _)) in enumerate(zip(setup.parameters, jac_points)):
         jac[:, j] = (mean_vec(th, {}) - y0) / steps[p.name]
     gsig = np.zeros((len(rows), len(setup.effects)))
-    for k, (e, (th, st)) in enumerate(zip(setup.effects, effect_points)):
-        gsig[:, k] = (mean_vec(th, st) - y0) / e.typical
+    fd_strength = {}
+    for k, e in enumerate(setup.effects):
+        s_fd = e.typical
+        col = (mean_vec(theta0, {e.name: s_fd}) - y0) / s_fd
+        for _ in range(3):
+            moved = float(np.linalg.norm(col[cal] / sigma[cal])) * abs(s_fd)
+            if moved <= 2.0 * SIGNATURE_CAP:
+                break
+            s_fd = float(f"{s_fd * SIGNATURE_CAP / moved:.2g}")
+            log(f"gap: {e.name} at {e.typical:g} moves the records by {moved:.3g} sigma; "
+                f"its signature again at strength {s_fd:g}")
+            col = (mean_vec(theta0, {e.name: s_fd}) - y0) / s_fd
+        fd_strength[e.name] = s_fd
+        gsig[:, k] = col
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
@@ -285,7 +302,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         """GN over theta (and the effect's strength) on the calibration rows, by simulation."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
-        x_scale = np.r_[scales, [espec.typical] if espec else []]
+        x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
         x0 = np.r_[[theta0[p.name] for p in setup.parameters], [0.0] if espec else []]
         lo = np.r_[[p.low for p in setup.parameters], [espec.low] if espec else []]
         hi = np.r_[[p.high for p in setup.parameters],
@@ -356,7 +373,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                      "identifiable": e.identifiable, "strength_estimate": e.strength_estimate,
                      "strength_se": e.strength_se, "delta_chi2": e.delta_chi2,
                      "lr_p_value": e.lr_p_value, "unmimicable_fraction": e.unmimicable_fraction,
-                     "signature_norm_at_typical": e.signature_norm, "reason": e.reason,
+                     "signature_norm_at_typical": e.signature_norm,
+                     "signature_strength": fd_strength[e.effect], "reason": e.reason,
                      "separating_condition": e.separating_condition,
                      "separation_per_unit_strength": e.separation,
                      "indistinguishable_from": e.indistinguishable_from} for e in ranking],
