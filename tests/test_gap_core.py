@@ -176,3 +176,15 @@ def test_excess_over_noise_is_the_structural_part_of_a_gap():
     assert excess_over_noise(z + 2.0) == pytest.approx(2.0, abs=0.01)   # offset 2 sigma on top of noise
     assert excess_over_noise(np.array([0.5, -0.5])) == 0.0    # below the floor: none, not imaginary
     assert np.isnan(excess_over_noise(np.array([])))
+
+
+def test_pooled_noise_matches_the_pooled_variance():
+    rng = np.random.default_rng(1)
+    groups = [rng.normal(0.0, 0.3, size=(3, 4)) + rng.normal(size=4) for _ in range(6)]
+    ref = np.sqrt(sum(np.var(g, axis=0, ddof=1) * 2 for g in groups) / 12)
+    np.testing.assert_allclose(core.pooled_noise(groups), ref, rtol=1e-12)
+    # 12 dof pin the sd to ~20 %; 2 dof (one group) often miss it 2x
+    big = [rng.normal(0.0, 0.3, size=(3, 2000)) for _ in range(6)]
+    assert np.median(np.abs(core.pooled_noise(big) / 0.3 - 1.0)) < 0.15
+    assert np.mean(np.abs(core.pooled_noise(big[:1]) / 0.3 - 1.0) > 0.5) > 0.15
+    assert np.all(core.pooled_noise([np.ones((1, 3))]) == 0.0)

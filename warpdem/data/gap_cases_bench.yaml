@@ -6,7 +6,8 @@
 # 10 deg/s: ~8 s a run instead of ~50 s at the bench default, same onset within 0.01 of tan).
 # Base parameters: the stem restitutions and the leaf-steel and leaf-leaf static friction.
 # Noise: a stem's e from 16 throws has a single-run sd of ~0.1 (20x the lab's sigma of the mean),
-# so the diagnosis averages 3 replicates and each truth reading is the mean of 3 truth runs with
+# so the diagnosis averages 3 replicates (their noise pooled with its finite-difference points:
+# 18 dof) and each truth reading is the mean of 5 truth runs with
 # their sampling noise in its stated uncertainty. Results: README (section "Gap diagnosis").
 format: warpdem-gap-cases
 version: 1
@@ -32,7 +33,7 @@ effects:
   - {name: leaf_curl, typical: 60.0, low: 0.0, high: 140.0}
   - {name: clump_resolution, typical: 0.5, low: -0.5, high: 2.0}
 seeds: [1, 2, 3]
-truth_replicates: 3
+truth_replicates: 5
 gn_steps: 3
 design:
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}

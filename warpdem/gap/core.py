@@ -33,7 +33,8 @@ IDENTIFY_THRESHOLD = 2.0
 #: an effect at its typical strength moving the records by less than this (whitened norm) has
 #: no visible signature in these tests
 VISIBILITY_THRESHOLD = 1.0
-#: structural gap must be significant at this level before any effect is claimed
+#: an effect is claimed only when adding it is significant at this level, shared among the
+#: candidates (Bonferroni); the omnibus structural-gap test is reported at the same level
 STRUCTURAL_ALPHA = 0.01
 #: two effects whose unmimicable signatures have |cos| above this cannot be told apart
 AMBIGUITY_COS = 0.95
@@ -73,6 +74,22 @@ def replicate_noise(y_reps) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"replicates must be (R, n) with R >= 1, got shape {y.shape}")
     sd = y.std(axis=0, ddof=1) if y.shape[0] > 1 else np.zeros(y.shape[1])
     return y.mean(axis=0), sd
+
+
+def pooled_noise(groups) -> np.ndarray:
+    """Single-run sd (n,) pooled over groups of replicates, each (R_g, n) (one group per simulated
+    point, all with the same noise): sqrt(sum_g (R_g - 1) s_g^2 / sum_g (R_g - 1))."""
+    ss, dof = 0.0, 0
+    for g in groups:
+        g = np.asarray(g, float)
+        if g.ndim != 2:
+            raise ValueError(f"each group of replicates must be (R, n), got shape {g.shape}")
+        if g.shape[0] > 1:
+            ss = ss + g.var(axis=0, ddof=1) * (g.shape[0] - 1)
+            dof += g.shape[0] - 1
+    if dof == 0:
+        return np.zeros(np.asarray(groups[0]).shape[1])
+    return np.sqrt(ss / dof)
 
 
 def column_space(jw: np.ndarray) -> np.ndarray:
@@ -264,23 +281,30 @@ def _separating_condition(k, jw_all, gw_all, labels_all, cal_mask):
 
 
 def verdict(decomp: Decomposition, ranking: list[EffectEvidence]) -> dict:
-    """'none' unless the structural gap is significant and an identifiable effect earns a positive
-    score; 'ambiguous' when the runner-up is indistinguishable and scores within AMBIGUITY_DBIC."""
-    if decomp.structural_p >= STRUCTURAL_ALPHA:
-        return {"verdict": "none", "why": f"structural gap not significant (p = {decomp.structural_p:.3g} "
-                                          f">= {STRUCTURAL_ALPHA})", "candidates": []}
-    good = [e for e in ranking if e.identifiable and e.score > 0]
+    """'none' unless an identifiable effect earns a positive score and its likelihood-ratio test
+    (adding it to the base model) is significant at STRUCTURAL_ALPHA / m, m the identifiable
+    candidates (Bonferroni: at most ~STRUCTURAL_ALPHA false claims per diagnosis). The targeted
+    test has far more power than the omnibus chi2 of the whole structural residual (reported
+    beside): an effect that moves a few records by a few sigma is found where the omnibus test,
+    spread over every residual degree of freedom, is not significant. 'ambiguous' when the
+    runner-up is indistinguishable and scores within AMBIGUITY_DBIC."""
+    m = max(sum(e.identifiable for e in ranking), 1)
+    alpha = STRUCTURAL_ALPHA / m
+    good = [e for e in ranking if e.identifiable and e.score > 0 and e.lr_p_value < alpha]
     if not good:
-        mimic = [e.effect for e in ranking if not e.identifiable and e.delta_chi2 > math.log(max(decomp.structural_dof, 2))]
-        return {"verdict": "none", "why": "no identifiable candidate explains the structural gap"
-                + (f"; not identifiable with these tests: {mimic}" if mimic else ""), "candidates": mimic}
+        mimic = [e.effect for e in ranking if not e.identifiable and e.lr_p_value < alpha]
+        omnibus = (f"structural gap {'significant' if decomp.structural_p < STRUCTURAL_ALPHA else 'not significant'}"
+                   f" (p = {decomp.structural_p:.3g})")
+        return {"verdict": "none", "why": f"no identifiable candidate's likelihood-ratio test passes p < {alpha:.3g}; "
+                + omnibus + (f"; not identifiable with these tests: {mimic}" if mimic else ""), "candidates": mimic}
     top = good[0]
     close = [e for e in good[1:] if top.score - e.score < AMBIGUITY_DBIC
              and any(d["effect"] == e.effect for d in top.indistinguishable_from)]
     if close:
         return {"verdict": "ambiguous", "why": "indistinguishable signatures with these tests",
                 "candidates": [top.effect] + [e.effect for e in close]}
-    return {"verdict": top.effect, "why": top.reason, "candidates": [top.effect]}
+    return {"verdict": top.effect, "why": f"{top.reason}; likelihood-ratio p = {top.lr_p_value:.3g} < {alpha:.3g}",
+            "candidates": [top.effect]}
 
 
 def _gn_step(jw, r, x, lo, hi, trust_radius):

@@ -248,9 +248,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         rows = [rows[k] for k in keep]
         reps, y_real, cal = reps[:, keep], y_real[keep], cal[keep]
         ev.rows = rows
-    y0, sd_sim = core.replicate_noise(reps)
-    sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
-    z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
+    y0, _ = core.replicate_noise(reps)
 
     def vec(theta, strengths, rep: int = 0):
         """y at replicate seed setup.seeds[rep]; a lost reading counts as no change from the
@@ -265,8 +263,18 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     # --- sensitivities by simulation: seed-by-seed differences (common random numbers), averaged
     jac = np.zeros((len(rows), len(setup.parameters)))
+    spread = [reps]
     for j, (p, (th, _)) in enumerate(zip(setup.parameters, jac_points)):
-        jac[:, j] = (mean_vec(th, {}) - y0) / steps[p.name]
+        at_seeds = np.array([vec(th, {}, k) for k in range(len(setup.seeds))])
+        spread.append(at_seeds)
+        jac[:, j] = (at_seeds.mean(axis=0) - y0) / steps[p.name]
+    # simulation noise pooled over the base point and its finite-difference neighbours (each a
+    # small step away, so the same noise): (R - 1) (p + 1) degrees of freedom instead of R - 1;
+    # three replicates alone misjudge a sd by 2x often enough to fake a structural gap
+    sd_sim = core.pooled_noise(spread)
+    noise_dof = (len(setup.seeds) - 1) * len(spread)
+    sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
+    z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
     gsig = np.zeros((len(rows), len(setup.effects)))
     fd_strength = {}
     for k, e in enumerate(setup.effects):
@@ -394,7 +402,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "theta_after": after["theta"],
         "tension": tens,
         "provenance": provenance,
-        "noise": {"replicate_seeds": list(setup.seeds), "sim_sd": sd_sim.tolist(),
+        "noise": {"replicate_seeds": list(setup.seeds), "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof,
                   "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
         "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
