@@ -188,3 +188,14 @@ def test_pooled_noise_matches_the_pooled_variance():
     assert np.median(np.abs(core.pooled_noise(big) / 0.3 - 1.0)) < 0.15
     assert np.mean(np.abs(core.pooled_noise(big[:1]) / 0.3 - 1.0) > 0.5) > 0.15
     assert np.all(core.pooled_noise([np.ones((1, 3))]) == 0.0)
+
+
+def test_detection_limit_is_where_the_claim_test_has_its_power():
+    from warpdem.gap.core import detection_limit_sigma
+
+    for m in (1, 3, 6):
+        mu = detection_limit_sigma(m)
+        crit = stats.chi2.isf(core.STRUCTURAL_ALPHA / m, 1)
+        power = stats.ncx2.sf(crit, 1, mu ** 2)
+        assert power == pytest.approx(0.9, abs=0.01), (m, mu, power)
+    assert detection_limit_sigma(6) > detection_limit_sigma(1)

@@ -51,6 +51,8 @@ def test_validate_on_toy_simulator(tmp_path):
                 "verdict"):
         assert key in diag
     s = doc["summary"]
+    assert by["vr"]["detectable"] and by["coh"]["detectable"] and s["below_detection_limit"] == []
+    assert by["vr"]["unmimicable_sigma_at_strength"] > by["vr"]["detection_limit_sigma"] > 3.0
     assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
     assert s["median_heldout_shrinkage"] > 0.7
     assert (tmp_path / "out" / "vr" / "report.md").read_text().startswith("# Sim-to-real gap diagnosis")

@@ -280,6 +280,14 @@ def _separating_condition(k, jw_all, gw_all, labels_all, cal_mask):
     return labels_all[idx], float(dep[idx])
 
 
+def detection_limit_sigma(candidates: int, alpha: float = STRUCTURAL_ALPHA, power: float = 0.9) -> float:
+    """The unmimicable signature (whitened norm, sigma) an effect needs for its likelihood-ratio
+    test at alpha / candidates (verdict's) to pass with probability `power`: the test statistic
+    is chi2_1 with noncentrality norm^2, so norm = z(alpha / 2m) + z(power)."""
+    m = max(int(candidates), 1)
+    return float(stats.norm.isf(alpha / (2 * m)) + stats.norm.isf(1.0 - power))
+
+
 def verdict(decomp: Decomposition, ranking: list[EffectEvidence]) -> dict:
     """'none' unless an identifiable effect earns a positive score and its likelihood-ratio test
     (adding it to the base model) is significant at STRUCTURAL_ALPHA / m, m the identifiable

@@ -136,20 +136,26 @@ def write_validation_report(out: Path, doc: dict):
              f"{s['cases']} cases; scale {doc['inputs']['scale']}; wall time {doc['inputs']['wall_time_s']:.0f} s; "
              f"{doc['inputs']['simulations']} simulations.", "",
              "| figure | value | bar | met |", "|---|---|---|---|",
-             f"| identification rate ({s['identifiable_cases']} identifiable cases) | {_fmt(s['identification_rate'])} | >= 0.9 | {s['bars']['identification_rate>=0.9']} |",
+             f"| identification rate ({s['identifiable_cases']} identifiable cases: the effect detectable at its strength) | {_fmt(s['identification_rate'])} | >= 0.9 | {s['bars']['identification_rate>=0.9']} |",
+             f"| (identification rate over every case with an effect, {len(s['below_detection_limit'])} below the detection limit) | {_fmt(s['identification_rate_all_cases'])} | | |",
              f"| false-alarm rate ({s['null_cases']} null cases) | {_fmt(s['false_alarm_rate'])} | <= 0.1 | {s['bars']['false_alarm_rate<=0.1']} |",
              f"| median abs strength error | {_fmt(s['median_abs_strength_error'])} | <= 0.3 | {s['bars']['median_abs_strength_error<=0.3']} |",
              f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
              f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
              f"| (median held-out shrinkage of the raw RMS gap, noise floor included) | {_fmt(s['median_heldout_gap_shrinkage'])} | | |",
              f"| mimicable effect reported not identifiable ({s['mimic_cases']} cases) | {_fmt(s['mimic_reported_not_identifiable_rate'])} | 1 | {s['bars']['mimic_reported_not_identifiable']} |",
-             "", "Held-out structural gap: the RMS standardised residual beyond the noise floor, "
+             "", "Detectable: the part of the effect's signature the base parameters cannot mimic, at the "
+             "case's strength, reaches the detection limit (the unmimicable whitened norm at which the "
+             "verdict's likelihood-ratio test passes with 90 % power).", "",
+             "Held-out structural gap: the RMS standardised residual beyond the noise floor, "
              "sqrt(max(mean z^2 - 1, 0)), on the conditions no fit saw.", "",
-             "| case | effect | strength | verdict | rank | recovered | gap before | held-out RMS: base recal / after / oracle "
-             "| held-out structural: base recal / after | shrinkage |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| case | effect | strength | detectable (sigma / limit) | verdict | rank | recovered | gap before "
+             "| held-out RMS: base recal / after / oracle | held-out structural: base recal / after | shrinkage |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in doc["cases"]:
-        lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {c['verdict']} | "
+        det = "" if "detectable" not in c else \
+            f"{c['detectable']} ({_fmt(c['unmimicable_sigma_at_strength'])} / {_fmt(c['detection_limit_sigma'])})"
+        lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {det} | {c['verdict']} | "
                      f"{c['rank_of_true_effect']} | {_fmt(c.get('recovered_strength'))} | {_fmt(c['gap_before'])} | "
                      f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "
                      f"{_fmt(c.get('oracle_gap_heldout'))} | {_fmt(c.get('structural_gap_base_recalibrated_heldout'))} / "

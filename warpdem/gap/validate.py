@@ -38,6 +38,7 @@ import numpy as np
 import yaml
 
 from warpdem.errors import ConfigError, check_range
+from warpdem.gap import core
 from warpdem.gap.diagnose import EffectSpec, GapSetup, ParameterSpec, diagnose
 from warpdem.gap.simulator import HydraSimulator, ToySimulator
 from warpdem.measure.records import Record, save_records
@@ -212,6 +213,17 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         base_h = diag["structural_gap_base_recalibrated_heldout"]
         if o["structural_gap_heldout"] is not None and base_h:
             rec["oracle_heldout_shrinkage"] = 1.0 - o["structural_gap_heldout"] / base_h
+    if true != "none":
+        # detectable: these tests would find the effect at this strength with >= 90 % power (a
+        # property of the effect, the strength and the design, the same for every case's data)
+        ev_true = next(r for r in diag["ranking"] if r["effect"] == true)
+        typical = next(float(e["typical"]) for e in data["effects"] if e["name"] == true)
+        moved = ev_true["signature_norm_at_typical"] * ev_true["unmimicable_fraction"] \
+            * abs(float(case["strength"])) / abs(typical)
+        limit = core.detection_limit_sigma(sum(r["identifiable"] for r in diag["ranking"]))
+        rec["unmimicable_sigma_at_strength"] = moved
+        rec["detection_limit_sigma"] = limit
+        rec["detectable"] = bool(moved >= limit)
     rec["identified"] = (v == true) if expect == "identifiable" else None
     rec["false_alarm"] = (v != "none") if expect == "none" else None
     # a mimicable effect must not be claimed confidently: reported not identifiable, verdict not it
@@ -222,7 +234,11 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
 
 
 def summarize(cases: list[dict]) -> dict:
-    ident = [c for c in cases if c["expect"] == "identifiable"]
+    expected = [c for c in cases if c["expect"] == "identifiable"]
+    # the bars count the cases whose effect these tests can see at its strength (detectable);
+    # the others are reported beside, with their verdicts
+    ident = [c for c in expected if c.get("detectable", True)]
+    below = [c for c in expected if not c.get("detectable", True)]
     null = [c for c in cases if c["expect"] == "none"]
     mimic = [c for c in cases if c["expect"] == "not_identifiable"]
 
@@ -234,6 +250,10 @@ def summarize(cases: list[dict]) -> dict:
         "cases": len(cases),
         "identifiable_cases": len(ident),
         "identification_rate": (sum(c["identified"] for c in ident) / len(ident)) if ident else None,
+        "below_detection_limit": [{"name": c["name"], "verdict": c["verdict"],
+                                   "unmimicable_sigma_at_strength": c.get("unmimicable_sigma_at_strength"),
+                                   "detection_limit_sigma": c.get("detection_limit_sigma")} for c in below],
+        "identification_rate_all_cases": (sum(c["identified"] for c in expected) / len(expected)) if expected else None,
         "null_cases": len(null),
         "false_alarm_rate": (sum(c["false_alarm"] for c in null) / len(null)) if null else None,
         "mimic_cases": len(mimic),
