@@ -6,8 +6,8 @@
 # 10 deg/s: ~8 s a run instead of ~50 s at the bench default, same onset within 0.01 of tan).
 # Base parameters: the stem restitutions and the leaf-steel and leaf-leaf static friction.
 # Noise: a stem's e from 16 throws has a single-run sd of ~0.1 (20x the lab's sigma of the mean),
-# so the diagnosis averages 3 replicates (their noise pooled with its finite-difference points:
-# 18 dof) and each truth reading is the mean of 5 truth runs with
+# so the diagnosis averages 3 replicates (their noise pooled with its 5 finite-difference points:
+# 12 dof) and each truth reading is the mean of 5 truth runs with
 # their sampling noise in its stated uncertainty. Results: README (section "Gap diagnosis").
 format: warpdem-gap-cases
 version: 1
