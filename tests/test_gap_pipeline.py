@@ -284,3 +284,37 @@ def test_a_nonlinear_effect_is_differenced_at_a_strength_its_records_can_take(mo
     assert flat[2] == 0.02 and cut[2] < 0.002          # the step was cut
     assert cut[0] == "cohesion" and cut[1] < 0.3
     assert cut[3] < 0.3 < flat[3]    # the linear evidence's strength: right only with the cut step
+
+
+def test_a_case_the_simulator_cannot_run_is_recorded_and_the_study_goes_on(tmp_path, monkeypatch):
+    """Found on the bench cases: polydispersity 0.25 makes the largest stems too long for the
+    plate's spacing, a ConfigError in the truth's simulation, which ended the whole study. Now
+    the case is recorded with its error, left out of the rates, and the other cases run."""
+    from warpdem.gap import validate
+    from warpdem.gap.simulator import ToySimulator
+
+    class RefusesBigCohesion(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            if (strengths or {}).get("cohesion", 0.0) > 0.025:
+                raise ConfigError("scale.inclined_plate.spacing = 0.15 m is too small for this particle")
+            return super().compute(experiment, condition, theta, strengths, seed)
+
+    real_make = validate.make_setup
+
+    def make_setup(*a, **k):
+        setup = real_make(*a, **k)
+        setup.simulator = RefusesBigCohesion()
+        return setup
+
+    monkeypatch.setattr(validate, "make_setup", make_setup)
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(dict(CASES, cases=CASES["cases"][:3])))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    by = {c["name"]: c for c in doc["cases"]}
+    assert "too small" in by["coh"]["error"] and by["vr"]["verdict"] == "velocity_restitution"
+    assert by["null_a"]["verdict"] == "none"
+    s = doc["summary"]
+    assert s["failed_cases"] == [{"name": "coh", "error": by["coh"]["error"]}]
+    assert s["cases"] == 2 and s["identifiable_cases"] == 1 and s["identification_rate"] == 1.0
+    assert "could not run" in (tmp_path / "out" / "validation.md").read_text()

@@ -98,7 +98,17 @@ def _validate_cases(setup, data, out: Path, results: list):
     for case in data["cases"]:
         _log(f"[gap validate] case {case['name']}: {case['effect']} {case.get('strength', '')}")
         tc = time.perf_counter()
-        rec, diag = run_case(setup, data, case, out / case["name"])
+        try:
+            rec, diag = run_case(setup, data, case, out / case["name"])
+        except ConfigError as exc:
+            # a case the simulator cannot run (a strength whose particles no longer fit the
+            # experiment, say): recorded with its error, reported, and the study goes on
+            results.append({"name": case["name"], "effect": case["effect"], "strength": case.get("strength", 0.0),
+                            "seed": case["seed"], "expect": case.get("expect", "identifiable" if case["effect"] != "none"
+                                                                    else "none"),
+                            "error": str(exc), "wall_time_s": time.perf_counter() - tc})
+            _log(f"[gap validate]   FAILED: {exc}")
+            continue
         arrays = diag.pop("arrays")
         write_json_atomic(out / case["name"] / "diagnosis.json", finite_or_none(diag))
         write_diagnosis_report(out / case["name"], diag, arrays)

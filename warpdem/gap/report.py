@@ -153,6 +153,10 @@ def write_validation_report(out: Path, doc: dict):
              "| held-out RMS: base recal / after / oracle | held-out structural: base recal / after | shrinkage |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in doc["cases"]:
+        if "error" in c:
+            lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | could not run: {c['error']} "
+                         "| | | | | | | |")
+            continue
         det = "" if "detectable" not in c else \
             f"{c['detectable']} ({_fmt(c['unmimicable_sigma_at_strength'])} / {_fmt(c['detection_limit_sigma'])})"
         lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {det} | {c['verdict']} | "

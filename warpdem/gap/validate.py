@@ -234,6 +234,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
 
 
 def summarize(cases: list[dict]) -> dict:
+    failed = [c for c in cases if "error" in c]
+    cases = [c for c in cases if "error" not in c]
     expected = [c for c in cases if c["expect"] == "identifiable"]
     # the bars count the cases whose effect these tests can see at its strength (detectable);
     # the others are reported beside, with their verdicts
@@ -248,6 +250,7 @@ def summarize(cases: list[dict]) -> dict:
 
     return {
         "cases": len(cases),
+        "failed_cases": [{"name": c["name"], "error": c["error"]} for c in failed],
         "identifiable_cases": len(ident),
         "identification_rate": (sum(c["identified"] for c in ident) / len(ident)) if ident else None,
         "below_detection_limit": [{"name": c["name"], "verdict": c["verdict"],
