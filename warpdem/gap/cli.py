@@ -93,7 +93,7 @@ def cmd_diagnose(args) -> int:
 def _validate_cases(setup, data, out: Path, results: list):
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.report import write_diagnosis_report
-    from warpdem.gap.validate import run_case
+    from warpdem.gap.validate import case_expect, run_case
 
     for case in data["cases"]:
         _log(f"[gap validate] case {case['name']}: {case['effect']} {case.get('strength', '')}")
@@ -104,8 +104,7 @@ def _validate_cases(setup, data, out: Path, results: list):
             # a case the simulator cannot run (a strength whose particles no longer fit the
             # experiment, say): recorded with its error, reported, and the study goes on
             results.append({"name": case["name"], "effect": case["effect"], "strength": case.get("strength", 0.0),
-                            "seed": case["seed"], "expect": case.get("expect", "identifiable" if case["effect"] != "none"
-                                                                    else "none"),
+                            "seed": case["seed"], "expect": case_expect(case),
                             "error": str(exc), "wall_time_s": time.perf_counter() - tc})
             _log(f"[gap validate]   FAILED: {exc}")
             continue

@@ -50,6 +50,12 @@ TRUTH_SEED_BASE = 100000
 TRUTH_REPLICATE_STRIDE = 10000
 
 
+def case_expect(case: dict) -> str:
+    """What a case expects of the diagnosis: its `expect`, by default identifiable for an effect
+    and none for a null case."""
+    return case.get("expect", "identifiable" if case["effect"] != "none" else "none")
+
+
 def load_cases(path) -> dict:
     path = Path(path)
     try:
@@ -76,7 +82,7 @@ def load_cases(path) -> dict:
         names = [e["name"] for e in data["effects"]]
         if c["effect"] != "none" and c["effect"] not in names:
             raise ConfigError(f"{path}: cases[{i}].effect = {c['effect']!r}; allowed: none or {names}")
-        if c.get("expect", "identifiable" if c["effect"] != "none" else "none") not in EXPECT:
+        if case_expect(c) not in EXPECT:
             raise ConfigError(f"{path}: cases[{i}].expect = {c.get('expect')!r}; allowed: {list(EXPECT)}")
         check_range(f"{path}: cases[{i}].seed", c["seed"], 0, 99)
         if c["effect"] != "none":
@@ -184,7 +190,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true)
     names = [r["effect"] for r in diag["ranking"]]
     ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
-    expect = case.get("expect", "identifiable" if true != "none" else "none")
+    expect = case_expect(case)
     v = diag["verdict"]
     rec = {"name": case["name"], "effect": true, "strength": case.get("strength", 0.0),
            "seed": case["seed"], "expect": expect, "verdict": v, "added_effect": diag["added_effect"],
