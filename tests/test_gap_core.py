@@ -199,3 +199,84 @@ def test_detection_limit_is_where_the_claim_test_has_its_power():
         power = stats.ncx2.sf(crit, 1, mu ** 2)
         assert power == pytest.approx(0.9, abs=0.01), (m, mu, power)
     assert detection_limit_sigma(6) > detection_limit_sigma(1)
+
+
+# --- the strength profile on a simulated response ladder -------------------------------------
+
+def _linear_ladder(g, knots):
+    return np.asarray(knots, float), np.outer(g, knots)
+
+
+def test_profile_on_a_linear_ladder_is_the_linear_evidence():
+    # a response linear in s, simulated at any knots, must give the closed-form linear answer
+    _, lin, _ = setup("curve", 0.2, 3)
+    rng = np.random.default_rng(3)
+    y_real = sim(X_CAL, (1.1, 0.4), {"curve": 0.2}) + rng.normal(0, SIGMA, X_CAL.size)
+    z = core.standardised_residuals(sim(X_CAL, (1.0, 0.5)), y_real, np.full(X_CAL.size, SIGMA))
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    gw = np.column_stack([EFFECTS[n](X_CAL) for n in NAMES]) / SIGMA
+    ladders = [_linear_ladder(gw[:, k], [0.05, 1.0, 2.0]) for k in range(3)]
+    prof = core.effect_evidence(z, jw, gw, NAMES, TYPICAL, bounds=[(0, None)] * 3, ladders=ladders)
+    for a in lin:
+        b = next(e for e in prof if e.effect == a.effect)
+        assert b.identifiable == a.identifiable
+        if a.unmimicable_fraction < 1e-6:   # offset: no estimate (linear: noise / 1e-13)
+            assert b.delta_chi2 < 1e-9 and a.delta_chi2 < 1e-9
+            continue
+        assert b.strength_estimate == pytest.approx(a.strength_estimate, rel=1e-9, abs=1e-12)
+        assert b.delta_chi2 == pytest.approx(a.delta_chi2, rel=1e-9, abs=1e-9)
+        assert b.unmimicable_fraction == pytest.approx(a.unmimicable_fraction, rel=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_profile_is_the_exact_minimum_of_the_piecewise_linear_chi2(seed):
+    # independent float64 reference: the same chi2 on a dense grid of strengths
+    rng = np.random.default_rng(seed)
+    n, p = 12, 2
+    z, jw = rng.normal(0, 3, n), rng.normal(0, 1, (n, p))
+    knots = np.array([-0.7, 0.3, 1.0, 2.5])
+    changes = rng.normal(0, 4, (n, knots.size))
+    prof = core.profile_strength(z, jw, knots, changes, bounds=(-1.0, 4.0))
+    proj = np.eye(n) - jw @ np.linalg.pinv(jw)
+    grid = np.linspace(-1.0, 4.0, 200001)           # within the bounds and 2x the ladder
+    chi2 = [float(np.sum((proj @ (z + core.response_at(knots, changes, s))) ** 2)) for s in grid[::50]]
+    best_grid = min(chi2)
+    chi2_hat = float(np.sum((proj @ (z + core.response_at(knots, changes, prof.s_hat))) ** 2))
+    assert chi2_hat <= best_grid + 1e-9
+    assert prof.delta_chi2 == pytest.approx(float(np.sum((proj @ z) ** 2)) - chi2_hat, abs=1e-9)
+    assert -1.0 <= prof.s_hat <= 4.0
+
+
+def test_profile_recovers_a_threshold_effect_the_derivative_at_zero_misses():
+    # cohesion-like: nothing below s = 1, then the x^2 signature; simulated at 0.5, 1, 2 (the
+    # response is piecewise linear between those knots, so the ladder is exact); truth s = 1.6
+    g = X_CAL ** 2 / SIGMA
+    response = lambda s: g * max(s - 1.0, 0.0)          # noqa: E731
+    knots = np.array([0.5, 1.0, 2.0])
+    changes = np.column_stack([response(s) for s in knots])
+    rng = np.random.default_rng(11)
+    z = -(response(1.6) + np.ones_like(X_CAL) * 2.0) + rng.normal(0, 1, X_CAL.size)  # + miscalibration
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    prof = core.profile_strength(z, jw, knots, changes, bounds=(0.0, None))
+    gp = core.orthogonal_part(g, core.column_space(jw))
+    assert abs(prof.s_hat - 1.6) < STRENGTH_TOL_SE / np.linalg.norm(gp)
+    assert prof.delta_chi2 > 100
+    # the derivative at zero (the first knot's secant) sees no effect at all
+    lin = core.effect_evidence(z, jw, (changes[:, :1] / 0.5), ["coh"], [1.0], bounds=[(0, None)])[0]
+    assert lin.delta_chi2 == 0.0 and not lin.identifiable
+
+
+def test_response_ladder_interpolates_extrapolates_to_2x_and_no_further():
+    knots, changes = np.array([-1.0, 1.0, 2.0]), np.array([[-3.0, 1.0, 4.0]])
+    assert core.response_at(knots, changes, 0.0)[0] == 0.0
+    assert core.response_at(knots, changes, 0.5)[0] == pytest.approx(0.5)
+    assert core.response_at(knots, changes, 1.5)[0] == pytest.approx(2.5)
+    assert core.response_at(knots, changes, 4.0)[0] == pytest.approx(10.0)     # last segment, 2x
+    assert core.response_at(knots, changes, -2.0)[0] == pytest.approx(-6.0)
+    assert core.response_slope(knots, changes, 1.0)[0] == pytest.approx(3.0)   # away from zero
+    assert core.response_slope(knots, changes, 0.0)[0] == pytest.approx(1.0)
+    assert core.response_slope(knots, changes, -1.0)[0] == pytest.approx(3.0)  # beyond: last segment
+    with pytest.raises(ValueError, match="beyond 2x"):
+        core.response_at(knots, changes, 4.5)
+    with pytest.raises(ValueError, match="distinct and non-zero"):
+        core.response_at(np.array([0.0, 1.0]), np.zeros((1, 2)), 0.5)

@@ -318,3 +318,48 @@ def test_a_case_the_simulator_cannot_run_is_recorded_and_the_study_goes_on(tmp_p
     assert s["failed_cases"] == [{"name": "coh", "error": by["coh"]["error"]}]
     assert s["cases"] == 2 and s["identifiable_cases"] == 1 and s["identification_rate"] == 1.0
     assert "could not run" in (tmp_path / "out" / "validation.md").read_text()
+
+
+def test_a_threshold_effect_is_estimated_on_its_simulated_response_curve():
+    """Cohesion-like threshold (nothing below s = 0.01, then e -= 2 (s - 0.01) / v), as the bench
+    cohesion behaved: its signature at the typical 0.02 moves the records so far that the step is
+    cut, to 0.0082, below the threshold, where the effect does nothing: a derivative there sees
+    no effect at all (the bench's cohesion cases came out 'none', strength 0). The estimate on the
+    simulated response ladder (0.0082, 0.02 and 2x typical) finds it, truth 0.03, within 10 %."""
+    import math
+
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case
+
+    class Threshold(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            st = dict(strengths or {})
+            s = st.pop("cohesion", 0.0)
+            out = super().compute(experiment, condition, theta, st, seed)
+            de = 2.0 * max(s - 0.01, 0.0) / math.sqrt(2 * 9.81 * float(condition["drop_height"]))
+            out["restitution"] -= de
+            for k in ("landing_distance_s1", "landing_distance_s2"):
+                out[k] *= 1.0 - de / (out["restitution"] + de)
+            return out
+
+    data = dict(CASES, cases=[{"name": "coh", "effect": "cohesion", "strength": 0.03, "seed": 2}])
+    setup = make_setup(data)
+    setup.simulator = Threshold()
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    coh = next(r for r in d["ranking"] if r["effect"] == "cohesion")
+    ladder = coh["response_ladder"]
+    assert [k["strength"] for k in ladder] == [0.0082, 0.02, 0.04]
+    assert ladder[0]["sigma"] == 0.0 and ladder[1]["sigma"] > 10.0     # below the threshold: nothing
+    assert rec["verdict"] == "cohesion" and abs(coh["strength_estimate"] / 0.03 - 1.0) < 0.1
+    assert abs(rec["recovered_strength"] / 0.03 - 1.0) < 0.1     # the re-calibration by simulation
+    assert rec["detectable"] and rec["unmimicable_sigma_at_strength"] > rec["detection_limit_sigma"]
+
+
+def test_ladder_extension_goes_to_twice_typical_and_the_other_side_within_bounds():
+    from warpdem.gap.diagnose import EffectSpec, ladder_extension
+
+    assert ladder_extension(EffectSpec("cohesion", 2e4, 0.0, 1e6)) == [4e4]
+    assert ladder_extension(EffectSpec("rolling_type", 1.0, 0.0, 1.0)) == []        # typical is the top
+    assert ladder_extension(EffectSpec("polydispersity", 0.15, 0.0, 0.2)) == [0.2]
+    assert ladder_extension(EffectSpec("clump_resolution", 0.5, -0.4, 2.0)) == [1.0, -0.4]
+    assert ladder_extension(EffectSpec("open", 1.0, 0.0, None)) == [2.0]

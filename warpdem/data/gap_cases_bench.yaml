@@ -8,7 +8,11 @@
 # Noise: a stem's e from 16 throws has a single-run sd of ~0.1 (20x the lab's sigma of the mean),
 # so the diagnosis averages 3 replicates (their noise pooled with its 5 finite-difference points:
 # 12 dof) and each truth reading is the mean of 5 truth runs with
-# their sampling noise in its stated uncertainty. Results: README (section "Gap diagnosis").
+# their sampling noise in its stated uncertainty. On steel, where both landing distances are
+# recorded, e is left out: the study's e is a function of s1 and s2 (no information they lack)
+# and so ill-conditioned at low drops that its replicate means are heavy-tailed (a single-run sd
+# of 0.11 at 0.05 m against 0.0006 m for s1; the one null false alarm of the first study was that
+# e at 4.98 sigma). Results: README (section "Gap diagnosis").
 format: warpdem-gap-cases
 version: 1
 simulator:
@@ -36,14 +40,14 @@ seeds: [1, 2, 3]
 truth_replicates: 5
 gn_steps: 3
 design:
-  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
-  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.2}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
-  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.5}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.2}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.5}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
   - {experiment: inclined_plate, condition: {partner: stem, drop_height: 0.2}, observables: [restitution, landing_distance_s2], cv_percent: 6.33, n_repeats: 25}
   - {experiment: inclined_plate, condition: {partner: leaf, drop_height: 0.2}, observables: [restitution, landing_distance_s2], cv_percent: 8.36, n_repeats: 25}
   - {experiment: incline_sliding, condition: {partner: steel}, observables: [friction], cv_percent: 5.0, n_repeats: 10}
   - {experiment: incline_sliding, condition: {partner: leaf}, observables: [friction], cv_percent: 5.0, n_repeats: 10}
-  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.8}, observables: [restitution, landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25, heldout: true}
+  - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.8}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25, heldout: true}
   - {experiment: inclined_plate, condition: {partner: stem, drop_height: 0.5}, observables: [restitution, landing_distance_s2], cv_percent: 6.33, n_repeats: 25, heldout: true}
 cases:
   - {name: vr_weak, effect: velocity_restitution, strength: 1.5e-5, seed: 1}

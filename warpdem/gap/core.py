@@ -182,6 +182,97 @@ def tension(z, jw, groups) -> dict:
 
 
 @dataclass
+class StrengthProfile:
+    """The structural chi2 of one effect profiled over its strength, theta re-fitted (linearly)
+    at each strength, with the effect's response taken from simulations at a ladder of
+    strengths rather than from one derivative at zero. s_hat: the best strength; delta_chi2:
+    chi2(0) - chi2(s_hat) (>= 0); slope (n,): the whitened response per unit strength of the
+    segment holding s_hat (the local signature); knots: the strengths the response is known at."""
+
+    s_hat: float
+    delta_chi2: float
+    chi2_zero: float
+    slope: np.ndarray
+    knots: np.ndarray
+
+
+def _ladder(strengths, changes):
+    s = np.asarray(strengths, float).ravel()
+    d = np.asarray(changes, float).reshape(-1, len(s))
+    if np.any(s == 0) or len(np.unique(s)) != len(s):
+        raise ValueError(f"ladder strengths must be distinct and non-zero; got {s.tolist()}")
+    order = np.argsort(s)
+    s, d = s[order], d[:, order]
+    # the base model is the knot at zero: no change
+    k0 = int(np.searchsorted(s, 0.0))
+    return np.insert(s, k0, 0.0), np.insert(d, k0, 0.0, axis=1)
+
+
+def response_at(strengths, changes, s, extrapolate: float = 2.0) -> np.ndarray:
+    """The whitened record change (n,) at strength s: piecewise linear through (0, 0) and the
+    ladder (strengths (L,), changes (n, L)), continued along the outermost segment on each side
+    up to `extrapolate` times the outermost knot (and no further: ValueError)."""
+    knots, d = _ladder(strengths, changes)
+    s = float(s)
+    if not knots[0] * extrapolate <= s <= knots[-1] * extrapolate:   # knots[0] <= 0 <= knots[-1]
+        raise ValueError(f"strength {s:g} is beyond {extrapolate:g}x the ladder {knots.tolist()}")
+    j = int(np.clip(np.searchsorted(knots, s) - 1, 0, len(knots) - 2))
+    a, b = knots[j], knots[j + 1]
+    return d[:, j] + (s - a) * (d[:, j + 1] - d[:, j]) / (b - a)
+
+
+def response_slope(strengths, changes, s) -> np.ndarray:
+    """The record change per unit strength (n,) of the ladder segment holding s (at a knot: the
+    segment beyond it, away from zero)."""
+    knots, d = _ladder(strengths, changes)
+    s = float(s)
+    j = int(np.searchsorted(knots, s, side="right" if s >= 0 else "left")) - 1
+    j = int(np.clip(j, 0, len(knots) - 2))
+    return (d[:, j + 1] - d[:, j]) / (knots[j + 1] - knots[j])
+
+
+def profile_strength(z, jw, strengths, changes, bounds=(None, None), extrapolate: float = 2.0) -> StrengthProfile:
+    """Minimise chi2(s) = ||P_perp (z + d(s))||^2 over the strength s, P_perp the projection off
+    span(Jw) (theta profiled out to first order: the base parameters are near their optimum, the
+    effect need not be), d(s) the piecewise-linear response of response_at. On each segment d is
+    linear in s, so chi2 is a quadratic there and its minimum exact: no grid, no tolerance.
+
+    z (n,), jw (n, p) whitened; strengths (L,), changes (n, L) whitened (d(s_k) / sigma);
+    bounds (lo, hi) of the strength (None: open); the search stays within `extrapolate` times the
+    outermost knot on each side (a strength beyond what was simulated is a guess)."""
+    z = np.asarray(z, float)
+    knots, d = _ladder(strengths, changes)
+    basis = column_space(jw)
+    zp = orthogonal_part(z, basis)
+    dp = orthogonal_part(d, basis)
+    lo_b, hi_b = bounds
+    lo = knots[0] * extrapolate if knots[0] < 0 else 0.0
+    hi = knots[-1] * extrapolate if knots[-1] > 0 else 0.0
+    lo = max(lo, -np.inf if lo_b is None else float(lo_b))
+    hi = min(hi, np.inf if hi_b is None else float(hi_b))
+    chi2_zero = float(zp @ zp)
+    best = (chi2_zero, 0.0, 0)
+    edges = np.r_[lo, knots[(knots > lo) & (knots < hi)], hi] if hi > lo else np.array([0.0, 0.0])
+    for a, b in zip(edges[:-1], edges[1:]):
+        if b <= a:
+            continue
+        j = int(np.clip(np.searchsorted(knots, 0.5 * (a + b)) - 1, 0, len(knots) - 2))
+        g = (dp[:, j + 1] - dp[:, j]) / (knots[j + 1] - knots[j])
+        base = zp + dp[:, j] - knots[j] * g          # chi2(s) = ||base + s g||^2 on this segment
+        gg = float(g @ g)
+        s_star = float(np.clip(-(base @ g) / gg, a, b)) if gg > 0 else a
+        chi2 = float(np.sum((base + s_star * g) ** 2))
+        if chi2 < best[0]:
+            best = (chi2, s_star, j)
+    chi2, s_hat, j = best
+    if s_hat == 0.0:   # the local signature at zero: the segment on the side the data lean to
+        j = int(np.clip(np.searchsorted(knots, 0.0) - (1 if lo < 0 and hi <= 0 else 0), 0, len(knots) - 2))
+    slope = (d[:, j + 1] - d[:, j]) / (knots[j + 1] - knots[j])
+    return StrengthProfile(s_hat=s_hat, delta_chi2=max(chi2_zero - chi2, 0.0), chi2_zero=chi2_zero,
+                           slope=slope, knots=knots[knots != 0])
+
+
+@dataclass
 class EffectEvidence:
     """One candidate effect against the structural gap. Signature units: whitened record change per
     unit strength. strength_estimate in the effect's own unit (profiled over theta, linear)."""
@@ -205,7 +296,8 @@ class EffectEvidence:
         return dict(self.__dict__)
 
 
-def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separation_rows=None) -> list[EffectEvidence]:
+def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separation_rows=None,
+                    ladders=None) -> list[EffectEvidence]:
     """Rank candidate effects by how much structural gap each explains.
 
     z (n,), jw (n, p), gw (n, m) whitened signatures per unit strength; typical (m,) strengths;
@@ -213,6 +305,9 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
     residual of the wrong sign); separation_rows: optional (jw_all (N, p), gw_all (N, m),
     labels_all (N,), calibration mask (N,)) over every simulated condition, to name the condition
     where a non-identifiable effect's signature differs most from what theta can mimic.
+    ladders: optional, per effect None or (strengths (L,), whitened changes (n, L)) simulated at
+    those strengths: the strength estimate and delta chi2 then come from the nonlinear profile
+    (profile_strength) and the signature at typical from the ladder, not from gw's slope.
     Returns the list sorted by score (best first).
     """
     z = np.asarray(z, float)
@@ -222,32 +317,44 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
     r_perp = orthogonal_part(-z, basis)
     rr = float(r_perp @ r_perp)
     g_perp = orthogonal_part(gw, basis)
+    local_perp = g_perp.copy()        # the signature where the estimate sits (ambiguity test)
     out = []
     for k, name in enumerate(names):
-        g, gp = gw[:, k], g_perp[:, k]
-        gn, gpn = float(np.linalg.norm(g)), float(np.linalg.norm(gp))
-        frac = gpn / gn if gn > 0 else 0.0
-        visible = gn * abs(typical[k]) >= VISIBILITY_THRESHOLD
-        if gpn > 0:
-            s_hat = float(gp @ r_perp) / gpn ** 2
-            lo, hi = (bounds[k] if bounds else (-np.inf, np.inf))
-            s_hat = float(np.clip(s_hat, -np.inf if lo is None else lo, np.inf if hi is None else hi))
-            d_chi2 = max(rr - float(np.sum((r_perp - gp * s_hat) ** 2)), 0.0)
-            se = 1.0 / gpn
+        lo, hi = (bounds[k] if bounds else (None, None))
+        ladder = ladders[k] if ladders is not None else None
+        if ladder is not None:
+            d_typ = response_at(*ladder, typical[k])
+            at_typ, perp_typ = float(np.linalg.norm(d_typ)), float(np.linalg.norm(orthogonal_part(d_typ, basis)))
+            prof = profile_strength(z, jw, *ladder, bounds=(lo, hi))
+            local_perp[:, k] = orthogonal_part(prof.slope, basis)
+            s_hat, d_chi2 = prof.s_hat, prof.delta_chi2
+            lp = float(np.linalg.norm(local_perp[:, k]))
+            se = 1.0 / lp if lp > 0 else float("inf")
         else:
-            s_hat, d_chi2, se = 0.0, 0.0, float("inf")
-        ident = bool(visible and gpn * abs(typical[k]) >= IDENTIFY_THRESHOLD)
+            g, gp = gw[:, k], g_perp[:, k]
+            gn, gpn = float(np.linalg.norm(g)), float(np.linalg.norm(gp))
+            at_typ, perp_typ = gn * abs(typical[k]), gpn * abs(typical[k])
+            if gpn > RANK_RTOL * gn:   # below: rounding of a fully mimicable signature, not a direction
+                s_hat = float(gp @ r_perp) / gpn ** 2
+                s_hat = float(np.clip(s_hat, -np.inf if lo is None else lo, np.inf if hi is None else hi))
+                d_chi2 = max(rr - float(np.sum((r_perp - gp * s_hat) ** 2)), 0.0)
+                se = 1.0 / gpn
+            else:
+                s_hat, d_chi2, se = 0.0, 0.0, float("inf")
+        frac = perp_typ / at_typ if at_typ > 0 else 0.0
+        visible = at_typ >= VISIBILITY_THRESHOLD
+        ident = bool(visible and perp_typ >= IDENTIFY_THRESHOLD)
         if not visible:
             reason = (f"no visible signature: at strength {typical[k]:g} it moves the records by "
-                      f"{gn * abs(typical[k]):.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
+                      f"{at_typ:.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
         elif not ident:
             reason = (f"mimicable: the base parameters reproduce {100 * (1 - frac ** 2):.1f} % of its "
-                      f"signature (norm^2); what is left moves the records by {gpn * abs(typical[k]):.3g} "
+                      f"signature (norm^2); what is left moves the records by {perp_typ:.3g} "
                       f"sigma at strength {typical[k]:g} (< {IDENTIFY_THRESHOLD})")
         else:
             reason = (f"{100 * frac:.0f} % of its signature (norm) is beyond what the base parameters can "
-                      f"mimic: {gpn * abs(typical[k]):.3g} sigma at strength {typical[k]:g}")
-        ev = EffectEvidence(effect=name, signature_norm=gn * abs(typical[k]), unmimicable_fraction=frac,
+                      f"mimic: {perp_typ:.3g} sigma at strength {typical[k]:g}")
+        ev = EffectEvidence(effect=name, signature_norm=at_typ, unmimicable_fraction=frac,
                             strength_estimate=s_hat, strength_se=se, delta_chi2=d_chi2,
                             explained_fraction=d_chi2 / rr if rr > 0 else 0.0,
                             score=d_chi2 - math.log(max(n, 2)), lr_p_value=float(stats.chi2.sf(d_chi2, 1)),
@@ -260,7 +367,7 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
         for j, b in enumerate(out):
             if i == j or not (a.identifiable and b.identifiable):
                 continue
-            ga, gb = g_perp[:, names.index(a.effect)], g_perp[:, names.index(b.effect)]
+            ga, gb = local_perp[:, names.index(a.effect)], local_perp[:, names.index(b.effect)]
             cos = abs(float(ga @ gb)) / max(np.linalg.norm(ga) * np.linalg.norm(gb), 1e-300)
             if cos > AMBIGUITY_COS:
                 a.indistinguishable_from.append({"effect": b.effect, "cos": cos})

@@ -53,6 +53,22 @@ class EffectSpec:
     high: float | None = None
 
 
+def ladder_extension(e: EffectSpec) -> list[float]:
+    """The strengths simulated beyond the typical one for an effect's response curve: twice
+    typical and, where the effect has a side of the other sign, minus typical (each within
+    [low, high]; none where that adds nothing)."""
+    out = []
+    lo = -np.inf if e.low is None else e.low
+    hi = np.inf if e.high is None else e.high
+    far = float(np.clip(2.0 * e.typical, lo, hi))
+    if abs(far) > abs(e.typical) * (1 + 1e-9):
+        out.append(far)
+    other = float(np.clip(-e.typical, lo, hi))
+    if other * e.typical < 0:
+        out.append(other)
+    return out
+
+
 @dataclass
 class GapSetup:
     simulator: object
@@ -196,10 +212,12 @@ def _whiten(y0, sd_sim, rows, n_rep):
 
 
 def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
-             oracle_effect: str | None = None) -> dict:
+             oracle_effect: str | None = None, oracle_strength: float | None = None) -> dict:
     """The whole diagnosis. heldout: condition patterns (dicts) whose records are not used to fit.
     add_effect: 'auto' (the verdict's effect, or the top candidate when ambiguous), an effect name,
-    or None. oracle_effect: also re-calibrate with this effect (twin studies: the true one).
+    or None. oracle_effect: also re-calibrate with this effect (twin studies: the true one);
+    oracle_strength: its true strength, to report how far it moves the records beyond what the
+    base parameters can mimic (whether these tests can detect it at all).
     Returns the diagnosis dict (diagnosis.json) with numpy arrays under 'arrays' for the report."""
     log = setup.log
     rows, skipped = build_rows(records, heldout)
@@ -277,9 +295,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
     gsig = np.zeros((len(rows), len(setup.effects)))
     fd_strength = {}
+    ladder = {}            # effect -> {strength: replicate-mean record change (n,)}: its response curve
     for k, e in enumerate(setup.effects):
         s_fd = e.typical
-        col = (mean_vec(theta0, {e.name: s_fd}) - y0) / s_fd
+        ladder[e.name] = {s_fd: mean_vec(theta0, {e.name: s_fd}) - y0}
+        col = ladder[e.name][s_fd] / s_fd
         for _ in range(3):
             moved = float(np.linalg.norm(col[cal] / sigma[cal])) * abs(s_fd)
             if moved <= 2.0 * SIGNATURE_CAP:
@@ -287,9 +307,27 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             s_fd = float(f"{s_fd * SIGNATURE_CAP / moved:.2g}")
             log(f"gap: {e.name} at {e.typical:g} moves the records by {moved:.3g} sigma; "
                 f"its signature again at strength {s_fd:g}")
-            col = (mean_vec(theta0, {e.name: s_fd}) - y0) / s_fd
+            ladder[e.name][s_fd] = mean_vec(theta0, {e.name: s_fd}) - y0
+            col = ladder[e.name][s_fd] / s_fd
         fd_strength[e.name] = s_fd
         gsig[:, k] = col
+    # the response beyond typical (and below zero where the effect has a negative side): a
+    # strength is estimated on the simulated curve, not on a derivative at zero (cohesion and
+    # clump resolution are far from linear over their range); a strength the simulator cannot
+    # run (polydispersity too wide for the plate spacing) is left off the ladder
+    extra = []
+    for e in setup.effects:
+        for s_x in ladder_extension(e):
+            extra.append((e, s_x))
+    try:
+        ev.prefetch([(theta0, {e.name: s_x}, s) for e, s_x in extra for s in setup.seeds])
+    except ConfigError:
+        pass   # the failing point is named below, the others are cached
+    for e, s_x in extra:
+        try:
+            ladder[e.name][s_x] = mean_vec(theta0, {e.name: s_x}) - y0
+        except ConfigError as err:
+            log(f"gap: {e.name} at strength {s_x:g} cannot be simulated, left off its ladder: {err}")
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
@@ -299,10 +337,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     groups = [r.experiment for r in rows]
     tens = core.tension(z0[cal], jw[cal], np.asarray(groups)[cal])
     labels = [r.condition_key for r in rows]
+    ladders = []
+    for e in setup.effects:
+        knots = sorted(ladder[e.name])
+        ladders.append((np.array(knots), np.column_stack([ladder[e.name][s] for s in knots]) / sigma[:, None]))
     ranking = core.effect_evidence(z0[cal], jw[cal], gw[cal], names, typical,
                                    bounds=[(e.low, e.high) for e in setup.effects],
-                                   separation_rows=(jw, gw, labels, cal))
+                                   separation_rows=(jw, gw, labels, cal),
+                                   ladders=[(s, d[cal]) for s, d in ladders])
     verdict = core.verdict(decomp, ranking)
+    basis_cal = core.column_space(jw[cal])
+    ladder_summary = {name: [{"strength": float(s_k), "sigma": float(np.linalg.norm(d[cal, k])),
+                              "unmimicable_sigma": float(np.linalg.norm(core.orthogonal_part(d[cal, k], basis_cal)))}
+                             for k, s_k in enumerate(s_l)] for name, (s_l, d) in zip(names, ladders)}
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
@@ -311,11 +358,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
-        x0 = np.r_[[theta0[p.name] for p in setup.parameters], [0.0] if espec else []]
         lo = np.r_[[p.low for p in setup.parameters], [espec.low] if espec else []]
         hi = np.r_[[p.high for p in setup.parameters],
                    [espec.high if espec and espec.high is not None else np.inf] if espec else []]
-        jfull = np.column_stack([jac] + ([gsig[:, names.index(effect)]] if espec else []))
+        # start where the profile puts the strength, with the response's slope there
+        s0 = 0.0
+        if espec:
+            s0 = float(np.clip(next(e.strength_estimate for e in ranking if e.effect == effect), lo[-1], hi[-1]))
+        x0 = np.r_[[theta0[p.name] for p in setup.parameters], [s0] if espec else []]
+        jfull = jac
+        if espec:
+            knots = sorted(ladder[effect])
+            slope = core.response_slope(np.array(knots), np.column_stack([ladder[effect][s] for s in knots]), s0)
+            jfull = np.column_stack([jac, slope])
         seen = {}
 
         def simulate_scaled(u):
@@ -382,7 +437,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                      "strength_se": e.strength_se, "delta_chi2": e.delta_chi2,
                      "lr_p_value": e.lr_p_value, "unmimicable_fraction": e.unmimicable_fraction,
                      "signature_norm_at_typical": e.signature_norm,
-                     "signature_strength": fd_strength[e.effect], "reason": e.reason,
+                     "signature_strength": fd_strength[e.effect],
+                     "response_ladder": ladder_summary[e.effect], "reason": e.reason,
                      "separating_condition": e.separating_condition,
                      "separation_per_unit_strength": e.separation,
                      "indistinguishable_from": e.indistinguishable_from} for e in ranking],
@@ -419,6 +475,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         o = fits[oracle_effect]
         out["oracle"] = {"effect": oracle_effect, "strength": o["strength"], "gap": o["gap"],
                          "gap_heldout": o["gap_heldout"], "structural_gap_heldout": o["structural_gap_heldout"]}
+        if oracle_strength is not None:
+            # on the simulated response curve (clamped to where it was simulated, 2x the ladder)
+            s_l, d_l = ladders[names.index(oracle_effect)]
+            s_at = float(np.clip(oracle_strength, min(s_l.min(), 0) * 2, max(s_l.max(), 0) * 2))
+            d_true = core.response_at(s_l, d_l[cal], s_at)
+            out["oracle"]["unmimicable_sigma_at_strength"] = float(np.linalg.norm(
+                core.orthogonal_part(d_true, core.column_space(jw[cal]))))
     out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
                      "labels": [r.label for r in rows]}
     return out

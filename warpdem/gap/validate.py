@@ -187,7 +187,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     else:
         heldout = [dict(d["condition"]) for d in data["design"] if d.get("heldout")]
     true = case["effect"]
-    diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true)
+    diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true,
+                    oracle_strength=None if true == "none" else float(case["strength"]))
     names = [r["effect"] for r in diag["ranking"]]
     ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
     expect = case_expect(case)
@@ -222,10 +223,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     if true != "none":
         # detectable: these tests would find the effect at this strength with >= 90 % power (a
         # property of the effect, the strength and the design, the same for every case's data)
-        ev_true = next(r for r in diag["ranking"] if r["effect"] == true)
-        typical = next(float(e["typical"]) for e in data["effects"] if e["name"] == true)
-        moved = ev_true["signature_norm_at_typical"] * ev_true["unmimicable_fraction"] \
-            * abs(float(case["strength"])) / abs(typical)
+        moved = diag["oracle"]["unmimicable_sigma_at_strength"]
         limit = core.detection_limit_sigma(sum(r["identifiable"] for r in diag["ranking"]))
         rec["unmimicable_sigma_at_strength"] = moved
         rec["detection_limit_sigma"] = limit
