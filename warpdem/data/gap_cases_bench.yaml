@@ -57,7 +57,7 @@ cases:
   - {name: rolling_half, effect: rolling_type, strength: 0.5, seed: 5}
   - {name: rolling_full, effect: rolling_type, strength: 1.0, seed: 6}
   - {name: poly_weak, effect: polydispersity, strength: 0.1, seed: 7}
-  - {name: poly_strong, effect: polydispersity, strength: 0.25, seed: 8}
+  - {name: poly_strong, effect: polydispersity, strength: 0.2, seed: 8}    # 0.25: stems too long for the 0.15 m plate spacing
   - {name: curl_weak, effect: leaf_curl, strength: 40.0, seed: 9}
   - {name: curl_strong, effect: leaf_curl, strength: 100.0, seed: 10}
   - {name: res_coarse, effect: clump_resolution, strength: -0.4, seed: 11}
