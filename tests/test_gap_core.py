@@ -280,3 +280,81 @@ def test_response_ladder_interpolates_extrapolates_to_2x_and_no_further():
         core.response_at(knots, changes, 4.5)
     with pytest.raises(ValueError, match="distinct and non-zero"):
         core.response_at(np.array([0.0, 1.0]), np.zeros((1, 2)), 0.5)
+
+
+# --- rows whose sigma is estimated from a few repeats: the t model ---------------------------
+
+def test_welch_dof_and_normal_score_closed_forms():
+    assert core.welch_dof([1.0, 1.0], [4.0, np.inf]) == pytest.approx(16.0)
+    assert core.welch_dof([2.0, 0.0], [3.0, 2.0]) == pytest.approx(3.0)
+    assert np.isinf(core.welch_dof([1.0, 1.0], [np.inf, np.inf]))
+    r = np.linspace(-9, 9, 19)
+    for nu in (2.0, 4.0, 30.0):     # same two-sided tail probability (scipy, independent)
+        q = core.normal_score(r, nu)
+        assert np.allclose(2 * stats.norm.sf(np.abs(q)), 2 * stats.t.sf(np.abs(r), nu), rtol=1e-9)
+        assert np.all(np.sign(q) == np.sign(r)) and np.all(np.abs(q) <= np.abs(r) + 1e-12)
+    assert np.allclose(core.score_deviance(r, np.inf), r ** 2)
+    # the IRLS weight is rho'(r) / 2r: against a central difference of rho
+    for nu in (3.0, 10.0):
+        h = 1e-6
+        rr = np.array([0.3, 1.0, 2.5, 6.0])
+        d_rho = (core.score_deviance(rr + h, nu) - core.score_deviance(rr - h, nu)) / (2 * h)
+        assert np.allclose(core._score_weight(rr, nu), d_rho / (2 * rr), rtol=1e-5)
+
+
+def test_robust_theta_fit_is_the_minimum_of_the_t_deviance():
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(4)
+    n = 14
+    jw = rng.normal(0, 1, (n, 3))
+    z = rng.standard_t(3, n) * 2.0
+    z[5] += 9.0
+    nu = np.full(n, 3.0)
+    a, dev = core.robust_theta_fit(z, jw, nu)
+    ref = minimize(lambda x: float(np.sum(core.score_deviance(z + jw @ x, nu))), np.zeros(3), method="BFGS",
+                   options={"gtol": 1e-10})
+    assert dev == pytest.approx(ref.fun, rel=1e-8, abs=1e-8)
+    # nu = inf: the Gaussian (projection) answer
+    _, dev_g = core.robust_theta_fit(z, jw, np.full(n, np.inf))
+    assert dev_g == pytest.approx(float(np.sum(core.orthogonal_part(z, core.column_space(jw)) ** 2)), rel=1e-10)
+
+
+def test_robust_profile_with_known_sigmas_is_the_gaussian_profile():
+    rng = np.random.default_rng(2)
+    n = 12
+    z, jw = rng.normal(0, 3, n), rng.normal(0, 1, (n, 2))
+    knots, changes = np.array([0.3, 1.0, 2.5]), rng.normal(0, 4, (n, 3))
+    g = core.profile_strength(z, jw, knots, changes, bounds=(0.0, 4.0))
+    s_hat, delta, d0 = core.robust_profile(z, jw, np.full(n, np.inf), knots, changes, bounds=(0.0, 4.0))
+    assert d0 == pytest.approx(g.chi2_zero, rel=1e-10)
+    assert delta == pytest.approx(g.delta_chi2, rel=1e-6, abs=1e-6)
+    assert s_hat == pytest.approx(g.s_hat, rel=1e-4, abs=1e-5)
+
+
+def test_one_reading_off_on_a_few_repeats_claims_no_effect_but_a_real_effect_is_still_found():
+    # a "spike" effect acts on one record only; that record is 6 sigma off in a null case, its
+    # sigma estimated with 3 dof. Gaussian: the spike explains ~36 chi2 (p ~ 1e-9), a false claim;
+    # with the normal scores: p ~ the t tail of a 6 sigma reading (~0.01), no claim at the
+    # verdict's alpha. The x^2 effect of a real case, spread over the records, stays significant
+    # with 4 dof everywhere.
+    rng = np.random.default_rng(8)
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    spike = np.zeros(X_CAL.size)
+    spike[4] = 1.0 / SIGMA
+    z = rng.normal(0, 1, X_CAL.size)
+    z[4] = -6.0
+    ladder = (np.array([0.05]), (spike * 0.05)[:, None])
+    gauss = core.effect_evidence(z, jw, spike[:, None], ["spike"], [0.05], bounds=[(0, None)], ladders=[ladder])[0]
+    robust = core.effect_evidence(z, jw, spike[:, None], ["spike"], [0.05], bounds=[(0, None)], ladders=[ladder],
+                                  dof=np.full(X_CAL.size, 3.0))[0]
+    assert gauss.identifiable and robust.identifiable
+    assert gauss.lr_p_value < 1e-6
+    assert core.STRUCTURAL_ALPHA / 3 < robust.lr_p_value < 0.05
+    y_real = sim(X_CAL, (1.1, 0.4), {"curve": 0.2}) + rng.normal(0, SIGMA, X_CAL.size)
+    zc = core.standardised_residuals(sim(X_CAL, (1.0, 0.5)), y_real, np.full(X_CAL.size, SIGMA))
+    g = (X_CAL ** 2 / SIGMA)[:, None]
+    curve = core.effect_evidence(zc, jw, g, ["curve"], [1.0], bounds=[(0, None)],
+                                 ladders=[(np.array([1.0]), g)], dof=np.full(X_CAL.size, 4.0))[0]
+    assert curve.lr_p_value < core.STRUCTURAL_ALPHA / 3
+    assert abs(curve.strength_estimate - 0.2) < STRENGTH_TOL_SE * curve.strength_se

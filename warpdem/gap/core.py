@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import stats
+from scipy import special, stats
 
 #: singular values of Jw below RANK_RTOL * largest (and below ABS_RANK_TOL) do not count
 RANK_RTOL = 1e-6
@@ -272,6 +272,126 @@ def profile_strength(z, jw, strengths, changes, bounds=(None, None), extrapolate
                            slope=slope, knots=knots[knots != 0])
 
 
+def welch_dof(variances, dofs) -> np.ndarray:
+    """Welch-Satterthwaite degrees of freedom of a sum of variance estimates, per row:
+    (sum v)^2 / sum(v^2 / nu). variances, dofs: sequences of (n,) arrays (or scalars), one per
+    component; a component known exactly (nu = inf) or zero adds nothing to the denominator;
+    inf where every component is exact."""
+    v = [np.asarray(a, float) for a in variances]
+    nu = [np.asarray(a, float) for a in dofs]
+    total = sum(v)
+    den = sum(np.where(np.isfinite(n_) & (v_ > 0), v_ ** 2 / np.where(np.isfinite(n_), n_, 1.0), 0.0)
+              for v_, n_ in zip(v, nu))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(den > 0, total ** 2 / np.where(den > 0, den, 1.0), np.inf)
+
+
+def normal_score(r, nu) -> np.ndarray:
+    """The standard-normal value with the same tail probability as r under Student t with nu
+    degrees of freedom (r itself where nu = inf): a residual whose sd is estimated from a few
+    repeats, put on the scale the chi2 tests assume. Sign-preserving, |score| <= |r|."""
+    r = np.asarray(r, float)
+    nu = np.broadcast_to(np.asarray(nu, float), r.shape)
+    fin = np.isfinite(nu)
+    out = r.copy()
+    if fin.any():   # scipy.special, not scipy.stats: the profile calls this ~10^4 times
+        out[fin] = -np.sign(r[fin]) * special.ndtri(special.stdtr(nu[fin], -np.abs(r[fin])))
+    return out
+
+
+def score_deviance(r, nu) -> np.ndarray:
+    """Per-row deviance normal_score(r, nu)^2: r^2 for a known sigma; under the null each row is
+    then chi2_1 exactly, however few repeats its sigma rests on."""
+    return normal_score(r, nu) ** 2
+
+
+def _score_weight(r, nu) -> np.ndarray:
+    """IRLS weight rho'(r) / (2 r) of rho = normal_score^2: q q' / r with q' = f_t(r) / phi(q)."""
+    r = np.asarray(r, float)
+    nu = np.broadcast_to(np.asarray(nu, float), r.shape)
+    w = np.ones_like(r)
+    fin = np.isfinite(nu)
+    if fin.any():
+        rf, nf = r[fin], nu[fin]
+        q = normal_score(rf, nf)
+        log_ft = (special.gammaln(0.5 * (nf + 1)) - special.gammaln(0.5 * nf) - 0.5 * np.log(nf * np.pi)
+                  - 0.5 * (nf + 1) * np.log1p(rf ** 2 / nf))
+        dq = np.exp(log_ft + 0.5 * q ** 2 + 0.5 * np.log(2 * np.pi))      # f_t(r) / phi(q)
+        small = np.abs(rf) < 1e-8
+        ratio = np.where(small, dq, q / np.where(small, 1.0, rf))
+        w[fin] = ratio * dq
+    return w
+
+
+def robust_theta_fit(z, jw, nu, iterations: int = 100) -> tuple[np.ndarray, float]:
+    """min over theta steps a of sum score_deviance(z + Jw a, nu), by iteratively reweighted
+    least squares (a majorise-minimise scheme: the weight rho'(r) / 2r falls with |r|, so each
+    step lowers the deviance; a step that would not is refused). Returns (a in the orthonormal
+    basis of span(Jw), the deviance)."""
+    z = np.asarray(z, float)
+    nu = np.broadcast_to(np.asarray(nu, float), z.shape)
+    basis = column_space(jw)
+    a = -(basis.T @ z)                                     # the Gaussian solution to start
+    dev = float(np.sum(score_deviance(z + basis @ a, nu)))
+    if basis.shape[1] == 0 or np.all(np.isinf(nu)):
+        return a, dev
+    for _ in range(iterations):
+        r = z + basis @ a
+        bw = basis * _score_weight(r, nu)[:, None]
+        a_new = np.linalg.solve(basis.T @ bw, -(bw.T @ z))
+        dev_new = float(np.sum(score_deviance(z + basis @ a_new, nu)))
+        if not dev_new < dev - 1e-10 * max(dev, 1.0):
+            if dev_new < dev:
+                a, dev = a_new, dev_new
+            break
+        a, dev = a_new, dev_new
+    return a, dev
+
+
+def robust_profile(z, jw, nu, strengths, changes, bounds=(None, None), extrapolate: float = 2.0,
+                   per_segment: int = 24) -> tuple[float, float, float]:
+    """profile_strength with each row's sigma estimated on nu (n,) degrees of freedom:
+    D(s) = min_theta sum score_deviance(z + d(s) + Jw a, nu); a reading several sigma off on an
+    sd from a few repeats counts with the tail probability Student t gives it, so one such reading
+    cannot make an effect significant on its own. The deviance is not quadratic in
+    s: D is evaluated at `per_segment` points per ladder segment and refined by golden section
+    around the best. Returns (s_hat, D(0) - D(s_hat) >= 0, D(0))."""
+    z = np.asarray(z, float)
+    knots, d = _ladder(strengths, changes)
+    lo_b, hi_b = bounds
+    lo = knots[0] * extrapolate if knots[0] < 0 else 0.0
+    hi = knots[-1] * extrapolate if knots[-1] > 0 else 0.0
+    lo = max(lo, -np.inf if lo_b is None else float(lo_b))
+    hi = min(hi, np.inf if hi_b is None else float(hi_b))
+
+    def dev(s):
+        return robust_theta_fit(z + response_at(strengths, changes, s, extrapolate), jw, nu)[1]
+
+    d0 = dev(0.0)
+    if not hi > lo:
+        return 0.0, 0.0, d0
+    edges = np.r_[lo, knots[(knots > lo) & (knots < hi)], hi]
+    grid = np.unique(np.concatenate([np.linspace(a, b, per_segment + 1) for a, b in zip(edges[:-1], edges[1:])]))
+    vals = np.array([dev(s) for s in grid])
+    k = int(np.argmin(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    gr = (math.sqrt(5.0) - 1.0) / 2.0
+    c, e = b - gr * (b - a), a + gr * (b - a)
+    fc, fe = dev(c), dev(e)
+    for _ in range(40):
+        if fc < fe:
+            b, e, fe = e, c, fc
+            c = b - gr * (b - a)
+            fc = dev(c)
+        else:
+            a, c, fc = c, e, fe
+            e = a + gr * (b - a)
+            fe = dev(e)
+    cands = [(vals[k], grid[k]), (fc, c), (fe, e), (d0, 0.0)]
+    best, s_hat = min(cands, key=lambda t: t[0])
+    return float(s_hat), max(d0 - float(best), 0.0), d0
+
+
 @dataclass
 class EffectEvidence:
     """One candidate effect against the structural gap. Signature units: whitened record change per
@@ -297,7 +417,7 @@ class EffectEvidence:
 
 
 def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separation_rows=None,
-                    ladders=None) -> list[EffectEvidence]:
+                    ladders=None, dof=None) -> list[EffectEvidence]:
     """Rank candidate effects by how much structural gap each explains.
 
     z (n,), jw (n, p), gw (n, m) whitened signatures per unit strength; typical (m,) strengths;
@@ -308,6 +428,9 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
     ladders: optional, per effect None or (strengths (L,), whitened changes (n, L)) simulated at
     those strengths: the strength estimate and delta chi2 then come from the nonlinear profile
     (profile_strength) and the signature at typical from the ladder, not from gw's slope.
+    dof: optional (n,) degrees of freedom of each row's sigma (inf: known): where any is finite,
+    the strength estimate and the likelihood-ratio statistic (delta_chi2) are those of the t
+    model (robust_profile); the signature norms stay Gaussian (a property of the design).
     Returns the list sorted by score (best first).
     """
     z = np.asarray(z, float)
@@ -341,6 +464,11 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
                 se = 1.0 / gpn
             else:
                 s_hat, d_chi2, se = 0.0, 0.0, float("inf")
+        if dof is not None and not np.all(np.isinf(dof)) and perp_typ > RANK_RTOL * at_typ:
+            lad = ladder if ladder is not None else (np.array([typical[k]]), gw[:, k:k + 1] * typical[k])
+            # a linear signature is trusted as far as the bounds (or 10x typical) reach
+            s_hat, d_chi2, _ = robust_profile(z, jw, dof, *lad, bounds=(lo, hi),
+                                              extrapolate=2.0 if ladder is not None else 10.0)
         frac = perp_typ / at_typ if at_typ > 0 else 0.0
         visible = at_typ >= VISIBILITY_THRESHOLD
         ident = bool(visible and perp_typ >= IDENTIFY_THRESHOLD)

@@ -102,6 +102,8 @@ class Row:
     sigma: float
     coordinate: float | None = None
     heldout: bool = False
+    #: degrees of freedom of sigma (inf: known exactly): n_repeats - 1, or what the caller states
+    dof: float = math.inf
 
     @property
     def condition_key(self) -> str:
@@ -117,11 +119,17 @@ def _matches(cond: dict, pattern: dict) -> bool:
     return all(cond.get(k) == v for k, v in pattern.items())
 
 
-def build_rows(records, heldout=()) -> tuple[list[Row], list[dict]]:
+def build_rows(records, heldout=(), uncertainty_dof=None) -> tuple[list[Row], list[dict]]:
     """Rows to fit (measured records of simulated experiments, with an uncertainty), and notes on
-    the records left out of the residuals (ranges, properties, no uncertainty)."""
+    the records left out of the residuals (ranges, properties, no uncertainty). uncertainty_dof:
+    optional, per record, the degrees of freedom of its uncertainty; by default n_repeats - 1
+    (the sd behind it was estimated from those repeats), inf where the repeats are not stated."""
     rows, skipped = [], []
     for i, rec in enumerate(records):
+        if uncertainty_dof is not None and uncertainty_dof[i] is not None:
+            nu = float(uncertainty_dof[i])
+        else:
+            nu = float(rec.n_repeats - 1) if rec.n_repeats and rec.n_repeats > 1 else math.inf
         if rec.experiment not in SIMULATED:
             continue
         if rec.kind != "measured":
@@ -135,9 +143,10 @@ def build_rows(records, heldout=()) -> tuple[list[Row], list[dict]]:
         if rec.is_profile:
             sds = np.broadcast_to(np.asarray(sd, float), value.shape)
             for c, v, s in zip(rec.coordinate, value, sds):
-                rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(v), float(s), float(c), held))
+                rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(v), float(s), float(c), held,
+                                nu))
         else:
-            rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(value), float(sd), None, held))
+            rows.append(Row(i, rec.experiment, rec.condition, rec.observable, float(value), float(sd), None, held, nu))
     bad = [r.label for r in rows if not r.sigma > 0]
     if bad:
         raise ConfigError(f"records with uncertainty 0 cannot be standardised: {bad[:5]}")
@@ -212,15 +221,17 @@ def _whiten(y0, sd_sim, rows, n_rep):
 
 
 def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
-             oracle_effect: str | None = None, oracle_strength: float | None = None) -> dict:
+             oracle_effect: str | None = None, oracle_strength: float | None = None,
+             uncertainty_dof=None) -> dict:
     """The whole diagnosis. heldout: condition patterns (dicts) whose records are not used to fit.
     add_effect: 'auto' (the verdict's effect, or the top candidate when ambiguous), an effect name,
     or None. oracle_effect: also re-calibrate with this effect (twin studies: the true one);
     oracle_strength: its true strength, to report how far it moves the records beyond what the
-    base parameters can mimic (whether these tests can detect it at all).
+    base parameters can mimic (whether these tests can detect it at all). uncertainty_dof: per
+    record, the degrees of freedom of its uncertainty (build_rows; default from n_repeats).
     Returns the diagnosis dict (diagnosis.json) with numpy arrays under 'arrays' for the report."""
     log = setup.log
-    rows, skipped = build_rows(records, heldout)
+    rows, skipped = build_rows(records, heldout, uncertainty_dof)
     if not rows:
         raise ConfigError("no measured records of simulated experiments with an uncertainty to diagnose")
     cal = np.array([not r.heldout for r in rows])
@@ -287,10 +298,15 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         spread.append(at_seeds)
         jac[:, j] = (at_seeds.mean(axis=0) - y0) / steps[p.name]
     # simulation noise pooled over the base point and its finite-difference neighbours (each a
-    # small step away, so the same noise): (R - 1) (p + 1) degrees of freedom instead of R - 1;
-    # three replicates alone misjudge a sd by 2x often enough to fake a structural gap
+    # small step away, so the same noise). Its degrees of freedom are counted as R - 1 all the
+    # same: the neighbours run at the same seeds (common random numbers), so their deviations
+    # largely repeat the base point's (session 6 found the bench's seeds 1-3 giving s1 at 0.8 m a
+    # sd of 0.004 against 0.012 over 15 other seeds); the rows' t models carry that uncertainty
     sd_sim = core.pooled_noise(spread)
-    noise_dof = (len(setup.seeds) - 1) * len(spread)
+    noise_dof = len(setup.seeds) - 1
+    n_rep = len(setup.seeds)
+    dof = core.welch_dof([np.array([r.sigma for r in rows]) ** 2, sd_sim ** 2 / n_rep],
+                         [np.array([r.dof for r in rows]), np.full(len(rows), float(max(noise_dof, 0)) or np.inf)])
     sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
     z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
     gsig = np.zeros((len(rows), len(setup.effects)))
@@ -344,7 +360,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     ranking = core.effect_evidence(z0[cal], jw[cal], gw[cal], names, typical,
                                    bounds=[(e.low, e.high) for e in setup.effects],
                                    separation_rows=(jw, gw, labels, cal),
-                                   ladders=[(s, d[cal]) for s, d in ladders])
+                                   ladders=[(s, d[cal]) for s, d in ladders], dof=dof[cal])
     verdict = core.verdict(decomp, ranking)
     basis_cal = core.column_space(jw[cal])
     ladder_summary = {name: [{"strength": float(s_k), "sigma": float(np.linalg.norm(d[cal, k])),
@@ -463,7 +479,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
                   "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
-                  "real": r.value, "sigma_real": r.sigma, "sim_base": float(y0[k]), "z_before": float(z0[k]),
+                  "real": r.value, "sigma_real": r.sigma, "sigma_real_dof": r.dof if math.isfinite(r.dof) else None,
+                  "dof": float(dof[k]) if math.isfinite(dof[k]) else None, "sim_base": float(y0[k]), "z_before": float(z0[k]),
                   "z_base_recalibrated": float(base_fit["z"][k]), "z_after": float(after["z"][k])}
                  for k, r in enumerate(rows)],
         "skipped_records": skipped,

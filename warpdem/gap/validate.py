@@ -126,12 +126,14 @@ def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int
 
 
 def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator,
-                 missing: list | None = None, replicates: int = 1) -> list[Record]:
+                 missing: list | None = None, replicates: int = 1, dofs: list | None = None) -> list[Record]:
     """The case's "real" measurements: full simulator with the effect at the truth seeds, the mean
     of `replicates` runs per condition plus noise at the stated sigma; the records' uncertainty
     is that sigma combined with the replicates' sampling noise (sd / sqrt(replicates)). A reading
     the truth cannot give at some replicate (the study's e where its formula is undefined) is
-    left out, as the lab would have none, and named in `missing`."""
+    left out, as the lab would have none, and named in `missing`. `dofs`, when a list, receives
+    each record's uncertainty degrees of freedom (Welch: n_repeats - 1 for the stated part,
+    replicates - 1 for the sampling part)."""
     theta = {p.name: (p.value if p.value is not None else setup.simulator.used_value(p.path))
              for p in setup.parameters}
     theta.update(case.get("theta_true") or {})
@@ -162,6 +164,10 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
             sampling = float(vals.std(ddof=1)) / math.sqrt(len(vals)) if len(vals) > 1 else 0.0
             value = float(v + rng.normal(0.0, sigma))
             sd = abs(value) * cv / 100.0
+            if dofs is not None:
+                dofs.append(float(core.welch_dof([(sd / math.sqrt(n)) ** 2, sampling ** 2],
+                                                 [n - 1 if n > 1 else np.inf,
+                                                  max(len(vals) - 1, 1)])))
             recs.append(Record(experiment=d["experiment"], condition=dict(d["condition"]), observable=name,
                                source=f"twin experiment, case {case['name']}: {case['effect']} "
                                       f"{case.get('strength', 0)}; truth seeds {row}",
@@ -179,7 +185,9 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
 def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> tuple[dict, dict]:
     rng = np.random.default_rng(TRUTH_SEED_BASE + int(case["seed"]))
     missing: list = []
-    recs = twin_records(setup, data["design"], case, rng, missing, replicates=int(data.get("truth_replicates", 1)))
+    dofs: list = []
+    recs = twin_records(setup, data["design"], case, rng, missing, replicates=int(data.get("truth_replicates", 1)),
+                        dofs=dofs)
     if out_dir is not None:
         save_records(out_dir / "measurements.yaml", recs, description=f"twin case {case['name']}")
     if "heldout" in case:
@@ -188,7 +196,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         heldout = [dict(d["condition"]) for d in data["design"] if d.get("heldout")]
     true = case["effect"]
     diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true,
-                    oracle_strength=None if true == "none" else float(case["strength"]))
+                    oracle_strength=None if true == "none" else float(case["strength"]), uncertainty_dof=dofs)
     names = [r["effect"] for r in diag["ranking"]]
     ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
     expect = case_expect(case)
