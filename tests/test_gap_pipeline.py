@@ -363,3 +363,29 @@ def test_ladder_extension_goes_to_twice_typical_and_the_other_side_within_bounds
     assert ladder_extension(EffectSpec("polydispersity", 0.15, 0.0, 0.2)) == [0.2]
     assert ladder_extension(EffectSpec("clump_resolution", 0.5, -0.4, 2.0)) == [1.0, -0.4]
     assert ladder_extension(EffectSpec("open", 1.0, 0.0, None)) == [2.0]
+
+
+def test_a_strength_that_loses_readings_is_left_off_the_ladder():
+    """At 2x typical the toy's s2 reading is lost (as the bench leaf stops sliding under strong
+    cohesion); counted as "no change" it would bend the response curve back to zero. It is left
+    off the ladder and the estimate stands on the other knots."""
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case
+
+    class LosesS2(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            out = super().compute(experiment, condition, theta, strengths, seed)
+            if (strengths or {}).get("cohesion", 0.0) >= 0.035:
+                out["landing_distance_s2"] = float("nan")
+            return out
+
+    data = dict(CASES, cases=[{"name": "coh", "effect": "cohesion", "strength": 0.03, "seed": 2}])
+    setup = make_setup(data)
+    setup.simulator = LosesS2()
+    logs = []
+    setup.log = logs.append
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    coh = next(r for r in d["ranking"] if r["effect"] == "cohesion")
+    assert 0.04 not in [k["strength"] for k in coh["response_ladder"]]
+    assert any("cohesion at strength 0.04 loses" in m for m in logs)
+    assert rec["verdict"] == "cohesion" and abs(coh["strength_estimate"] / 0.03 - 1.0) < 0.1

@@ -285,6 +285,12 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         y = ev(theta, strengths, setup.seeds[rep])
         return np.where(np.isfinite(y), y, reps[rep])
 
+    def lost_rows(theta, strengths) -> list[str]:
+        """Calibration rows a simulation at (theta, strengths) cannot give at some seed (the leaf
+        does not slide under strong cohesion): mean_vec counts them as unchanged."""
+        ys = np.array([ev(theta, strengths, s) for s in setup.seeds])
+        return [rows[k].label for k in np.flatnonzero(cal & ~np.all(np.isfinite(ys), axis=0))]
+
     def mean_vec(theta, strengths):
         """y averaged over the replicate seeds: the statistic compared with the measurements."""
         ev.prefetch([(theta, strengths, s) for s in setup.seeds])
@@ -344,6 +350,15 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             ladder[e.name][s_x] = mean_vec(theta0, {e.name: s_x}) - y0
         except ConfigError as err:
             log(f"gap: {e.name} at strength {s_x:g} cannot be simulated, left off its ladder: {err}")
+    # a strength where a reading is lost is a censored point, not one of no change: off the
+    # ladder (found on the bench: at 4e4 J/m^3 the leaf does not slide, and the curve through
+    # "no change" there turned cohesion's response over and let it mimic velocity restitution)
+    for e in setup.effects:
+        for s_k in sorted(ladder[e.name]):
+            lost = lost_rows(theta0, {e.name: s_k})
+            if lost and len(ladder[e.name]) > 1:
+                log(f"gap: {e.name} at strength {s_k:g} loses {lost}; left off its response ladder")
+                del ladder[e.name][s_k]
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
