@@ -358,3 +358,19 @@ def test_one_reading_off_on_a_few_repeats_claims_no_effect_but_a_real_effect_is_
                                  ladders=[(np.array([1.0]), g)], dof=np.full(X_CAL.size, 4.0))[0]
     assert curve.lr_p_value < core.STRUCTURAL_ALPHA / 3
     assert abs(curve.strength_estimate - 0.2) < STRENGTH_TOL_SE * curve.strength_se
+
+
+def test_normal_score_efficiency_under_t_is_nu_plus_1_over_nu_plus_3():
+    # the detectability of a case weighs each row by this (diagnose's oracle): check it against
+    # the efficiency (E psi')^2 / E psi^2 of the score psi = q q' under Student t, by quadrature
+    from scipy import integrate
+
+    for nu in (3.0, 7.0, 25.0):
+        def psi(r):
+            return float(core._score_weight(np.array([r]), nu)[0] * r)
+
+        h = 1e-5
+        e_d = integrate.quad(lambda r: (psi(r + h) - psi(r - h)) / (2 * h) * stats.t.pdf(r, nu), -60, 60, limit=200)[0]
+        e_2 = integrate.quad(lambda r: psi(r) ** 2 * stats.t.pdf(r, nu), -60, 60, limit=200)[0]
+        # tolerance: the quadrature stops at |r| = 60 (t_3 leaves ~1e-5 of its mass beyond)
+        assert e_d ** 2 / e_2 == pytest.approx((nu + 1) / (nu + 3), rel=1e-3)

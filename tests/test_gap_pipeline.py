@@ -368,7 +368,8 @@ def test_ladder_extension_goes_to_twice_typical_and_the_other_side_within_bounds
 def test_a_strength_that_loses_readings_is_left_off_the_ladder():
     """At 2x typical the toy's s2 reading is lost (as the bench leaf stops sliding under strong
     cohesion); counted as "no change" it would bend the response curve back to zero. It is left
-    off the ladder and the estimate stands on the other knots."""
+    off the ladder, the estimate stands on the other knots and goes no further than the last one
+    with every reading (0.02): beyond it the curve is unknown."""
     from warpdem.gap.simulator import ToySimulator
     from warpdem.gap.validate import make_setup, run_case
 
@@ -379,7 +380,7 @@ def test_a_strength_that_loses_readings_is_left_off_the_ladder():
                 out["landing_distance_s2"] = float("nan")
             return out
 
-    data = dict(CASES, cases=[{"name": "coh", "effect": "cohesion", "strength": 0.03, "seed": 2}])
+    data = dict(CASES, cases=[{"name": "coh", "effect": "cohesion", "strength": 0.018, "seed": 2}])
     setup = make_setup(data)
     setup.simulator = LosesS2()
     logs = []
@@ -388,4 +389,8 @@ def test_a_strength_that_loses_readings_is_left_off_the_ladder():
     coh = next(r for r in d["ranking"] if r["effect"] == "cohesion")
     assert 0.04 not in [k["strength"] for k in coh["response_ladder"]]
     assert any("cohesion at strength 0.04 loses" in m for m in logs)
-    assert rec["verdict"] == "cohesion" and abs(coh["strength_estimate"] / 0.03 - 1.0) < 0.1
+    assert rec["verdict"] == "cohesion" and abs(coh["strength_estimate"] / 0.018 - 1.0) < 0.1
+    # a truth past the last full knot is estimated at that knot, not on a guessed continuation
+    data["cases"][0]["strength"] = 0.03
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    assert next(r for r in d["ranking"] if r["effect"] == "cohesion")["strength_estimate"] == pytest.approx(0.02)

@@ -353,12 +353,23 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # a strength where a reading is lost is a censored point, not one of no change: off the
     # ladder (found on the bench: at 4e4 J/m^3 the leaf does not slide, and the curve through
     # "no change" there turned cohesion's response over and let it mimic velocity restitution)
+    # and nothing is estimated past the last strength with every reading on that side: the
+    # curve is unknown beyond it (a linear continuation to the censored strength is a guess)
+    strength_bounds = {}
     for e in setup.effects:
+        lo_e, hi_e = e.low, e.high
         for s_k in sorted(ladder[e.name]):
             lost = lost_rows(theta0, {e.name: s_k})
             if lost and len(ladder[e.name]) > 1:
                 log(f"gap: {e.name} at strength {s_k:g} loses {lost}; left off its response ladder")
                 del ladder[e.name][s_k]
+                good = [k for k in ladder[e.name] if (k > 0) == (s_k > 0)]
+                edge = (max(good) if s_k > 0 else min(good)) if good else 0.0
+                if s_k > 0:
+                    hi_e = edge if hi_e is None else min(hi_e, edge)
+                else:
+                    lo_e = edge if lo_e is None else max(lo_e, edge)
+        strength_bounds[e.name] = (lo_e, hi_e)
     scales = np.array([p.step for p in setup.parameters])
     jw = jac * scales / sigma[:, None]          # per finite-difference step of each parameter
     gw = gsig / sigma[:, None]                  # per unit strength
@@ -373,7 +384,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         knots = sorted(ladder[e.name])
         ladders.append((np.array(knots), np.column_stack([ladder[e.name][s] for s in knots]) / sigma[:, None]))
     ranking = core.effect_evidence(z0[cal], jw[cal], gw[cal], names, typical,
-                                   bounds=[(e.low, e.high) for e in setup.effects],
+                                   bounds=[strength_bounds[e.name] for e in setup.effects],
                                    separation_rows=(jw, gw, labels, cal),
                                    ladders=[(s, d[cal]) for s, d in ladders], dof=dof[cal])
     verdict = core.verdict(decomp, ranking)
@@ -511,9 +522,14 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # on the simulated response curve (clamped to where it was simulated, 2x the ladder)
             s_l, d_l = ladders[names.index(oracle_effect)]
             s_at = float(np.clip(oracle_strength, min(s_l.min(), 0) * 2, max(s_l.max(), 0) * 2))
-            d_true = core.response_at(s_l, d_l[cal], s_at)
-            out["oracle"]["unmimicable_sigma_at_strength"] = float(np.linalg.norm(
-                core.orthogonal_part(d_true, core.column_space(jw[cal]))))
+            d_perp = core.orthogonal_part(core.response_at(s_l, d_l[cal], s_at), core.column_space(jw[cal]))
+            # the claim test's noncentrality: each row counts with the efficiency (nu + 1) /
+            # (nu + 3) of its normal score under Student t (1 for a known sigma)
+            nu = dof[cal]
+            eff = np.where(np.isfinite(nu), (np.where(np.isfinite(nu), nu, 0.0) + 1.0)
+                           / (np.where(np.isfinite(nu), nu, 0.0) + 3.0), 1.0)
+            out["oracle"]["unmimicable_sigma_at_strength"] = float(np.sqrt(np.sum(eff * d_perp ** 2)))
+            out["oracle"]["unmimicable_sigma_at_strength_known_sigma"] = float(np.linalg.norm(d_perp))
     out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
                      "labels": [r.label for r in rows]}
     return out
