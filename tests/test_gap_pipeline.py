@@ -57,6 +57,28 @@ def test_validate_on_toy_simulator(tmp_path):
     assert s["median_heldout_shrinkage"] > 0.7
     assert (tmp_path / "out" / "vr" / "report.md").read_text().startswith("# Sim-to-real gap diagnosis")
     assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
+    assert doc["complete"] is True and doc["cases_done"] == doc["cases_total"] == 4
+
+
+def test_a_study_stopped_half_way_keeps_the_cases_it_finished(tmp_path, monkeypatch):
+    from warpdem.gap import validate
+
+    real = validate.run_case
+
+    def stops_at_the_third(setup, data, case, out_dir):
+        if case["name"] == "null_a":
+            raise KeyboardInterrupt
+        return real(setup, data, case, out_dir)
+
+    monkeypatch.setattr(validate, "run_case", stops_at_the_third)
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(CASES))
+    with pytest.raises(KeyboardInterrupt):
+        cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")])
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    assert doc["complete"] is False and doc["cases_done"] == 2 and doc["cases_total"] == 4
+    assert [c["name"] for c in doc["cases"]] == ["vr", "coh"]
+    assert "Partial: 2 of 4 cases" in (tmp_path / "out" / "validation.md").read_text()
 
 
 def test_bad_cases_file_names_the_field(tmp_path):

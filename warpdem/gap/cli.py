@@ -90,7 +90,7 @@ def cmd_diagnose(args) -> int:
     return 0
 
 
-def _validate_cases(setup, data, out: Path, results: list):
+def _validate_cases(setup, data, out: Path, results: list, after_case=lambda: None):
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.report import write_diagnosis_report
     from warpdem.gap.validate import case_expect, run_case
@@ -107,6 +107,7 @@ def _validate_cases(setup, data, out: Path, results: list):
                             "seed": case["seed"], "expect": case_expect(case),
                             "error": str(exc), "wall_time_s": time.perf_counter() - tc})
             _log(f"[gap validate]   FAILED: {exc}")
+            after_case()
             continue
         arrays = diag.pop("arrays")
         write_json_atomic(out / case["name"] / "diagnosis.json", finite_or_none(diag))
@@ -115,6 +116,7 @@ def _validate_cases(setup, data, out: Path, results: list):
         results.append(rec)
         _log(f"[gap validate]   verdict {rec['verdict']}, rank {rec['rank_of_true_effect']}, "
              f"{rec['wall_time_s']:.0f} s")
+        after_case()
 
 
 def cmd_validate(args) -> int:
@@ -129,20 +131,27 @@ def cmd_validate(args) -> int:
     setup.simulator.use_disk_cache(out / "simulations")
     t0 = time.perf_counter()
     results = []
+
+    def write(complete: bool) -> dict:
+        # after every case as well: a study stopped half way keeps what its cases found
+        summary = check_bars(summarize(results))
+        doc = {"summary": summary, "complete": complete, "cases_done": len(results),
+               "cases_total": len(data["cases"]), "cases": results, "metadata": run_metadata(setup.seeds[0]),
+               "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
+                          "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0,
+                          "simulations": getattr(setup.simulator, "runs", None),
+                          "simulations_reused": getattr(setup.simulator, "reused", None),
+                          "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
+        write_json_atomic(out / "validation.json", finite_or_none(doc))
+        write_validation_report(out, doc)
+        return doc
+
     try:
-        _validate_cases(setup, data, out, results)
+        _validate_cases(setup, data, out, results, after_case=lambda: write(False))
     finally:
         setup.simulator.close()
-    summary = check_bars(summarize(results))
-    doc = {"summary": summary, "cases": results, "metadata": run_metadata(setup.seeds[0]),
-           "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
-                      "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0,
-                      "simulations": getattr(setup.simulator, "runs", None),
-                      "simulations_reused": getattr(setup.simulator, "reused", None),
-                      "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
-    write_json_atomic(out / "validation.json", finite_or_none(doc))
-    write_validation_report(out, doc)
-    print(f"[gap validate] {summary}")
+    doc = write(True)
+    print(f"[gap validate] {doc['summary']}")
     return 0
 
 

@@ -134,7 +134,9 @@ def write_validation_report(out: Path, doc: dict):
     s = doc["summary"]
     lines = ["# Twin-experiment validation of the gap diagnosis", "",
              f"{s['cases']} cases; scale {doc['inputs']['scale']}; wall time {doc['inputs']['wall_time_s']:.0f} s; "
-             f"{doc['inputs']['simulations']} simulations.", "",
+             f"{doc['inputs']['simulations']} simulations."
+             + ("" if doc.get("complete", True) else
+                f" **Partial: {doc.get('cases_done')} of {doc.get('cases_total')} cases so far.**"), "",
              "| figure | value | bar | met |", "|---|---|---|---|",
              f"| identification rate ({s['identifiable_cases']} identifiable cases: the effect detectable at its strength) | {_fmt(s['identification_rate'])} | >= 0.9 | {s['bars']['identification_rate>=0.9']} |",
              f"| (identification rate over every case with an effect, {len(s['below_detection_limit'])} below the detection limit) | {_fmt(s['identification_rate_all_cases'])} | | |",
