@@ -416,3 +416,33 @@ def test_a_strength_that_loses_readings_is_left_off_the_ladder():
     data["cases"][0]["strength"] = 0.03
     rec, d = run_case(setup, data, data["cases"][0], None)
     assert next(r for r in d["ranking"] if r["effect"] == "cohesion")["strength_estimate"] == pytest.approx(0.02)
+
+
+def test_the_verdict_is_confirmed_by_simulation_not_taken_from_the_linear_screen():
+    """A toy 'cohesion' that copies velocity restitution's signature at theta0 exactly and does
+    nothing anywhere else: the linear screen (signatures at theta0) cannot tell the two apart;
+    re-fitted by simulation from the base fit, only velocity restitution lowers the deviance."""
+    import math
+
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case
+
+    class Impostor(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            st = dict(strengths or {})
+            s = st.pop("cohesion", 0.0)
+            th = {**self.theta0, **(theta or {})}
+            if s and all(abs(th[k] - self.theta0[k]) < 1e-12 for k in th):
+                st["velocity_restitution"] = st.get("velocity_restitution", 0.0) + s
+            return super().compute(experiment, condition, theta, st, seed)
+
+    data = dict(CASES, cases=[{"name": "vr", "effect": "velocity_restitution", "strength": 0.05, "seed": 1}])
+    setup = make_setup(data)
+    setup.simulator = Impostor()
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    assert d["screen_verdict"] in ({"ambiguous": ["velocity_restitution", "cohesion"]},
+                                   {"ambiguous": ["cohesion", "velocity_restitution"]})
+    tests = d["confirmation"]
+    assert tests["cohesion"]["deviance_drop"] < 1.0 < tests["velocity_restitution"]["deviance_drop"]
+    assert rec["verdict"] == "velocity_restitution" and d["added_effect"] == "velocity_restitution"
+    assert math.isfinite(d["gap_after"]) and d["gap_after"] < d["gap_base_recalibrated"]

@@ -81,12 +81,15 @@ class GapSetup:
     #: finite-difference step (or signature strength): a Jacobian from noisy simulations is only
     #: trusted that far
     gn_trust_radius: float = 5.0
+    #: how many of the screen's top identifiable effects are re-fitted by simulation to decide
+    confirm_top: int = 3
 
     def __post_init__(self):
         if not self.seeds:
             raise ConfigError("gap setup: seeds is empty; need >= 1 seed")
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
+        check_range("gap setup confirm_top", self.confirm_top, 0, 10)
         self.log = self.log or (lambda msg: None)
 
 
@@ -218,6 +221,41 @@ def provenance_check(records, setup: GapSetup) -> list[dict]:
 def _whiten(y0, sd_sim, rows, n_rep):
     s_real = np.array([r.sigma for r in rows])
     return np.sqrt(s_real ** 2 + sd_sim ** 2 / n_rep)
+
+
+def confirm_verdict(base_fit: dict, effect_fits: dict, ranking, n_cal: int, m: int) -> dict:
+    """The verdict on re-fits by simulation: for each effect fitted, the drop of the normal-score
+    deviance from the base fit (both by simulation, on the calibration rows) is a likelihood-
+    ratio statistic with one degree of freedom; claimed at STRUCTURAL_ALPHA / m (m: the screen's
+    identifiable candidates, Bonferroni) with a positive BIC score, the largest drop first;
+    'ambiguous' when the runner-up also passes, scores within AMBIGUITY_DBIC and the screen found
+    their signatures indistinguishable."""
+    from scipy import stats
+
+    alpha = core.STRUCTURAL_ALPHA / max(m, 1)
+    tests = {}
+    for name, fit in effect_fits.items():
+        drop = base_fit["deviance"] - fit["deviance"]
+        tests[name] = {"deviance_drop": drop, "p_value": float(stats.chi2.sf(max(drop, 0.0), 1)),
+                       "score": drop - math.log(max(n_cal, 2)), "strength": fit["strength"], "gap": fit["gap"]}
+    good = sorted((n for n, t in tests.items() if t["p_value"] < alpha and t["score"] > 0),
+                  key=lambda n: tests[n]["deviance_drop"], reverse=True)
+    if not good:
+        return {"verdict": "none", "candidates": [], "tests": tests,
+                "why": (f"no re-fit by simulation lowers the deviance significantly (p < {alpha:.3g}): "
+                        + ", ".join(f"{n} {t['deviance_drop']:.3g} (p = {t['p_value']:.3g})" for n, t in tests.items())
+                        if tests else "no identifiable candidate to re-fit")}
+    top = good[0]
+    ev_top = next((e for e in ranking if e.effect == top), None)
+    close = [n for n in good[1:] if tests[top]["score"] - tests[n]["score"] < core.AMBIGUITY_DBIC
+             and ev_top is not None and any(d["effect"] == n for d in ev_top.indistinguishable_from)]
+    if close:
+        return {"verdict": "ambiguous", "candidates": [top] + close, "tests": tests,
+                "why": "re-fits by simulation equally good and signatures indistinguishable"}
+    t = tests[top]
+    return {"verdict": top, "candidates": [top], "tests": tests,
+            "why": f"re-fitted by simulation it lowers the deviance by {t['deviance_drop']:.3g} "
+                   f"(p = {t['p_value']:.3g} < {alpha:.3g}), gap {base_fit['gap']:.3g} -> {t['gap']:.3g}"}
 
 
 def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
@@ -395,8 +433,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
-    def recalibrate(effect: str | None):
-        """GN over theta (and the effect's strength) on the calibration rows, by simulation."""
+    def recalibrate(effect: str | None, start: dict | None = None):
+        """GN over theta (and the effect's strength) on the calibration rows, by simulation;
+        from theta0, or from the theta of `start` (a fit's result)."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
@@ -407,7 +446,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         s0 = 0.0
         if espec:
             s0 = float(np.clip(next(e.strength_estimate for e in ranking if e.effect == effect), lo[-1], hi[-1]))
-        x0 = np.r_[[theta0[p.name] for p in setup.parameters], [s0] if espec else []]
+        th_start = start["theta"] if start else theta0
+        x0 = np.r_[[th_start[p.name] for p in setup.parameters], [s0] if espec else []]
         jfull = jac
         if espec:
             knots = sorted(ladder[effect])
@@ -432,7 +472,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
         z = (y_mean - y_real) / sigma
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "gap": core.rms(z[cal]), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
+                "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": core.excess_over_noise(z[~cal]) if (~cal).any() else None,
                 "simulations": res["simulations"],
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
@@ -440,20 +480,33 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     log("gap: re-calibrating the base parameters alone (by simulation)")
     base_fit = recalibrate(None)
-    added = None
-    if add_effect == "auto":
-        added = verdict["candidates"][0] if verdict["verdict"] not in ("none",) else None
-    elif add_effect:
-        if add_effect not in names:
-            raise ConfigError(f"add_effect = {add_effect!r} is not a candidate; allowed: {names}")
-        added = add_effect
     fits = {"base": base_fit}
-    if added:
-        log(f"gap: adding {added} and re-calibrating (theta, s) by simulation")
-        fits[added] = recalibrate(added)
+    screen = verdict
+    if add_effect == "auto":
+        # the linear screen is only as good as the linearisation about theta0 (a base model 30
+        # sigma off, an effect mimicked by a 20-step theta move are outside it): the top
+        # identifiable candidates are re-fitted by simulation, from the base fit, and the verdict
+        # is the likelihood-ratio test of each against the base fit on what simulation gives
+        ident = [e.effect for e in ranking if e.identifiable]
+        for c in ident[:setup.confirm_top]:
+            log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base fit")
+            fits[c] = recalibrate(c, start=base_fit)
+        verdict = confirm_verdict(base_fit, {c: fits[c] for c in ident[:setup.confirm_top]}, ranking,
+                                  n_cal=int(cal.sum()), m=max(len(ident), 1))
+        added = verdict["candidates"][0] if verdict["verdict"] != "none" else None
+        log(f"gap: verdict by simulation {verdict['verdict']} ({verdict['why']})")
+    else:
+        added = None
+        if add_effect:
+            if add_effect not in names:
+                raise ConfigError(f"add_effect = {add_effect!r} is not a candidate; allowed: {names}")
+            added = add_effect
+        if added:
+            log(f"gap: adding {added} and re-calibrating (theta, s) by simulation")
+            fits[added] = recalibrate(added, start=base_fit)
     if oracle_effect and oracle_effect not in fits:
         log(f"gap: oracle re-calibration with {oracle_effect}")
-        fits[oracle_effect] = recalibrate(oracle_effect)
+        fits[oracle_effect] = recalibrate(oracle_effect, start=base_fit)
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
@@ -487,6 +540,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "verdict": verdict["verdict"] if verdict["verdict"] != "ambiguous" else
         {"ambiguous": verdict["candidates"]},
         "verdict_reason": verdict["why"],
+        "screen_verdict": screen["verdict"] if screen["verdict"] != "ambiguous" else {"ambiguous": screen["candidates"]},
+        "screen_verdict_reason": screen["why"],
+        "confirmation": verdict.get("tests", {}),
         "added_effect": added,
         "added_strength": fits[added]["strength"] if added else None,
         "gap_after": after["gap"],

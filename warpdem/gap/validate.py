@@ -12,6 +12,7 @@ Cases file (YAML):
     seeds: [1, 2]                                              # the diagnosis' seeds
     truth_replicates: 1      # truth runs averaged per condition (>= 2 where a run is noisy)
     gn_steps: 3
+    confirm_top: 3           # the screen's top identifiable effects re-fitted by simulation for the verdict
     gn_trust_radius: 5.0     # largest re-calibration step, in finite-difference steps
     design:                                                    # the "lab" conditions
       - {experiment: inclined_plate, condition: {drop_height: 0.05}, observables: [restitution],
@@ -116,7 +117,8 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                           None if e.get("high") is None else float(e["high"])) for e in data["effects"]]
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
                     gn_steps=int(data.get("gn_steps", 3)),
-                    gn_trust_radius=float(data.get("gn_trust_radius", 5.0)), log=log)
+                    gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
+                    confirm_top=int(data.get("confirm_top", 3)), log=log)
 
 
 def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int]]:
