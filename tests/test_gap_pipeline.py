@@ -446,3 +446,23 @@ def test_the_verdict_is_confirmed_by_simulation_not_taken_from_the_linear_screen
     assert tests["cohesion"]["deviance_drop"] < 1.0 < tests["velocity_restitution"]["deviance_drop"]
     assert rec["verdict"] == "velocity_restitution" and d["added_effect"] == "velocity_restitution"
     assert math.isfinite(d["gap_after"]) and d["gap_after"] < d["gap_base_recalibrated"]
+
+
+def test_an_unconverged_base_refit_is_continued_before_effects_are_judged_against_it():
+    """One Gauss-Newton step inside a small trust radius cannot reach a truth whose e is far from
+    the base: each effect's re-fit, starting where the base fit ends, would be credited with the
+    base's own unfinished descent; the base is continued by the same steps and judged there."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, gn_steps=1, gn_trust_radius=0.5,
+                cases=[{"name": "null_far", "effect": "none", "seed": 3, "theta_true": {"e": 0.52}}])
+    setup = make_setup(data)
+    logs = []
+    setup.log = logs.append
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    assert any("base re-fit continued" in m for m in logs)
+    base = d["fits"]["base"]
+    assert len([h for h in base["history"] if h["accepted"]]) == 3      # start + 1 step + 1 more
+    # without the continuation each effect's extra step on theta read as a drop of ~65
+    assert all(t["deviance_drop"] < 1.0 for t in d["confirmation"].values())
+    assert rec["verdict"] == "none"

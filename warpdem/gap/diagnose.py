@@ -480,6 +480,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     log("gap: re-calibrating the base parameters alone (by simulation)")
     base_fit = recalibrate(None)
+
     fits = {"base": base_fit}
     screen = verdict
     if add_effect == "auto":
@@ -488,9 +489,20 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         # identifiable candidates are re-fitted by simulation, from the base fit, and the verdict
         # is the likelihood-ratio test of each against the base fit on what simulation gives
         ident = [e.effect for e in ranking if e.identifiable]
+        if ident[:setup.confirm_top]:
+            # each effect's re-fit starts where the base re-fit ended and takes gn_steps more; the
+            # base is judged after the same steps from there, so that no effect is credited with
+            # the base's own unfinished descent (bench: a cohesion case's base fit left the leaf
+            # friction 8 sigma off, and velocity restitution "won" by fitting the friction)
+            start = base_fit
+            log("gap: the base re-fit continued by as many steps as each effect's re-fit")
+            base_fit = recalibrate(None, start=start)
+            base_fit["simulations"] += start["simulations"]
+            base_fit["history"] = start["history"] + base_fit["history"][1:]
+            fits["base"] = base_fit
         for c in ident[:setup.confirm_top]:
             log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base fit")
-            fits[c] = recalibrate(c, start=base_fit)
+            fits[c] = recalibrate(c, start=start)
         verdict = confirm_verdict(base_fit, {c: fits[c] for c in ident[:setup.confirm_top]}, ranking,
                                   n_cal=int(cal.sum()), m=max(len(ident), 1))
         added = verdict["candidates"][0] if verdict["verdict"] != "none" else None
