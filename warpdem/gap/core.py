@@ -231,6 +231,15 @@ def response_slope(strengths, changes, s) -> np.ndarray:
     return (d[:, j + 1] - d[:, j]) / (knots[j + 1] - knots[j])
 
 
+def _search_range(knots, bounds, extrapolate: float) -> tuple[float, float]:
+    """Where a strength is searched: `extrapolate` times the outermost knot on each side (zero on
+    a side without knots), within the bounds (lo, hi; None: open)."""
+    lo_b, hi_b = bounds
+    lo = knots[0] * extrapolate if knots[0] < 0 else 0.0
+    hi = knots[-1] * extrapolate if knots[-1] > 0 else 0.0
+    return max(lo, -np.inf if lo_b is None else float(lo_b)), min(hi, np.inf if hi_b is None else float(hi_b))
+
+
 def profile_strength(z, jw, strengths, changes, bounds=(None, None), extrapolate: float = 2.0) -> StrengthProfile:
     """Minimise chi2(s) = ||P_perp (z + d(s))||^2 over the strength s, P_perp the projection off
     span(Jw) (theta profiled out to first order: the base parameters are near their optimum, the
@@ -245,11 +254,7 @@ def profile_strength(z, jw, strengths, changes, bounds=(None, None), extrapolate
     basis = column_space(jw)
     zp = orthogonal_part(z, basis)
     dp = orthogonal_part(d, basis)
-    lo_b, hi_b = bounds
-    lo = knots[0] * extrapolate if knots[0] < 0 else 0.0
-    hi = knots[-1] * extrapolate if knots[-1] > 0 else 0.0
-    lo = max(lo, -np.inf if lo_b is None else float(lo_b))
-    hi = min(hi, np.inf if hi_b is None else float(hi_b))
+    lo, hi = _search_range(knots, bounds, extrapolate)
     chi2_zero = float(zp @ zp)
     best = (chi2_zero, 0.0, 0)
     edges = np.r_[lo, knots[(knots > lo) & (knots < hi)], hi] if hi > lo else np.array([0.0, 0.0])
@@ -358,11 +363,7 @@ def robust_profile(z, jw, nu, strengths, changes, bounds=(None, None), extrapola
     around the best. Returns (s_hat, D(0) - D(s_hat) >= 0, D(0))."""
     z = np.asarray(z, float)
     knots, d = _ladder(strengths, changes)
-    lo_b, hi_b = bounds
-    lo = knots[0] * extrapolate if knots[0] < 0 else 0.0
-    hi = knots[-1] * extrapolate if knots[-1] > 0 else 0.0
-    lo = max(lo, -np.inf if lo_b is None else float(lo_b))
-    hi = min(hi, np.inf if hi_b is None else float(hi_b))
+    lo, hi = _search_range(knots, bounds, extrapolate)
 
     def dev(s):
         return robust_theta_fit(z + response_at(strengths, changes, s, extrapolate), jw, nu)[1]

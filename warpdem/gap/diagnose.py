@@ -417,10 +417,15 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     groups = [r.experiment for r in rows]
     tens = core.tension(z0[cal], jw[cal], np.asarray(groups)[cal])
     labels = [r.condition_key for r in rows]
+    def ladder_arrays(name):
+        """(strengths (L,), record changes (n, L)) of an effect's ladder, in strength order."""
+        knots = sorted(ladder[name])
+        return np.array(knots), np.column_stack([ladder[name][s_k] for s_k in knots])
+
     ladders = []
     for e in setup.effects:
-        knots = sorted(ladder[e.name])
-        ladders.append((np.array(knots), np.column_stack([ladder[e.name][s] for s in knots]) / sigma[:, None]))
+        knots, changes = ladder_arrays(e.name)
+        ladders.append((knots, changes / sigma[:, None]))
     ranking = core.effect_evidence(z0[cal], jw[cal], gw[cal], names, typical,
                                    bounds=[strength_bounds[e.name] for e in setup.effects],
                                    separation_rows=(jw, gw, labels, cal),
@@ -450,8 +455,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         x0 = np.r_[[th_start[p.name] for p in setup.parameters], [s0] if espec else []]
         jfull = jac
         if espec:
-            knots = sorted(ladder[effect])
-            slope = core.response_slope(np.array(knots), np.column_stack([ladder[effect][s] for s in knots]), s0)
+            slope = core.response_slope(*ladder_arrays(effect), s0)
             jfull = np.column_stack([jac, slope])
         seen = {}
 
