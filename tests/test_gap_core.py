@@ -178,6 +178,22 @@ def test_excess_over_noise_is_the_structural_part_of_a_gap():
     assert np.isnan(excess_over_noise(np.array([])))
 
 
+def test_structural_excess_puts_few_dof_residuals_on_the_noise_floor():
+    """A residual whose sigma comes from 6 repeats (5 dof) is Student t: its mean square is 5/3,
+    so excess_over_noise reads 0.82 of 'structure' from a right model; on the normal scores the
+    floor is 1 again, and a real 2-sigma offset still reads as one."""
+    from scipy import stats
+
+    from warpdem.gap.core import excess_over_noise, structural_excess
+
+    t = stats.t.rvs(5, size=200_000, random_state=np.random.default_rng(3))
+    assert excess_over_noise(t) == pytest.approx(np.sqrt(5 / 3 - 1), abs=0.05)
+    assert structural_excess(t, np.full(t.size, 5.0)) < 0.05
+    assert structural_excess(t, np.inf) == pytest.approx(excess_over_noise(t), rel=1e-12)
+    big = stats.t.rvs(200, size=200_000, random_state=np.random.default_rng(4)) + 2.0
+    assert structural_excess(big, np.full(big.size, 200.0)) == pytest.approx(2.0, abs=0.05)
+
+
 def test_pooled_noise_matches_the_pooled_variance():
     rng = np.random.default_rng(1)
     groups = [rng.normal(0.0, 0.3, size=(3, 4)) + rng.normal(size=4) for _ in range(6)]
@@ -264,6 +280,27 @@ def test_profile_recovers_a_threshold_effect_the_derivative_at_zero_misses():
     # the derivative at zero (the first knot's secant) sees no effect at all
     lin = core.effect_evidence(z, jw, (changes[:, :1] / 0.5), ["coh"], [1.0], bounds=[(0, None)])[0]
     assert lin.delta_chi2 == 0.0 and not lin.identifiable
+
+
+def test_a_threshold_effect_is_judged_identifiable_where_the_data_puts_it():
+    """At its typical strength (1.0) the threshold effect above moves nothing, so judged there it
+    is 'no visible signature'; the data put it at 1.6, where its unmimicable part is far past the
+    threshold: identifiable, judged at the estimate. Pure noise leaves it judged at typical."""
+    g = X_CAL ** 2 / SIGMA
+    response = lambda s: g * max(s - 1.0, 0.0)          # noqa: E731
+    knots = np.array([0.5, 1.0, 2.0])
+    ladder = (knots, np.column_stack([response(s) for s in knots]))
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    rng = np.random.default_rng(11)
+    noise = rng.normal(0, 1, X_CAL.size)
+    hit = core.effect_evidence(-response(1.6) + noise, jw, ladder[1][:, 1:2], ["coh"], [1.0],
+                               bounds=[(0, None)], ladders=[ladder])[0]
+    assert hit.identifiable and hit.judged_at_strength == pytest.approx(hit.strength_estimate)
+    assert abs(hit.strength_estimate - 1.6) < 0.1 and "(the estimate)" in hit.reason
+    null = core.effect_evidence(noise, jw, ladder[1][:, 1:2], ["coh"], [1.0], bounds=[(0, None)],
+                                ladders=[ladder])[0]
+    assert not null.identifiable and null.judged_at_strength == 1.0
+    assert null.strength_estimate <= 1.0
 
 
 def test_response_ladder_interpolates_extrapolates_to_2x_and_no_further():

@@ -466,3 +466,40 @@ def test_an_unconverged_base_refit_is_continued_before_effects_are_judged_agains
     # without the continuation each effect's extra step on theta read as a drop of ~65
     assert all(t["deviance_drop"] < 1.0 for t in d["confirmation"].values())
     assert rec["verdict"] == "none"
+
+
+def test_noise_seeds_estimate_the_simulation_sd_at_the_base_point_only():
+    """noise_seeds: more seeds at the base point, for the simulation noise sd alone (three seeds
+    put the bench's 0.8 m landing distance sd at a third of what 15 others gave, and every case
+    shares that error). The sd is the base point's over all seeds (checked against the runs
+    themselves, float64, to 1e-12), its dof R + R_noise - 1; nothing else runs at those seeds."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    noise_seeds = list(range(4, 16))
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=noise_seeds,
+                truth_replicates=3)
+    setup = make_setup(data)
+    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), replicates=3)
+    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    rows = d["rows"]
+    theta0 = setup.simulator.theta0
+    for k, row in enumerate(rows):
+        runs = [setup.simulator.compute("inclined_plate", row["condition"], theta0, {}, s)[row["observable"]]
+                for s in [1, 2, 3] + noise_seeds]
+        assert d["noise"]["sim_sd"][k] == pytest.approx(np.std(runs, ddof=1), rel=1e-12)
+        assert d["noise"]["sim_sd_dof"][k] == 14
+    extra = [key for key in setup.simulator.cache if key[-1] in noise_seeds]
+    assert len(extra) == len(DESIGN) * len(noise_seeds)
+    assert all(dict(key[2]) == theta0 and key[3] == () for key in extra)
+
+
+def test_noise_seeds_must_be_other_seeds():
+    from warpdem.gap.validate import make_setup, twin_records
+
+    with pytest.raises(ConfigError, match="noise_seeds .* repeat seeds \\[2\\]"):
+        make_setup(dict(CASES, noise_seeds=[2, 7]))
+    setup = make_setup(dict(CASES, noise_seeds=[100101]))
+    case = {"name": "c", "effect": "none", "seed": 1}      # truth seeds 100100 + condition
+    with pytest.raises(ConfigError, match="truth seeds \\[100101\\] are among"):
+        twin_records(setup, DESIGN, case, np.random.default_rng(0))

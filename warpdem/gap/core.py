@@ -28,7 +28,8 @@ RANK_RTOL = 1e-6
 #: a theta direction moving the whitened residual by less than this per unit of its scale is inert
 ABS_RANK_TOL = 1e-3
 #: an effect is identifiable when the part of its signature theta cannot mimic, at its typical
-#: strength, moves the records by at least this much (whitened norm, sigma units)
+#: strength (or at the data's estimate where that is larger), moves the records by at least this
+#: much (whitened norm, sigma units)
 IDENTIFY_THRESHOLD = 2.0
 #: an effect at its typical strength moving the records by less than this (whitened norm) has
 #: no visible signature in these tests
@@ -65,6 +66,13 @@ def excess_over_noise(z) -> float:
     fitted to (held-out conditions); a shrinkage of the raw RMS could never pass ~1 - 1/gap."""
     z = np.asarray(z, float)
     return float(np.sqrt(max(np.mean(z ** 2) - 1.0, 0.0))) if z.size else float("nan")
+
+
+def structural_excess(z, nu) -> float:
+    """excess_over_noise of residuals whose sigmas have nu (n,) degrees of freedom, on their
+    normal scores: a t residual's floor is E[z^2] = nu / (nu - 2), not 1 (nu = 5: 1.67, an
+    excess of 0.82 from noise alone, found in every bench null case's held-out gap)."""
+    return excess_over_noise(normal_score(z, nu))
 
 
 def replicate_noise(y_reps) -> tuple[np.ndarray, np.ndarray]:
@@ -412,6 +420,8 @@ class EffectEvidence:
     separating_condition: object = None
     separation: float | None = None
     indistinguishable_from: list = field(default_factory=list)
+    #: the strength identifiability was judged at: typical, or the estimate where that is larger
+    judged_at_strength: float | None = None
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
@@ -471,23 +481,36 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
             s_hat, d_chi2, _ = robust_profile(z, jw, dof, *lad, bounds=(lo, hi),
                                               extrapolate=2.0 if ladder is not None else 10.0)
         frac = perp_typ / at_typ if at_typ > 0 else 0.0
-        visible = at_typ >= VISIBILITY_THRESHOLD
-        ident = bool(visible and perp_typ >= IDENTIFY_THRESHOLD)
+        # judged at typical, or where the data puts the strength if beyond it: a threshold effect
+        # (cohesion) barely shows at typical and clearly at twice it (bench: 1.8 against 6.1 sigma
+        # unmimicable), and a strength the records themselves ask for is the one to judge
+        s_judge, at_j, perp_j = typical[k], at_typ, perp_typ
+        if abs(s_hat) > abs(typical[k]):
+            try:
+                d_j = response_at(*ladder, s_hat) if ladder is not None else gw[:, k] * s_hat
+            except ValueError:
+                d_j = None
+            if d_j is not None:
+                s_judge = s_hat
+                at_j, perp_j = float(np.linalg.norm(d_j)), float(np.linalg.norm(orthogonal_part(d_j, basis)))
+        visible = at_j >= VISIBILITY_THRESHOLD
+        ident = bool(visible and perp_j >= IDENTIFY_THRESHOLD)
+        where = f"strength {s_judge:g}" + (" (the estimate)" if s_judge != typical[k] else "")
         if not visible:
-            reason = (f"no visible signature: at strength {typical[k]:g} it moves the records by "
-                      f"{at_typ:.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
+            reason = (f"no visible signature: at {where} it moves the records by "
+                      f"{at_j:.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
         elif not ident:
             reason = (f"mimicable: the base parameters reproduce {100 * (1 - frac ** 2):.1f} % of its "
-                      f"signature (norm^2); what is left moves the records by {perp_typ:.3g} "
-                      f"sigma at strength {typical[k]:g} (< {IDENTIFY_THRESHOLD})")
+                      f"signature (norm^2); what is left moves the records by {perp_j:.3g} "
+                      f"sigma at {where} (< {IDENTIFY_THRESHOLD})")
         else:
             reason = (f"{100 * frac:.0f} % of its signature (norm) is beyond what the base parameters can "
-                      f"mimic: {perp_typ:.3g} sigma at strength {typical[k]:g}")
+                      f"mimic: {perp_j:.3g} sigma at {where}")
         ev = EffectEvidence(effect=name, signature_norm=at_typ, unmimicable_fraction=frac,
                             strength_estimate=s_hat, strength_se=se, delta_chi2=d_chi2,
                             explained_fraction=d_chi2 / rr if rr > 0 else 0.0,
                             score=d_chi2 - math.log(max(n, 2)), lr_p_value=float(stats.chi2.sf(d_chi2, 1)),
-                            identifiable=ident, reason=reason)
+                            identifiable=ident, reason=reason, judged_at_strength=float(s_judge))
         if separation_rows is not None:
             ev.separating_condition, ev.separation = _separating_condition(k, *separation_rows)
         out.append(ev)

@@ -83,6 +83,10 @@ class GapSetup:
     gn_trust_radius: float = 5.0
     #: how many of the screen's top identifiable effects are re-fitted by simulation to decide
     confirm_top: int = 3
+    #: more seeds, simulated at the base point only, for the simulation noise sd (the fits' means
+    #: stay over `seeds`, common random numbers): three seeds misjudge a heavy-tailed reading's sd
+    #: threefold (the bench's landing distance at 0.8 m), and that error is shared by every case
+    noise_seeds: tuple = ()
 
     def __post_init__(self):
         if not self.seeds:
@@ -90,6 +94,10 @@ class GapSetup:
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         check_range("gap setup confirm_top", self.confirm_top, 0, 10)
+        both = sorted(set(self.seeds) & set(self.noise_seeds))
+        if both:
+            raise ConfigError(f"gap setup: noise_seeds {list(self.noise_seeds)} repeat seeds {both} of "
+                              f"seeds {list(self.seeds)}; they must be other seeds")
         self.log = self.log or (lambda msg: None)
 
 
@@ -305,7 +313,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         if ev.deterministic:
             log(f"gap: seed-independent conditions (identical replicates), simulated at seed {seed0} only: "
                 f"{sorted(f'{e}{dict(c)}' for e, c in ev.deterministic)}")
-    ev.prefetch([(th, st, s) for th, st in jac_points + effect_points for s in setup.seeds])
+    ev.prefetch([(th, st, s) for th, st in jac_points + effect_points for s in setup.seeds]
+                + [(theta0, {}, s) for s in setup.noise_seeds])
     finite = np.all(np.isfinite(reps), axis=0)
     if not finite.all():
         lost = [rows[k].label for k in np.flatnonzero(~finite)]
@@ -345,12 +354,21 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # small step away, so the same noise). Its degrees of freedom are counted as R - 1 all the
     # same: the neighbours run at the same seeds (common random numbers), so their deviations
     # largely repeat the base point's (session 6 found the bench's seeds 1-3 giving s1 at 0.8 m a
-    # sd of 0.004 against 0.012 over 15 other seeds); the rows' t models carry that uncertainty
-    sd_sim = core.pooled_noise(spread)
-    noise_dof = len(setup.seeds) - 1
+    # sd of 0.004 against 0.012 over 15 other seeds); the rows' t models carry that uncertainty.
+    # With noise_seeds the sd is the base point's over every seed instead, R + R_noise - 1 dof
     n_rep = len(setup.seeds)
+    if setup.noise_seeds:
+        noise_reps = np.vstack([reps, [ev(theta0, {}, s) for s in setup.noise_seeds]])
+        counts = np.sum(np.isfinite(noise_reps), axis=0)
+        mean = np.nanmean(noise_reps, axis=0)
+        ss = np.nansum((noise_reps - mean) ** 2, axis=0)
+        sd_sim = np.sqrt(ss / np.maximum(counts - 1, 1))
+        noise_dof = np.maximum(counts - 1, 0).astype(float)
+    else:
+        sd_sim = core.pooled_noise(spread)
+        noise_dof = np.full(len(rows), float(n_rep - 1))
     dof = core.welch_dof([np.array([r.sigma for r in rows]) ** 2, sd_sim ** 2 / n_rep],
-                         [np.array([r.dof for r in rows]), np.full(len(rows), float(max(noise_dof, 0)) or np.inf)])
+                         [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf)])
     sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
     z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
     gsig = np.zeros((len(rows), len(setup.effects)))
@@ -477,7 +495,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         z = (y_mean - y_real) / sigma
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
-                "structural_gap_heldout": core.excess_over_noise(z[~cal]) if (~cal).any() else None,
+                "structural_gap_heldout": core.structural_excess(z[~cal], dof[~cal]) if (~cal).any() else None,
                 "simulations": res["simulations"],
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
                 "z": z}
@@ -572,7 +590,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "theta_after": after["theta"],
         "tension": tens,
         "provenance": provenance,
-        "noise": {"replicate_seeds": list(setup.seeds), "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof,
+        "noise": {"replicate_seeds": list(setup.seeds), "noise_seeds": list(setup.noise_seeds),
+                  "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof.tolist(),
                   "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
         "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,

@@ -10,6 +10,7 @@ Cases file (YAML):
     parameters: [{name, path, step, low, high}]                # base theta (recalibrated)
     effects: [{name, typical, low, high}]                      # candidates (all withheld from base)
     seeds: [1, 2]                                              # the diagnosis' seeds
+    noise_seeds: []          # more seeds at the base point only, for the simulation noise sd
     truth_replicates: 1      # truth runs averaged per condition (>= 2 where a run is noisy)
     gn_steps: 3
     confirm_top: 3           # the screen's top identifiable effects re-fitted by simulation for the verdict
@@ -118,7 +119,8 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
                     gn_steps=int(data.get("gn_steps", 3)),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
-                    confirm_top=int(data.get("confirm_top", 3)), log=log)
+                    confirm_top=int(data.get("confirm_top", 3)),
+                    noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log)
 
 
 def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int]]:
@@ -141,9 +143,10 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
     seeds = truth_seeds(case, len(design), replicates)
-    clash = sorted(set(s for row in seeds for s in row) & set(setup.seeds))
+    clash = sorted(set(s for row in seeds for s in row) & (set(setup.seeds) | set(setup.noise_seeds)))
     if clash:
-        raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds}")
+        raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds} "
+                          f"or noise seeds {setup.noise_seeds}")
     prefetch = getattr(setup.simulator, "prefetch", None)
     if prefetch is not None:
         prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)
