@@ -6,8 +6,9 @@
 # 10 deg/s: ~8 s a run instead of ~50 s at the bench default, same onset within 0.01 of tan).
 # Base parameters: the stem restitutions and the leaf-steel and leaf-leaf static friction.
 # Noise: a stem's e from 16 throws has a single-run sd of ~0.1 (20x the lab's sigma of the mean),
-# so the diagnosis averages 3 replicates (their noise pooled with its 5 finite-difference points:
-# 12 dof) and each truth reading is the mean of 5 truth runs with
+# so the diagnosis averages 3 replicates, estimates the simulation sd from those and 12 more
+# seeds at the base point (noise_seeds: 14 dof; seeds 1-3 alone put the 0.8 m landing distance's
+# sd at a third of what other seeds give), and each truth reading is the mean of 5 truth runs with
 # their sampling noise in its stated uncertainty. On steel, where both landing distances are
 # recorded, e is left out: the study's e is a function of s1 and s2 (no information they lack)
 # and so ill-conditioned at low drops that its replicate means are heavy-tailed (a single-run sd
@@ -37,6 +38,7 @@ effects:
   - {name: leaf_curl, typical: 60.0, low: 0.0, high: 140.0}
   - {name: clump_resolution, typical: 0.5, low: -0.5, high: 2.0}
 seeds: [1, 2, 3]
+noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
 truth_replicates: 5
 gn_steps: 3
 design:
