@@ -411,3 +411,23 @@ def test_normal_score_efficiency_under_t_is_nu_plus_1_over_nu_plus_3():
         e_2 = integrate.quad(lambda r: psi(r) ** 2 * stats.t.pdf(r, nu), -60, 60, limit=200)[0]
         # tolerance: the quadrature stops at |r| = 60 (t_3 leaves ~1e-5 of its mass beyond)
         assert e_d ** 2 / e_2 == pytest.approx((nu + 1) / (nu + 3), rel=1e-3)
+
+
+def test_prediction_variance_is_the_spread_of_refitted_predictions():
+    """Independent check by simulation: refit a linear model on 20,000 noisy copies of the
+    calibration rows (unit sigma), predict three unseen rows; the spread of those predictions
+    is prediction_variance's (to 3 %, the Monte Carlo error ~1 %)."""
+    from warpdem.gap.core import prediction_variance
+
+    rng = np.random.default_rng(8)
+    jc = rng.normal(size=(12, 3))
+    jn = rng.normal(size=(3, 3)) * 2.0
+    beta = np.array([0.3, -1.0, 2.0])
+    noise = rng.normal(size=(20_000, 12))
+    fits = np.linalg.lstsq(jc, (jc @ beta)[:, None] + noise.T, rcond=None)[0]     # (3, 20000)
+    spread = (jn @ fits).var(axis=1, ddof=1)
+    np.testing.assert_allclose(prediction_variance(jc, jn), spread, rtol=0.03)
+    # a direction the fit never sees adds nothing (minimum norm), and nothing is negative
+    blind = np.column_stack([jc[:, :2], np.zeros(12)])
+    v = prediction_variance(blind, np.array([[0.0, 0.0, 5.0], [1.0, 0.0, 0.0]]))
+    assert v[0] == pytest.approx(0.0, abs=1e-12) and v[1] > 0

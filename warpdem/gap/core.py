@@ -75,6 +75,17 @@ def structural_excess(z, nu) -> float:
     return excess_over_noise(normal_score(z, nu))
 
 
+def prediction_variance(jw_fit, jw_new) -> np.ndarray:
+    """Variance (m,), in sigma^2 units, that fitting x on whitened rows jw_fit (n, k) adds to the
+    prediction of rows jw_new (m, k): diag(J_new (J_fit^T J_fit)^+ J_new^T), the least-squares
+    estimate's covariance carried to conditions no fit saw (a direction the fit cannot see adds
+    nothing: the pseudo-inverse's minimum-norm convention)."""
+    jf = np.asarray(jw_fit, float)
+    jn = np.asarray(jw_new, float).reshape(-1, jf.shape[1])
+    cov = np.linalg.pinv(jf.T @ jf, rcond=RANK_RTOL, hermitian=True)
+    return np.einsum("ij,jk,ik->i", jn, cov, jn)
+
+
 def replicate_noise(y_reps) -> tuple[np.ndarray, np.ndarray]:
     """Mean (n,) and single-run sd (n,) over seeded replicates y_reps (R, n); sd 0 for R = 1."""
     y = np.asarray(y_reps, float)

@@ -493,9 +493,18 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
         z = (y_mean - y_real) / sigma
+        held = None
+        if (~cal).any():
+            # a held-out prediction carries the fitted parameters' own uncertainty: a right model
+            # re-fitted on noisy data still misses an unseen condition by that much (bench null
+            # cases: e_stem_stem re-fitted 0.32 -> 0.23 moved the 0.5 m stem plate by ~1 sigma)
+            jw_all = jfull * x_scale / sigma[:, None]
+            var_pred = core.prediction_variance(jw_all[cal], jw_all[~cal])
+            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_pred), dof[~cal])
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))), "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
-                "structural_gap_heldout": core.structural_excess(z[~cal], dof[~cal]) if (~cal).any() else None,
+                "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
+                "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
+                "structural_gap_heldout": held,
                 "simulations": res["simulations"],
                 "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
                 "z": z}

@@ -100,7 +100,7 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
              f"{_fmt(diag['gap_base_recalibrated_heldout'])} |",
              f"| with {diag['added_effect']}, re-calibrated (predicted {_fmt(diag['gap_after_predicted'])}) | "
              f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", "",
-             f"Held-out structural gap (beyond the noise floor, sqrt(mean q^2 - 1), q the normal scores of z): base re-calibrated "
+             f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
              f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "
              f"{_fmt(diag['structural_gap_after_heldout'])}; shrinkage "
              f"{_fmt(diag['heldout_structural_shrinkage'])} (of the raw RMS: {_fmt(diag['heldout_gap_shrinkage'])}). "
@@ -150,9 +150,10 @@ def write_validation_report(out: Path, doc: dict):
              "case's strength, reaches the detection limit (the unmimicable whitened norm at which the "
              "verdict's likelihood-ratio test passes with 90 % power).", "",
              "Held-out structural gap: the RMS standardised residual beyond the noise floor, "
-             "sqrt(max(mean q^2 - 1, 0)), q the normal scores of z (a residual whose sigma has few "
-             "degrees of freedom is Student t, its mean square above 1 from noise alone), on the "
-             "conditions no fit saw.", "",
+             "sqrt(max(mean q^2 - 1, 0)), on the conditions no fit saw; q are the normal scores of "
+             "z / sqrt(1 + v), v the variance the fitted parameters' own uncertainty adds to the "
+             "prediction (a residual whose sigma has few degrees of freedom is Student t, its mean "
+             "square above 1 from noise alone).", "",
              "| case | effect | strength | detectable (sigma / limit) | verdict | rank | recovered | gap before "
              "| held-out RMS: base recal / after / oracle | held-out structural: base recal / after | shrinkage |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
