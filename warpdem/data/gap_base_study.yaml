@@ -33,5 +33,7 @@ effects:
   - {name: leaf_curl, typical: 60.0, low: 0.0, high: 140.0}
   - {name: clump_resolution, typical: 0.5, low: -0.5, high: 2.0}
 seeds: [1, 2, 3]
+# the simulation sd from 11 seeds at the base point (3 seeds misjudged the bench's by up to 9x)
+noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11]
 gn_steps: 3
 gn_trust_radius: 3.0
