@@ -503,3 +503,52 @@ def test_noise_seeds_must_be_other_seeds():
     case = {"name": "c", "effect": "none", "seed": 1}      # truth seeds 100100 + condition
     with pytest.raises(ConfigError, match="truth seeds \\[100101\\] are among"):
         twin_records(setup, DESIGN, case, np.random.default_rng(0))
+
+
+def test_control_variate_prediction_and_its_noise():
+    """With noise_seeds a model value is the 3-seed mean plus the base point's offset (all-seed
+    mean minus 3-seed mean), and its noise the all-seed mean's plus the seed-by-seed differences'
+    (checked against the runs themselves, float64)."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    noise_seeds = list(range(4, 16))
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=noise_seeds,
+                truth_replicates=3)
+    setup = make_setup(data)
+    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), replicates=3)
+    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    sim, theta0 = setup.simulator, setup.simulator.theta0
+    points = [{**theta0, p["name"]: theta0[p["name"]] + p["step"]} for p in CASES["parameters"]]
+    for k, row in enumerate(d["rows"]):
+        run = lambda th, st, s: sim.compute("inclined_plate", row["condition"], th, st, s)[row["observable"]]  # noqa: E731
+        base = np.array([run(theta0, {}, s) for s in [1, 2, 3] + noise_seeds])
+        assert d["noise"]["base_offset"][k] == pytest.approx(base.mean() - base[:3].mean(), abs=1e-12)
+        assert row["sim_base"] == pytest.approx(base.mean(), rel=1e-12)
+        diffs = [np.array([run(th, {}, s) for s in (1, 2, 3)]) - base[:3] for th in points]
+        diffs += [np.array([run(theta0, {e["name"]: e["typical"]}, s) for s in (1, 2, 3)]) - base[:3]
+                  for e in CASES["effects"]]
+        var_delta = np.mean([x.var(ddof=1) for x in diffs])
+        assert d["noise"]["difference_sd"][k] == pytest.approx(np.sqrt(var_delta), rel=1e-9, abs=1e-15)
+        sigma = np.sqrt(row["sigma_real"] ** 2 + base.var(ddof=1) / base.size + var_delta / 3)
+        assert row["z_before"] == pytest.approx((base.mean() - row["real"]) / sigma, rel=1e-9)
+
+
+def test_control_variate_finds_what_three_seeds_miss():
+    """Toy noise 0.02 per run against a lab sigma of ~0.004: velocity restitution at 0.03 named in
+    1 of 6 cases from 3-seed means, in 4 of 6 with 20 noise seeds (the same simulations at the
+    fitted points), and neither names anything in 6 null cases."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    found, alarms = {}, {}
+    for ns in ((), tuple(range(4, 24))):
+        data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=list(ns),
+                    truth_replicates=8)
+        setup = make_setup(data)
+        found[ns] = sum(run_case(setup, data, {"name": f"vr{k}", "effect": "velocity_restitution", "strength": 0.03,
+                                               "seed": 30 + k}, None)[0]["verdict"] == "velocity_restitution"
+                        for k in range(6))
+        alarms[ns] = sum(run_case(setup, data, {"name": f"n{k}", "effect": "none", "seed": 50 + k}, None)[0]["false_alarm"]
+                         for k in range(6))
+    assert found[()] <= 1 and found[tuple(range(4, 24))] >= 4
+    assert alarms == {(): 0, tuple(range(4, 24)): 0}

@@ -6,7 +6,9 @@ held-out conditions. The maths is warpdem.gap.core; this module only decides wha
 Every model value the diagnosis compares with a measurement is the mean over the replicate seeds
 `setup.seeds` (the same statistic whose noise, sd_sim^2 / R, is in the whitening sigma), and every
 difference (sensitivities, signatures, fit steps) is taken seed by seed against the base model at
-that seed: common random numbers. A condition whose replicates at the base model are identical is
+that seed: common random numbers. With `noise_seeds` the base point is also run at those seeds,
+and a model value becomes the R-seed mean plus the base point's offset (all-seed mean minus
+R-seed mean), a control variate whose noise is the all-seed mean's and the differences'. A condition whose replicates at the base model are identical is
 deterministic (a single leaf sliding down a plate): it is simulated at the first seed only.
 Twin-experiment truths use other seeds (warpdem.gap.validate checks they are disjoint).
 """
@@ -226,11 +228,6 @@ def provenance_check(records, setup: GapSetup) -> list[dict]:
     return out
 
 
-def _whiten(y0, sd_sim, rows, n_rep):
-    s_real = np.array([r.sigma for r in rows])
-    return np.sqrt(s_real ** 2 + sd_sim ** 2 / n_rep)
-
-
 def confirm_verdict(base_fit: dict, effect_fits: dict, ranking, n_cal: int, m: int) -> dict:
     """The verdict on re-fits by simulation: for each effect fitted, the drop of the normal-score
     deviance from the base fit (both by simulation, on the calibration rows) is a likelihood-
@@ -357,20 +354,42 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # sd of 0.004 against 0.012 over 15 other seeds); the rows' t models carry that uncertainty.
     # With noise_seeds the sd is the base point's over every seed instead, R + R_noise - 1 dof
     n_rep = len(setup.seeds)
+    s_real2 = np.array([r.sigma for r in rows]) ** 2
     if setup.noise_seeds:
+        # control variate: a model value is its R-seed mean, corrected by the base point's offset
+        # (its mean over every seed minus its R-seed mean). Differences from the base at the
+        # same seed are precise (bench: 0.0006 sd of a VR change at 0.5 m against 0.0095 for a
+        # run), so the prediction's noise is the all-seed mean's plus the differences', not the
+        # R-seed mean's: y(theta, s) = mean_R(theta, s) - mean_R(base) + mean_all(base)
         noise_reps = np.vstack([reps, [ev(theta0, {}, s) for s in setup.noise_seeds]])
         counts = np.sum(np.isfinite(noise_reps), axis=0)
-        mean = np.nanmean(noise_reps, axis=0)
-        ss = np.nansum((noise_reps - mean) ** 2, axis=0)
+        y0_all = np.nanmean(noise_reps, axis=0)
+        ss = np.nansum((noise_reps - y0_all) ** 2, axis=0)
         sd_sim = np.sqrt(ss / np.maximum(counts - 1, 1))
         noise_dof = np.maximum(counts - 1, 0).astype(float)
+        # the differences' own noise, seed to seed, at the finite-difference and typical-strength
+        # points (pooled; a point further away decorrelates more, the re-fits' steps stay close)
+        deltas = [np.array([vec(th, {}, k) for k in range(n_rep)]) - reps for th, _ in jac_points]
+        deltas += [np.array([vec(theta0, st, k) for k in range(n_rep)]) - reps for _, st in effect_points]
+        var_delta = np.mean([d.var(axis=0, ddof=1) for d in deltas], axis=0) if n_rep > 1 else np.zeros(len(rows))
+        delta_dof = float(len(deltas) * (n_rep - 1))
+        var_pred = sd_sim ** 2 / np.maximum(counts, 1) + var_delta / n_rep
+        dof = core.welch_dof([s_real2, sd_sim ** 2 / np.maximum(counts, 1), var_delta / n_rep],
+                             [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf),
+                              np.full(len(rows), delta_dof if delta_dof > 0 else np.inf)])
+        offset = np.where(np.isfinite(y0_all), y0_all - y0, 0.0)
     else:
         sd_sim = core.pooled_noise(spread)
         noise_dof = np.full(len(rows), float(n_rep - 1))
-    dof = core.welch_dof([np.array([r.sigma for r in rows]) ** 2, sd_sim ** 2 / n_rep],
-                         [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf)])
-    sigma = _whiten(y0, sd_sim, rows, len(setup.seeds))
-    z0 = core.standardised_residuals(y0, y_real, [r.sigma for r in rows], sd_sim / math.sqrt(len(setup.seeds)))
+        var_delta = np.zeros(len(rows))
+        var_pred = sd_sim ** 2 / n_rep
+        dof = core.welch_dof([s_real2, var_pred],
+                             [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf)])
+        offset = np.zeros(len(rows))
+    sigma = np.sqrt(s_real2 + var_pred)
+    # every comparison with the records is of an R-seed mean against the records less the offset
+    y_target = y_real - offset
+    z0 = (y0 - y_target) / sigma
     gsig = np.zeros((len(rows), len(setup.effects)))
     fd_strength = {}
     ladder = {}            # effect -> {strength: replicate-mean record change (n,)}: its response curve
@@ -486,13 +505,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             seen[tuple(np.round(u, 12))] = y
             return y[cal]
 
-        res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_real[cal], sigma[cal],
+        res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_target[cal], sigma[cal],
                                 bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
         y_mean = seen[tuple(np.round(res["x"], 12))]
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
-        z = (y_mean - y_real) / sigma
+        z = (y_mean - y_target) / sigma
         held = None
         if (~cal).any():
             # a held-out prediction carries the fitted parameters' own uncertainty: a right model
@@ -601,12 +620,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "provenance": provenance,
         "noise": {"replicate_seeds": list(setup.seeds), "noise_seeds": list(setup.noise_seeds),
                   "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof.tolist(),
+                  "difference_sd": np.sqrt(var_delta).tolist(), "base_offset": offset.tolist(),
                   "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
         "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
                   "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
                   "real": r.value, "sigma_real": r.sigma, "sigma_real_dof": r.dof if math.isfinite(r.dof) else None,
-                  "dof": float(dof[k]) if math.isfinite(dof[k]) else None, "sim_base": float(y0[k]), "z_before": float(z0[k]),
+                  "dof": float(dof[k]) if math.isfinite(dof[k]) else None, "sim_base": float(y0[k] + offset[k]), "z_before": float(z0[k]),
                   "z_base_recalibrated": float(base_fit["z"][k]), "z_after": float(after["z"][k])}
                  for k, r in enumerate(rows)],
         "skipped_records": skipped,
