@@ -468,20 +468,28 @@ def test_an_unconverged_base_refit_is_continued_before_effects_are_judged_agains
     assert rec["verdict"] == "none"
 
 
+NOISE_SEEDS = list(range(4, 16))
+
+
+def _noisy_toy_diagnosis(noise_seeds):
+    """(setup, diagnosis) of the VR case on the toy with run noise 0.02, seeds 1-3 and noise_seeds."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=noise_seeds,
+                truth_replicates=3)
+    setup = make_setup(data)
+    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), replicates=3)
+    return setup, diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+
+
 def test_noise_seeds_estimate_the_simulation_sd_at_the_base_point_only():
     """noise_seeds: more seeds at the base point, for the simulation noise sd alone (three seeds
     put the bench's 0.8 m landing distance sd at a third of what 15 others gave, and every case
     shares that error). The sd is the base point's over all seeds (checked against the runs
     themselves, float64, to 1e-12), its dof R + R_noise - 1; nothing else runs at those seeds."""
-    from warpdem.gap.diagnose import diagnose
-    from warpdem.gap.validate import make_setup, twin_records
-
-    noise_seeds = list(range(4, 16))
-    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=noise_seeds,
-                truth_replicates=3)
-    setup = make_setup(data)
-    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), replicates=3)
-    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    setup, d = _noisy_toy_diagnosis(NOISE_SEEDS)
+    noise_seeds = NOISE_SEEDS
     rows = d["rows"]
     theta0 = setup.simulator.theta0
     for k, row in enumerate(rows):
@@ -509,15 +517,8 @@ def test_control_variate_prediction_and_its_noise():
     """With noise_seeds a model value is the 3-seed mean plus the base point's offset (all-seed
     mean minus 3-seed mean), and its noise the all-seed mean's plus the seed-by-seed differences'
     (checked against the runs themselves, float64)."""
-    from warpdem.gap.diagnose import diagnose
-    from warpdem.gap.validate import make_setup, twin_records
-
-    noise_seeds = list(range(4, 16))
-    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=noise_seeds,
-                truth_replicates=3)
-    setup = make_setup(data)
-    recs = twin_records(setup, DESIGN, CASES["cases"][0], np.random.default_rng(5), replicates=3)
-    d = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    setup, d = _noisy_toy_diagnosis(NOISE_SEEDS)
+    noise_seeds = NOISE_SEEDS
     sim, theta0 = setup.simulator, setup.simulator.theta0
     points = [{**theta0, p["name"]: theta0[p["name"]] + p["step"]} for p in CASES["parameters"]]
     for k, row in enumerate(d["rows"]):

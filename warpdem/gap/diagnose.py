@@ -8,7 +8,8 @@ Every model value the diagnosis compares with a measurement is the mean over the
 difference (sensitivities, signatures, fit steps) is taken seed by seed against the base model at
 that seed: common random numbers. With `noise_seeds` the base point is also run at those seeds,
 and a model value becomes the R-seed mean plus the base point's offset (all-seed mean minus
-R-seed mean), a control variate whose noise is the all-seed mean's and the differences'. A condition whose replicates at the base model are identical is
+R-seed mean), a control variate whose noise is the all-seed mean's and the differences'. A
+condition whose replicates at the base model are identical is
 deterministic (a single leaf sliding down a plate): it is simulated at the first seed only.
 Twin-experiment truths use other seeds (warpdem.gap.validate checks they are disjoint).
 """
@@ -373,19 +374,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         deltas += [np.array([vec(theta0, st, k) for k in range(n_rep)]) - reps for _, st in effect_points]
         var_delta = np.mean([d.var(axis=0, ddof=1) for d in deltas], axis=0) if n_rep > 1 else np.zeros(len(rows))
         delta_dof = float(len(deltas) * (n_rep - 1))
-        var_pred = sd_sim ** 2 / np.maximum(counts, 1) + var_delta / n_rep
-        dof = core.welch_dof([s_real2, sd_sim ** 2 / np.maximum(counts, 1), var_delta / n_rep],
-                             [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf),
-                              np.full(len(rows), delta_dof if delta_dof > 0 else np.inf)])
+        # the prediction's variance in parts, each with its degrees of freedom (Welch below)
+        parts = [(sd_sim ** 2 / np.maximum(counts, 1), noise_dof),
+                 (var_delta / n_rep, np.full(len(rows), delta_dof))]
         offset = np.where(np.isfinite(y0_all), y0_all - y0, 0.0)
     else:
         sd_sim = core.pooled_noise(spread)
         noise_dof = np.full(len(rows), float(n_rep - 1))
         var_delta = np.zeros(len(rows))
-        var_pred = sd_sim ** 2 / n_rep
-        dof = core.welch_dof([s_real2, var_pred],
-                             [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf)])
+        parts = [(sd_sim ** 2 / n_rep, noise_dof)]
         offset = np.zeros(len(rows))
+    var_pred = sum(v for v, _ in parts)
+    dof = core.welch_dof([s_real2] + [v for v, _ in parts],
+                         [np.array([r.dof for r in rows])] + [np.where(d > 0, d, np.inf) for _, d in parts])
     sigma = np.sqrt(s_real2 + var_pred)
     # every comparison with the records is of an R-seed mean against the records less the offset
     y_target = y_real - offset
@@ -518,8 +519,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # re-fitted on noisy data still misses an unseen condition by that much (bench null
             # cases: e_stem_stem re-fitted 0.32 -> 0.23 moved the 0.5 m stem plate by ~1 sigma)
             jw_all = jfull * x_scale / sigma[:, None]
-            var_pred = core.prediction_variance(jw_all[cal], jw_all[~cal])
-            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_pred), dof[~cal])
+            var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
+            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
