@@ -55,7 +55,9 @@ def test_validate_on_toy_simulator(tmp_path):
     assert by["vr"]["unmimicable_sigma_at_strength"] > by["vr"]["detection_limit_sigma"] > 3.0
     assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
     assert s["median_heldout_shrinkage"] > 0.7
-    assert (tmp_path / "out" / "vr" / "report.md").read_text().startswith("# Sim-to-real gap diagnosis")
+    report = (tmp_path / "out" / "vr" / "report.md").read_text()
+    assert report.startswith("# Sim-to-real gap diagnosis")
+    assert "no profile records" in report and not (tmp_path / "out" / "vr" / "residual_profiles.png").exists()
     assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
     assert doc["complete"] is True and doc["cases_done"] == doc["cases_total"] == 4
 

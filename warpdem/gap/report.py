@@ -33,6 +33,51 @@ def _fmt(v, spec=".3g"):
     return str(v)
 
 
+def profile_series(rows: list[dict]) -> dict[str, dict[str, np.ndarray]]:
+    """The rows that are points of a profile, grouped by condition and observable: for each
+    "condition:observable", coordinate (k,) ascending and the z columns (k,) in that order."""
+    groups: dict[str, list[dict]] = {}
+    for r in rows:
+        if r["coordinate"] is not None:
+            groups.setdefault(f"{r['label'].rsplit(':', 1)[0]}:{r['observable']}", []).append(r)
+    series = {}
+    for name, rs in groups.items():
+        rs = sorted(rs, key=lambda r: r["coordinate"])
+        series[name] = {"coordinate": np.array([r["coordinate"] for r in rs], float),
+                        "heldout": np.array([bool(r["heldout"]) for r in rs])}
+        for key in ("z_before", "z_base_recalibrated", "z_after"):
+            series[name][key] = np.array([r[key] for r in rs], float)
+    return series
+
+
+def plot_residual_profiles(rows: list[dict], added_effect, path: Path) -> list[str]:
+    """z along every profile record (base, base re-calibrated, with the added effect), one panel
+    per condition and observable, written to path; returns the panels' names (none: no figure)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    series = profile_series(rows)
+    if not series:
+        return []
+    fig, axes = plt.subplots(len(series), 1, figsize=(6, 2.6 * len(series)), squeeze=False)
+    for ax, (name, s) in zip(axes[:, 0], series.items()):
+        for key, lab, style in (("z_before", "base", "o-"), ("z_base_recalibrated", "base re-calibrated", "s--"),
+                                ("z_after", f"with {added_effect}" if added_effect else "after", "^-")):
+            ax.plot(s["coordinate"], s[key], style, ms=4, label=lab)
+        ax.axhline(0, color="k", lw=0.8)
+        ax.axhspan(-2, 2, color="k", alpha=0.06)
+        ax.set_title(name + (" (held out)" if s["heldout"].all() else ""), fontsize=8)
+        ax.set_xlabel("coordinate")
+        ax.set_ylabel("z")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    _save_fig(fig, path)
+    plt.close(fig)
+    return list(series)
+
+
 def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     import matplotlib
 
@@ -90,6 +135,8 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     _save_fig(fig, out / "before_after.png")
     plt.close(fig)
 
+    profiles = plot_residual_profiles(rows, diag["added_effect"], out / "residual_profiles.png")
+
     lines = ["# Sim-to-real gap diagnosis", "",
              f"**Verdict: {diag['verdict']}** — {diag['verdict_reason']}", "",
              "Gaps are RMS standardised residuals (1 = the noise floor of a correct model).", "",
@@ -113,7 +160,13 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
                      f"{r['identifiable']} | {_fmt(r['strength_estimate'])} ± {_fmt(r['strength_se'])} | "
                      f"{r['reason']} | {r['separating_condition']} |")
     lines += ["", "![ranking](ranking.png)", "", "## Before / after", "", "![before/after](before_after.png)", "",
-              "## Provenance check", ""]
+              "## Residual profiles", ""]
+    if profiles:
+        lines += [f"z along each profile ({', '.join(profiles)}); a smooth trend that the re-fit leaves is "
+                  "structural, scatter about zero is noise.", "", "![residual profiles](residual_profiles.png)", ""]
+    else:
+        lines += ["- no profile records: every measurement is a scalar", ""]
+    lines += ["## Provenance check", ""]
     if diag["provenance"]:
         for p in diag["provenance"]:
             lines.append(f"- **{p['path']}** used {p['used']:g}, measured {p['measured']:g} "
