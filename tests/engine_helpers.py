@@ -145,3 +145,30 @@ def granular_box(seed=5, n_side=4, rolling_friction=0.0, cohesion=0.0):
     b.add_wall(PlaneWall("m"))
     b.add_wall(CylinderWall("m", radius=0.06, height=0.2))
     return b.finalize()
+
+
+def rod_box(seed=3, n_side=4, spheres_per_rod=4):
+    """n_side^3 rods of overlapping spheres (R = 1 cm, 1.2 R apart; soft) at random orientations
+    on a jittered lattice in a cylinder on a floor, thrown at each other: clumps whose
+    clump-mates share cells, for the neighbour-list paths."""
+    from warpdem.engine.builder import ModelBuilder
+    from warpdem.engine.rotations import random_quaternions
+    from warpdem.engine.walls import CylinderWall, PlaneWall
+
+    R = 0.01
+    rng = np.random.default_rng(seed)
+    mt = one_material_table(restitution=0.5, static_friction=0.5, density=2500.0, youngs_modulus=1e6,
+                            poisson_ratio=0.3)
+    b = ModelBuilder(mt, gravity=(0, 0, -9.81))
+    rod = b.add_template("rod", [[1.2 * R * (k - (spheres_per_rod - 1) / 2), 0, 0] for k in range(spheres_per_rod)],
+                         [R] * spheres_per_rod, "m")
+    spacing = 1.2 * R * (spheres_per_rod - 1) + 2.4 * R   # a rod's length and a gap
+    for i in range(n_side):
+        for j in range(n_side):
+            for k in range(n_side):
+                pos = np.array([i, j, k], float) * spacing - (n_side - 1) / 2 * spacing * np.array([1, 1, 0])
+                pos += np.array([0, 0, 0.5 * spacing]) + rng.uniform(-0.05 * R, 0.05 * R, 3)
+                b.add_clump(rod, pos, orientation=random_quaternions(rng, 1)[0], velocity=rng.normal(0, 1.0, 3))
+    b.add_wall(PlaneWall("m"))
+    b.add_wall(CylinderWall("m", radius=0.6 * spacing * n_side, height=0.4))
+    return b.finalize()

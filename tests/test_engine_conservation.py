@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from engine_helpers import Sim, effective_modulus, granular_box, hertz_impact, one_material_table
+from engine_helpers import Sim, effective_modulus, granular_box, hertz_impact, one_material_table, rod_box
 from warpdem.engine.builder import ModelBuilder
 from warpdem.engine.walls import PlaneWall
 
@@ -189,13 +189,15 @@ def test_gather_only_kernel_agrees_with_pair_once():
     assert dx < 1e-6 * 0.12 and dv < 1e-4
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_dense_cell_list_equals_the_hash_grid(threads):
-    """The CPU builds its Verlet lists from a dense cell list (SolverDEM._bin); the hash grid
-    (the GPU path, and the CPU's for very sparse domains) must give the same sorted lists, hence
-    the same run bit for bit, rebuilds included. One clump deactivated: never listed."""
+@pytest.mark.parametrize("threads,shape", [(1, "spheres"), (2, "spheres"), (1, "rods"), (2, "rods")])
+def test_dense_cell_list_equals_the_hash_grid(threads, shape):
+    """The CPU builds its Verlet lists from a dense cell list (SolverDEM._bin; for the scatter
+    path's half list each cell read from the top down, left below the first sphere past the
+    clump's own); the hash grid (the GPU path, and the CPU's for very sparse domains) must give
+    the same sorted lists, hence the same run bit for bit, rebuilds included. One clump
+    deactivated: never listed. Rods: clump-mates share cells and are never listed."""
     def run(dense):
-        model = granular_box(n_side=5)
+        model = granular_box(n_side=5) if shape == "spheres" else rod_box()
         sim = Sim(model, threads=threads)
         if not dense:
             sim.solver.MAX_DENSE_CELLS = 0
@@ -215,7 +217,13 @@ def test_dense_cell_list_equals_the_hash_grid(threads):
     assert a.contacts.rebuilds == b.contacts.rebuilds >= 3
     assert a.solver._cell_start is not None and b.solver._cell_start is None   # each path ran
     assert lists_a == lists_b
-    assert all(7 not in row for step in lists_a for row in step) and not any(lists_a[-1][7])
-    assert sum(len(r) for r in lists_a[-1]) > 100   # a real packing, not empty lists
+    start = int(a.model.clump_sphere_start.numpy()[7])
+    off = range(start, start + int(a.model.clump_sphere_count.numpy()[7]))   # clump 7's spheres
+    assert all(j not in row for step in lists_a for row in step for j in off)
+    assert not any(lists_a[-1][j] for j in off)
+    assert sum(len(r) for r in lists_a[-1]) > (100 if shape == "spheres" else 30)   # not empty lists
+    if shape == "rods":   # no sphere lists its own clump-mates
+        clump_of = a.model.sphere_clump.numpy()
+        assert all(clump_of[j] != clump_of[i] for step in lists_a for i, row in enumerate(step) for j in row)
     for key, value in a.state.numpy().items():
         np.testing.assert_array_equal(value, b.state.numpy()[key], err_msg=key)

@@ -159,6 +159,8 @@ def build_neighbours(
     # model
     sphere_radius: wp.array(dtype=float),
     sphere_clump: wp.array(dtype=wp.int32),
+    clump_sphere_start: wp.array(dtype=wp.int32),
+    clump_sphere_count: wp.array(dtype=wp.int32),
     max_radius: float,
     skin: float,
     slots: int,
@@ -201,7 +203,32 @@ def build_neighbours(
         n = int(0)
         if clump_active[ci] != 0:
             ri = sphere_radius[i]
-            if use_cells != 0:
+            if use_cells != 0 and half_list != 0:
+                # a half list takes only partners past i's own clump (a clump's spheres are
+                # contiguous): j >= first_partner. Each cell holds its spheres in ascending
+                # index, so it is read from the top down and left at the first j below that,
+                # without loading anything for the rejected half and i's clump-mates (most of
+                # a rod's or raft's candidates). The list is sorted on insertion, so it comes
+                # out the same as from the full scan.
+                first_partner = clump_sphere_start[ci] + clump_sphere_count[ci]
+                cx = cell_coord(pi[0], origin[0], inv_cell, nx)
+                cy = cell_coord(pi[1], origin[1], inv_cell, ny)
+                cz = cell_coord(pi[2], origin[2], inv_cell, nz)
+                for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
+                    for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
+                        row = (z * ny + y) * nx
+                        for x in range(wp.max(cx - 1, 0), wp.min(cx + 2, nx)):
+                            bottom = cell_start[row + x]
+                            k = cell_start[row + x + 1] - 1
+                            while k >= bottom:
+                                j = sorted_sphere[k]
+                                if j < first_partner:
+                                    break
+                                n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n,
+                                                   sphere_clump, sphere_radius, clump_active,
+                                                   sphere_position, index, overflow)
+                                k -= 1
+            elif use_cells != 0:
                 cx = cell_coord(pi[0], origin[0], inv_cell, nx)
                 cy = cell_coord(pi[1], origin[1], inv_cell, ny)
                 cz = cell_coord(pi[2], origin[2], inv_cell, nz)

@@ -316,7 +316,8 @@ class SolverDEM:
         # each sphere writes only its own list: the ranges run on the threads
         self._split(lambda lo, hi: wp.launch(
             kb.build_neighbours, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
-            inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.max_radius, self.skin, self.slots,
+            inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.clump_sphere_start,
+                    m.clump_sphere_count, m.max_radius, self.skin, self.slots,
                     int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
             outputs=list_out + self._team_args()), ns)
 
