@@ -431,3 +431,43 @@ def test_prediction_variance_is_the_spread_of_refitted_predictions():
     blind = np.column_stack([jc[:, :2], np.zeros(12)])
     v = prediction_variance(blind, np.array([[0.0, 0.0, 5.0], [1.0, 0.0, 0.0]]))
     assert v[0] == pytest.approx(0.0, abs=1e-12) and v[1] > 0
+
+
+def _walled_quadratic(limit):
+    """The quadratic simulator of the test above, which cannot run for s > limit (as a strength
+    whose particles no longer fit the experiment)."""
+    from warpdem.errors import ConfigError
+
+    calls = []
+
+    def f(p):
+        a, b, s = p
+        calls.append(float(s))
+        if s > limit:
+            raise ConfigError(f"strength {s:g} > {limit:g}: cannot be simulated")
+        return a + b * X_CAL + s * X_CAL ** 2 + s ** 2 * X_CAL ** 3
+    return f, calls
+
+
+def test_gauss_newton_halves_a_step_the_simulator_cannot_run():
+    f, calls = _walled_quadratic(0.32)
+    truth = np.array([1.1, 0.4, 0.3])
+    y_real = f(truth)
+    calls.clear()
+    x0 = np.array([1.0, 0.5, 0.0])
+    # a Jacobian at s = 0 that sees half the strength's effect: the first step overshoots to ~0.6
+    jac = np.column_stack([np.ones(X_CAL.size), X_CAL, 0.5 * X_CAL ** 2])
+    out = core.gauss_newton(f, x0, jac, y_real, np.full(X_CAL.size, SIGMA), steps=8,
+                            bounds=([-10, -10, 0.0], [10, 10, 1.0]))
+    failed = [h for h in out["history"] if "error" in h]
+    assert failed and all(h["x"][2] > 0.32 and not h["accepted"] for h in failed)
+    assert max(calls) > 0.32                    # it did try beyond the wall, and went on
+    np.testing.assert_allclose(out["x"], truth, atol=2e-3)
+    assert out["simulations"] == sum(1 for c in calls if c <= 0.32)
+
+
+def test_runnable_start_halves_the_strength_until_it_runs():
+    f, calls = _walled_quadratic(0.32)
+    np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 0.3], 2), [1.0, 0.5, 0.3])
+    np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 1.0], 2), [1.0, 0.5, 0.25])
+    np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 100.0], 2), [1.0, 0.5, 0.0])

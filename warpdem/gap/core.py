@@ -605,6 +605,25 @@ def _gn_step(jw, r, x, lo, hi, trust_radius):
     return lsq_linear(jw, r, bounds=(box_lo, box_hi), method="bvls").x
 
 
+def runnable_start(simulate, x0, k: int, halvings: int = 4, log=None) -> np.ndarray:
+    """x0 (k,) with its component k halved towards zero until simulate(x) runs (does not raise
+    ConfigError), up to `halvings` times, then zero (the caller's point with that component at
+    zero must run). For a fit that starts at an estimated strength the simulator may not reach."""
+    from warpdem.errors import ConfigError
+
+    x = np.asarray(x0, float).copy()
+    for _ in range(halvings):
+        try:
+            simulate(x)
+            return x
+        except ConfigError as err:
+            if log:
+                log(f"gap: x[{k}] = {x[k]:g} cannot be simulated ({err}); starting at half of it")
+            x[k] *= 0.5
+    x[k] = 0.0
+    return x
+
+
 def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 3, halvings: int = 2,
                  trust_radius: float | None = None, log=None):
     """Re-calibrate x (k,) against y_real by simulation: Gauss-Newton on the whitened residual with
@@ -613,9 +632,13 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
 
     simulate(x) -> y (n,). bounds: (lo (k,), hi (k,)); trust_radius: the largest change of any
     x_k in one step (in x's units), or None. A step that would leave either is the best one of
-    the linear model inside them (_gn_step). Returns dict with x, y, chi2 history, the predicted
-    and achieved chi2 of each step and the number of simulations.
+    the linear model inside them (_gn_step). A step to a point the simulator cannot run
+    (simulate raises ConfigError: particles that no longer fit the experiment, say) is rejected
+    like one that raises chi2, and halved; x0 itself must run. Returns dict with x, y, chi2
+    history, the predicted and achieved chi2 of each step and the number of simulations.
     """
+    from warpdem.errors import ConfigError
+
     x = np.asarray(x0, float).copy()
     sigma = np.asarray(sigma, float)
     y_real = np.asarray(y_real, float)
@@ -635,7 +658,14 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
             if not np.any(step):
                 break
             predicted = float(np.sum((r - jw @ step) ** 2))
-            y_new = np.asarray(simulate(x_new), float)
+            try:
+                y_new = np.asarray(simulate(x_new), float)
+            except ConfigError as err:
+                history.append({"x": x_new.tolist(), "chi2": math.inf, "predicted_chi2": predicted,
+                                "accepted": False, "error": str(err)})
+                if log:
+                    log(f"  GN step x={np.array2string(x_new, precision=5)} cannot be simulated ({err}); halved")
+                continue
             n_sims += 1
             chi2_new = float(np.sum(((y_new - y_real) / sigma) ** 2))
             history.append({"x": x_new.tolist(), "chi2": chi2_new, "predicted_chi2": predicted,

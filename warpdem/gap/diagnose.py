@@ -506,6 +506,12 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             seen[tuple(np.round(u, 12))] = y
             return y[cal]
 
+        if espec:
+            # the profile may put the strength where the simulator cannot go (bench: polydispersity
+            # whose widest stems no longer fit the plate spacing): start nearer zero
+            x0 = core.runnable_start(simulate_scaled, x0 / x_scale, k_par, log=log) * x_scale
+            if x0[-1] != s0:
+                jfull = np.column_stack([jac, core.response_slope(*ladder_arrays(effect), x0[-1])])
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_target[cal], sigma[cal],
                                 bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
