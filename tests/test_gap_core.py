@@ -295,8 +295,9 @@ def test_a_threshold_effect_is_judged_identifiable_where_the_data_puts_it():
     noise = rng.normal(0, 1, X_CAL.size)
     hit = core.effect_evidence(-response(1.6) + noise, jw, ladder[1][:, 1:2], ["coh"], [1.0],
                                bounds=[(0, None)], ladders=[ladder])[0]
-    assert hit.identifiable and hit.judged_at_strength == pytest.approx(hit.strength_estimate)
-    assert abs(hit.strength_estimate - 1.6) < 0.1 and "(the estimate)" in hit.reason
+    assert hit.identifiable and hit.strength_estimate - 2 * hit.strength_se > 1.0
+    assert hit.judged_at_strength == pytest.approx(hit.strength_estimate - 2 * hit.strength_se)
+    assert abs(hit.strength_estimate - 1.6) < 0.1 and "(the estimate less 2 se)" in hit.reason
     null = core.effect_evidence(noise, jw, ladder[1][:, 1:2], ["coh"], [1.0], bounds=[(0, None)],
                                 ladders=[ladder])[0]
     assert not null.identifiable and null.judged_at_strength == 1.0
@@ -471,3 +472,20 @@ def test_runnable_start_halves_the_strength_until_it_runs():
     np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 0.3], 2), [1.0, 0.5, 0.3])
     np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 1.0], 2), [1.0, 0.5, 0.25])
     np.testing.assert_array_equal(core.runnable_start(f, [1.0, 0.5, 100.0], 2), [1.0, 0.5, 0.0])
+
+
+def test_an_imprecise_overestimate_does_not_make_an_effect_identifiable():
+    """A weak linear effect whose unmimicable part moves the records by 1 sigma at typical (below
+    the threshold of 2), read at 2.5x typical with a standard error of 1x typical: at the
+    estimate it would show 2.5 sigma, but the data are sure only of 0.5x typical, so it is judged
+    at typical and reported mimicable."""
+    jw = np.column_stack([np.ones_like(X_CAL), X_CAL]) / SIGMA
+    gp = core.orthogonal_part(X_CAL ** 2, core.column_space(jw))
+    g = (X_CAL ** 2 + 0.3 * X_CAL) * (1.0 / np.linalg.norm(gp))   # unmimicable norm 1 per unit strength
+    typical = 1.0
+    ev = core.effect_evidence(-g * 2.5, jw, g[:, None], ["weak"], [typical], bounds=[(0, None)])[0]
+    assert ev.strength_estimate == pytest.approx(2.5) and ev.strength_se == pytest.approx(1.0)
+    assert ev.judged_at_strength == typical and not ev.identifiable and "mimicable" in ev.reason
+    # the same effect read precisely (signature 3x stronger, se 1/3): judged at 2.5 - 2/3
+    strong = core.effect_evidence(-3 * g * 2.5, jw, 3 * g[:, None], ["strong"], [typical], bounds=[(0, None)])[0]
+    assert strong.judged_at_strength == pytest.approx(2.5 - 2 / 3) and strong.identifiable

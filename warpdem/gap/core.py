@@ -431,7 +431,8 @@ class EffectEvidence:
     separating_condition: object = None
     separation: float | None = None
     indistinguishable_from: list = field(default_factory=list)
-    #: the strength identifiability was judged at: typical, or the estimate where that is larger
+    #: the strength identifiability was judged at: typical, or the estimate less two standard
+    #: errors where that is larger
     judged_at_strength: float | None = None
 
     def to_dict(self) -> dict:
@@ -492,21 +493,26 @@ def effect_evidence(z, jw, gw, names, typical, bounds=None, labels=None, separat
             s_hat, d_chi2, _ = robust_profile(z, jw, dof, *lad, bounds=(lo, hi),
                                               extrapolate=2.0 if ladder is not None else 10.0)
         frac = perp_typ / at_typ if at_typ > 0 else 0.0
-        # judged at typical, or where the data puts the strength if beyond it: a threshold effect
+        # judged at typical, or where the data put the strength if beyond it: a threshold effect
         # (cohesion) barely shows at typical and clearly at twice it (bench: 1.8 against 6.1 sigma
-        # unmimicable), and a strength the records themselves ask for is the one to judge
+        # unmimicable), and a strength the records themselves ask for is the one to judge. But
+        # only as far as the data are sure of it: at the estimate's lower 2-se bound, so that an
+        # imprecise overestimate does not lift a mimicable effect over the threshold (bench
+        # vr_one_height: 5.4e-5 +- 2.6e-5 for a truth of 4e-5, 2.2 sigma at the estimate, 1.6 at
+        # the truth, 0.8 at typical)
         s_judge, at_j, perp_j = typical[k], at_typ, perp_typ
-        if abs(s_hat) > abs(typical[k]):
+        s_sure = math.copysign(max(abs(s_hat) - 2.0 * se, 0.0), s_hat) if math.isfinite(se) else 0.0
+        if abs(s_sure) > abs(typical[k]):
             try:
-                d_j = response_at(*ladder, s_hat) if ladder is not None else gw[:, k] * s_hat
+                d_j = response_at(*ladder, s_sure) if ladder is not None else gw[:, k] * s_sure
             except ValueError:
                 d_j = None
             if d_j is not None:
-                s_judge = s_hat
+                s_judge = s_sure
                 at_j, perp_j = float(np.linalg.norm(d_j)), float(np.linalg.norm(orthogonal_part(d_j, basis)))
         visible = at_j >= VISIBILITY_THRESHOLD
         ident = bool(visible and perp_j >= IDENTIFY_THRESHOLD)
-        where = f"strength {s_judge:g}" + (" (the estimate)" if s_judge != typical[k] else "")
+        where = f"strength {s_judge:g}" + (" (the estimate less 2 se)" if s_judge != typical[k] else "")
         if not visible:
             reason = (f"no visible signature: at {where} it moves the records by "
                       f"{at_j:.3g} sigma in total (< {VISIBILITY_THRESHOLD})")
