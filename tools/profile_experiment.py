@@ -26,6 +26,9 @@ sys.path.insert(0, str(ROOT))
 def main(argv: list[str]) -> int:
     import argparse
 
+    import warp as wp
+
+    wp.config.quiet = True   # the report, not Warp's start-up and module-load lines
     from hydra import compose, initialize_config_dir
 
     from warpdem.app import CONF_DIR, run
@@ -58,7 +61,7 @@ def main(argv: list[str]) -> int:
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
 
     print(f"{cfg.experiment._target_.rsplit('.', 1)[-1]} at scale={cfg.scale.name}, seed={cfg.seed}: "
-          f"{wall:.2f} s wall, {cpu:.2f} s CPU (skin {solvers[0]['solver'].skin * 1e3:.3g} mm); observables {', '.join(f'{k}={v:.4g}' for k, v in observables.items() if v is not None)}")
+          f"{wall:.2f} s wall, {cpu:.2f} s CPU (skin {solvers[0]['solver'].skin * 1e3:.3g} mm = {solvers[0]['solver'].skin / solvers[0]['solver'].model.min_radius:.3g} x the smallest radius); observables {', '.join(f'{k}={v:.4g}' for k, v in observables.items() if v is not None)}")
     print(f"{'solver':>6} {'spheres':>8} {'steps':>9} {'rebuilds':>8} {'steps/rb':>8} "
           f"{'list s':>8} {'contact s':>9} {'integr. s':>9} {'M sph-steps/s':>13}")
     in_steps = 0.0
