@@ -203,42 +203,40 @@ def build_neighbours(
         n = int(0)
         if clump_active[ci] != 0:
             ri = sphere_radius[i]
-            if use_cells != 0 and half_list != 0:
+            if use_cells != 0:
                 # a half list takes only partners past i's own clump (a clump's spheres are
                 # contiguous): j >= first_partner. Each cell holds its spheres in ascending
-                # index, so it is read from the top down and left at the first j below that,
-                # without loading anything for the rejected half and i's clump-mates (most of
-                # a rod's or raft's candidates). The list is sorted on insertion, so it comes
-                # out the same as from the full scan.
+                # index, so for a half list it is read from the top down and left at the first j
+                # below that, without loading anything for the rejected half and i's clump-mates
+                # (most of a rod's or raft's candidates); a full list reads the 3 contiguous
+                # cells of each x-run. The list is sorted on insertion, so either way it comes
+                # out the same.
                 first_partner = clump_sphere_start[ci] + clump_sphere_count[ci]
                 cx = cell_coord(pi[0], origin[0], inv_cell, nx)
                 cy = cell_coord(pi[1], origin[1], inv_cell, ny)
                 cz = cell_coord(pi[2], origin[2], inv_cell, nz)
+                x0 = wp.max(cx - 1, 0)
+                x1 = wp.min(cx + 2, nx)
                 for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
                     for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
                         row = (z * ny + y) * nx
-                        for x in range(wp.max(cx - 1, 0), wp.min(cx + 2, nx)):
-                            bottom = cell_start[row + x]
-                            k = cell_start[row + x + 1] - 1
-                            while k >= bottom:
-                                j = sorted_sphere[k]
-                                if j < first_partner:
-                                    break
-                                n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n,
-                                                   sphere_clump, sphere_radius, clump_active,
+                        if half_list != 0:
+                            for x in range(x0, x1):
+                                bottom = cell_start[row + x]
+                                k = cell_start[row + x + 1] - 1
+                                while k >= bottom:
+                                    j = sorted_sphere[k]
+                                    if j < first_partner:
+                                        break
+                                    n = list_candidate(i, j, ci, pi, ri, half_list, skin, slots, base, n,
+                                                       sphere_clump, sphere_radius, clump_active,
+                                                       sphere_position, index, overflow)
+                                    k -= 1
+                        else:
+                            for k in range(cell_start[row + x0], cell_start[row + x1]):
+                                n = list_candidate(i, sorted_sphere[k], ci, pi, ri, half_list, skin, slots,
+                                                   base, n, sphere_clump, sphere_radius, clump_active,
                                                    sphere_position, index, overflow)
-                                k -= 1
-            elif use_cells != 0:
-                cx = cell_coord(pi[0], origin[0], inv_cell, nx)
-                cy = cell_coord(pi[1], origin[1], inv_cell, ny)
-                cz = cell_coord(pi[2], origin[2], inv_cell, nz)
-                for z in range(wp.max(cz - 1, 0), wp.min(cz + 2, nz)):
-                    for y in range(wp.max(cy - 1, 0), wp.min(cy + 2, ny)):
-                        row = (z * ny + y) * nx
-                        for k in range(cell_start[row + wp.max(cx - 1, 0)], cell_start[row + wp.min(cx + 2, nx)]):
-                            n = list_candidate(i, sorted_sphere[k], ci, pi, ri, half_list, skin, slots, base,
-                                               n, sphere_clump, sphere_radius, clump_active, sphere_position,
-                                               index, overflow)
             else:
                 query = wp.hash_grid_query(grid, pi, ri + max_radius + skin)
                 j = int(0)
