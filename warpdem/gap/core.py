@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import special, stats
 
+from warpdem.errors import ConfigError
+
 #: singular values of Jw below RANK_RTOL * largest (and below ABS_RANK_TOL) do not count
 RANK_RTOL = 1e-6
 #: a theta direction moving the whitened residual by less than this per unit of its scale is inert
@@ -612,11 +614,10 @@ def _gn_step(jw, r, x, lo, hi, trust_radius):
 
 
 def runnable_start(simulate, x0, k: int, halvings: int = 4, log=None) -> np.ndarray:
-    """x0 (k,) with its component k halved towards zero until simulate(x) runs (does not raise
-    ConfigError), up to `halvings` times, then zero (the caller's point with that component at
-    zero must run). For a fit that starts at an estimated strength the simulator may not reach."""
-    from warpdem.errors import ConfigError
-
+    """x0 (p,) with its component k halved towards zero until simulate(x) runs (does not raise
+    ConfigError), up to `halvings` times, then set to zero unchecked (the caller's point with
+    that component at zero must run). For a fit that starts at an estimated strength the
+    simulator may not reach."""
     x = np.asarray(x0, float).copy()
     for _ in range(halvings):
         try:
@@ -643,8 +644,6 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
     like one that raises chi2, and halved; x0 itself must run. Returns dict with x, y, chi2
     history, the predicted and achieved chi2 of each step and the number of simulations.
     """
-    from warpdem.errors import ConfigError
-
     x = np.asarray(x0, float).copy()
     sigma = np.asarray(sigma, float)
     y_real = np.asarray(y_real, float)
