@@ -1,0 +1,129 @@
+"""Carry a long study (a calibration chain, a gap study) across machines that do not keep outputs/.
+
+    python tools/study_archive.py pack OUT_DIR ARCHIVE_DIR      # the small files, into the repo
+    python tools/study_archive.py unpack ARCHIVE_DIR OUT_DIR    # back, then rerun the same command
+
+A bench study needs more machine time than one session has, and a fresh checkout starts with an
+empty outputs/. What a sweep or a gap study needs to resume is small: each finished job's
+`result.json` and `.hydra/*.yaml` (the sweep reuses a job whose overrides match), the stage
+tables and summaries, and the gap study's `simulations/*.json` (tagged with the code fingerprint
+that made them). `pack` copies exactly those text files (suffixes in TEXT_SUFFIXES, each at most
+--max-kb) and leaves out results.h5, checkpoints and huge logs, listing what it left out and
+their bytes in MANIFEST.json next to a sha256 of every file it kept. The archive is replaced as a
+whole (written beside it, then renamed), so an interrupted pack leaves the previous one intact.
+`unpack` verifies every sha256 first, then copies the files into OUT_DIR, never overwriting a
+file already there (a newer result of the same job wins); it prints how many it restored.
+A job cut off mid-run is not in the archive (its checkpoint is binary): the rerun runs it again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+
+TEXT_SUFFIXES = (".json", ".yaml", ".yml", ".csv", ".md", ".log", ".txt")
+MANIFEST = "MANIFEST.json"
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def pack(src: Path, dest: Path, max_kb: float = 256.0) -> dict:
+    """Mirror the small text files of `src` into `dest`; returns the manifest written there."""
+    src, dest = Path(src), Path(dest)
+    if not src.is_dir():
+        raise SystemExit(f"pack: source {str(src)!r} is not a directory")
+    if max_kb <= 0:
+        raise SystemExit(f"pack: --max-kb must be > 0, got {max_kb}")
+    tmp = dest.with_name(dest.name + ".packing")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    kept, left_out = {}, {}
+    for path in sorted(p for p in src.rglob("*") if p.is_file()):
+        rel = path.relative_to(src).as_posix()
+        size = path.stat().st_size
+        if path.suffix.lower() not in TEXT_SUFFIXES:
+            left_out[rel] = {"bytes": size, "why": "not a text result file"}
+        elif size > max_kb * 1024:
+            left_out[rel] = {"bytes": size, "why": f"over {max_kb:g} KiB"}
+        else:
+            target = tmp / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(path, target)
+            kept[rel] = {"bytes": size, "sha256": _sha256(target)}
+    manifest = {"source": str(src), "packed_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                "max_kb": max_kb, "files": kept, "left_out": left_out}
+    tmp.mkdir(parents=True, exist_ok=True)
+    (tmp / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+    if dest.exists():
+        old = dest.with_name(dest.name + ".old")
+        if old.exists():
+            shutil.rmtree(old)
+        os.replace(dest, old)
+        os.replace(tmp, dest)
+        shutil.rmtree(old)
+    else:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        os.replace(tmp, dest)
+    return manifest
+
+
+def unpack(archive: Path, out: Path) -> tuple[int, int]:
+    """Copy an archive's files into `out` (existing files kept); returns (restored, already there)."""
+    archive, out = Path(archive), Path(out)
+    mf = archive / MANIFEST
+    if not mf.is_file():
+        raise SystemExit(f"unpack: {str(archive)!r} has no {MANIFEST} (not made by `pack`)")
+    files = json.loads(mf.read_text())["files"]
+    for rel, meta in files.items():  # all or nothing: check before copying anything
+        f = archive / rel
+        if not f.is_file():
+            raise SystemExit(f"unpack: {rel} is listed in {MANIFEST} but missing from the archive")
+        if _sha256(f) != meta["sha256"]:
+            raise SystemExit(f"unpack: {rel} does not match its sha256 in {MANIFEST} (edited or corrupt)")
+    restored = present = 0
+    for rel in files:
+        target = out / rel
+        if target.exists():
+            present += 1
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        part = target.with_name(target.name + ".unpacking")
+        shutil.copy2(archive / rel, part)
+        os.replace(part, target)
+        restored += 1
+    return restored, present
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("pack", help="copy a study's small result files into an archive folder")
+    p.add_argument("src")
+    p.add_argument("dest")
+    p.add_argument("--max-kb", type=float, default=256.0, help="largest file kept (KiB, default 256)")
+    u = sub.add_parser("unpack", help="restore an archive into a study's output folder")
+    u.add_argument("archive")
+    u.add_argument("out")
+    a = ap.parse_args(argv)
+    if a.cmd == "pack":
+        m = pack(Path(a.src), Path(a.dest), a.max_kb)
+        kb = sum(f["bytes"] for f in m["files"].values()) / 1024
+        skipped = sum(f["bytes"] for f in m["left_out"].values()) / 2**20
+        print(f"packed {len(m['files'])} files ({kb:.0f} KiB) into {a.dest}; left out "
+              f"{len(m['left_out'])} files ({skipped:.1f} MiB), listed in {MANIFEST}")
+    else:
+        restored, present = unpack(Path(a.archive), Path(a.out))
+        print(f"restored {restored} files into {a.out} ({present} already there, kept)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
