@@ -9,12 +9,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import warp as wp
 from engine_helpers import Sim, one_material_table
 
-from warpdem.engine.builder import ModelBuilder
+from warpdem.engine.builder import ModelBuilder, wall_data
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA
 from warpdem.engine.motion import TiltRamp, Translation
+from warpdem.engine.simulation import Simulation
 from warpdem.engine.walls import CylinderWall, PlaneWall, RectangleWall
+from warpdem.types import WallData
 
 R = 0.004
 
@@ -65,3 +68,46 @@ def test_masked_moving_walls_give_the_same_bits_with_fewer_wall_contacts():
     assert n_masked < 0.6 * n_plain and rebuilds_masked > rebuilds_plain
     for name in plain:
         assert np.array_equal(masked[name], plain[name]), f"{name} differs with moving walls masked"
+
+
+def reference_budget(model, state, skin):
+    """The budget wall by wall, in float64, from the walls' motions as they stand now."""
+    h = model.host
+    p = state.sphere_position.numpy()[state.clump_active.numpy()[h["sphere_clump"]] != 0].astype(float)
+    reach = float(h["sphere_radius"].max()) + 0.5 * skin
+    t, speed = float(state.time), 0.0
+    for w in model.wall_specs:
+        f = w.motion.fields()
+        if f["motion"] == 0 or (f["motion"] in (1, 2) and t >= f["t_end"]) or \
+                (f["motion"] == 3 and f["rate"] > 0 and t >= f["t_start"] + f["max_angle"] / f["rate"]):
+            continue
+        if f["motion"] == 1:
+            speed = max(speed, float(np.linalg.norm(f["velocity"])))
+        else:
+            a = np.asarray(f["axis"], float)
+            r = p - np.asarray(f["pivot"], float)
+            r -= np.outer(r @ a, a)
+            speed = max(speed, abs(f["rate"]) * (float(np.sqrt((r * r).sum(1)).max()) + reach))
+    return math.inf if speed == 0.0 else 0.5 * skin / speed
+
+
+def test_wall_budget_is_the_per_wall_bound_and_follows_a_new_motion():
+    """Walls tilting about one shared axis are measured once (an incline's plate and sides):
+    the budget must still be the per-wall formula's, exactly, and a motion given later
+    (set_wall_motion replaces the wall array) must be seen at the next rebuild."""
+    m = model()
+    slow = TiltRamp(axis=(0, 1, 0), pivot=(0.25, 0, 0.2), rate=math.radians(10.0), max_angle=1.0)
+    m.wall_specs[1].motion = slow  # the floor tilts with the plate, about the same axis, slower
+    m.walls = wp.array([wall_data(w, m.materials, 0) for w in m.wall_specs], dtype=WallData, device=m.device)
+    sim = Sim(m, ContactLaw(rolling=RollingTypeA()), threads=1)
+    for n in (1, 400, 1200):  # the cylinder starts at 0.05 s; the fast tilt ends at 1.43 s
+        sim.run(5e-5, n)
+        got = sim.solver._moving_wall_budget(sim.state)
+        assert got == reference_budget(m, sim.state, sim.solver.skin)
+    wrapper = Simulation.__new__(Simulation)  # set_wall_motion needs only .model
+    wrapper.model = m
+    wrapper.set_wall_motion(0, TiltRamp(axis=(1, 0, 0), pivot=(0.3, 0, 0.2), rate=4.0, max_angle=1.0,
+                                        t_start=float(sim.time)))
+    got = sim.solver._moving_wall_budget(sim.state)
+    assert got == reference_budget(m, sim.state, sim.solver.skin)
+    assert got < 0.5 * sim.solver.skin / (4.0 * 0.05)  # the new, faster tilt sets it

@@ -150,6 +150,7 @@ class SolverDEM:
         # can have moved skin/2 near the spheres: the simulated time that takes (None: unmasked)
         self.mask_moving_walls = True
         self._wall_budget = None
+        self._moving_walls = (None, [])  # (the wall array they were read from, their motion fields)
         self._built_at = 0.0
         self._rebuild_pending = True
         self.timings = {"broadphase": 0.0, "contact": 0.0, "integrate": 0.0}
@@ -352,8 +353,14 @@ class SolverDEM:
         spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
         motion kind without a bound here."""
         m = self.model
-        specs = [w for w in m.wall_specs if getattr(w.motion, "fields", None) and w.motion.fields()["motion"] != 0]
-        if not specs:
+        if self._moving_walls[0] is not m.walls:
+            # a motion changes only with the wall array (set_wall_motion replaces it): read the
+            # fields once, not at every rebuild (they validate on each call: on a tilting
+            # incline, rebuilt every ~15 steps, that was a quarter of the run)
+            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
+            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
+        moving = self._moving_walls[1]
+        if not moving:
             return float("inf")
         h = m.host
         active = state.clump_active.numpy()[h["sphere_clump"]] != 0
@@ -361,8 +368,10 @@ class SolverDEM:
         reach = float(h["sphere_radius"].max()) + 0.5 * self.skin
         speed = 0.0
         t = float(state.time)
-        for w in specs:
-            f = w.motion.fields()
+        # rotations and tilts about one axis through one pivot (an incline's plate and its side
+        # walls) share the spheres' largest distance from it: computed once per axis
+        rates: dict[tuple, float] = {}
+        for f in moving:
             # a motion that has ended moves no more (one yet to start counts from now)
             if f["motion"] in (1, 2) and t >= f["t_end"]:
                 continue
@@ -371,14 +380,17 @@ class SolverDEM:
             if f["motion"] == 1:
                 speed = max(speed, float(np.linalg.norm(f["velocity"])))
             elif f["motion"] in (2, 3):
-                if len(p) == 0:
-                    continue
-                a = np.asarray(f["axis"], float)
-                r = p - np.asarray(f["pivot"], float)
-                r -= np.outer(r @ a, a)
-                speed = max(speed, abs(float(f["rate"])) * (float(np.sqrt((r * r).sum(1)).max()) + reach))
+                key = (tuple(f["axis"]), tuple(f["pivot"]))
+                rates[key] = max(rates.get(key, 0.0), abs(float(f["rate"])))
             else:
                 return None
+        if len(p):
+            for (axis, pivot), rate in rates.items():
+                a = np.asarray(axis, float)
+                r = p - np.asarray(pivot, float)
+                r -= np.outer(r @ a, a)
+                # rate x (distance + reach) is monotonic in the rate: the largest rate gives the max
+                speed = max(speed, rate * (float(np.sqrt((r * r).sum(1)).max()) + reach))
         if not np.isfinite(speed):
             return None
         return float("inf") if speed == 0.0 else 0.5 * self.skin / speed
