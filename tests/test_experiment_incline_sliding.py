@@ -83,3 +83,20 @@ def test_bad_config_fails_before_the_simulation():
         _run(["scale.incline_sliding.tilt_rate=0.0"])
     with pytest.raises(BAD, match=r"experiment\.detection has unknown keys \['slide'\]"):
         _run(["+experiment.detection.slide=1"])
+
+
+def test_retiring_finished_trials_keeps_every_trial_bit_for_bit(tmp_path):
+    """A body whose trial is over is deactivated (experiment.retire_finished): each body has its
+    own plate, so every trial's log, onset and the observables must be exactly those of the run
+    that carries the finished bodies to the end, with fewer neighbour-list rebuilds."""
+    over = ["experiment.particle=long_stem", "scale.incline_sliding.orientations=3"]
+    fast = _run(over, tmp_path / "retire")
+    slow = _run(over + ["experiment.retire_finished=false"], tmp_path / "carry")
+    a = json.loads((tmp_path / "retire" / "result.json").read_text())
+    b = json.loads((tmp_path / "carry" / "result.json").read_text())
+    assert fast == slow and a["details"] == b["details"]
+    assert a["info"]["steps"] == b["info"]["steps"]
+    assert a["info"]["trials_retired_early"] >= 1 and b["info"]["trials_retired_early"] == 0
+    assert a["info"]["list_rebuilds"] < b["info"]["list_rebuilds"]
+    with pytest.raises(BAD, match="experiment.retire_finished = 'yes'"):
+        _run(over + ["experiment.retire_finished=yes"], tmp_path / "bad")

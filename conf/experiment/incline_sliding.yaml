@@ -7,6 +7,7 @@ partner: steel            # plate facing: steel | stem | leaf (a material of the
 max_angle: 60.0           # [deg] the tilt stops here
 settle_time: 0.1          # [s] on the level plate before tilting
 stop_distance: 5.0e-3     # [m] a trial ends once its body moved this far on the plate
+retire_finished: true     # deactivate a body whose trial is over (same bits for the others, faster)
 detection:                # warpdem.measure.friction.detect_slide_onset thresholds
   slide_threshold: 1.0e-3 # [m] slip that counts as sliding
   move_threshold: 1.0e-3  # [m] motion that counts as rolling when it is not slip

@@ -65,6 +65,8 @@ class InclineSliding(Experiment):
         stop_distance: [m] a trial is over once its body moved this far in the plate's frame.
         detection: keyword arguments of detect_slide_onset (slide_threshold [m],
             move_threshold [m], slip_fraction, min_consecutive, backtrack_fraction).
+        retire_finished: deactivate a body once its trial is over (its log is cut there): the
+            other trials give the same bits, and the run no longer carries bodies that slid off.
     Counts and rates come from the scale's `incline_sliding` section: orientations, tilt_rate
     [deg/s], spacing [m], sample_interval [s], frame_interval [s].
     """
@@ -73,8 +75,12 @@ class InclineSliding(Experiment):
     main_observable = "friction_measured"
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", max_angle: float = 60.0,
-                 settle_time: float = 0.1, stop_distance: float = 5.0e-3, detection: dict | None = None):
+                 settle_time: float = 0.1, stop_distance: float = 5.0e-3, detection: dict | None = None,
+                 retire_finished: bool = True):
         self.particle = str(particle)
+        if not isinstance(retire_finished, bool):
+            raise ConfigError(f"experiment.retire_finished = {retire_finished!r}; allowed: true or false")
+        self.retire_finished = retire_finished
         self.partner = str(partner)
         self.max_angle = check_range("experiment.max_angle", max_angle, 0.0, 85.0, low_open=True)
         self.settle_time = check_range("experiment.settle_time", settle_time, 0.0, None)
@@ -148,7 +154,9 @@ class InclineSliding(Experiment):
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer)
         sim.run(self.settle_time, frame_interval=sec["frame_interval"], desc="settle")
-        log = _TiltLog(pivots, self.settle_time, rate, max_angle, self.stop_distance)
+        margin = int(self.detection.get("min_consecutive", 3))
+        log = _TiltLog(pivots, self.settle_time, rate, max_angle, self.stop_distance,
+                       retire_after=margin if self.retire_finished else None)
         log.sample(sim)
         duration = max_angle / rate + 2.0 * sec["sample_interval"]
         sim.run(duration, frame_interval=sec["frame_interval"], check_every=sec["sample_interval"],
@@ -157,7 +165,6 @@ class InclineSliding(Experiment):
 
         radius = float(t.radii.max())
         trials = []
-        margin = int(self.detection.get("min_consecutive", 3))
         for k, yaw in enumerate(yaws):
             tt, ang, pos, omega = log.series(k, margin)
             along = along_plate_coordinate(pos, ang, hinge=pivots[k])
@@ -186,6 +193,7 @@ class InclineSliding(Experiment):
         info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": len(yaws),
                 "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
                 "final_tilt_deg": math.degrees(log.angle(sim.state.time)), "all_trials_moved": bool(log.done),
+                "trials_retired_early": int(log.retired.sum()), "list_rebuilds": int(sim.contacts.rebuilds),
                 "wall_time_s": time.perf_counter() - wall0,
                 "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9)}
         return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
@@ -194,15 +202,23 @@ class InclineSliding(Experiment):
 
 class _TiltLog:
     """Samples time, plate angle [rad], centre of mass [m] and angular velocity [rad/s] of every
-    body; `done` once each body has moved `stop_distance` in its plate's frame since the start."""
+    body; `done` once each body has moved `stop_distance` in its plate's frame since the start.
+
+    With `retire_after` = m, a body whose trial is over (m samples after it first moved
+    stop_distance: `series` reads nothing later) is deactivated. Each body has a plate of its own,
+    so the others' bits do not change; a body that slid off would otherwise fall, and force a
+    neighbour-list rebuild every few steps, until the slowest trial ends."""
 
     def __init__(self, pivots: np.ndarray, t_start: float, rate: float, max_angle: float,
-                 stop_distance: float):
+                 stop_distance: float, retire_after: int | None = None):
         self.pivots = pivots
         self.t_start, self.rate, self.max_angle = t_start, rate, max_angle
         self.stop_distance = stop_distance
+        self.retire_after = retire_after
         self.t, self.pos, self.omega, self.moved = [], [], [], []
         self._ref0 = None
+        self._first_far = np.full(len(pivots), -1)
+        self.retired = np.zeros(len(pivots), bool)
         self.done = False
 
     def angle(self, t: float) -> float:
@@ -225,6 +241,16 @@ class _TiltLog:
         moved = np.linalg.norm(ref - self._ref0, axis=1)
         self.moved.append(moved)
         self.done = bool((np.max(self.moved, axis=0) >= self.stop_distance).all())
+        i = len(self.t) - 1
+        self._first_far[(self._first_far < 0) & (moved >= self.stop_distance)] = i
+        if self.retire_after is not None and not self.done:
+            over = (self._first_far >= 0) & (i >= self._first_far + self.retire_after) & ~self.retired
+            if over.any():
+                act = s.clump_active.numpy().copy()
+                act[:n][over] = 0
+                s.clump_active.assign(act)
+                sim.solver.request_rebuild()
+                self.retired |= over
 
     def series(self, k: int, margin: int):
         """Trial k's log (t, angle, COM, omega) up to `margin` samples after its body first moved
