@@ -17,7 +17,7 @@ from warpdem.engine.contact.models import ContactLaw, RollingTypeA
 from warpdem.engine.motion import TiltRamp, Translation
 from warpdem.engine.simulation import Simulation
 from warpdem.engine.walls import CylinderWall, PlaneWall, RectangleWall
-from warpdem.types import WallData
+from warpdem.types import WALL_LIST_STRIDE, WallData
 
 R = 0.004
 
@@ -45,14 +45,19 @@ def model():
     return b.finalize()
 
 
+def walls_evaluated(sim) -> int:
+    """Sphere-wall pairs the contact kernel evaluates per step (the near-wall lists' counts)."""
+    counts = sim.solver._wall_near.numpy()[::WALL_LIST_STRIDE]
+    return int(np.where(counts < 0, sim.model.wall_count, counts).sum())
+
+
 def run(mask_moving: bool, steps=3000, dt=5e-5):
     sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1)
     sim.solver.mask_moving_walls = mask_moving
     evaluated = 0
     for _ in range(steps // 50):
         sim.run(dt, 50)
-        bits = sim.solver._wall_mask.numpy()
-        evaluated += int(sum(bin(int(b) & 0xFFFFFFFF).count("1") for b in bits))
+        evaluated += walls_evaluated(sim)
     out = {**sim.state.numpy(), "wall_shear": sim.contacts.wall_shear.numpy(),
            "force": sim.previous.sphere_force.numpy()}
     return {k: np.array(v, copy=True) for k, v in out.items()}, evaluated, sim.contacts.rebuilds

@@ -26,6 +26,13 @@ MOTION_TRANSLATION = wp.constant(1)
 MOTION_ROTATION = wp.constant(2)
 MOTION_TILT_RAMP = wp.constant(3)
 
+# The walls near each sphere, found at each neighbour-list rebuild (build_wall_list): sphere i's
+# entry is wall_near[i * WALL_LIST_STRIDE : (i + 1) * WALL_LIST_STRIDE] = (count, wall indices in
+# ascending order); count -1 means "evaluate every wall" (more than WALL_NEAR_SLOTS near, or no
+# list built yet, e.g. after a checkpoint restore).
+WALL_NEAR_SLOTS = 8
+WALL_LIST_STRIDE = wp.constant(WALL_NEAR_SLOTS + 1)
+
 
 @wp.struct
 class WallData:

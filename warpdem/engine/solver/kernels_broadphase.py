@@ -4,7 +4,7 @@ import warp as wp
 
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.engine.solver.team import team_begin, team_end
-from warpdem.types import MOTION_STATIC, WallData
+from warpdem.types import MOTION_STATIC, WALL_LIST_STRIDE, WallData
 
 # forward only (no autodiff): the adjoint code doubled build time and code size
 wp.set_module_options({"enable_backward": False})
@@ -249,7 +249,7 @@ def build_neighbours(
 
 
 @wp.kernel
-def build_wall_mask(
+def build_wall_list(
     walls: wp.array(dtype=WallData),
     wall_count: int,
     time: float,
@@ -260,26 +260,28 @@ def build_wall_mask(
     sphere_position: wp.array(dtype=wp.vec3),
     sphere_radius: wp.array(dtype=float),
     mask_moving: int,
-    wall_mask: wp.array(dtype=wp.int32),
+    wall_near: wp.array(dtype=wp.int32),
     # host-thread team (warpdem.engine.solver.team; role 0: none)
     sync: wp.array(dtype=wp.int32),
     sync_epoch: int,
     sync_role: int,
     sync_workers: int,
 ):
-    """Bit k of wall_mask[i] (k < 32): wall k may touch sphere i before the next rebuild, i.e.
-    it is within the skin now, or it moves and mask_moving is 0 (always checked). A static wall
-    further away cannot be reached before a sphere has moved skin/2, which triggers a rebuild;
-    with mask_moving the solver also rebuilds before any moving wall's surface near the spheres
-    can have moved skin/2 (SolverDEM: the walls' travel budget)."""
+    """The walls that may touch sphere i before the next rebuild, in ascending order, into its
+    wall_near entry (layout: warpdem.types.WALL_LIST_STRIDE): those within the skin now, and the
+    moving ones when mask_moving is 0 (always checked). A static wall further away cannot be
+    reached before a sphere has moved skin/2, which triggers a rebuild; with mask_moving the
+    solver also rebuilds before any moving wall's surface near the spheres can have moved skin/2
+    (SolverDEM: the walls' travel budget). More than WALL_NEAR_SLOTS near: count -1, every wall."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU)
     team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
         p = sphere_position[i]
         r = sphere_radius[i] + skin
-        mask = int(0)
-        for k in range(wp.min(wall_count, 32)):
+        base = i * WALL_LIST_STRIDE
+        n_near = int(0)
+        for k in range(wall_count):
             w = walls[k]
             near = int(1)
             if w.motion == MOTION_STATIC or mask_moving != 0:
@@ -287,8 +289,12 @@ def build_wall_mask(
                 if delta <= 0.0:
                     near = 0
             if near != 0:
-                mask = mask | (1 << k)
-        wall_mask[i] = mask
+                if n_near < WALL_LIST_STRIDE - 1:
+                    wall_near[base + 1 + n_near] = k
+                n_near += 1
+        if n_near > WALL_LIST_STRIDE - 1:
+            n_near = -1
+        wall_near[base] = n_near
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 

@@ -19,7 +19,7 @@ from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.solver.kernels_integrate import summed_loads
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.engine.solver.team import team_begin, team_end
-from warpdem.types import WallData
+from warpdem.types import WALL_LIST_STRIDE, WallData
 
 
 @wp.func
@@ -110,7 +110,7 @@ def contact_kernel(law: ContactLaw):
         roll: wp.array(dtype=wp.vec3),
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
-        wall_mask: wp.array(dtype=wp.int32),
+        wall_near: wp.array(dtype=wp.int32),
         # out
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -172,13 +172,18 @@ def contact_kernel(law: ContactLaw):
                     torque += wp.cross(c - xi, f) + t
                     contacts += 1
                 wbase = i * wall_count
-                mask = wall_mask[i]
-                for k in range(wall_count):
+                # only the walls near i at the last rebuild (build_wall_list): one further away
+                # cannot touch before the next, and its history is already zero (apart at the build)
+                lbase = i * WALL_LIST_STRIDE
+                n_near = wall_near[lbase]
+                n_walls = n_near
+                if n_near < 0:
+                    n_walls = wall_count
+                for q in range(n_walls):
+                    k = q
+                    if n_near >= 0:
+                        k = wall_near[lbase + 1 + q]
                     s = wbase + k
-                    # a static wall beyond the skin at the last rebuild cannot touch before the next
-                    # one (build_wall_mask); its history is already zero (it was apart at the build)
-                    if k < 32 and ((mask >> k) & 1) == 0:
-                        continue
                     w = walls[k]
                     delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
                     if delta <= 0.0:
@@ -387,7 +392,7 @@ def pair_once_kernels(law: ContactLaw):
         wall_count: int,
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
-        wall_mask: wp.array(dtype=wp.int32),
+        wall_near: wp.array(dtype=wp.int32),
         time: float,
         dt: float,
         force_in: wp.vec3,
@@ -399,16 +404,18 @@ def pair_once_kernels(law: ContactLaw):
         torque = torque_in
         contacts = contacts_in
         wbase = i * wall_count
-        mask = wall_mask[i]
-        # most spheres are near no wall: one predictable test instead of a loop over walls
-        n_walls = wall_count
-        if mask == 0 and wall_count <= 32:
-            n_walls = 0
-        for k in range(n_walls):
+        # only the walls near i at the last rebuild (build_wall_list): one further away cannot
+        # touch before the next (most spheres are near none: no loop at all)
+        lbase = i * WALL_LIST_STRIDE
+        n_near = wall_near[lbase]
+        n_walls = n_near
+        if n_near < 0:
+            n_walls = wall_count
+        for q in range(n_walls):
+            k = q
+            if n_near >= 0:
+                k = wall_near[lbase + 1 + q]
             s = wbase + k
-            # a static wall beyond the skin at the last rebuild cannot touch (build_wall_mask)
-            if k < 32 and ((mask >> k) & 1) == 0:
-                continue
             w = walls[k]
             delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
             if delta <= 0.0:
@@ -551,7 +558,7 @@ def pair_once_kernels(law: ContactLaw):
         slot_touch: wp.array(dtype=wp.int32),
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
-        wall_mask: wp.array(dtype=wp.int32),
+        wall_near: wp.array(dtype=wp.int32),
         # out
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -585,7 +592,7 @@ def pair_once_kernels(law: ContactLaw):
                     wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2])),
                     float(wp.max(clump_contact_count[ci], 1)), sphere_material[i], material_count,
                     pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                    wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
+                    wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
             sphere_force[i] = force
             sphere_torque[i] = torque
             sphere_contact_count[i] = contacts
@@ -628,7 +635,7 @@ def pair_once_kernels(law: ContactLaw):
         roll: wp.array(dtype=wp.vec3),
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
-        wall_mask: wp.array(dtype=wp.int32),
+        wall_near: wp.array(dtype=wp.int32),
         # out: zeroed before the launch; partners j > i receive their reactions here
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -657,7 +664,7 @@ def pair_once_kernels(law: ContactLaw):
                 force = wp.vec3(0.0)
                 torque = wp.vec3(0.0)
                 contacts = 0
-            elif first < last or wall_mask[i] != 0 or wall_count > 32:
+            elif first < last or wall_near[i * WALL_LIST_STRIDE] != 0:
                 # (a sphere with no partner of its own and no wall near keeps what it received:
                 # most spheres in free flight, which then load nothing more)
                 pi = sphere_position[i]
@@ -691,7 +698,7 @@ def pair_once_kernels(law: ContactLaw):
                 force, torque, contacts = add_walls(
                     i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
                     pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                    wall_count, wall_shear, wall_roll, wall_mask, time, dt, force, torque, contacts)
+                    wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
             sphere_force[i] = force
             sphere_torque[i] = torque
             sphere_contact_count[i] = contacts

@@ -15,7 +15,7 @@ from warpdem.engine.solver import kernels_integrate as ki
 from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
 from warpdem.errors import ConfigError, SimulationDiverged
-from warpdem.types import Contacts, Control, Model, State
+from warpdem.types import WALL_NEAR_SLOTS, Contacts, Control, Model, State
 
 
 class _Replay:
@@ -142,9 +142,10 @@ class SolverDEM:
         self._no_cells = wp.zeros(1, dtype=wp.int32, device=model.device)   # the hash grid's stand-in
         self._grid = None
         self._cell = cell
-        # per-sphere bit set of the walls to evaluate (build_wall_mask); all bits set until
-        # the first rebuild, so contacts loaded from a checkpoint see every wall
-        self._wall_mask = wp.full(model.sphere_count, -1, dtype=wp.int32, device=model.device)
+        # per sphere, the walls to evaluate (build_wall_list; layout: types.WALL_LIST_STRIDE);
+        # "every wall" (-1) until the first rebuild, so contacts loaded from a checkpoint see all
+        self._wall_near = wp.full(model.sphere_count * WALL_NEAR_SLOTS + model.sphere_count, -1,
+                                  dtype=wp.int32, device=model.device)
         self._walls_at_build = None
         # moving walls are masked like static ones when the list is rebuilt before any of them
         # can have moved skin/2 near the spheres: the simulated time that takes (None: unmasked)
@@ -249,10 +250,10 @@ class SolverDEM:
 
     def contacts_restored(self, contacts: Contacts):
         """`contacts` were restored as they were saved (a checkpoint): use them as the current
-        list. The wall mask of the last build may not match them, so every wall is evaluated
+        list. The near walls of the last build may not match them, so every wall is evaluated
         until the next rebuild; the pair-once maps are derived from the restored list now."""
         self._rebuild_pending = False
-        self._wall_mask.fill_(-1)
+        self._wall_near.fill_(-1)
         self._build_pair_maps(contacts)
 
     def _build_pair_maps(self, c: Contacts):
@@ -283,7 +284,7 @@ class SolverDEM:
     def _maybe_rebuild(self, state: State, contacts: Contacts):
         m = self.model
         if self._walls_at_build is not None and m.walls is not self._walls_at_build:
-            self._rebuild_pending = True  # walls replaced (set_wall_motion): rebuild the mask
+            self._rebuild_pending = True  # walls replaced (set_wall_motion): rebuild the near-wall lists
         if self._wall_budget is not None and state.time - self._built_at >= self._wall_budget:
             self._rebuild_pending = True  # a moving wall may have used up its half skin
         if not self._rebuild_pending:
@@ -326,17 +327,17 @@ class SolverDEM:
         self._built_at = float(state.time)
         mask_moving = int(self._wall_budget is not None)
 
-        def wall_mask(lo, hi):
+        def wall_list(lo, hi):
             cmd = self._recorded(
-                ("wall_mask", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_mask,
+                ("wall_list", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_list,
                 self._tasks(hi - lo), [m.walls, m.wall_count, float(state.time), self.skin, lo, hi,
                                        self._block(hi - lo), state.sphere_position, m.sphere_radius, 0],
-                [self._wall_mask, *self._team_args()])
+                [self._wall_near, *self._team_args()])
             cmd.set("time", float(state.time))
             cmd.set("mask_moving", mask_moving)
             return cmd
 
-        self._split(wall_mask, ns)
+        self._split(wall_list, ns)
         self._walls_at_build = m.walls
         self._build_pair_maps(c)
         c.rebuilds += 1
@@ -465,7 +466,7 @@ class SolverDEM:
     def _contact_inputs(self, state: State, contacts: Contacts, dt: float, offset: int, end: int):
         return self._common_inputs(state, contacts, dt, offset, end) + [
                 contacts.neighbour_count, contacts.neighbour_index, contacts.shear, contacts.roll,
-                contacts.wall_shear, contacts.wall_roll, self._wall_mask]
+                contacts.wall_shear, contacts.wall_roll, self._wall_near]
 
     def compute_forces(self, state: State, contacts: Contacts, dt: float):
         """Contact forces and torques on every sphere of `state` (stored in the state)."""
@@ -558,7 +559,7 @@ class SolverDEM:
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
                 lambda: (self._common_inputs(state, c, dt, lo, hi) + [
                     c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
-                    c.wall_shear, c.wall_roll, self._wall_mask], list(loads) + self._team_args()))
+                    c.wall_shear, c.wall_roll, self._wall_near], list(loads) + self._team_args()))
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
             return cmd
@@ -623,7 +624,7 @@ class SolverDEM:
                 ("gather", lo, hi) + ident, self._gather_kernel, self._tasks(hi - lo),
                 self._common_inputs(state, c, dt, lo, hi) + [
                  c.neighbour_count, self._lower_count, self._reverse] + slots_out
-                + [c.wall_shear, c.wall_roll, self._wall_mask],
+                + [c.wall_shear, c.wall_roll, self._wall_near],
                 [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
