@@ -69,9 +69,81 @@ def composed_law_func(law: ContactLaw):
 
 
 @functools.cache
+def wall_loads_func(law: ContactLaw):
+    """Sphere i's wall contacts as one wp.func (cached per law), for both contact kernels:
+    (force, torque, contacts) in, the same with each near wall added, wall after wall."""
+    wall_law = composed_law_func(law)
+
+    @wp.func
+    def add_walls(
+        i: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float, ii: float,
+        imin_i: float, n_i: float, mat_i: int,
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_near: wp.array(dtype=wp.int32),
+        time: float,
+        dt: float,
+        force_in: wp.vec3,
+        torque_in: wp.vec3,
+        contacts_in: int,
+    ):
+        """Sphere i's wall contacts added to (force, torque, contacts), wall after wall."""
+        force = force_in
+        torque = torque_in
+        contacts = contacts_in
+        wbase = i * wall_count
+        # only the walls near i at the last rebuild (build_wall_list): one further away cannot
+        # touch before the next (most spheres are near none: no loop at all)
+        lbase = i * WALL_LIST_STRIDE
+        n_near = wall_near[lbase]
+        n_walls = n_near
+        if n_near < 0:
+            n_walls = wall_count
+        for q in range(n_walls):
+            k = q
+            if n_near >= 0:
+                k = wall_near[lbase + 1 + q]
+            s = wbase + k
+            w = walls[k]
+            delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
+            if delta <= 0.0:
+                wall_shear[s] = wp.vec3(0.0)
+                wall_roll[s] = wp.vec3(0.0)
+                continue
+            v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
+            lever_i = wp.length(c - xi)
+            pair = mat_i * material_count + w.material
+            d_centre = ri - delta
+            area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
+            f, t, sh, ro = wall_law(
+                delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
+                pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
+                imin_i / n_i)
+            wall_shear[s] = sh
+            wall_roll[s] = ro
+            force += f
+            torque += wp.cross(c - xi, f) + t
+            contacts += 1
+        return force, torque, contacts
+
+    return add_walls
+
+
+@functools.cache
 def contact_kernel(law: ContactLaw):
     """Compile (once per law) the gather-only contact kernel (pair_once=False)."""
     composed_law = composed_law_func(law)
+    add_walls = wall_loads_func(law)
 
     @wp.kernel(module="unique", enable_backward=False)
     def compute_contact_forces(
@@ -171,40 +243,10 @@ def contact_kernel(law: ContactLaw):
                     force += f
                     torque += wp.cross(c - xi, f) + t
                     contacts += 1
-                wbase = i * wall_count
-                # only the walls near i at the last rebuild (build_wall_list): one further away
-                # cannot touch before the next, and its history is already zero (apart at the build)
-                lbase = i * WALL_LIST_STRIDE
-                n_near = wall_near[lbase]
-                n_walls = n_near
-                if n_near < 0:
-                    n_walls = wall_count
-                for q in range(n_walls):
-                    k = q
-                    if n_near >= 0:
-                        k = wall_near[lbase + 1 + q]
-                    s = wbase + k
-                    w = walls[k]
-                    delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
-                    if delta <= 0.0:
-                        wall_shear[s] = wp.vec3(0.0)
-                        wall_roll[s] = wp.vec3(0.0)
-                        continue
-                    v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
-                    lever_i = wp.length(c - xi)
-                    pair = mat_i * material_count + w.material
-                    d_centre = ri - delta
-                    area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
-                    f, t, sh, ro = composed_law(
-                        delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
-                        pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                        pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
-                        imin_i / n_i)
-                    wall_shear[s] = sh
-                    wall_roll[s] = ro
-                    force += f
-                    torque += wp.cross(c - xi, f) + t
-                    contacts += 1
+                force, torque, contacts = add_walls(
+                    i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
+                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                    wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
             sphere_force[i] = force
             sphere_torque[i] = torque
             sphere_contact_count[i] = contacts
@@ -292,7 +334,7 @@ def pair_once_kernels(law: ContactLaw):
         force = -(f_rep - f_coh) * n + ft
         return force, torque_i, torque_j, shear_new, roll_new
 
-    wall_law = composed_law_func(law)  # the same law as for particle pairs
+    add_walls = wall_loads_func(law)  # the same law as for particle pairs
 
     @wp.func
     def evaluate_pair(
@@ -376,68 +418,6 @@ def pair_once_kernels(law: ContactLaw):
             t_i = wp.cross(c - xi, fp) + tp_i
             t_j = wp.cross(c - xj, -fp) + tp_j
         return touch, f, t_i, t_j
-
-    @wp.func
-    def add_walls(
-        i: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float, ii: float,
-        imin_i: float, n_i: float, mat_i: int,
-        material_count: int,
-        pair_e_star: wp.array(dtype=float),
-        pair_g_star: wp.array(dtype=float),
-        pair_beta: wp.array(dtype=float),
-        pair_mu_s: wp.array(dtype=float),
-        pair_mu_r: wp.array(dtype=float),
-        pair_cohesion: wp.array(dtype=float),
-        walls: wp.array(dtype=WallData),
-        wall_count: int,
-        wall_shear: wp.array(dtype=wp.vec3),
-        wall_roll: wp.array(dtype=wp.vec3),
-        wall_near: wp.array(dtype=wp.int32),
-        time: float,
-        dt: float,
-        force_in: wp.vec3,
-        torque_in: wp.vec3,
-        contacts_in: int,
-    ):
-        """Sphere i's wall contacts added to (force, torque, contacts), wall after wall."""
-        force = force_in
-        torque = torque_in
-        contacts = contacts_in
-        wbase = i * wall_count
-        # only the walls near i at the last rebuild (build_wall_list): one further away cannot
-        # touch before the next (most spheres are near none: no loop at all)
-        lbase = i * WALL_LIST_STRIDE
-        n_near = wall_near[lbase]
-        n_walls = n_near
-        if n_near < 0:
-            n_walls = wall_count
-        for q in range(n_walls):
-            k = q
-            if n_near >= 0:
-                k = wall_near[lbase + 1 + q]
-            s = wbase + k
-            w = walls[k]
-            delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
-            if delta <= 0.0:
-                wall_shear[s] = wp.vec3(0.0)
-                wall_roll[s] = wp.vec3(0.0)
-                continue
-            v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
-            lever_i = wp.length(c - xi)
-            pair = mat_i * material_count + w.material
-            d_centre = ri - delta
-            area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
-            f, t, sh, ro = wall_law(
-                delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
-                pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
-                imin_i / n_i)
-            wall_shear[s] = sh
-            wall_roll[s] = ro
-            force += f
-            torque += wp.cross(c - xi, f) + t
-            contacts += 1
-        return force, torque, contacts
 
     @wp.kernel(module="unique", enable_backward=False)
     def pair_forces(
