@@ -35,7 +35,7 @@ from warpdem.doe.designs import ascent_endpoints, equal_increment_path, steepest
 from warpdem.doe.factors import FactorSpace
 from warpdem.doe.optimize import optimise_to_target, verification_stats
 from warpdem.doe.table import numeric_columns, read_csv_rows, write_text_atomic
-from warpdem.errors import ConfigError
+from warpdem.errors import ConfigError, check_range
 
 log = logging.getLogger(__name__)
 REPO_CONF = Path(__file__).resolve().parents[2] / "conf"
@@ -43,6 +43,36 @@ REPO_CONF = Path(__file__).resolve().parents[2] / "conf"
 
 class ChainError(RuntimeError):
     """A stage could not complete (failed points, no significant factor, ...)."""
+
+
+BB_MIN_FACTORS = 3  # a Box-Behnken design needs at least three factors
+
+
+def check_max_factors(max_factors) -> int | None:
+    """max_factors from the config: null, or an integer >= BB_MIN_FACTORS."""
+    if max_factors is None:
+        return None
+    if isinstance(max_factors, bool) or not isinstance(max_factors, int) or max_factors < BB_MIN_FACTORS:
+        raise ConfigError(f"max_factors = {max_factors!r}; allowed: null or an integer >= {BB_MIN_FACTORS} "
+                          f"(the Box-Behnken stage needs at least {BB_MIN_FACTORS} factors)")
+    return max_factors
+
+
+def select_factors(scr, names, max_factors=None) -> list[str]:
+    """The significant factors of a screening, in factor order, capped at max_factors.
+    Raises ChainError right after screening, before any ascent run is spent, when fewer than
+    BB_MIN_FACTORS are significant; the message names the p-values and the alpha that would
+    keep BB_MIN_FACTORS factors, so the user can decide whether that is defensible."""
+    cap = check_max_factors(max_factors)
+    sig = list(scr.significant)[:cap] if cap else list(scr.significant)
+    if len(sig) < BB_MIN_FACTORS:
+        ranked = ", ".join(f"{n} p={scr.pvalues[n]:.3g}" for n in scr.ranking[:6])
+        third = sorted(scr.pvalues.values())[BB_MIN_FACTORS - 1] if len(scr.pvalues) >= BB_MIN_FACTORS else None
+        hint = (f"; alpha > {third:.3g} would keep {BB_MIN_FACTORS} (rerun with the same out_dir and "
+                f"alpha=<value> to reuse the screening runs)") if third is not None and third < 1 else ""
+        raise ChainError(f"screening found {len(sig)} factor(s) with p < {scr.alpha} ({', '.join(sig) or 'none'}); "
+                         f"the Box-Behnken stage needs at least {BB_MIN_FACTORS}. Ranking: {ranked}{hint}")
+    return [n for n in names if n in sig]  # keep the factor order
 
 
 def _quote(v: str) -> str:
@@ -64,6 +94,8 @@ class Stage:
 class Chain:
     def __init__(self, cfg: dict, out_dir: str | os.PathLike):
         self.cfg = cfg
+        check_max_factors(cfg.get("max_factors"))  # fail before any run, not after screening
+        check_range("alpha", cfg["alpha"], 0.0, 1.0, low_open=True, high_open=True)
         self.out = Path(out_dir)
         self.out.mkdir(parents=True, exist_ok=True)
         self.app = cfg["app"]
@@ -147,12 +179,7 @@ class Chain:
         pb = self.run_stage("01_screening", sp, {"type": "plackett-burman", "runs": c["screening"]["runs"],
                                                   "center": c["screening"]["center"]}, {}, seed * 10000)
         scr = screening_analysis(pb.coded, pb.y, sp.names, alpha=alpha)
-        sig = list(scr.significant)
-        if c.get("max_factors"):
-            sig = sig[: int(c["max_factors"])]
-        if not sig:
-            raise ChainError(f"screening found no factor with p < {alpha}; ranking {scr.ranking}")
-        sig = [n for n in sp.names if n in sig]  # keep the factor order
+        sig = select_factors(scr, sp.names, c.get("max_factors"))
         sub = sp.subset(sig)
         held = {f.path: mids[f.path] for f in sp if f.name not in sig}
 
