@@ -11,19 +11,43 @@ gamma = sqrt(5) |beta|:
 
 so `restitution_exact` inverts this once per pair (float64, SciPy) and the kernel is handed the
 beta that reproduces the requested e in a binary collision. `edem` keeps the published formula.
+
+Each inversion takes ~1 s (about ten float64 ODE solves), several per model: a fifth of a short
+bench run, paid again by every run of a sweep. So each result is also kept on disk, one small
+file per e (warpdem.diskcache), keyed by the source of the computation and SciPy's version: a cached beta is
+the bit-identical value this code would compute, so caching changes no result.
 """
 
 from __future__ import annotations
 
 import functools
+import logging
 import math
 
+import scipy
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from warpdem.diskcache import load_json, source_fingerprint, store_json
 from warpdem.errors import ConfigError
 
 DAMPING_MODELS = ("restitution_exact", "edem")
+log = logging.getLogger(__name__)
+
+
+def _beta_section() -> str:
+    return f"exact_beta-{source_fingerprint(*_BETA_SOURCE)}-scipy{scipy.__version__}"
+
+
+def _cached_beta(e: float) -> float | None:
+    doc = load_json(_beta_section(), float(e).hex())
+    if doc is None:
+        return None
+    beta = doc.get("beta")
+    if doc.get("e") == e and isinstance(beta, float) and math.isfinite(beta) and beta <= 0.0:
+        return beta
+    log.warning("ignoring the damping cache file of e = %r: it does not hold a beta for it", e)
+    return None
 
 
 def edem_beta(e: float) -> float:
@@ -59,11 +83,21 @@ def rebound_ratio(gamma: float) -> float:
 
 @functools.lru_cache(maxsize=256)
 def exact_beta(e: float) -> float:
-    """beta (<= 0) for which the clamped Hertz dashpot rebounds at exactly e."""
+    """beta (<= 0) for which the clamped Hertz dashpot rebounds at exactly e (from the disk
+    cache when an earlier process computed it)."""
     if e >= 1.0:
         return 0.0
     if not 0.0 < e < 1.0:
         raise ConfigError(f"restitution = {e!r} is outside the allowed range (0, 1]")
+    beta = _cached_beta(e)
+    if beta is None:
+        beta = solve_exact_beta(e)
+        store_json(_beta_section(), float(e).hex(), {"e": e, "beta": beta})
+    return beta
+
+
+def solve_exact_beta(e: float) -> float:
+    """exact_beta's computation, without any cache: 0 < e < 1."""
     # rebound_ratio falls monotonically in gamma; bracket then bisect
     hi = 1.0
     while rebound_ratio(hi) > e:
@@ -80,3 +114,7 @@ def damping_beta(e: float, model: str = "restitution_exact") -> float:
     if model == "edem":
         return edem_beta(float(e))
     raise ConfigError(f"contact.damping = {model!r} is not one of {DAMPING_MODELS}")
+
+
+# the functions whose source names the cache section (bound here: a test may swap the globals)
+_BETA_SOURCE = (rebound_ratio, solve_exact_beta)

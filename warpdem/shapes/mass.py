@@ -26,12 +26,14 @@ Units: SI. ``centers`` (n, 3) [m], ``radii`` (n,) [m], ``density`` [kg/m^3].
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from warpdem.diskcache import load_json, source_fingerprint, store_json
 from warpdem.errors import ConfigError, check_range
 
 # Largest voxel grid (all slabs together) that mass_properties will integrate. Beyond this the
@@ -252,6 +254,37 @@ def _voxel_moments(c: np.ndarray, r: np.ndarray, voxels_per_min_radius: int, sup
     return vol, first, second, origin, h
 
 
+_VOXEL_SOURCE = (_voxel_moments,)   # names the cache section (bound here: a test may swap the global)
+
+
+def cached_voxel_moments(c: np.ndarray, r: np.ndarray, voxels_per_min_radius: int, supersample: int,
+                         max_chunk_voxels: int):
+    """_voxel_moments, kept on disk (warpdem.diskcache) by a hash of its exact inputs: the
+    integration takes ~0.1-1 s per template and every run of a sweep builds the same templates.
+    The values read back are the floats stored, so the same bits as computing them."""
+    c = np.ascontiguousarray(c, dtype=np.float64)
+    r = np.ascontiguousarray(r, dtype=np.float64)
+    h = hashlib.sha256()
+    for part in (c.shape, c.tobytes(), r.tobytes(), (voxels_per_min_radius, supersample, max_chunk_voxels)):
+        h.update(repr(part).encode() if not isinstance(part, bytes) else part)
+    name, section = h.hexdigest()[:32], f"voxel_moments-{source_fingerprint(*_VOXEL_SOURCE)}-numpy{np.__version__}"
+    doc = load_json(section, name)
+    try:
+        if doc is not None:
+            vol, first, second, origin, size = (float(doc["volume"]), np.array(doc["first"], dtype=np.float64),
+                                                np.array(doc["second"], dtype=np.float64),
+                                                np.array(doc["origin"], dtype=np.float64), float(doc["h"]))
+            if first.shape == (3,) and second.shape == (3, 3) and origin.shape == (3,):
+                return vol, first, second, origin, size
+    except (KeyError, TypeError, ValueError):
+        pass
+    vol, first, second, origin, size = _voxel_moments(c, r, voxels_per_min_radius, supersample, max_chunk_voxels)
+    store_json(section, name, {"volume": float(vol), "first": np.asarray(first).tolist(),
+                               "second": np.asarray(second).tolist(), "origin": np.asarray(origin).tolist(),
+                               "h": float(size)})
+    return vol, first, second, origin, size
+
+
 def _principal(inertia: np.ndarray):
     """Ascending principal moments and right-handed axes (columns), deterministic signs."""
     trace = float(np.trace(inertia))
@@ -300,7 +333,7 @@ def mass_properties(centers, radii, density: float, *, voxels_per_min_radius: in
         m, vol, com, inertia = _spheres_exact(c, r, density)
         kind = "analytic-sphere" if len(r) == 1 else "analytic-disjoint"
     else:
-        vol, first, second, origin, voxel_size = _voxel_moments(
+        vol, first, second, origin, voxel_size = cached_voxel_moments(
             c, r, int(voxels_per_min_radius), int(supersample), int(max_chunk_voxels))
         com_rel = first / vol
         # Second moment about the COM (parallel-axis shift), then inertia = tr(S) I - S.
