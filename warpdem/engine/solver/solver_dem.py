@@ -202,23 +202,28 @@ class SolverDEM:
             if hit[2]:
                 ctypes.memset(hit[1], 0, hit[2])
 
+    def _host_view(self, a: wp.array) -> np.ndarray:
+        """a as NumPy without a copy (CPU): one view kept per array (.numpy() costs ~2 us a call)."""
+        hit = self._flag_views.get(id(a))
+        if hit is None or hit[0] is not a:
+            hit = (a, a.numpy())
+            self._flag_views[id(a)] = hit
+        return hit[1]
+
     def _flag(self, flag: wp.array) -> int:
         """flag[0] read on the host (on the CPU through a kept NumPy view: .numpy() makes a new
         view object per call, ~2 us)."""
         if not self._cpu:
             return int(flag.numpy()[0])
-        hit = self._flag_views.get(id(flag))
-        if hit is None or hit[0] is not flag:
-            hit = (flag, flag.numpy())
-            self._flag_views[id(flag)] = hit
-        return int(hit[1][0])
+        return int(self._host_view(flag)[0])
 
     # ------------------------------------------------------------ launch cache
     def _recorded(self, key, kernel, dim, inputs, outputs=()):
         """A recorded wp.Launch for `key` (packing ~30 arguments costs more than a small
         system's step, so each distinct set of arrays is packed once and replayed). `inputs`
         may be a function returning (inputs, outputs), called only when recording: the hot
-        launches then build no argument lists per step."""
+        launches then build no argument lists per step. Keys hold id()s of arrays: the replay
+        keeps its argument lists, so those arrays stay alive and no new array can take an id."""
         cmd = self._launches.get(key)
         if cmd is None:
             if callable(inputs):
@@ -226,6 +231,7 @@ class SolverDEM:
             cmd = wp.launch(kernel, dim=dim, inputs=inputs, outputs=list(outputs),
                             device=self.model.device, record_cmd=True)
             cmd = _Replay(cmd, fast=self.fast_replay)
+            cmd.keep_alive = (inputs, outputs)
             self._launches[key] = cmd
         return cmd
 
@@ -315,13 +321,24 @@ class SolverDEM:
             grid.build(state.sphere_position, self._cell)
             grid_id = grid.id
             cells = [0, wp.vec3(0.0), 1.0, 1, 1, 1, self._no_cells, self._sorted_sphere]
-        # each sphere writes only its own list: the ranges run on the threads
-        self._split(lambda lo, hi: wp.launch(
-            kb.build_neighbours, dim=self._tasks(hi - lo), device=m.device, record_cmd=True,
-            inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.clump_sphere_start,
-                    m.clump_sphere_count, m.max_radius, self.skin, self.slots,
-                    int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
-            outputs=list_out + self._team_args()), ns)
+
+        # each sphere writes only its own list: the ranges run on the threads. Recorded once per
+        # set of arrays (the lists swap at each rebuild: two sets) and replayed with this
+        # rebuild's cell box: packing its ~40 arguments anew was most of a small model's rebuild
+        def build(lo, hi):
+            cmd = self._recorded(
+                ("neighbours", lo, hi, id(cells[6]), id(cells[7]), *map(id, list_args), *map(id, list_out)),
+                kb.build_neighbours, self._tasks(hi - lo),
+                [*cells, grid_id, m.sphere_radius, m.sphere_clump, m.clump_sphere_start,
+                 m.clump_sphere_count, m.max_radius, self.skin, self.slots,
+                 int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
+                list_out + self._team_args())
+            for name, value in zip(("use_cells", "origin", "inv_cell", "nx", "ny", "nz"), cells[:6]):
+                cmd.set(name, value)
+            cmd.set("grid", grid_id)
+            return cmd
+
+        self._split(build, ns)
 
         self._wall_budget = self._moving_wall_budget(state) if self.mask_moving_walls else None
         self._built_at = float(state.time)
@@ -341,9 +358,10 @@ class SolverDEM:
         self._walls_at_build = m.walls
         self._build_pair_maps(c)
         c.rebuilds += 1
-        if int(c.overflow.numpy()[0]) > 0:
+        overflow = self._flag(c.overflow)
+        if overflow > 0:
             raise ConfigError(
-                f"solver.slots = {self.slots} is too small: {int(c.overflow.numpy()[0])} neighbours "
+                f"solver.slots = {self.slots} is too small: {overflow} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
 
     def _moving_wall_budget(self, state: State) -> float | None:
@@ -409,10 +427,10 @@ class SolverDEM:
         the cell arguments of build_neighbours, or None (no active sphere, a non-finite
         position, or a sparse box, see DENSE_CELLS_PER_SPHERE: the hash grid then)."""
         m = self.model
-        active = state.clump_active.numpy()[m.sphere_clump.numpy()] != 0
+        active = self._host_view(state.clump_active)[m.host["sphere_clump"]] != 0
         if not active.any():
             return None
-        p = state.sphere_position.numpy()[active]
+        p = self._host_view(state.sphere_position)[active]
         lo, hi = p.min(axis=0), p.max(axis=0)
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             return None
@@ -425,10 +443,14 @@ class SolverDEM:
             self._cell_fill = wp.zeros(2 * n_cells, dtype=wp.int32, device=m.device)
         origin = wp.vec3(*(float(v) for v in lo))
         nx, ny, nz = (int(v) for v in dims)
-        wp.launch(kb.bin_spheres, dim=1, device=m.device,
-                  inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, m.sphere_clump,
-                          state.clump_active, state.sphere_position],
-                  outputs=[self._cell_start, self._cell_fill, self._sorted_sphere])
+        cmd = self._recorded(("bin", id(state.clump_active), id(state.sphere_position), id(self._cell_start)),
+                             kb.bin_spheres, 1,
+                             [origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, m.sphere_clump,
+                              state.clump_active, state.sphere_position],
+                             [self._cell_start, self._cell_fill, self._sorted_sphere])
+        for name, value in (("origin", origin), ("nx", nx), ("ny", ny), ("nz", nz)):
+            cmd.set(name, value)
+        cmd.launch()
         return [1, origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
 
     def _hash_grid(self) -> wp.HashGrid:
