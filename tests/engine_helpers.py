@@ -74,6 +74,9 @@ class Sim:
         self.solver = SolverDEM(model, law, **solver_kwargs)
         self.state = model.state()
         self.previous = model.state()
+        # which clumps take part is not stepped: one array for both states, as in Simulation
+        # (SolverDEM's fast step needs that; otherwise each step copies it)
+        self.previous.clump_active = self.state.clump_active
         self.contacts = self.solver.make_contacts()
         self.solver.update_spheres(self.state)
         self.steps = 0

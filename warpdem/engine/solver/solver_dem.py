@@ -18,6 +18,9 @@ from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import WALL_NEAR_SLOTS, Contacts, Control, Model, State
 
 
+_memset = ctypes.memset
+
+
 class _Replay:
     """Replays a recorded CPU launch with its argument struct packed once.
 
@@ -161,6 +164,10 @@ class SolverDEM:
         self._memsets: dict = {}
         self._flag_views: dict = {}
         self.fast_replay = True  # switch: False uses Warp's public Launch.launch()
+        # step()'s fast path (_fast_step): one CPU thread on the scatter kernel
+        self._fast_ok = self._cpu and self.scatter and self.threads == 1
+        self._plans: dict = {}
+        self._last_scatter = None
         # the state whose sphere positions (and rebuild flag) the last step() computed: for it
         # the fused integrate pass already did the half-skin check; any other state (set up or
         # edited outside step()) gets the explicit check kernel
@@ -592,6 +599,7 @@ class SolverDEM:
             # the kernel adds partners' reactions into these before each sphere's own turn
             self._zero(loads)
             cmd.launch()
+            self._last_scatter = (cmd, loads)   # (for the fast step's plan)
             return
         # thread t scatters into its own buffers; it writes spheres >= its range's start only
         if self._thread_views is None:
@@ -659,6 +667,8 @@ class SolverDEM:
     def step(self, state_in: State, state_out: State, control: Control | None, contacts: Contacts,
              dt: float):
         """Advance state_in by dt into state_out (sphere positions of state_in must be current)."""
+        if self._fast_step(state_in, state_out, contacts, dt):
+            return
         m = self.model
         prof = self.profile
         t0 = _time.perf_counter() if prof else 0.0
@@ -679,27 +689,8 @@ class SolverDEM:
         copies = 1
         if self._loads_in_thread_buffers():
             loads, copies = self._thread_loads, self.threads
-
-        def integrate(lo, hi):
-            cmd = self._recorded(
-                ("integrate", lo, hi, copies, id(state_in.clump_position), id(state_out.clump_position),
-                 id(contacts.reference_position)),
-                ki.integrate_clumps, self._tasks(hi - lo),
-                lambda: ([m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
-                          m.gravity, state_in.clump_position, state_in.clump_orientation,
-                          state_in.clump_velocity, state_in.clump_angular_velocity,
-                          state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
-                          lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
-                          0.5 * self.skin],
-                         [state_out.clump_position, state_out.clump_orientation,
-                          state_out.clump_velocity, state_out.clump_angular_velocity,
-                          state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
-                          state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
-                          *self._team_args()]))
-            cmd.set("dt", float(dt))
-            return cmd
-
-        self._split(integrate, m.clump_capacity)
+        self._split(lambda lo, hi: self._integrate_cmd(state_in, state_out, contacts, dt, lo, hi, loads, copies),
+                    m.clump_capacity)
         if state_out.clump_active is not state_in.clump_active:
             wp.copy(state_out.clump_active, state_in.clump_active)
         self._checked_state = state_out
@@ -707,6 +698,63 @@ class SolverDEM:
         if prof:
             wp.synchronize_device(m.device)
             self.timings["integrate"] += _time.perf_counter() - t2
+
+    def _integrate_cmd(self, state_in: State, state_out: State, contacts: Contacts, dt: float, lo: int,
+                       hi: int, loads, copies: int):
+        m = self.model
+        cmd = self._recorded(
+            ("integrate", lo, hi, copies, id(state_in.clump_position), id(state_out.clump_position),
+             id(contacts.reference_position)),
+            ki.integrate_clumps, self._tasks(hi - lo),
+            lambda: ([m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
+                      m.gravity, state_in.clump_position, state_in.clump_orientation,
+                      state_in.clump_velocity, state_in.clump_angular_velocity,
+                      state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
+                      lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
+                      0.5 * self.skin],
+                     [state_out.clump_position, state_out.clump_orientation,
+                      state_out.clump_velocity, state_out.clump_angular_velocity,
+                      state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
+                      state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
+                      *self._team_args()]))
+        cmd.set("dt", float(dt))
+        return cmd
+
+    def _fast_step(self, state_in: State, state_out: State, contacts: Contacts, dt: float) -> bool:
+        """The common CPU step (one thread, the scatter kernel, no profiling) from a plan kept
+        per set of arrays: the same two recorded launches step() makes, with the same
+        arguments, so the same bits, but without rebuilding keys and closures at every step
+        (~35 us of Python a step on the development VM, more than a 100-sphere model's
+        kernels). False (nothing done) where step() takes its general path."""
+        if not self._fast_ok or self.profile or state_out.clump_active is not state_in.clump_active:
+            return False
+        m = self.model
+        self._maybe_rebuild(state_in, contacts)   # (may swap the contact arrays: keyed after it)
+        key = (id(state_in.clump_position), id(state_in.sphere_position), id(state_out.clump_position),
+               id(contacts.neighbour_index), id(contacts.shear), id(contacts.reference_position), id(m.walls))
+        plan = self._plans.get(key)
+        if plan is None:
+            # this step the general way, which records the launches; the plan keeps them
+            self._last_scatter = None
+            self._contact_loads(state_in, contacts, dt)
+            if self._last_scatter is None:
+                raise RuntimeError("fast step: the contact loads did not take the single-thread scatter path")
+            contact, loads = self._last_scatter
+            memsets = tuple(self._memsets[id(a)] for a in loads)   # (array, pointer, bytes)
+            integrate = self._integrate_cmd(state_in, state_out, contacts, dt, 0, m.clump_capacity, loads, 1)
+            self._plans[key] = (contact, tuple((h[1], h[2]) for h in memsets if h[2]), memsets, integrate)
+        else:
+            contact, zero, _arrays, integrate = plan
+            contact.set("time", float(state_in.time))
+            contact.set("dt", float(dt))
+            for ptr, size in zero:   # the kernel adds partners' reactions into these
+                _memset(ptr, 0, size)
+            contact.launch()
+            integrate.set("dt", float(dt))
+        integrate.launch()
+        self._checked_state = state_out
+        state_out.time = state_in.time + dt
+        return True
 
     def check_finite(self, state: State, step: int, last_good: dict | None = None):
         """Raise SimulationDiverged naming the step, clump and its last finite values."""
