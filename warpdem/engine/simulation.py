@@ -295,10 +295,15 @@ class Simulation:
 
     # --------------------------------------------------------------------- run
     def step(self, n: int = 1):
-        for _ in range(n):
-            self.solver.step(self.state, self._next, None, self.contacts, self.dt)
-            self.state, self._next = self._next, self.state
-            self.step_count += 1
+        done = 0
+        while done < n:
+            # up to the next health check, in as few launches as the solver can (step_many)
+            k = min(n - done, self.check_interval - self.step_count % self.check_interval)
+            k = self.solver.step_many(self.state, self._next, None, self.contacts, self.dt, k)
+            if k % 2 == 1:
+                self.state, self._next = self._next, self.state
+            self.step_count += k
+            done += k
             if self.step_count % self.check_interval == 0:
                 self.check()
 

@@ -577,6 +577,104 @@ def pair_once_kernels(law: ContactLaw):
             sphere_torque[i] = torque
             sphere_contact_count[i] = contacts
 
+    @wp.func
+    def scatter_range(
+        # model
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        slots: int,
+        # state in
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        time: float,
+        dt: float,
+        first_i: int,
+        end_i: int,
+        # contacts (history of slot s owned by this thread)
+        neighbour_count: wp.array(dtype=wp.int32),
+        neighbour_index: wp.array(dtype=wp.int32),
+        lower_count: wp.array(dtype=wp.int32),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_near: wp.array(dtype=wp.int32),
+        # out: zeroed before the launch; partners j > i receive their reactions here
+        sphere_force: wp.array(dtype=wp.vec3),
+        sphere_torque: wp.array(dtype=wp.vec3),
+        sphere_contact_count: wp.array(dtype=wp.int32)
+    ):
+        """The scatter kernel's work on the spheres [first_i, end_i) (see scatter_kernel), also
+        called by the fused multi-step kernel (fused_steps_kernel)."""
+        for i in range(first_i, end_i):
+            ci = sphere_clump[i]
+            # the reactions of i's partners j < i, added in ascending j (the gather's order)
+            force = sphere_force[i]
+            torque = sphere_torque[i]
+            contacts = sphere_contact_count[i]
+            base = i * slots
+            first = base + lower_count[i]
+            last = base + neighbour_count[i]
+            if clump_active[ci] == 0:
+                # none of its pairs act: its partners j < i found it inactive and added zeros
+                force = wp.vec3(0.0)
+                torque = wp.vec3(0.0)
+                contacts = 0
+            elif first < last or wall_near[i * WALL_LIST_STRIDE] != 0:
+                # (a sphere with no partner of its own and no wall near keeps what it received:
+                # most spheres in free flight, which then load nothing more)
+                pi = sphere_position[i]
+                ri = sphere_radius[i]
+                xi = clump_position[ci]
+                vi = clump_velocity[ci]
+                wi = clump_angular_velocity[ci]
+                mi = clump_mass[ci]
+                inert_i = clump_inertia[ci]
+                ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
+                n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
+                imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
+                mat_i = sphere_material[i]
+                for s in range(first, last):
+                    j = neighbour_index[s]
+                    touch, f, t_i, t_j = evaluate_pair(
+                        s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                        sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                        material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                        pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                        clump_active, clump_contact_count, sphere_position, shear, roll, dt)
+                    if touch != 0:
+                        # (most listed pairs are apart: they add zeros, so skip them)
+                        force += f
+                        torque += t_i
+                        contacts += 1
+                        # j > i has not run yet: plain read-modify-write, no other writer (one range)
+                        sphere_force[j] = sphere_force[j] - f
+                        sphere_torque[j] = sphere_torque[j] + t_j
+                        sphere_contact_count[j] = sphere_contact_count[j] + 1
+                force, torque, contacts = add_walls(
+                    i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
+                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                    wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
+            sphere_force[i] = force
+            sphere_torque[i] = torque
+            sphere_contact_count[i] = contacts
+
     @wp.kernel(module="unique", enable_backward=False)
     def scatter_forces(
         # model
@@ -630,58 +728,13 @@ def pair_once_kernels(law: ContactLaw):
         # every argument per launch thread, which cost as much as a free sphere's work
         team_begin(sync, sync_epoch, sync_role)
         first_i = offset + wp.tid() * block
-        for i in range(first_i, wp.min(first_i + block, end)):
-            ci = sphere_clump[i]
-            # the reactions of i's partners j < i, added in ascending j (the gather's order)
-            force = sphere_force[i]
-            torque = sphere_torque[i]
-            contacts = sphere_contact_count[i]
-            base = i * slots
-            first = base + lower_count[i]
-            last = base + neighbour_count[i]
-            if clump_active[ci] == 0:
-                # none of its pairs act: its partners j < i found it inactive and added zeros
-                force = wp.vec3(0.0)
-                torque = wp.vec3(0.0)
-                contacts = 0
-            elif first < last or wall_near[i * WALL_LIST_STRIDE] != 0:
-                # (a sphere with no partner of its own and no wall near keeps what it received:
-                # most spheres in free flight, which then load nothing more)
-                pi = sphere_position[i]
-                ri = sphere_radius[i]
-                xi = clump_position[ci]
-                vi = clump_velocity[ci]
-                wi = clump_angular_velocity[ci]
-                mi = clump_mass[ci]
-                inert_i = clump_inertia[ci]
-                ii = (inert_i[0] + inert_i[1] + inert_i[2]) / 3.0
-                n_i = float(wp.max(clump_contact_count[ci], 1))  # previous step's contacts
-                imin_i = wp.min(inert_i[0], wp.min(inert_i[1], inert_i[2]))
-                mat_i = sphere_material[i]
-                for s in range(first, last):
-                    j = neighbour_index[s]
-                    touch, f, t_i, t_j = evaluate_pair(
-                        s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
-                        sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
-                        material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
-                        pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
-                        clump_active, clump_contact_count, sphere_position, shear, roll, dt)
-                    if touch != 0:
-                        # (most listed pairs are apart: they add zeros, so skip them)
-                        force += f
-                        torque += t_i
-                        contacts += 1
-                        # j > i has not run yet: plain read-modify-write, no other writer (one range)
-                        sphere_force[j] = sphere_force[j] - f
-                        sphere_torque[j] = sphere_torque[j] + t_j
-                        sphere_contact_count[j] = sphere_contact_count[j] + 1
-                force, torque, contacts = add_walls(
-                    i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, material_count,
-                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                    wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
-            sphere_force[i] = force
-            sphere_torque[i] = torque
-            sphere_contact_count[i] = contacts
+        scatter_range(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+            material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+            wall_count, slots, clump_position, clump_velocity, clump_angular_velocity, clump_active,
+            clump_contact_count, sphere_position, time, dt, first_i, wp.min(first_i + block, end),
+            neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
+            sphere_force, sphere_torque, sphere_contact_count)
         team_end(sync, sync_epoch, sync_role, sync_workers)
 
+    scatter_forces.scatter_range = scatter_range   # (for fused_steps_kernel)
     return pair_forces, gather_forces, scatter_forces

@@ -76,8 +76,8 @@ def summed_loads(s: int, copies: int, stride: int, load_force: wp.array(dtype=wp
     return f, t, n
 
 
-@wp.kernel
-def integrate_clumps(
+@wp.func
+def integrate_range(
     # model
     clump_mass: wp.array(dtype=float),
     clump_inertia: wp.array(dtype=wp.vec3),
@@ -98,9 +98,8 @@ def integrate_clumps(
     load_copies: int,
     load_stride: int,
     dt: float,
-    offset: int,
-    end: int,
-    block: int,
+    first: int,
+    last: int,
     # sphere placement and the Verlet displacement check, fused into this pass
     sphere_offset: wp.array(dtype=wp.vec3),
     reference_position: wp.array(dtype=wp.vec3),
@@ -116,19 +115,11 @@ def integrate_clumps(
     # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
-    sphere_contact_count: wp.array(dtype=wp.int32),
-    # host-thread team (warpdem.engine.solver.team; role 0: none)
-    sync: wp.array(dtype=wp.int32),
-    sync_epoch: int,
-    sync_role: int,
-    sync_workers: int,
+    sphere_contact_count: wp.array(dtype=wp.int32)
 ):
-    # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
-    # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
-    # once per launch instead of once per clump
-    team_begin(sync, sync_epoch, sync_role)
-    first = offset + wp.tid() * block
-    for c in range(first, wp.min(first + block, end)):
+    """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
+    kernel, kernels_contact.fused_steps_kernel)."""
+    for c in range(first, last):
         x = position_in[c]
         q = orientation_in[c]
         v = velocity_in[c]
@@ -190,6 +181,66 @@ def integrate_clumps(
                 moved = 1
         if moved != 0:
             rebuild_flag[0] = 1
+
+
+@wp.kernel
+def integrate_clumps(
+    # model
+    clump_mass: wp.array(dtype=float),
+    clump_inertia: wp.array(dtype=wp.vec3),
+    clump_sphere_start: wp.array(dtype=wp.int32),
+    clump_sphere_count: wp.array(dtype=wp.int32),
+    gravity: wp.vec3,
+    # state in
+    position_in: wp.array(dtype=wp.vec3),
+    orientation_in: wp.array(dtype=wp.quat),
+    velocity_in: wp.array(dtype=wp.vec3),
+    angular_velocity_in: wp.array(dtype=wp.vec3),
+    clump_active: wp.array(dtype=wp.int32),
+    # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
+    # that scattered, summed here in thread order; one buffer, the state's own, otherwise)
+    load_force: wp.array(dtype=wp.vec3),
+    load_torque: wp.array(dtype=wp.vec3),
+    load_count: wp.array(dtype=wp.int32),
+    load_copies: int,
+    load_stride: int,
+    dt: float,
+    offset: int,
+    end: int,
+    block: int,
+    # sphere placement and the Verlet displacement check, fused into this pass
+    sphere_offset: wp.array(dtype=wp.vec3),
+    reference_position: wp.array(dtype=wp.vec3),
+    half_skin: float,
+    # state out
+    position_out: wp.array(dtype=wp.vec3),
+    orientation_out: wp.array(dtype=wp.quat),
+    velocity_out: wp.array(dtype=wp.vec3),
+    angular_velocity_out: wp.array(dtype=wp.vec3),
+    sphere_position_out: wp.array(dtype=wp.vec3),
+    rebuild_flag: wp.array(dtype=wp.int32),
+    clump_contact_count: wp.array(dtype=wp.int32),
+    # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
+    sphere_force: wp.array(dtype=wp.vec3),
+    sphere_torque: wp.array(dtype=wp.vec3),
+    sphere_contact_count: wp.array(dtype=wp.int32),
+    # host-thread team (warpdem.engine.solver.team; role 0: none)
+    sync: wp.array(dtype=wp.int32),
+    sync_epoch: int,
+    sync_role: int,
+    sync_workers: int,
+):
+    # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
+    # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
+    # once per launch instead of once per clump
+    team_begin(sync, sync_epoch, sync_role)
+    first = offset + wp.tid() * block
+    integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity,
+        position_in, orientation_in, velocity_in, angular_velocity_in, clump_active, load_force,
+        load_torque, load_count, load_copies, load_stride, dt, first, wp.min(first + block, end),
+        sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
+        angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
+        sphere_torque, sphere_contact_count)
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 

@@ -14,6 +14,7 @@ from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
 from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
+from warpdem.engine.solver.kernels_fused import fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import WALL_NEAR_SLOTS, Contacts, Control, Model, State
 
@@ -168,6 +169,9 @@ class SolverDEM:
         self._fast_ok = self._cpu and self.scatter and self.threads == 1
         self._plans: dict = {}
         self._last_scatter = None
+        # step_many: several steps in one launch on that path (kernels_fused.py); a switch
+        self.fused = True
+        self._steps_done = wp.zeros(1, dtype=wp.int32, device=model.device)
         # the state whose sphere positions (and rebuild flag) the last step() computed: for it
         # the fused integrate pass already did the half-skin check; any other state (set up or
         # edited outside step()) gets the explicit check kernel
@@ -698,6 +702,50 @@ class SolverDEM:
         if prof:
             wp.synchronize_device(m.device)
             self.timings["integrate"] += _time.perf_counter() - t2
+
+    def step_many(self, state_a: State, state_b: State, control: Control | None, contacts: Contacts,
+                  dt: float, n: int) -> int:
+        """Up to n steps of dt, the states ping-ponging (a -> b -> a ...); returns the number
+        taken, k >= 1 for n >= 1 (fewer than n where a neighbour-list rebuild is due: call again).
+        The newest state is then state_b when k is odd, else state_a. On one CPU thread with the
+        scatter kernel (and `fused`) the k steps are one launch (kernels_fused.py), the same steps
+        as k calls of step() bit for bit; otherwise this is one step()."""
+        if n <= 0:
+            return 0
+        if (n == 1 or not (self.fused and self._fast_ok) or self.profile
+                or state_b.clump_active is not state_a.clump_active):
+            self.step(state_a, state_b, control, contacts, dt)
+            return 1
+        m = self.model
+        self._maybe_rebuild(state_a, contacts)
+        c = contacts
+        key = ("fused", id(state_a.clump_position), id(state_a.sphere_position), id(state_b.clump_position),
+               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls))
+        states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
+                   st.sphere_position, st.sphere_force, st.sphere_torque, st.sphere_contact_count)
+                  for st in (state_a, state_b)]
+        cmd = self._recorded(
+            key, fused_steps_kernel(self.law), 1,
+            lambda: (self._law_inputs() + [m.walls, m.wall_count, self.slots, m.clump_sphere_start,
+                                           m.clump_sphere_count, m.gravity, m.sphere_offset, m.sphere_count,
+                                           m.clump_capacity, *states[0], *states[1], state_a.clump_active,
+                                           c.clump_contact_count, c.neighbour_count, c.neighbour_index,
+                                           self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll,
+                                           self._wall_near, c.reference_position, 0.5 * self.skin,
+                                           c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0],
+                     [self._steps_done]))
+        budget = self._wall_budget
+        for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
+                            ("dt64", float(dt)), ("has_budget", int(budget is not None)),
+                            ("built_at", float(self._built_at)), ("budget", float(budget or 0.0))):
+            cmd.set(name, value)
+        cmd.launch()
+        k = int(self._host_view(self._steps_done)[0])
+        pair = (state_a, state_b)
+        for i in range(k):   # the clocks, as k calls of step() advance them
+            pair[(i + 1) % 2].time = pair[i % 2].time + dt
+        self._checked_state = pair[k % 2]
+        return k
 
     def _integrate_cmd(self, state_in: State, state_out: State, contacts: Contacts, dt: float, lo: int,
                        hi: int, loads, copies: int):
