@@ -20,6 +20,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver.kernels_contact import pair_once_kernels
 from warpdem.engine.solver.kernels_integrate import integrate_range
+from warpdem.engine.solver.kernels_walls import posed_wall
 from warpdem.types import WallData
 
 
@@ -33,7 +34,8 @@ def fused_steps_kernel(law: ContactLaw):
         sphere_material: wp.array(dtype=wp.int32), clump_mass: wp.array(dtype=float),
         clump_inertia: wp.array(dtype=wp.vec3), material_count: int, pair_e_star: wp.array(dtype=float),
         pair_g_star: wp.array(dtype=float), pair_beta: wp.array(dtype=float), pair_mu_s: wp.array(dtype=float),
-        pair_mu_r: wp.array(dtype=float), pair_cohesion: wp.array(dtype=float), walls: wp.array(dtype=WallData),
+        pair_mu_r: wp.array(dtype=float), pair_cohesion: wp.array(dtype=float),
+        walls_ref: wp.array(dtype=WallData), walls: wp.array(dtype=WallData), has_moving: int,
         wall_count: int, slots: int, clump_sphere_start: wp.array(dtype=wp.int32),
         clump_sphere_count: wp.array(dtype=wp.int32), gravity: wp.vec3, sphere_offset: wp.array(dtype=wp.vec3),
         sphere_count: int, clump_count: int,
@@ -52,6 +54,9 @@ def fused_steps_kernel(law: ContactLaw):
         wall_near: wp.array(dtype=wp.int32), reference_position: wp.array(dtype=wp.vec3), half_skin: float,
         rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float,
     ):
+        if has_moving != 0:   # what SolverDEM._posed_walls does before the contacts
+            for k in range(wall_count):
+                walls[k] = posed_wall(walls_ref[k], time)
         for s in range(sphere_count):   # what SolverDEM._zero does before the scatter launch
             f_in[s] = wp.vec3(0.0)
             t_in[s] = wp.vec3(0.0)
@@ -73,7 +78,8 @@ def fused_steps_kernel(law: ContactLaw):
         sphere_material: wp.array(dtype=wp.int32), clump_mass: wp.array(dtype=float),
         clump_inertia: wp.array(dtype=wp.vec3), material_count: int, pair_e_star: wp.array(dtype=float),
         pair_g_star: wp.array(dtype=float), pair_beta: wp.array(dtype=float), pair_mu_s: wp.array(dtype=float),
-        pair_mu_r: wp.array(dtype=float), pair_cohesion: wp.array(dtype=float), walls: wp.array(dtype=WallData),
+        pair_mu_r: wp.array(dtype=float), pair_cohesion: wp.array(dtype=float),
+        walls_ref: wp.array(dtype=WallData), walls: wp.array(dtype=WallData), has_moving: int,
         wall_count: int, slots: int, clump_sphere_start: wp.array(dtype=wp.int32),
         clump_sphere_count: wp.array(dtype=wp.int32), gravity: wp.vec3, sphere_offset: wp.array(dtype=wp.vec3),
         sphere_count: int, clump_count: int,
@@ -111,8 +117,8 @@ def fused_steps_kernel(law: ContactLaw):
                     break
             if k % 2 == 0:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
-                         pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                         wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
+                         pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
+                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
                          sphere_count, clump_count,
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
@@ -120,8 +126,8 @@ def fused_steps_kernel(law: ContactLaw):
                          float(t), dt)
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
-                         pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                         wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
+                         pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
+                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
                          sphere_count, clump_count,
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,

@@ -100,8 +100,29 @@ def closest_point_reference(w: WallData, p: wp.vec3, max_dist: float):
 
 
 @wp.func
+def posed_wall(w: WallData, t: float):
+    """w at time t with its geometry (origin, normal, axis_u) in the world frame, so that a
+    contact needs no frame change: what the contact kernels read (SolverDEM._posed_walls, once
+    per step, not once per contact). A static wall, and a mesh (its vertices stay in the
+    reference frame), come back unchanged."""
+    out = w
+    if w.motion != MOTION_STATIC and w.kind != WALL_MESH:
+        d, q = wall_pose(w, t)
+        out.origin = w.pivot + wp.quat_rotate(q, w.origin - w.pivot) + d
+        out.normal = wp.quat_rotate(q, w.normal)
+        out.axis_u = wp.quat_rotate(q, w.axis_u)
+    return out
+
+
+@wp.kernel(enable_backward=False)
+def pose_walls(walls: wp.array(dtype=WallData), time: float, walls_now: wp.array(dtype=WallData)):
+    k = wp.tid()
+    walls_now[k] = posed_wall(walls[k], time)
+
+
+@wp.func
 def sphere_wall_contact(w: WallData, t: float, p: wp.vec3, r: float):
-    """Contact of a sphere (centre p, radius r) with wall w at time t.
+    """Contact of a sphere (centre p, radius r) with wall w, posed at time t (posed_wall).
 
     Returns (delta, n, contact_point, wall_velocity, wall_omega): overlap [m] (<= 0: none),
     unit normal from the sphere towards the wall, the contact point (on the wall surface),
@@ -112,21 +133,20 @@ def sphere_wall_contact(w: WallData, t: float, p: wp.vec3, r: float):
     v = wp.vec3(0.0)
     om = wp.vec3(0.0)
     found = int(0)
-    if w.motion == MOTION_STATIC:
-        # most walls never move: no pose transform (it cost more than the contact itself)
+    if w.kind != WALL_MESH or w.motion == MOTION_STATIC:
+        # the geometry is where it is at t: the closest point as for a wall that never moves
         found, c = closest_point_reference(w, p, r)
         if found == 1 and w.kind == WALL_PLANE:
             delta = r - wp.dot(p - w.origin, w.normal)
             n = -w.normal
     else:
+        # a moving mesh: the sphere taken into the mesh's reference frame and back
         d, q = wall_pose(w, t)
         p_ref = w.pivot + wp.quat_rotate_inv(q, p - d - w.pivot)
         found, c_ref = closest_point_reference(w, p_ref, r)
         if found == 1:
             c = w.pivot + wp.quat_rotate(q, c_ref - w.pivot) + d
-            if w.kind == WALL_PLANE:
-                delta = r - wp.dot(p_ref - w.origin, w.normal)
-                n = -wp.quat_rotate(q, w.normal)
+    if w.motion != MOTION_STATIC:
         v = wall_point_velocity(w, t, c)
         om = wall_angular_velocity(w, t)
     if found == 1 and w.kind != WALL_PLANE:

@@ -12,11 +12,12 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
+from warpdem.engine.solver import kernels_walls as kw
 from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
 from warpdem.engine.solver.kernels_fused import fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
-from warpdem.types import WALL_NEAR_SLOTS, Contacts, Control, Model, State
+from warpdem.types import WALL_MESH, WALL_NEAR_SLOTS, Contacts, Control, Model, State
 
 
 _memset = ctypes.memset
@@ -171,6 +172,9 @@ class SolverDEM:
         self._last_scatter = None
         # step_many: several steps in one launch on that path (kernels_fused.py); a switch
         self.fused = True
+        # the walls as the contact kernels read them (_posed_walls): (model walls, posed array,
+        # any moving wall to pose, the time it was posed at)
+        self._posed = (None, None, False, None)
         self._steps_done = wp.zeros(1, dtype=wp.int32, device=model.device)
         # the state whose sphere positions (and rebuild flag) the last step() computed: for it
         # the fused integrate pass already did the half-skin check; any other state (set up or
@@ -227,6 +231,26 @@ class SolverDEM:
         if not self._cpu:
             return int(flag.numpy()[0])
         return int(self._host_view(flag)[0])
+
+    def _posed_walls(self, time: float | None = None) -> wp.array:
+        """The wall array the contact kernels read: the model's when no wall moves (a mesh only
+        moves by the contact's own frame change); otherwise a copy with each moving wall's
+        geometry posed in the world frame at `time` (kernels_walls.posed_wall), made once per
+        step instead of once per contact. time None: the array only, not posed."""
+        m = self.model
+        if self._posed[0] is not m.walls:
+            host = m.walls.numpy()[: m.wall_count]   # (a model without walls keeps one unused entry)
+            moving = bool(len(host)) and bool(((host["motion"] != 0) & (host["kind"] != WALL_MESH)).any())
+            posed = wp.zeros(m.walls.shape[0], dtype=m.walls.dtype, device=m.device) if moving else m.walls
+            self._posed = (m.walls, posed, moving, None)
+        walls, posed, moving, at = self._posed
+        if moving and time is not None and at != time:
+            cmd = self._recorded(("pose_walls", id(walls), id(posed)), kw.pose_walls, m.wall_count,
+                                 [walls, float(time)], [posed])
+            cmd.set("time", float(time))
+            cmd.launch()
+            self._posed = (walls, posed, moving, time)
+        return posed
 
     # ------------------------------------------------------------ launch cache
     def _recorded(self, key, kernel, dim, inputs, outputs=()):
@@ -355,10 +379,12 @@ class SolverDEM:
         self._built_at = float(state.time)
         mask_moving = int(self._wall_budget is not None)
 
+        walls = self._posed_walls(state.time)
+
         def wall_list(lo, hi):
             cmd = self._recorded(
-                ("wall_list", lo, hi, id(state.sphere_position), id(m.walls)), kb.build_wall_list,
-                self._tasks(hi - lo), [m.walls, m.wall_count, float(state.time), self.skin, lo, hi,
+                ("wall_list", lo, hi, id(state.sphere_position), id(walls)), kb.build_wall_list,
+                self._tasks(hi - lo), [walls, m.wall_count, float(state.time), self.skin, lo, hi,
                                        self._block(hi - lo), state.sphere_position, m.sphere_radius, 0],
                 [self._wall_near, *self._team_args()])
             cmd.set("time", float(state.time))
@@ -492,7 +518,7 @@ class SolverDEM:
     def _common_inputs(self, state: State, contacts: Contacts, dt: float, lo: int, hi: int) -> list:
         """Arguments shared by the kernels that also evaluate walls, up to their sphere range."""
         m = self.model
-        return (self._law_inputs() + [m.walls, m.wall_count, self.slots]
+        return (self._law_inputs() + [self._posed_walls(), m.wall_count, self.slots]
                 + self._body_inputs(state, contacts)
                 + [float(state.time), float(dt), lo, hi, self._block(hi - lo)])
 
@@ -523,6 +549,7 @@ class SolverDEM:
         """The contact loads of every sphere: in the state, or, for threads that scatter, in
         their buffers (summed by compute_forces, or by step()'s integration pass)."""
         m = self.model
+        self._posed_walls(state.time)
         outs = [state.sphere_force, state.sphere_torque, state.sphere_contact_count]
         ns = m.sphere_count
         # the arrays that identify a distinct packing (history arrays swap on rebuild)
@@ -726,7 +753,8 @@ class SolverDEM:
                   for st in (state_a, state_b)]
         cmd = self._recorded(
             key, fused_steps_kernel(self.law), 1,
-            lambda: (self._law_inputs() + [m.walls, m.wall_count, self.slots, m.clump_sphere_start,
+            lambda: (self._law_inputs() + [m.walls, self._posed_walls(), int(self._posed[2]), m.wall_count,
+                                           self.slots, m.clump_sphere_start,
                                            m.clump_sphere_count, m.gravity, m.sphere_offset, m.sphere_count,
                                            m.clump_capacity, *states[0], *states[1], state_a.clump_active,
                                            c.clump_contact_count, c.neighbour_count, c.neighbour_index,
@@ -740,6 +768,7 @@ class SolverDEM:
                             ("built_at", float(self._built_at)), ("budget", float(budget or 0.0))):
             cmd.set(name, value)
         cmd.launch()
+        self._posed = self._posed[:3] + (None,)   # posed in the kernel, at its last step's time
         k = int(self._host_view(self._steps_done)[0])
         pair = (state_a, state_b)
         for i in range(k):   # the clocks, as k calls of step() advance them
@@ -793,6 +822,7 @@ class SolverDEM:
             self._plans[key] = (contact, tuple((h[1], h[2]) for h in memsets if h[2]), memsets, integrate)
         else:
             contact, zero, _arrays, integrate = plan
+            self._posed_walls(state_in.time)
             contact.set("time", float(state_in.time))
             contact.set("dt", float(dt))
             for ptr, size in zero:   # the kernel adds partners' reactions into these
