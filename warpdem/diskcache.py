@@ -1,12 +1,12 @@
 """Values that cost seconds to compute and are asked for again by every run of a sweep (the
 exact-restitution damping ratio, a clump's voxel-integrated mass properties), kept on disk
 between processes: one small JSON file per value under $WARPDEM_CACHE_DIR (default
-~/.cache/warpdem), in a section named by the computation's version and the library versions
-it depends on, and by a hash of the computing functions' source, so that an edited
-computation never reads what its earlier version stored. JSON writes a float as its shortest round-trip repr, so a value read back is the
-same float that was stored: a cache hit returns the bits a fresh computation gives, and caching
-changes no result. An unreadable file is ignored (and replaced by the next store); a cache that
-cannot be written only costs time.
+~/.cache/warpdem), in a section named by a hash of the computing functions' source and by the
+versions of the libraries they use, so that an edited computation never reads what its earlier
+version stored. JSON writes a float as its shortest round-trip repr, so a value read back is
+the same float that was stored: a cache hit returns the bits a fresh computation gives, and
+caching changes no result. An unreadable file is ignored (and replaced by the next store); a
+cache that cannot be written only costs time.
 """
 
 from __future__ import annotations

@@ -118,8 +118,8 @@ def fused_steps_kernel(law: ContactLaw):
             if k % 2 == 0:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
-                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
-                         sphere_count, clump_count,
+                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity,
+                         sphere_offset, sphere_count, clump_count,
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
@@ -127,8 +127,8 @@ def fused_steps_kernel(law: ContactLaw):
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
-                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity, sphere_offset,
-                         sphere_count, clump_count,
+                         walls, has_moving, wall_count, slots, clump_sphere_start, clump_sphere_count, gravity,
+                         sphere_offset, sphere_count, clump_count,
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
