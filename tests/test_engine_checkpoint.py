@@ -2,7 +2,8 @@
 
 The checkpoint holds the state, the neighbour list with its contact history and the rolling
 guard's contact counts; what the solver derives from the list (the pair-once maps, the wall mask)
-is rebuilt on load. Both CPU contact paths: one thread (scatter) and two (pair + gather).
+is rebuilt on load. One CPU thread and two (each scattering into its own buffers over a range
+cut by work at each rebuild).
 """
 
 import numpy as np
@@ -31,6 +32,12 @@ def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads)
     contacts_at_save = int(first.state.sphere_contact_count.numpy().sum())
     resumed = make_sim(threads)  # a new process would start here
     resumed.load_checkpoint(path)
+    if threads > 1:
+        # the threads' ranges (they set how the loads are summed, so the bits) are cut from
+        # what the checkpoint restores (on load), as the uninterrupted run cut them at its
+        # last rebuild
+        assert resumed.solver._contact_split == first.solver._contact_split
+        assert np.array_equal(resumed.solver._load_bounds.numpy(), first.solver._load_bounds.numpy())
     resumed.step(150)
 
     assert contacts_at_save > 20  # the checkpoint was taken with contacts carrying history

@@ -81,3 +81,41 @@ def test_a_workers_error_reaches_the_caller_and_the_team_goes_on():
     for t in team._threads:
         t.join(timeout=10.0)
         assert not t.is_alive()
+
+
+def test_two_threads_read_only_the_written_part_of_each_load_buffer():
+    """Each scattering thread's load buffer is zeroed and summed only over the spheres it
+    writes (its range and its largest listed partner beyond it, re-read at every rebuild).
+    Garbage (NaN) put into the whole of both buffers between two steps must never reach the
+    result: the run stays bit for bit the run without it, through later rebuilds. Fails if
+    the integration or the reduction reads a buffer outside its part, or if the zeroing before
+    the scatter misses part of what is read."""
+    def run(poison_at=None, steps=300):
+        sim = Sim(granular_box(), threads=2)
+        solver, ns = sim.solver, sim.model.sphere_count
+        parts = []
+        for k in range(steps // 50):
+            sim.run(1e-4, 50)
+            if k == poison_at:
+                parts.append(solver._load_bounds.numpy().copy())
+                for a in solver._thread_loads:
+                    host = a.numpy()
+                    host[:] = -10 ** 6 if host.dtype == np.int32 else np.nan
+        solver.compute_forces(sim.state, sim.contacts, 1e-4)   # (the reduction kernel's path)
+        out = {**sim.state.numpy(), "force": sim.state.sphere_force.numpy(),
+               "count": sim.state.sphere_contact_count.numpy()}
+        rebuilds = sim.contacts.rebuilds
+        solver.close()
+        return {k: np.array(v, copy=True) for k, v in out.items()}, parts, rebuilds, ns
+
+    clean, _, rebuilds, ns = run()
+    poisoned, parts, rebuilds_p, _ = run(poison_at=1)
+    bounds = parts[0]
+    print(f"load buffer parts at step 100: {bounds.tolist()} of {ns} spheres; {rebuilds} rebuilds")
+    # the first thread's part ends short of the last sphere (its tail is never touched) but
+    # past its own range, which ends where the second thread's begins (its partners beyond)
+    assert bounds[0] == 0 and 0 < bounds[2] < bounds[1] < ns and bounds[3] == ns
+    assert rebuilds == rebuilds_p and rebuilds > 3
+    for name in clean:
+        assert np.all(np.isfinite(poisoned[name])), f"{name}: garbage from outside a buffer's part"
+        assert np.array_equal(poisoned[name], clean[name]), f"{name} differs after the poisoning"

@@ -363,3 +363,43 @@ def count_lower_partners(
                 n_lower += 1
         lower_count[i] = n_lower
     team_end(sync, sync_epoch, sync_role, sync_workers)
+
+
+# the contact kernel's cost of a sphere, in units: each listed partner j > i (59 ns) and each
+# such partner it overlapped at the build (131 ns: the contact law, its history, the reaction),
+# a non-negative least-squares fit of the two threads' kernel times on the settled 10,000 bed
+# under five cuts (within +-7 %); the sphere's own small unit splits a free-flying packing
+# (no partners) evenly
+WORK_SPHERE = 2
+WORK_LISTED = 5
+WORK_TOUCHING = 11
+
+
+@wp.kernel(enable_backward=False)
+def scatter_work(
+    slots: int,
+    sphere_count: int,
+    count: wp.array(dtype=wp.int32),
+    index: wp.array(dtype=wp.int32),
+    lower_count: wp.array(dtype=wp.int32),
+    reference_position: wp.array(dtype=wp.vec3),
+    sphere_radius: wp.array(dtype=float),
+    work: wp.array(dtype=wp.int64),
+):
+    """work[i] = the scatter kernel's cost of sphere i (WORK_* units) summed over spheres 0..i,
+    from the list and the positions of the last build only (both in a checkpoint, so a
+    resumed run cuts the threads' ranges as the uninterrupted one did). One launch thread."""
+    total = wp.int64(0)
+    for i in range(sphere_count):
+        base = i * slots
+        p = reference_position[i]
+        r = sphere_radius[i]
+        touching = int(0)
+        for s in range(base + lower_count[i], base + count[i]):
+            j = index[s]
+            d = p - reference_position[j]
+            reach = r + sphere_radius[j]
+            if wp.dot(d, d) < reach * reach:
+                touching += 1
+        total += wp.int64(WORK_SPHERE + WORK_LISTED * (count[i] - lower_count[i]) + WORK_TOUCHING * touching)
+        work[i] = total

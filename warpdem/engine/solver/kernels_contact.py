@@ -264,16 +264,18 @@ def sum_thread_loads(
     thread_force: wp.array(dtype=wp.vec3),
     thread_torque: wp.array(dtype=wp.vec3),
     thread_count: wp.array(dtype=wp.int32),
+    thread_bounds: wp.array(dtype=wp.int32),
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
     sphere_contact_count: wp.array(dtype=wp.int32),
 ):
     """Loads of each sphere = the sum, in thread order, of what each host thread's scatter
-    kernel added into its own buffers (thread t's buffer is [t*ns, (t+1)*ns); zero where that
-    thread wrote nothing). Deterministic for a given thread count."""
+    kernel added into its own buffers (thread t's buffer is [t*ns, (t+1)*ns), written for the
+    spheres [thread_bounds[2t], thread_bounds[2t + 1])). Deterministic for a thread count."""
     first_i = offset + wp.tid() * block
     for i in range(first_i, wp.min(first_i + block, end)):
-        f, t, n = summed_loads(i, threads, sphere_count, thread_force, thread_torque, thread_count)
+        f, t, n = summed_loads(i, threads, sphere_count, thread_bounds, thread_force, thread_torque,
+                               thread_count)
         sphere_force[i] = f
         sphere_torque[i] = t
         sphere_contact_count[i] = n

@@ -66,8 +66,10 @@ def fused_steps_kernel(law: ContactLaw):
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, 0, sphere_count,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
                       f_in, t_in, n_in)
+        # (one load buffer: its bounds are not read, any int array stands in for them)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
-                        v_in, w_in, clump_active, f_in, t_in, n_in, 1, sphere_count, dt, 0, clump_count,
+                        v_in, w_in, clump_active, f_in, t_in, n_in, 1, sphere_count, lower_count, dt, 0,
+                        clump_count,
                         sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out, p_out,
                         rebuild_flag, clump_contact_count, f_in, t_in, n_in)
 

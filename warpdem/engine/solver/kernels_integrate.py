@@ -62,17 +62,32 @@ def rotate_by_f32(q: wp.quat, omega: wp.vec3, dt: float):
 
 
 @wp.func
-def summed_loads(s: int, copies: int, stride: int, load_force: wp.array(dtype=wp.vec3),
-                 load_torque: wp.array(dtype=wp.vec3), load_count: wp.array(dtype=wp.int32)):
+def summed_loads(s: int, copies: int, stride: int, bounds: wp.array(dtype=wp.int32),
+                 load_force: wp.array(dtype=wp.vec3), load_torque: wp.array(dtype=wp.vec3),
+                 load_count: wp.array(dtype=wp.int32)):
     """Sphere s's force, torque and contact count summed over `copies` buffers `stride` apart,
-    in buffer order (one per host thread that scattered): deterministic for a thread count."""
-    f = load_force[s]
-    t = load_torque[s]
-    n = load_count[s]
-    for k in range(1, copies):
-        f += load_force[k * stride + s]
-        t += load_torque[k * stride + s]
-        n += load_count[k * stride + s]
+    in buffer order (one per host thread that scattered): deterministic for a thread count.
+    Buffer k holds sphere s only for bounds[2k] <= s < bounds[2k + 1] (the spheres its thread
+    wrote: its range and the partners beyond it); elsewhere it is stale and not read. One
+    buffer (the state's own) is read as it is."""
+    if copies == 1:
+        return load_force[s], load_torque[s], load_count[s]
+    f = wp.vec3(0.0)
+    t = wp.vec3(0.0)
+    n = int(0)
+    started = int(0)
+    for k in range(copies):
+        if s >= bounds[2 * k] and s < bounds[2 * k + 1]:
+            if started == 0:
+                # (the first term as it is, not 0 + it: one copy's sum keeps its bits)
+                f = load_force[k * stride + s]
+                t = load_torque[k * stride + s]
+                n = load_count[k * stride + s]
+                started = 1
+            else:
+                f += load_force[k * stride + s]
+                t += load_torque[k * stride + s]
+                n += load_count[k * stride + s]
     return f, t, n
 
 
@@ -91,12 +106,14 @@ def integrate_range(
     angular_velocity_in: wp.array(dtype=wp.vec3),
     clump_active: wp.array(dtype=wp.int32),
     # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
-    # that scattered, summed here in thread order; one buffer, the state's own, otherwise)
+    # that scattered, summed here in thread order, buffer k over the spheres
+    # [load_bounds[2k], load_bounds[2k + 1]); one buffer, the state's own, otherwise)
     load_force: wp.array(dtype=wp.vec3),
     load_torque: wp.array(dtype=wp.vec3),
     load_count: wp.array(dtype=wp.int32),
     load_copies: int,
     load_stride: int,
+    load_bounds: wp.array(dtype=wp.int32),
     dt: float,
     first: int,
     last: int,
@@ -130,7 +147,7 @@ def integrate_range(
         start = clump_sphere_start[c]
         n_contacts = int(0)
         for s in range(start, start + clump_sphere_count[c]):
-            fs, ts, ns = summed_loads(s, load_copies, load_stride, load_force, load_torque, load_count)
+            fs, ts, ns = summed_loads(s, load_copies, load_stride, load_bounds, load_force, load_torque, load_count)
             if load_copies > 1:
                 sphere_force[s] = fs
                 sphere_torque[s] = ts
@@ -198,12 +215,14 @@ def integrate_clumps(
     angular_velocity_in: wp.array(dtype=wp.vec3),
     clump_active: wp.array(dtype=wp.int32),
     # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
-    # that scattered, summed here in thread order; one buffer, the state's own, otherwise)
+    # that scattered, summed here in thread order, buffer k over the spheres
+    # [load_bounds[2k], load_bounds[2k + 1]); one buffer, the state's own, otherwise)
     load_force: wp.array(dtype=wp.vec3),
     load_torque: wp.array(dtype=wp.vec3),
     load_count: wp.array(dtype=wp.int32),
     load_copies: int,
     load_stride: int,
+    load_bounds: wp.array(dtype=wp.int32),
     dt: float,
     offset: int,
     end: int,
@@ -237,7 +256,7 @@ def integrate_clumps(
     first = offset + wp.tid() * block
     integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity,
         position_in, orientation_in, velocity_in, angular_velocity_in, clump_active, load_force,
-        load_torque, load_count, load_copies, load_stride, dt, first, wp.min(first + block, end),
+        load_torque, load_count, load_copies, load_stride, load_bounds, dt, first, wp.min(first + block, end),
         sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
         angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
         sphere_torque, sphere_contact_count)

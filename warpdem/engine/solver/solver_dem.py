@@ -117,7 +117,7 @@ class SolverDEM:
             self._lower_count = wp.zeros(model.sphere_count, dtype=wp.int32, device=d)
         if self.scatter and self.threads > 1:
             nt = model.sphere_count * self.threads
-            self._thread_views = None  # per thread: range, its buffers, the part it writes
+            self._thread_views = None  # per thread: views of its buffers
             self._thread_loads = (wp.zeros(nt, dtype=wp.vec3, device=model.device),
                                   wp.zeros(nt, dtype=wp.vec3, device=model.device),
                                   wp.zeros(nt, dtype=wp.int32, device=model.device))
@@ -131,6 +131,18 @@ class SolverDEM:
             self._reverse = wp.full(nk, nk, dtype=wp.int32, device=d)
         if not (self.scatter and self.threads > 1):
             self._thread_loads = None
+        # the spheres each load buffer holds: [bounds[2t], bounds[2t + 1]) for thread t (its
+        # range and the partners beyond it it scatters to; set at each rebuild, see
+        # _update_load_bounds); one buffer: all spheres
+        copies = self.threads if self._thread_loads is not None else 1
+        self._load_bounds = wp.array(np.tile(np.array([0, model.sphere_count], dtype=np.int32), copies),
+                                     dtype=wp.int32, device=model.device)
+        self._thread_tails = None   # per thread: (pointer, bytes) of each buffer's written part
+        # the scatter kernel's cumulative cost per sphere (threads that scatter: cuts their ranges)
+        self._work = wp.zeros(model.sphere_count if self._thread_loads is not None else 1, dtype=wp.int64,
+                              device=model.device)
+        self._contact_split = None  # per thread: the spheres [lo, hi) whose contacts it evaluates
+        self._integration_cuts = None  # the clump ranges of the integration, cut alike
         self._pool = None
         # the scatter path's phases (lists, contacts, integration) all run on the host-thread
         # team (solver/team.py): hand-offs of ~3 us instead of a pool's ~100 us. Its kernels
@@ -308,11 +320,63 @@ class SolverDEM:
                 self._tasks(hi - lo), [self.slots, lo, hi, self._block(hi - lo), c.neighbour_count,
                                        c.neighbour_index], [self._lower_count, *self._team_args()]),
                 m.sphere_count)
+            if self._loads_in_thread_buffers():
+                self._update_load_bounds(c)
         elif self.pair_once:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
                       inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count,
                               c.neighbour_index],
                       outputs=[self._reverse, self._lower_count], device=m.device)
+
+    def _update_load_bounds(self, c: Contacts):
+        """At each rebuild: the spheres each scattering thread evaluates, and which spheres its
+        load buffer receives until the next rebuild.
+
+        The ranges are cut by work, not by count (kernels_broadphase.scatter_work: spheres,
+        listed partners and the pairs that overlapped at the build): in the settled 10,000 bed
+        the bottom half holds 1.9x the contacts of the top half, and equal counts left one
+        thread idle 40 % of the contact phase. The cut sets how the sums are grouped, so it
+        depends only on what a checkpoint restores.
+
+        A buffer receives its range [lo, hi) and the partners beyond hi, up to its spheres'
+        largest listed one (the lists are sorted). Only that part is zeroed before the scatter
+        and summed after it: in a packing ordered in space it is a slab past hi, not all the
+        spheres after it, whose cache lines would otherwise pass between the cores every step."""
+        m = self.model
+        ns, slots, threads = m.sphere_count, self.slots, self.threads
+        count = self._host_view(c.neighbour_count)
+        lower = self._host_view(self._lower_count)
+        index = self._host_view(c.neighbour_index)
+        clump = self._host_view(m.sphere_clump)
+        self._recorded(("scatter_work", id(c.neighbour_index)), kb.scatter_work, 1,
+                       [slots, ns, c.neighbour_count, c.neighbour_index, self._lower_count,
+                        c.reference_position, m.sphere_radius], [self._work]).launch()
+        work = self._host_view(self._work)
+        cut = np.searchsorted(work, work[-1] * np.arange(1, threads) // threads, side="right")
+        cut = np.concatenate(([0], np.clip(cut, np.arange(1, threads), ns - np.arange(threads - 1, 0, -1)),
+                              [ns])).astype(int)
+        cut = np.maximum.accumulate(cut)
+        bounds = self._host_view(self._load_bounds)
+        split, tails = [], []
+        for t in range(threads):
+            lo, hi = int(cut[t]), int(cut[t + 1])
+            end = hi
+            if t < threads - 1:
+                mine = slice(lo, hi)
+                has = count[mine] > lower[mine]
+                if has.any():
+                    last = (np.arange(lo, hi, dtype=np.int64) * slots + count[mine] - 1)[has]
+                    end = max(hi, int(index[last].max()) + 1)
+            bounds[2 * t], bounds[2 * t + 1] = lo, end
+            split.append((lo, hi))
+            tails.append(tuple((a.ptr + (t * ns + lo) * wp.types.type_size_in_bytes(a.dtype),
+                                (end - lo) * wp.types.type_size_in_bytes(a.dtype)) for a in self._thread_loads))
+        self._contact_split = split
+        self._thread_tails = tails
+        # each thread integrates the clumps of the spheres it evaluated (any cut gives the same
+        # bits): its spheres' loads and new positions then stay in its core's cache
+        cuts = [0] + [int(clump[lo]) for lo, _ in split[1:]] + [m.clump_capacity]
+        self._integration_cuts = cuts if all(a < b for a, b in zip(cuts, cuts[1:])) else None
 
     def update_spheres(self, state: State):
         m = self.model
@@ -536,7 +600,8 @@ class SolverDEM:
             def reduce(lo, hi):
                 return self._recorded(
                     ("sum_loads", lo, hi, id(state.sphere_force)), sum_thread_loads, self._tasks(hi - lo),
-                    [ns, self.threads, lo, hi, self._block(hi - lo), *self._thread_loads],
+                    [ns, self.threads, lo, hi, self._block(hi - lo), *self._thread_loads,
+                     self._load_bounds],
                     [state.sphere_force, state.sphere_torque, state.sphere_contact_count])
 
             self._split(reduce, ns, team=False)  # (sum_thread_loads is not a team kernel)
@@ -579,17 +644,19 @@ class SolverDEM:
     def _tasks(self, n: int) -> int:
         return -(-n // self._block(n))
 
-    def _split(self, record, n: int, team: bool = True):
+    def _split(self, record, n: int, team: bool = True, bounds=None):
         """Launch record(lo, hi) -> recorded launch over [0, n) cut into self.threads ranges,
         the first on this thread and the others on the host-thread team (`team`: a kernel
         with the team arguments, see _team_args) or a persistent pool (Warp's CPU launch is a
         ctypes call that releases the GIL). Every range is recorded here first: recording loads
-        the kernel's module, and two threads loading one module at once crashed Warp."""
+        the kernel's module, and two threads loading one module at once crashed Warp.
+        `bounds`: the cuts (threads + 1 of them) instead of equal ranges."""
         threads = self.threads if n >= 2 * self.threads else 1
         if threads == 1:
             record(0, n).launch()  # (a team kernel's role stays 0: recorded that way)
             return
-        bounds = np.linspace(0, n, threads + 1).astype(int)
+        if bounds is None:
+            bounds = np.linspace(0, n, threads + 1).astype(int)
         cmds = [record(int(bounds[t]), int(bounds[t + 1])) for t in range(threads)]
         if team and self._team_wanted:
             cmds = [c if isinstance(c, _Replay) else _Replay(c, fast=False) for c in cmds]
@@ -632,20 +699,25 @@ class SolverDEM:
             cmd.launch()
             self._last_scatter = (cmd, loads)   # (for the fast step's plan)
             return
-        # thread t scatters into its own buffers; it writes spheres >= its range's start only
+        # thread t scatters into its own buffers: its range and the part of its buffer it
+        # writes are set at each rebuild (_update_load_bounds)
         if self._thread_views is None:
-            bounds = np.linspace(0, ns, threads + 1).astype(int)
-            self._thread_views = [
-                (int(bounds[t]), int(bounds[t + 1]),
-                 tuple(a[t * ns:(t + 1) * ns] for a in self._thread_loads),
-                 tuple(a[t * ns + int(bounds[t]):(t + 1) * ns] for a in self._thread_loads))
-                for t in range(threads)]
-        tasks = [(record(t, lo, hi, views), tails)
-                 for t, (lo, hi, views, tails) in enumerate(self._thread_views)]
+            self._thread_views = [tuple(a[t * ns:(t + 1) * ns] for a in self._thread_loads)
+                                  for t in range(threads)]
+        if self._thread_tails is None:
+            self._update_load_bounds(c)
+        tasks = []
+        for t, ((lo, hi), views) in enumerate(zip(self._contact_split, self._thread_views)):
+            cmd = record(t, lo, hi, views)
+            cmd.set("offset", lo)
+            cmd.set("end", hi)
+            cmd.set("block", self._block(hi - lo))
+            tasks.append((cmd, self._thread_tails[t]))
 
         def run(task):
             cmd, tails = task
-            self._zero(tails)
+            for ptr, size in tails:
+                ctypes.memset(ptr, 0, size)
             cmd.launch()
 
         if self._team_wanted:
@@ -717,11 +789,12 @@ class SolverDEM:
         # threads that scattered into their own buffers it also sums those (in thread order)
         # and stores the sums in state_in's loads
         loads = (state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count)
-        copies = 1
+        copies, cuts = 1, None
         if self._loads_in_thread_buffers():
-            loads, copies = self._thread_loads, self.threads
-        self._split(lambda lo, hi: self._integrate_cmd(state_in, state_out, contacts, dt, lo, hi, loads, copies),
-                    m.clump_capacity)
+            loads, copies, cuts = self._thread_loads, self.threads, self._integration_cuts
+        self._split(lambda lo, hi: self._integrate_cmd(state_in, state_out, contacts, dt, lo, hi, loads, copies,
+                                                       None if cuts is None else cuts.index(lo)),
+                    m.clump_capacity, bounds=cuts)
         if state_out.clump_active is not state_in.clump_active:
             wp.copy(state_out.clump_active, state_in.clump_active)
         self._checked_state = state_out
@@ -777,16 +850,20 @@ class SolverDEM:
         return k
 
     def _integrate_cmd(self, state_in: State, state_out: State, contacts: Contacts, dt: float, lo: int,
-                       hi: int, loads, copies: int):
+                       hi: int, loads, copies: int, part: int | None = None):
+        """The integration launch over the clumps [lo, hi); `part`: the range is the part-th of
+        cuts that change at rebuilds (one launch per part, its range set here, so that new
+        cuts record nothing)."""
         m = self.model
+        where = (lo, hi) if part is None else ("part", part)
         cmd = self._recorded(
-            ("integrate", lo, hi, copies, id(state_in.clump_position), id(state_out.clump_position),
+            ("integrate", *where, copies, id(state_in.clump_position), id(state_out.clump_position),
              id(contacts.reference_position)),
             ki.integrate_clumps, self._tasks(hi - lo),
             lambda: ([m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
                       m.gravity, state_in.clump_position, state_in.clump_orientation,
                       state_in.clump_velocity, state_in.clump_angular_velocity,
-                      state_in.clump_active, *loads, copies, m.sphere_count, float(dt),
+                      state_in.clump_active, *loads, copies, m.sphere_count, self._load_bounds, float(dt),
                       lo, hi, self._block(hi - lo), m.sphere_offset, contacts.reference_position,
                       0.5 * self.skin],
                      [state_out.clump_position, state_out.clump_orientation,
@@ -795,6 +872,10 @@ class SolverDEM:
                       state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
                       *self._team_args()]))
         cmd.set("dt", float(dt))
+        if part is not None:
+            cmd.set("offset", lo)
+            cmd.set("end", hi)
+            cmd.set("block", self._block(hi - lo))
         return cmd
 
     def _fast_step(self, state_in: State, state_out: State, contacts: Contacts, dt: float) -> bool:
