@@ -2,7 +2,7 @@
 """warpdem against LIGGGHTS 3.8 on the same problem: N spheres poured and settled in a box.
 
     python tools/bench_vs_liggghts.py [--n 2000 10000 50000] [--pour-steps 5000] [--bed-steps 1000]
-                                      [--procs 1 2] [--json] [--no-install]
+                                      [--procs 1 2] [--rounds 3] [--json] [--no-install]
     python tools/bench_vs_liggghts.py --repose-seeds 1 2 3   # the cylinder-lift cross-check
 
 The problem, identical in both codes: N monodisperse spheres (R = 2.5 mm, rho = 1000 kg/m^3,
@@ -445,12 +445,17 @@ def main(argv=None) -> int:
     ap.add_argument("--bed-steps", type=int, default=1000)
     ap.add_argument("--procs", type=int, nargs="+", default=[1, 2],
                     help="LIGGGHTS MPI ranks / warpdem threads to compare")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="run every case this many times, the codes alternating, and report the "
+                         "median (each run's figure is kept in the JSON): for a noisy machine")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
     ap.add_argument("--repose-seeds", type=int, nargs="*", default=None,
                     help="instead of the box: the cylinder-lift angle of repose for these seeds")
     a = ap.parse_args(argv)
+    if a.rounds < 1:
+        ap.error(f"--rounds = {a.rounds} must be >= 1")
     from warpdem.run_info import run_metadata
 
     exe = liggghts_binary(install=not a.no_install)
@@ -464,21 +469,26 @@ def main(argv=None) -> int:
     for n in a.n:
         pos, box = initial_lattice(n, a.seed)
         row = {"n": n, "dt": DT, "pour_steps": a.pour_steps, "bed_steps": a.bed_steps,
-               "load_average": os.getloadavg()[0], "cores": os.cpu_count(), "timings_s": {}}
-        runs = {}
-        for p in a.procs:
-            lg = liggghts_case(exe, pos, box, p, a.pour_steps, a.bed_steps)
-            # Warp reports module loads on stdout; keep stdout for the JSON
-            with contextlib.redirect_stdout(sys.stderr):
-                w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
-            runs[p] = (w, lg)
-            for code, r in (("warpdem", w), ("liggghts", lg)):
-                key = f"{code}_{p}"
-                row[key] = n * a.bed_steps / r["bed_s"]
-                row[f"{key}_pour"] = n * a.pour_steps / r["pour_s"]
-                row["timings_s"][key] = {"pour": r["pour_s"], "bed": r["bed_s"]}
-            if lg["atoms_left"] != n:
-                raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
+               "rounds": a.rounds, "load_average": os.getloadavg()[0], "cores": os.cpu_count(),
+               "timings_s": {}}
+        runs, rates = {}, {}
+        for _ in range(a.rounds):
+            for p in a.procs:
+                lg = liggghts_case(exe, pos, box, p, a.pour_steps, a.bed_steps)
+                # Warp reports module loads on stdout; keep stdout for the JSON
+                with contextlib.redirect_stdout(sys.stderr):
+                    w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
+                runs.setdefault(p, (w, lg))   # (the physics checks: the first round's runs)
+                if lg["atoms_left"] != n:
+                    raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
+                for code, r in (("warpdem", w), ("liggghts", lg)):
+                    key = f"{code}_{p}"
+                    rates.setdefault(key, []).append(n * a.bed_steps / r["bed_s"])
+                    rates.setdefault(f"{key}_pour", []).append(n * a.pour_steps / r["pour_s"])
+                    row["timings_s"].setdefault(key, []).append({"pour": r["pour_s"], "bed": r["bed_s"]})
+        for key, values in rates.items():
+            row[key] = float(np.median(values))
+            row[f"{key}_runs"] = values
         w1, l1 = runs[a.procs[0]]
         row["physics"] = physics_checks(w1, l1, box)
         row["provenance"] = run_metadata(a.seed)
@@ -516,7 +526,8 @@ def repose_comparison(exe: str, seeds, as_json: bool) -> int:
 
 def print_row(row: dict, procs) -> None:
     n = row["n"]
-    print(f"\nN = {n}  (load average {row['load_average']:.2f} at start; million particle-steps/s)")
+    rounds = f", median of {row['rounds']} rounds" if row.get("rounds", 1) > 1 else ""
+    print(f"\nN = {n}  (load average {row['load_average']:.2f} at start; million particle-steps/s{rounds})")
     print(f"  {'phase':6s} {'procs':>5s} {'warpdem':>9s} {'LIGGGHTS':>9s} {'ratio':>6s}")
     for phase, suf in (("bed", ""), ("pour", "_pour")):
         for p in procs:
