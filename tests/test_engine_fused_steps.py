@@ -6,7 +6,7 @@ a forced rebuild, a new wall array and a change of dt."""
 from __future__ import annotations
 
 import numpy as np
-from engine_helpers import Sim
+from engine_helpers import Sim, granular_box
 from test_engine_fast_step import model
 
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA
@@ -31,8 +31,8 @@ def advance(sim: Sim, dt: float, n: int, fused: bool, chunk: int = 37) -> list[i
     return calls
 
 
-def run(fused: bool):
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1)
+def run(fused: bool, threads: int = 1):
+    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=threads)
     calls = advance(sim, 2e-5, 1500, fused)
     sim.solver.request_rebuild()
     calls += advance(sim, 1.5e-5, 1500, fused)
@@ -42,6 +42,7 @@ def run(fused: bool):
     out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
     out["loads"] = sim.previous.sphere_force.numpy().copy()
     out["history"] = sim.contacts.shear.numpy().copy()
+    sim.solver.close()
     return sim, out, calls
 
 
@@ -55,6 +56,42 @@ def test_step_many_is_that_many_steps_bit_for_bit():
     for name in fused:
         assert np.array_equal(fused[name], single[name]), name
     assert fused_sim.state.time == single_sim.state.time and fused_sim.previous.time == single_sim.previous.time
+
+
+def test_step_many_on_two_threads_is_that_many_team_steps_bit_for_bit():
+    """Two scattering threads: step_many runs the steps in one launch per thread (the phases
+    handed over by barriers in native code); it must give step()'s bits on the team, through
+    rebuilds (new cuts of the threads' ranges), the tilting wall's budget, a new wall array."""
+    fused_sim, fused, calls = run(True, threads=2)
+    single_sim, single, _ = run(False, threads=2)
+    assert fused_sim.solver._contact_split is not None   # (the threads did scatter into buffers)
+    assert fused_sim.contacts.rebuilds == single_sim.contacts.rebuilds > 3
+    assert max(calls) == 37 and any(1 < k < 37 for k in calls) and len(calls) < 3501 / 10
+    assert np.abs(fused["loads"]).max() > 0
+    for name in fused:
+        assert np.array_equal(fused[name], single[name]), name
+    assert fused_sim.state.time == single_sim.state.time and fused_sim.previous.time == single_sim.previous.time
+
+
+def test_two_threads_step_many_in_a_packed_box_is_step_bit_for_bit():
+    """The same in a box of 64 spheres colliding, where the first thread's spheres have
+    partners in the second's range (so its buffer's part reaches past its range)."""
+    def box_run(fused: bool):
+        sim = Sim(granular_box(), threads=2)
+        calls = advance(sim, 1e-4, 400, fused)
+        bounds = sim.solver._load_bounds.numpy().copy()
+        out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
+        out["loads"] = sim.previous.sphere_force.numpy().copy()
+        out["history"] = sim.contacts.shear.numpy().copy()
+        rebuilds = sim.contacts.rebuilds
+        sim.solver.close()
+        return out, calls, bounds, rebuilds
+
+    fused, calls, bounds, rebuilds = box_run(True)
+    single, _, _, rebuilds_single = box_run(False)
+    assert bounds[1] > bounds[2] and rebuilds == rebuilds_single > 3 and max(calls) > 1
+    for name in fused:
+        assert np.array_equal(fused[name], single[name]), name
 
 
 def test_step_many_without_the_fused_path_is_one_step():

@@ -15,7 +15,7 @@ from warpdem.engine.solver import kernels_integrate as ki
 from warpdem.engine.solver import kernels_walls as kw
 from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
-from warpdem.engine.solver.kernels_fused import fused_steps_kernel
+from warpdem.engine.solver.kernels_fused import fused_steps_kernel, team_fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import WALL_MESH, WALL_NEAR_SLOTS, Contacts, Control, Model, State
 
@@ -187,7 +187,8 @@ class SolverDEM:
         # the walls as the contact kernels read them (_posed_walls): (model walls, posed array,
         # any moving wall to pose, the time it was posed at)
         self._posed = (None, None, False, None)
-        self._steps_done = wp.zeros(1, dtype=wp.int32, device=model.device)
+        self._steps_done = wp.zeros(max(self.threads, 1), dtype=wp.int32, device=model.device)
+        self._member_walls = (None, [])   # (model walls, each team member's posed copy)
         # the state whose sphere positions (and rebuild flag) the last step() computed: for it
         # the fused integrate pass already did the half-skin check; any other state (set up or
         # edited outside step()) gets the explicit check kernel
@@ -812,6 +813,9 @@ class SolverDEM:
         as k calls of step() bit for bit; otherwise this is one step()."""
         if n <= 0:
             return 0
+        if (n > 1 and self.fused and self._team_wanted and self._loads_in_thread_buffers() and not self.profile
+                and state_b.clump_active is state_a.clump_active):
+            return self._team_steps(state_a, state_b, contacts, dt, n)
         if (n == 1 or not (self.fused and self._fast_ok) or self.profile
                 or state_b.clump_active is not state_a.clump_active):
             self.step(state_a, state_b, control, contacts, dt)
@@ -843,6 +847,67 @@ class SolverDEM:
         cmd.launch()
         self._posed = self._posed[:3] + (None,)   # posed in the kernel, at its last step's time
         k = int(self._host_view(self._steps_done)[0])
+        pair = (state_a, state_b)
+        for i in range(k):   # the clocks, as k calls of step() advance them
+            pair[(i + 1) % 2].time = pair[i % 2].time + dt
+        self._checked_state = pair[k % 2]
+        return k
+
+    def _team_steps(self, state_a: State, state_b: State, contacts: Contacts, dt: float, n: int) -> int:
+        """step_many on the host-thread team: up to n steps in one launch per team member
+        (kernels_fused.team_fused_steps_kernel), the same bits as n calls of step()."""
+        m = self.model
+        self._maybe_rebuild(state_a, contacts)
+        if self._thread_tails is None:
+            self._update_load_bounds(contacts)
+        c = contacts
+        posed = self._posed_walls()
+        moving = int(self._posed[2])
+        if self._member_walls[0] is not m.walls:
+            copies = [wp.zeros(m.walls.shape[0], dtype=m.walls.dtype, device=m.device) if moving else m.walls
+                      for _ in range(self.threads - 1)]
+            self._member_walls = (m.walls, [posed] + copies)
+        states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
+                   st.sphere_position, st.sphere_force, st.sphere_torque, st.sphere_contact_count)
+                  for st in (state_a, state_b)]
+        ns = m.sphere_count
+        if self._thread_views is None:
+            self._thread_views = [tuple(a[t * ns:(t + 1) * ns] for a in self._thread_loads)
+                                  for t in range(self.threads)]
+        cuts = self._integration_cuts or list(np.linspace(0, m.clump_capacity, self.threads + 1).astype(int))
+        bounds = self._host_view(self._load_bounds)
+        budget = self._wall_budget
+        cmds = []
+        for t in range(self.threads):
+            key = ("team_fused", t, id(state_a.clump_position), id(state_a.sphere_position),
+                   id(state_b.clump_position), id(c.neighbour_index), id(c.shear), id(c.reference_position),
+                   id(m.walls))
+            cmd = self._recorded(
+                key, team_fused_steps_kernel(self.law), 1,
+                lambda t=t: (self._law_inputs() + [
+                    m.walls, self._member_walls[1][t], moving, m.wall_count, self.slots, m.clump_sphere_start,
+                    m.clump_sphere_count, m.gravity, m.sphere_offset, ns, *states[0], *states[1],
+                    state_a.clump_active, c.clump_contact_count, c.neighbour_count, c.neighbour_index,
+                    self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_near,
+                    c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
+                    0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
+                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0], [self._steps_done, *self._team_args()]))
+            lo, hi = self._contact_split[t]
+            for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
+                                ("first_i", lo), ("end_i", hi), ("first_c", int(cuts[t])),
+                                ("end_c", int(cuts[t + 1])), ("n_steps", int(n)), ("t0", float(state_a.time)),
+                                ("dt", float(dt)), ("dt64", float(dt)), ("has_budget", int(budget is not None)),
+                                ("built_at", float(self._built_at)), ("budget", float(budget or 0.0))):
+                cmd.set(name, value)
+            cmds.append(cmd)
+        sync = self._host_view(self._sync)
+        sync[kt.barrier_slot(self.threads - 1, 0):] = 0   # (no member is in a team kernel now)
+        self._run_team(cmds, [cmd.launch for cmd in cmds])
+        self._posed = self._posed[:3] + (None,)   # posed in the kernel, at its last step's time
+        done = self._host_view(self._steps_done)[: self.threads]
+        k = int(done[0])
+        if not (done == k).all():
+            raise RuntimeError(f"team steps: the members took different numbers of steps {done.tolist()}")
         pair = (state_a, state_b)
         for i in range(k):   # the clocks, as k calls of step() advance them
             pair[(i + 1) % 2].time = pair[i % 2].time + dt

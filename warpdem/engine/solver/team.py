@@ -44,8 +44,13 @@ def waiting_slot(worker: int) -> int:
     return (3 + 2 * (worker - 1)) * LINE
 
 
+def barrier_slot(workers: int, member: int) -> int:
+    """Offset of team member m's barrier count (m = 0 the main thread, k >= 1 worker k)."""
+    return (2 + 2 * max(workers, 1) + member) * LINE
+
+
 def sync_size(workers: int) -> int:
-    return LINE * (2 + 2 * max(workers, 1))
+    return barrier_slot(workers, max(workers, 1) + 1)
 
 
 #: spins (each a pause instruction, ~10-40 ns) a worker waits for the next phase before it
@@ -100,6 +105,20 @@ def team_end(sync: wp.array(dtype=wp.int32), epoch: int, role: int, workers: int
                 sync[SLOT_FAILED * LINE] = 1
     elif role > ROLE_MAIN:
         publish(sync, (2 + 2 * (role - 2)) * LINE, epoch)
+
+
+@wp.func
+def team_barrier(sync: wp.array(dtype=wp.int32), workers: int, member: int, count: int) -> int:
+    """Every team member waits here until all have arrived `count` times (counts start at 0
+    with each phase: the host zeroes them). Between the phases of one team kernel (a step's
+    contacts and its integration): no hand-off through Python. 1, or 0 if a member is lost."""
+    base = (2 + 2 * wp.max(workers, 1)) * LINE
+    publish(sync, base + member * LINE, count)
+    ok = int(1)
+    for other in range(workers + 1):
+        if other != member:
+            ok = ok * spin_until(sync, base + other * LINE, count, wp.int64(LOST_SPINS))
+    return ok
 
 
 @wp.kernel(enable_backward=False)
