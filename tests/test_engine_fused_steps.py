@@ -6,6 +6,7 @@ a forced rebuild, a new wall array and a change of dt."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from engine_helpers import Sim, granular_box
 from test_engine_fast_step import model
 
@@ -46,26 +47,17 @@ def run(fused: bool, threads: int = 1):
     return sim, out, calls
 
 
-def test_step_many_is_that_many_steps_bit_for_bit():
-    fused_sim, fused, calls = run(True)
-    single_sim, single, _ = run(False)
+@pytest.mark.parametrize("threads", [1, 2])
+def test_step_many_is_that_many_steps_bit_for_bit(threads):
+    """One thread: one launch for the steps between rebuilds. Two scattering threads: one launch
+    per thread, the phases handed over by barriers in native code; step()'s bits on the team,
+    through rebuilds (new cuts of the threads' ranges), the wall budget, a new wall array."""
+    fused_sim, fused, calls = run(True, threads)
+    single_sim, single, _ = run(False, threads)
+    if threads > 1:
+        assert fused_sim.solver._contact_split is not None   # (the threads did scatter into buffers)
     assert fused_sim.contacts.rebuilds == single_sim.contacts.rebuilds > 3
     # it ran long launches, and stopped early at rebuilds
-    assert max(calls) == 37 and any(1 < k < 37 for k in calls) and len(calls) < 3501 / 10
-    assert np.abs(fused["loads"]).max() > 0
-    for name in fused:
-        assert np.array_equal(fused[name], single[name]), name
-    assert fused_sim.state.time == single_sim.state.time and fused_sim.previous.time == single_sim.previous.time
-
-
-def test_step_many_on_two_threads_is_that_many_team_steps_bit_for_bit():
-    """Two scattering threads: step_many runs the steps in one launch per thread (the phases
-    handed over by barriers in native code); it must give step()'s bits on the team, through
-    rebuilds (new cuts of the threads' ranges), the tilting wall's budget, a new wall array."""
-    fused_sim, fused, calls = run(True, threads=2)
-    single_sim, single, _ = run(False, threads=2)
-    assert fused_sim.solver._contact_split is not None   # (the threads did scatter into buffers)
-    assert fused_sim.contacts.rebuilds == single_sim.contacts.rebuilds > 3
     assert max(calls) == 37 and any(1 < k < 37 for k in calls) and len(calls) < 3501 / 10
     assert np.abs(fused["loads"]).max() > 0
     for name in fused:
