@@ -63,6 +63,10 @@ def make_sim(positions, box, solver_options):
 def timed(positions, box, checkpoint, options, steps, threads):
     sim = make_sim(positions, box, {**options, "threads": threads})
     sim.load_checkpoint(checkpoint)
+    # a restored list evaluates every wall for every sphere until its next rebuild (the near-
+    # wall lists are not in a checkpoint), which a settled bed may not reach in the timed steps:
+    # rebuild first, as a continuous run would have its lists
+    sim.solver.request_rebuild()
     sim.step(20)  # compile / load the kernels, record the launches
     clock = time.process_time if threads == 1 else time.perf_counter
     t0 = clock()
@@ -105,6 +109,7 @@ def main(argv=None) -> int:
         for name, opts, threads in runs:
             sim = make_sim(positions, box, {**opts, "threads": threads})
             sim.load_checkpoint(ckpt)
+            sim.solver.request_rebuild()   # (as in timed())
             sim.step(20)
             sim.solver.profile = True
             sim.solver.timings = {k: 0.0 for k in sim.solver.timings}

@@ -368,8 +368,9 @@ def count_lower_partners(
 # the contact kernel's cost of a sphere, in units: each listed partner j > i (59 ns) and each
 # such partner it overlapped at the build (131 ns: the contact law, its history, the reaction),
 # a non-negative least-squares fit of the two threads' kernel times on the settled 10,000 bed
-# under five cuts (within +-7 %); the sphere's own small unit splits a free-flying packing
-# (no partners) evenly
+# under five cuts (within +-7 %; timed after a checkpoint load, so with every wall evaluated
+# for every sphere: tools/PERFORMANCE.md entry 40); the sphere's own small unit splits a
+# free-flying packing (no partners) evenly
 WORK_SPHERE = 2
 WORK_LISTED = 5
 WORK_TOUCHING = 11
