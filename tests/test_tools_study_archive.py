@@ -117,3 +117,39 @@ def test_command_line_pack_and_unpack(tmp_path):
     r = subprocess.run(tool + ["pack", str(tmp_path / "nope"), str(tmp_path / "arc2")],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "is not a directory" in r.stderr
+
+
+def test_checkpoints_of_cut_off_jobs_travel_compressed_with_checkpoints(tmp_path):
+    """With --checkpoints a job cut off mid-way (checkpoint.npz, no result.json) keeps its
+    checkpoint, compressed, with the same arrays; a finished job's checkpoint stays out, and
+    without the option every checkpoint does."""
+    import numpy as np
+
+    study = tmp_path / "study"
+    running, finished = study / "stage" / "point_001", study / "stage" / "point_000"
+    for d in (running, finished):
+        d.mkdir(parents=True)
+    arrays = {"shear": np.zeros((20000, 3), np.float32), "step": np.array(42),
+              "meta": np.array('{"phase": "lift"}')}
+    arrays["shear"][::97] = 1.5
+    for d in (running, finished):
+        np.savez(d / "checkpoint.npz", **arrays)
+    (finished / "result.json").write_text("{}")
+
+    plain = study_archive.pack(study, tmp_path / "plain")
+    assert "stage/point_001/checkpoint.npz" in plain["left_out"]
+
+    m = study_archive.pack(study, tmp_path / "archive", checkpoints=True)
+    kept = m["files"]["stage/point_001/checkpoint.npz"]
+    assert kept["bytes"] < kept["source_bytes"] / 4   # compressed
+    assert "finished" in m["left_out"]["stage/point_000/checkpoint.npz"]["why"]
+    out = tmp_path / "elsewhere"
+    restored, _ = study_archive.unpack(tmp_path / "archive", out)
+    assert restored == 2   # the checkpoint and the finished job's result.json
+    with np.load(out / "stage" / "point_001" / "checkpoint.npz") as z:
+        assert set(z.files) == set(arrays)
+        for k, v in arrays.items():
+            assert np.array_equal(z[k], v), k
+    assert not (out / "stage" / "point_000" / "checkpoint.npz").exists()
+    with pytest.raises(SystemExit, match="max-checkpoint-mb"):
+        study_archive.pack(study, tmp_path / "bad", checkpoints=True, max_checkpoint_mb=0)

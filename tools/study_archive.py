@@ -1,6 +1,7 @@
 """Carry a long study (a calibration chain, a gap study) across machines that do not keep outputs/.
 
     python tools/study_archive.py pack OUT_DIR ARCHIVE_DIR      # the small files, into the repo
+    python tools/study_archive.py pack --checkpoints OUT_DIR ARCHIVE_DIR   # and runs cut off mid-way
     python tools/study_archive.py unpack ARCHIVE_DIR OUT_DIR    # back, then rerun the same command
 
 A bench study needs more machine time than one session has, and a fresh checkout starts with an
@@ -13,7 +14,11 @@ their bytes in MANIFEST.json next to a sha256 of every file it kept. The archive
 whole (written beside it, then renamed), so an interrupted pack leaves the previous one intact.
 `unpack` verifies every sha256 first, then copies the files into OUT_DIR, never overwriting a
 file already there (a newer result of the same job wins); it prints how many it restored.
-A job cut off mid-run is not in the archive (its checkpoint is binary): the rerun runs it again.
+A job cut off mid-run is not in the archive (its checkpoint is binary): the rerun runs it again,
+unless `--checkpoints` is given: then the `checkpoint.npz` of each job without a `result.json`
+(a run cut off mid-way) is kept too, re-written compressed (a bench cylinder lift's 14 MB of
+mostly empty contact slots shrink to a few MB; the arrays are the same), up to
+--max-checkpoint-mb each. Finished jobs' checkpoints stay out.
 """
 
 from __future__ import annotations
@@ -27,6 +32,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 TEXT_SUFFIXES = (".json", ".yaml", ".yml", ".csv", ".md", ".log", ".txt")
 MANIFEST = "MANIFEST.json"
 
@@ -35,13 +42,36 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def pack(src: Path, dest: Path, max_kb: float = 256.0) -> dict:
-    """Mirror the small text files of `src` into `dest`; returns the manifest written there."""
+CHECKPOINT = "checkpoint.npz"
+
+
+def _pack_checkpoint(path: Path, target: Path, max_mb: float) -> str | None:
+    """Write `path`'s arrays compressed to `target`; None if kept, else why it was left out."""
+    if (path.parent / "result.json").exists():
+        return "its job finished (result.json)"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    part = target.with_name(target.name + ".part.npz")
+    np.savez_compressed(part, **arrays)
+    if part.stat().st_size > max_mb * 2**20:
+        part.unlink()
+        return f"over {max_mb:g} MiB compressed"
+    os.replace(part, target)
+    return None
+
+
+def pack(src: Path, dest: Path, max_kb: float = 256.0, checkpoints: bool = False,
+         max_checkpoint_mb: float = 8.0) -> dict:
+    """Mirror the small text files of `src` into `dest` (with `checkpoints`, also the checkpoints
+    of jobs cut off mid-way, compressed); returns the manifest written there."""
     src, dest = Path(src), Path(dest)
     if not src.is_dir():
         raise SystemExit(f"pack: source {str(src)!r} is not a directory")
     if max_kb <= 0:
         raise SystemExit(f"pack: --max-kb must be > 0, got {max_kb}")
+    if max_checkpoint_mb <= 0:
+        raise SystemExit(f"pack: --max-checkpoint-mb must be > 0, got {max_checkpoint_mb}")
     tmp = dest.with_name(dest.name + ".packing")
     if tmp.exists():
         shutil.rmtree(tmp)
@@ -49,7 +79,14 @@ def pack(src: Path, dest: Path, max_kb: float = 256.0) -> dict:
     for path in sorted(p for p in src.rglob("*") if p.is_file()):
         rel = path.relative_to(src).as_posix()
         size = path.stat().st_size
-        if path.suffix.lower() not in TEXT_SUFFIXES:
+        if checkpoints and path.name == CHECKPOINT:
+            why = _pack_checkpoint(path, tmp / rel, max_checkpoint_mb)
+            if why is None:
+                kept[rel] = {"bytes": (tmp / rel).stat().st_size, "sha256": _sha256(tmp / rel),
+                             "source_bytes": size}
+            else:
+                left_out[rel] = {"bytes": size, "why": why}
+        elif path.suffix.lower() not in TEXT_SUFFIXES:
             left_out[rel] = {"bytes": size, "why": "not a text result file"}
         elif size > max_kb * 1024:
             left_out[rel] = {"bytes": size, "why": f"over {max_kb:g} KiB"}
@@ -109,12 +146,16 @@ def main(argv: list[str]) -> int:
     p.add_argument("src")
     p.add_argument("dest")
     p.add_argument("--max-kb", type=float, default=256.0, help="largest file kept (KiB, default 256)")
+    p.add_argument("--checkpoints", action="store_true",
+                   help="also keep the checkpoints of jobs cut off mid-way (compressed)")
+    p.add_argument("--max-checkpoint-mb", type=float, default=8.0,
+                   help="largest compressed checkpoint kept (MiB, default 8)")
     u = sub.add_parser("unpack", help="restore an archive into a study's output folder")
     u.add_argument("archive")
     u.add_argument("out")
     a = ap.parse_args(argv)
     if a.cmd == "pack":
-        m = pack(Path(a.src), Path(a.dest), a.max_kb)
+        m = pack(Path(a.src), Path(a.dest), a.max_kb, a.checkpoints, a.max_checkpoint_mb)
         kb = sum(f["bytes"] for f in m["files"].values()) / 1024
         skipped = sum(f["bytes"] for f in m["left_out"].values()) / 2**20
         print(f"packed {len(m['files'])} files ({kb:.0f} KiB) into {a.dest}; left out "
