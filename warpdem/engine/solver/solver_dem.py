@@ -356,7 +356,6 @@ class SolverDEM:
         cut = np.searchsorted(work, work[-1] * np.arange(1, threads) // threads, side="right")
         cut = np.concatenate(([0], np.clip(cut, np.arange(1, threads), ns - np.arange(threads - 1, 0, -1)),
                               [ns])).astype(int)
-        cut = np.maximum.accumulate(cut)
         bounds = self._host_view(self._load_bounds)
         split, tails = [], []
         for t in range(threads):
