@@ -45,11 +45,15 @@ def test_packed_sweep_resumes_elsewhere_without_rerunning(tmp_path):
     res1 = run_stage(SPEC, first, _launcher(first, calls))
     assert len(calls) == 4 and not res1.failed
     (first / "sweep.log").write_text("x" * 300_000)  # a log over the size cap
+    (first / "report").mkdir()   # a finished chain's report, its figure and its LIGGGHTS snippet
+    (first / "report" / "contour.png").write_bytes(b"\x89PNG\r\n" + bytes(1000))
+    (first / "report" / "liggghts_materials.in").write_text("fix m all property/global youngsModulus peratomtype 1e7\n")
     archive = tmp_path / "repo" / "tools" / "results" / "stage"
     m = study_archive.pack(first, archive, max_kb=256)
     assert "point_000/result.json" in m["files"] and "point_000/.hydra/overrides.yaml" in m["files"]
     assert m["left_out"]["point_000/results.h5"]["why"] == "not a text result file"
     assert m["left_out"]["sweep.log"]["bytes"] == 300_000
+    assert "report/contour.png" in m["files"] and "report/liggghts_materials.in" in m["files"]
     assert not (archive / "sweep.log").exists() and not (archive / "point_001" / "results.h5").exists()
 
     second = tmp_path / "machine2" / "stage"

@@ -8,9 +8,10 @@ A bench study needs more machine time than one session has, and a fresh checkout
 empty outputs/. What a sweep or a gap study needs to resume is small: each finished job's
 `result.json` and `.hydra/*.yaml` (the sweep reuses a job whose overrides match), the stage
 tables and summaries, and the gap study's `simulations/*.json` (tagged with the code fingerprint
-that made them). `pack` copies exactly those text files (suffixes in TEXT_SUFFIXES, each at most
---max-kb) and leaves out results.h5, checkpoints and huge logs, listing what it left out and
-their bytes in MANIFEST.json next to a sha256 of every file it kept. The archive is replaced as a
+that made them), and at the end the report with its figures. `pack` copies exactly those files
+(suffixes in TEXT_SUFFIXES and FIGURE_SUFFIXES, each at most --max-kb) and leaves out
+results.h5, checkpoints and huge logs, listing what it left out and their bytes in
+MANIFEST.json next to a sha256 of every file it kept. The archive is replaced as a
 whole (written beside it, then renamed), so an interrupted pack leaves the previous one intact.
 `unpack` verifies every sha256 first, then copies the files into OUT_DIR, never overwriting a
 file already there (a newer result of the same job wins); it prints how many it restored.
@@ -34,7 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
-TEXT_SUFFIXES = (".json", ".yaml", ".yml", ".csv", ".md", ".log", ".txt")
+TEXT_SUFFIXES = (".json", ".yaml", ".yml", ".csv", ".md", ".log", ".txt",
+                 ".in")   # (a calibration's LIGGGHTS snippet, liggghts_materials.in)
+# a finished study's report figures, kept so its report.md reads in the repo (same size cap)
+FIGURE_SUFFIXES = (".png", ".svg")
 MANIFEST = "MANIFEST.json"
 
 
@@ -86,7 +90,7 @@ def pack(src: Path, dest: Path, max_kb: float = 256.0, checkpoints: bool = False
                              "source_bytes": size}
             else:
                 left_out[rel] = {"bytes": size, "why": why}
-        elif path.suffix.lower() not in TEXT_SUFFIXES:
+        elif path.suffix.lower() not in TEXT_SUFFIXES + FIGURE_SUFFIXES:
             left_out[rel] = {"bytes": size, "why": "not a text result file"}
         elif size > max_kb * 1024:
             left_out[rel] = {"bytes": size, "why": f"over {max_kb:g} KiB"}
