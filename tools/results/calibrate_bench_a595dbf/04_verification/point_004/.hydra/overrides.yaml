@@ -1,0 +1,17 @@
+- experiment=cylinder_lift
+- scale=bench
+- material.leaf.poisson_ratio=0.345
+- material.leaf.shear_modulus=253000000.0
+- interaction.stem_stem.static_friction=0.45
+- interaction.stem_steel.static_friction=0.55
+- interaction.leaf_steel.static_friction=0.5
+- interaction.stem_stem.rolling_friction=0.175
+- interaction.stem_steel.rolling_friction=0.15
+- interaction.leaf_steel.rolling_friction=0.15
+- interaction.leaf_leaf.restitution=0.3
+- interaction.leaf_steel.restitution=0.3
+- interaction.stem_leaf.static_friction=0.434308155536
+- interaction.leaf_leaf.static_friction=0.487010617363
+- interaction.stem_leaf.rolling_friction=0.109746858417
+- interaction.leaf_leaf.rolling_friction=0.104099131762
+- seed=3004
