@@ -367,15 +367,17 @@ def pair_once_kernels(law: ContactLaw):
         """Pair (i, j) of slot s, owned by i: updates the slot's history in place and returns
         (touch, force on i, torque on i, torque on j); zeros when apart."""
         rj = sphere_radius[j]
-        cj = sphere_clump[j]
         dvec = sphere_position[j] - pi
         r_sum = ri + rj
         d2 = wp.dot(dvec, dvec)
         touch = int(0)
+        cj = int(0)
         dist = float(0.0)
         delta = float(0.0)
-        # about half the listed pairs are apart (within the skin only): no square root for them
+        # about half the listed pairs are apart (within the skin only): no square root and no
+        # read of the partner's clump for them
         if d2 < r_sum * r_sum:
+            cj = sphere_clump[j]
             dist = wp.sqrt(d2)
             delta = r_sum - dist
             if delta > 0.0 and dist > 0.0 and clump_active[cj] != 0:
