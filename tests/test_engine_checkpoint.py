@@ -1,8 +1,8 @@
 """A run resumed from a checkpoint continues exactly as if it had never stopped.
 
 The checkpoint holds the state, the neighbour list with its contact history and the rolling
-guard's contact counts; what the solver derives from the list (the pair-once maps, the wall mask)
-is rebuilt on load. One CPU thread and two (each scattering into its own buffers over a range
+guard's contact counts; what the solver derives from the list (the pair-once maps, the near-wall
+lists) is rebuilt on load. One CPU thread and two (each scattering into its own buffers over a range
 cut by work at each rebuild).
 """
 
@@ -12,6 +12,7 @@ import pytest
 from engine_helpers import granular_box
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA
 from warpdem.engine.simulation import Simulation
+from warpdem.types import WALL_LIST_STRIDE
 
 DT = 1e-4  # 0.04 x the Rayleigh time of granular_box's soft spheres
 
@@ -32,6 +33,10 @@ def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads)
     contacts_at_save = int(first.state.sphere_contact_count.numpy().sum())
     resumed = make_sim(threads)  # a new process would start here
     resumed.load_checkpoint(path)
+    # the near-wall lists are made again from where the spheres were at the list's build: the
+    # lists the uninterrupted run holds (not "every wall", which costs more per step)
+    assert np.array_equal(resumed.solver._wall_near.numpy(), first.solver._wall_near.numpy())
+    assert (first.solver._wall_near.numpy()[::WALL_LIST_STRIDE] >= 0).all()
     if threads > 1:
         # the threads' ranges (they set how the loads are summed, so the bits) are cut from
         # what the checkpoint restores (on load), as the uninterrupted run cut them at its

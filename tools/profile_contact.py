@@ -63,9 +63,9 @@ def make_sim(positions, box, solver_options):
 def timed(positions, box, checkpoint, options, steps, threads):
     sim = make_sim(positions, box, {**options, "threads": threads})
     sim.load_checkpoint(checkpoint)
-    # a restored list evaluates every wall for every sphere until its next rebuild (the near-
-    # wall lists are not in a checkpoint), which a settled bed may not reach in the timed steps:
-    # rebuild first, as a continuous run would have its lists
+    # (before 2026-12-18 a restored list evaluated every wall until its next rebuild, PERFORMANCE.md
+    # entries 40 and 42; since then the near-wall lists are remade on load; the rebuild keeps
+    # this tool's figures comparable with the earlier ones)
     sim.solver.request_rebuild()
     sim.step(20)  # compile / load the kernels, record the launches
     clock = time.process_time if threads == 1 else time.perf_counter

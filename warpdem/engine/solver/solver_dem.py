@@ -304,10 +304,14 @@ class SolverDEM:
 
     def contacts_restored(self, contacts: Contacts):
         """`contacts` were restored as they were saved (a checkpoint): use them as the current
-        list. The near walls of the last build may not match them, so every wall is evaluated
-        until the next rebuild; the pair-once maps are derived from the restored list now."""
+        list, and derive the pair-once maps from it now. The near-wall lists are rebuilt from
+        the list's reference positions (where the spheres were at its build): for static walls
+        the lists that build made. Moving walls are then all listed, unmasked (their pose at the
+        build is not in a checkpoint), until the next rebuild: a superset of the build's lists,
+        so the same bits (a wall not listed cannot be touched before the next rebuild)."""
         self._rebuild_pending = False
-        self._wall_near.fill_(-1)
+        self._wall_budget = None   # (moving walls unmasked: no travel budget to keep)
+        self._build_wall_lists(contacts.reference_position, 0.0, 0)
         self._build_pair_maps(contacts)
 
     def _build_pair_maps(self, c: Contacts):
@@ -443,20 +447,7 @@ class SolverDEM:
         self._built_at = float(state.time)
         mask_moving = int(self._wall_budget is not None)
 
-        walls = self._posed_walls(state.time)
-
-        def wall_list(lo, hi):
-            cmd = self._recorded(
-                ("wall_list", lo, hi, id(state.sphere_position), id(walls)), kb.build_wall_list,
-                self._tasks(hi - lo), [walls, m.wall_count, float(state.time), self.skin, lo, hi,
-                                       self._block(hi - lo), state.sphere_position, m.sphere_radius, 0],
-                [self._wall_near, *self._team_args()])
-            cmd.set("time", float(state.time))
-            cmd.set("mask_moving", mask_moving)
-            return cmd
-
-        self._split(wall_list, ns)
-        self._walls_at_build = m.walls
+        self._build_wall_lists(state.sphere_position, float(state.time), mask_moving)
         self._build_pair_maps(c)
         c.rebuilds += 1
         overflow = self._flag(c.overflow)
@@ -464,6 +455,36 @@ class SolverDEM:
             raise ConfigError(
                 f"solver.slots = {self.slots} is too small: {overflow} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
+
+    def _build_wall_lists(self, sphere_position: wp.array, time: float, mask_moving: int):
+        """Each sphere's near walls (kb.build_wall_list) for spheres at `sphere_position`, the
+        walls posed at `time`."""
+        m = self.model
+        walls = self._posed_walls(time)
+
+        def wall_list(lo, hi):
+            cmd = self._recorded(
+                ("wall_list", lo, hi, id(sphere_position), id(walls)), kb.build_wall_list,
+                self._tasks(hi - lo), [walls, m.wall_count, time, self.skin, lo, hi,
+                                       self._block(hi - lo), sphere_position, m.sphere_radius, 0],
+                [self._wall_near, *self._team_args()])
+            cmd.set("time", time)
+            cmd.set("mask_moving", mask_moving)
+            return cmd
+
+        self._split(wall_list, m.sphere_count)
+        self._walls_at_build = m.walls
+
+    def _moving_wall_fields(self) -> list:
+        """The motion fields of the walls that move (empty: every wall is static)."""
+        m = self.model
+        if self._moving_walls[0] is not m.walls:
+            # a motion changes only with the wall array (set_wall_motion replaces it): read the
+            # fields once, not at every rebuild (they validate on each call: on a tilting
+            # incline, rebuilt every ~15 steps, that was a quarter of the run)
+            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
+            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
+        return self._moving_walls[1]
 
     def _moving_wall_budget(self, state: State) -> float | None:
         """Simulated time [s] until a moving wall's surface near the spheres may have moved
@@ -473,13 +494,7 @@ class SolverDEM:
         spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
         motion kind without a bound here."""
         m = self.model
-        if self._moving_walls[0] is not m.walls:
-            # a motion changes only with the wall array (set_wall_motion replaces it): read the
-            # fields once, not at every rebuild (they validate on each call: on a tilting
-            # incline, rebuilt every ~15 steps, that was a quarter of the run)
-            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
-            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
-        moving = self._moving_walls[1]
+        moving = self._moving_wall_fields()
         if not moving:
             return float("inf")
         h = m.host
