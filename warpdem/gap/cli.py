@@ -95,8 +95,9 @@ def _validate_cases(setup, data, out: Path, results: list, after_case=lambda: No
     from warpdem.gap.report import write_diagnosis_report
     from warpdem.gap.validate import case_expect, run_case
 
-    for case in data["cases"]:
-        _log(f"[gap validate] case {case['name']}: {case['effect']} {case.get('strength', '')}")
+    for k, case in enumerate(data["cases"], 1):
+        _log(f"[gap validate] case {case['name']} ({k} of {len(data['cases'])}): {case['effect']} "
+             f"{case.get('strength', '')}")
         tc = time.perf_counter()
         try:
             rec, diag = run_case(setup, data, case, out / case["name"])
