@@ -458,7 +458,7 @@ class SolverDEM:
 
     def _build_wall_lists(self, sphere_position: wp.array, time: float, mask_moving: int):
         """Each sphere's near walls (kb.build_wall_list) for spheres at `sphere_position`, the
-        walls posed at `time`."""
+        walls posed at `time`; a later change of the wall array then forces a rebuild."""
         m = self.model
         walls = self._posed_walls(time)
 
@@ -475,17 +475,6 @@ class SolverDEM:
         self._split(wall_list, m.sphere_count)
         self._walls_at_build = m.walls
 
-    def _moving_wall_fields(self) -> list:
-        """The motion fields of the walls that move (empty: every wall is static)."""
-        m = self.model
-        if self._moving_walls[0] is not m.walls:
-            # a motion changes only with the wall array (set_wall_motion replaces it): read the
-            # fields once, not at every rebuild (they validate on each call: on a tilting
-            # incline, rebuilt every ~15 steps, that was a quarter of the run)
-            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
-            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
-        return self._moving_walls[1]
-
     def _moving_wall_budget(self, state: State) -> float | None:
         """Simulated time [s] until a moving wall's surface near the spheres may have moved
         skin/2 since now: skin/2 over the largest surface speed near them (a translation's
@@ -494,7 +483,13 @@ class SolverDEM:
         spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
         motion kind without a bound here."""
         m = self.model
-        moving = self._moving_wall_fields()
+        if self._moving_walls[0] is not m.walls:
+            # a motion changes only with the wall array (set_wall_motion replaces it): read the
+            # fields once, not at every rebuild (they validate on each call: on a tilting
+            # incline, rebuilt every ~15 steps, that was a quarter of the run)
+            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
+            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
+        moving = self._moving_walls[1]
         if not moving:
             return float("inf")
         h = m.host
