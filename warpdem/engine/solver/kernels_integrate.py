@@ -140,7 +140,8 @@ def integrate_range(
     Two passes over the range: the first moves every clump and turns the anisotropic ones; the
     second turns the isotropic ones (spheres) and places the spheres. The isotropic turn is one
     long chain of dependent float operations; in a pass of its own the CPU overlaps it across
-    clumps (on a 10,000-sphere bed the integration took 0.45 -> 0.36 ms, the same bits)."""
+    clumps: the pass alone on 10,000 spheres 0.45 -> 0.385 ms, the benchmark's pour 1.04-1.09x
+    faster, the settled bed unchanged (tools/PERFORMANCE.md entry 44); the same bits."""
     for c in range(first, last):
         x = position_in[c]
         q = orientation_in[c]
