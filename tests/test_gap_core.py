@@ -150,6 +150,25 @@ def test_gauss_newton_recovers_a_quadratic_simulator():
     assert out["history"][-1]["chi2"] < 1e-3 * out["history"][0]["chi2"]
 
 
+def test_gauss_newton_standard_errors_match_the_scatter_of_noisy_refits():
+    # a linear simulator y = a + b x + s x^2: GN lands on the least-squares fit, and its covariance
+    # must be the closed form (A'A)^-1 / sigma^-2 and describe how the fit scatters over noisy data
+    design = np.column_stack([np.ones_like(X_CAL), X_CAL, X_CAL ** 2])
+    truth = np.array([1.1, 0.4, 0.3])
+    sigma = np.full(X_CAL.size, SIGMA)
+    closed = np.linalg.inv((design / SIGMA).T @ (design / SIGMA))
+    rng = np.random.default_rng(11)
+    fits = []
+    for _ in range(400):
+        y_real = design @ truth + rng.normal(0.0, SIGMA, X_CAL.size)
+        out = core.gauss_newton(lambda p: design @ p, np.zeros(3), design, y_real, sigma, steps=2)
+        fits.append(out["x"])
+    np.testing.assert_allclose(out["covariance"], closed, rtol=1e-9)
+    # 400 refits: the sample sd of each parameter within 10 % of the standard error (the sd of a
+    # sample sd of 400 normal values is 3.5 %)
+    np.testing.assert_allclose(np.std(fits, axis=0, ddof=1), np.sqrt(np.diag(closed)), rtol=0.10)
+
+
 def test_gn_step_is_the_best_linear_step_inside_bounds_and_trust_radius():
     rng = np.random.default_rng(3)
     jw = rng.normal(size=(6, 3))

@@ -24,6 +24,9 @@ def test_shipped_ci_cases(tmp_path):
         c = by[name]
         assert c["verdict"] == name and c["rank_of_true_effect"] == 1
         assert abs(c["strength_error"]) <= STRENGTH_BAR, c
+        # the strength comes with its standard error, and the truth's distance in it
+        assert c["recovered_strength_se"] > 0 and c["strength_error_in_se"] == pytest.approx(
+            (c["recovered_strength"] - c["strength"]) / c["recovered_strength_se"])
         # adding the effect shrinks the held-out gap left by re-calibrating the base alone
         assert c["gap_after_heldout"] < c["gap_base_recalibrated_heldout"]
     assert by["null_case"]["verdict"] == "none"
@@ -31,5 +34,7 @@ def test_shipped_ci_cases(tmp_path):
     assert mimic["true_effect_identifiable"] is False and mimic["verdict"] != "velocity_restitution"
     s = doc["summary"]
     assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
+    assert s["strength_within_0.3_rate"] == 1.0 and s["bars"]["strength_within_0.3_rate>=0.9"] is True
     assert doc["inputs"]["jobs"] == 2 and doc["inputs"]["simulations"] > 0
     assert (tmp_path / "validation.md").exists() and (tmp_path / "cohesion" / "measurements.yaml").exists()
+    assert "within +-30 %" in (tmp_path / "validation.md").read_text()

@@ -642,7 +642,8 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
     the linear model inside them (_gn_step). A step to a point the simulator cannot run
     (simulate raises ConfigError: particles that no longer fit the experiment, say) is rejected
     like one that raises chi2, and halved; x0 itself must run. Returns dict with x, y, chi2
-    history, the predicted and achieved chi2 of each step and the number of simulations.
+    history, the predicted and achieved chi2 of each step, the number of simulations, the final
+    whitened Jacobian and `covariance` (k, k), the linearised covariance of x there.
     """
     x = np.asarray(x0, float).copy()
     sigma = np.asarray(sigma, float)
@@ -680,11 +681,18 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
                     f"(predicted {predicted:.4g})")
             if chi2_new < chi2:
                 # Broyden rank-1 update keeps the model consistent with what simulation showed
-                dyw = (y_new - y) / sigma
-                jw = jw + np.outer(dyw - jw @ step, step) / float(step @ step)
+                # (not from a step at the rounding level of x: its secant is rounding noise over
+                # a vanishing length, and would wreck the Jacobian and the covariance from it)
+                if np.linalg.norm(step) > 1e-9 * max(float(np.linalg.norm(x)), 1.0):
+                    dyw = (y_new - y) / sigma
+                    jw = jw + np.outer(dyw - jw @ step, step) / float(step @ step)
                 x, y, chi2 = x_new, y_new, chi2_new
                 accepted = True
                 break
         if not accepted:
             break
-    return {"x": x, "y": y, "chi2": chi2, "history": history, "simulations": n_sims}
+    # the linearised covariance of x at the end (chi2 = sum of squared whitened residuals, so
+    # (J'J)^-1 with the Jacobian as the simulated steps left it): the fitted values' standard errors
+    cov = np.linalg.pinv(jw.T @ jw)
+    return {"x": x, "y": y, "chi2": chi2, "history": history, "simulations": n_sims, "jac_whitened": jw,
+            "covariance": cov}

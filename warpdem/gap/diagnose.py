@@ -243,7 +243,8 @@ def confirm_verdict(base_fit: dict, effect_fits: dict, ranking, n_cal: int, m: i
     for name, fit in effect_fits.items():
         drop = base_fit["deviance"] - fit["deviance"]
         tests[name] = {"deviance_drop": drop, "p_value": float(stats.chi2.sf(max(drop, 0.0), 1)),
-                       "score": drop - math.log(max(n_cal, 2)), "strength": fit["strength"], "gap": fit["gap"]}
+                       "score": drop - math.log(max(n_cal, 2)), "strength": fit["strength"],
+                       "strength_se": fit.get("strength_se"), "gap": fit["gap"]}
     good = sorted((n for n, t in tests.items() if t["p_value"] < alpha and t["score"] > 0),
                   key=lambda n: tests[n]["deviance_drop"], reverse=True)
     if not good:
@@ -527,7 +528,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             jw_all = jfull * x_scale / sigma[:, None]
             var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
             held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+        # the strength's standard error from the fit's last Jacobian (linearised; the simulated
+        # response is noisy and curved, so read it as a scale, not an exact interval)
+        se = float(np.sqrt(max(res["covariance"][k_par, k_par], 0.0)) * x_scale[k_par]) if espec else None
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
+                "strength_se": se,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": held,
@@ -614,6 +619,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "confirmation": verdict.get("tests", {}),
         "added_effect": added,
         "added_strength": fits[added]["strength"] if added else None,
+        "added_strength_se": fits[added]["strength_se"] if added else None,
         "gap_after": after["gap"],
         "gap_after_heldout": after["gap_heldout"],
         "gap_after_predicted": predicted,
@@ -643,7 +649,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     }
     if oracle_effect:
         o = fits[oracle_effect]
-        out["oracle"] = {"effect": oracle_effect, "strength": o["strength"], "gap": o["gap"],
+        out["oracle"] = {"effect": oracle_effect, "strength": o["strength"], "strength_se": o["strength_se"],
+                         "gap": o["gap"],
                          "gap_heldout": o["gap_heldout"], "structural_gap_heldout": o["structural_gap_heldout"]}
         if oracle_strength is not None:
             # on the simulated response curve (clamped to where it was simulated, 2x the ladder)

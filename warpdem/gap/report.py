@@ -182,6 +182,17 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     _write(out / "report.md", "\n".join(lines))
 
 
+def _recovered(case: dict) -> str:
+    """The strength read, with its standard error and the truth's distance in them."""
+    if case.get("recovered_strength") is None:
+        return ""
+    se = case.get("recovered_strength_se")
+    if not se:
+        return _fmt(case["recovered_strength"])
+    return (f"{_fmt(case['recovered_strength'])} ± {_fmt(se)} (error "
+            f"{_fmt(case.get('strength_error_in_se'))} se)")
+
+
 def write_validation_report(out: Path, doc: dict):
     out = Path(out)
     s = doc["summary"]
@@ -195,6 +206,8 @@ def write_validation_report(out: Path, doc: dict):
              f"| (identification rate over every case with an effect, {len(s['below_detection_limit'])} below the detection limit) | {_fmt(s['identification_rate_all_cases'])} | | |",
              f"| false-alarm rate ({s['null_cases']} null cases) | {_fmt(s['false_alarm_rate'])} | <= 0.1 | {s['bars']['false_alarm_rate<=0.1']} |",
              f"| median abs strength error | {_fmt(s['median_abs_strength_error'])} | <= 0.3 | {s['bars']['median_abs_strength_error<=0.3']} |",
+             f"| share of identifiable cases with the strength within +-30 % | {_fmt(s.get('strength_within_0.3_rate'))} | >= 0.9 | {s['bars'].get('strength_within_0.3_rate>=0.9')} |",
+             f"| (share with the truth within 2 standard errors of the strength read) | {_fmt(s.get('strength_within_2se_rate'))} | | |",
              f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
              f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
              f"| (median held-out shrinkage of the raw RMS gap, noise floor included) | {_fmt(s['median_heldout_gap_shrinkage'])} | | |",
@@ -218,7 +231,7 @@ def write_validation_report(out: Path, doc: dict):
         det = "" if "detectable" not in c else \
             f"{c['detectable']} ({_fmt(c['unmimicable_sigma_at_strength'])} / {_fmt(c['detection_limit_sigma'])})"
         lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {det} | {c['verdict']} | "
-                     f"{c['rank_of_true_effect']} | {_fmt(c.get('recovered_strength'))} | {_fmt(c['gap_before'])} | "
+                     f"{c['rank_of_true_effect']} | {_recovered(c)} | {_fmt(c['gap_before'])} | "
                      f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "
                      f"{_fmt(c.get('oracle_gap_heldout'))} | {_fmt(c.get('structural_gap_base_recalibrated_heldout'))} / "
                      f"{_fmt(c.get('structural_gap_after_heldout'))} | {_fmt(c.get('heldout_structural_shrinkage'))} |")

@@ -221,13 +221,19 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
            "truth_missing": missing}
     if true != "none":
         if diag["added_effect"] == true:
-            s_hat = diag["added_strength"]
+            s_hat, se = diag["added_strength"], diag.get("added_strength_se")
         else:   # what the linear evidence says about the true effect
-            s_hat = next(r["strength_estimate"] for r in diag["ranking"] if r["effect"] == true)
+            r_true = next(r for r in diag["ranking"] if r["effect"] == true)
+            s_hat, se = r_true["strength_estimate"], r_true["strength_se"]
         rec["recovered_strength"] = s_hat
+        rec["recovered_strength_se"] = se
         rec["strength_error"] = (s_hat - float(case["strength"])) / abs(float(case["strength"]))
+        # how far the truth lies from the estimate in its own standard errors: an error the
+        # data cannot resolve (|.| < 2) is not the diagnosis's fault
+        rec["strength_error_in_se"] = (s_hat - float(case["strength"])) / se if se else None
         o = diag["oracle"]
         rec["oracle_strength"] = o["strength"]
+        rec["oracle_strength_se"] = o.get("strength_se")
         rec["oracle_gap"] = o["gap"]
         rec["oracle_gap_heldout"] = o["gap_heldout"]
         base_h = diag["structural_gap_base_recalibrated_heldout"]
@@ -280,11 +286,18 @@ def summarize(cases: list[dict]) -> dict:
         "mimic_reported_not_identifiable_rate": (sum(c["mimic_reported_correctly"] for c in mimic) / len(mimic))
         if mimic else None,
         "median_abs_strength_error": med([abs(c["strength_error"]) for c in ident if "strength_error" in c]),
+        # the spec's "strength within +-30 %", case by case
+        "strength_within_0.3_rate": (sum(abs(c["strength_error"]) <= 0.3 for c in ident if "strength_error" in c)
+                                     / len(ident)) if ident else None,
+        "strength_within_2se_rate": (sum(abs(c["strength_error_in_se"]) <= 2.0 for c in ident
+                                         if c.get("strength_error_in_se") is not None)
+                                     / len(ident)) if ident else None,
         "median_heldout_shrinkage": med([c["heldout_structural_shrinkage"] for c in ident]),
         "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
         "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
-                 "median_abs_strength_error<=0.3": None, "median_heldout_shrinkage>=0.7": None},
+                 "median_abs_strength_error<=0.3": None, "strength_within_0.3_rate>=0.9": None,
+                 "median_heldout_shrinkage>=0.7": None},
     }
 
 
@@ -295,6 +308,8 @@ def check_bars(summary: dict) -> dict:
         "false_alarm_rate<=0.1": None if s["false_alarm_rate"] is None else s["false_alarm_rate"] <= 0.1,
         "median_abs_strength_error<=0.3": None if s["median_abs_strength_error"] is None
         else s["median_abs_strength_error"] <= 0.3,
+        "strength_within_0.3_rate>=0.9": None if s.get("strength_within_0.3_rate") is None
+        else s["strength_within_0.3_rate"] >= 0.9,
         "median_heldout_shrinkage>=0.7": None if s["median_heldout_shrinkage"] is None
         else s["median_heldout_shrinkage"] >= 0.7,
         "mimic_reported_not_identifiable": None if s["mimic_reported_not_identifiable_rate"] is None
