@@ -40,6 +40,10 @@ def test_validate_on_toy_simulator(tmp_path):
     assert by["vr"]["verdict"] == "velocity_restitution" and by["coh"]["verdict"] == "cohesion"
     # toy noise-free simulator, measurement noise 0.6 %: strength within 15 %
     assert abs(by["vr"]["strength_error"]) < 0.15 and abs(by["coh"]["strength_error"]) < 0.15
+    # and the strength's standard error describes that error: only the measurement noise moves the
+    # fit here, so (read - truth) / se is about standard normal (|.| < 3 fails an se 10x too small)
+    for name in ("vr", "coh"):
+        assert by[name]["recovered_strength_se"] > 0 and abs(by[name]["strength_error_in_se"]) < 3.0, by[name]
     assert by["null_a"]["verdict"] == "none"
     assert by["vr_mimic"]["verdict"] != "velocity_restitution"
     assert by["vr_mimic"]["true_effect_identifiable"] is False
@@ -57,6 +61,7 @@ def test_validate_on_toy_simulator(tmp_path):
     assert s["median_heldout_shrinkage"] > 0.7
     report = (tmp_path / "out" / "vr" / "report.md").read_text()
     assert report.startswith("# Sim-to-real gap diagnosis")
+    assert "Strength of velocity_restitution re-fitted by simulation" in report and "standard error" in report
     assert "no profile records" in report and not (tmp_path / "out" / "vr" / "residual_profiles.png").exists()
     assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
     assert doc["complete"] is True and doc["cases_done"] == doc["cases_total"] == 4

@@ -146,8 +146,12 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
              f"| base re-calibrated by simulation | {_fmt(diag['gap_base_recalibrated'])} | "
              f"{_fmt(diag['gap_base_recalibrated_heldout'])} |",
              f"| with {diag['added_effect']}, re-calibrated (predicted {_fmt(diag['gap_after_predicted'])}) | "
-             f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", "",
-             f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
+             f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", ""]
+    if diag["added_effect"]:
+        lines += [f"Strength of {diag['added_effect']} re-fitted by simulation: {_fmt(diag['added_strength'])}"
+                  + (f" ± {_fmt(diag['added_strength_se'])} (standard error, linearised at the fit)"
+                     if diag.get("added_strength_se") else "") + ".", ""]
+    lines += [f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
              f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "
              f"{_fmt(diag['structural_gap_after_heldout'])}; shrinkage "
              f"{_fmt(diag['heldout_structural_shrinkage'])} (of the raw RMS: {_fmt(diag['heldout_gap_shrinkage'])}). "
