@@ -60,8 +60,15 @@ def test_validate_on_toy_simulator(tmp_path):
     assert s["identification_rate"] == 1.0 and s["false_alarm_rate"] == 0.0
     assert s["median_heldout_shrinkage"] > 0.7
     report = (tmp_path / "out" / "vr" / "report.md").read_text()
+    diag_vr = json.loads((tmp_path / "out" / "vr" / "diagnosis.json").read_text())
     assert report.startswith("# Sim-to-real gap diagnosis")
     assert "Strength of velocity_restitution re-fitted by simulation" in report and "standard error" in report
+    corr = diag_vr["added_strength_correlation"]
+    # (None: a parameter these records do not move has no variance to correlate)
+    assert set(corr) == {p["name"] for p in CASES["parameters"]}
+    known = [v for v in corr.values() if v is not None]
+    assert known and all(abs(v) <= 1 + 1e-9 for v in known)
+    assert "It trades most with" in report
     assert "no profile records" in report and not (tmp_path / "out" / "vr" / "residual_profiles.png").exists()
     assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
     assert doc["complete"] is True and doc["cases_done"] == doc["cases_total"] == 4

@@ -531,8 +531,16 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         # the strength's standard error from the fit's last Jacobian (linearised; the simulated
         # response is noisy and curved, so read it as a scale, not an exact interval)
         se = float(np.sqrt(max(res["covariance"][k_par, k_par], 0.0)) * x_scale[k_par]) if espec else None
+        # and how it trades with each base parameter (a strength the data cannot tell from a
+        # parameter correlates with it near +-1)
+        corr = None
+        if espec:
+            cov = res["covariance"]
+            d = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+            corr = {p.name: float(cov[k_par, j] / (d[k_par] * d[j])) if d[k_par] > 0 and d[j] > 0 else None
+                    for j, p in enumerate(setup.parameters)}
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "strength_se": se,
+                "strength_se": se, "strength_correlation": corr,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": held,
@@ -620,6 +628,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "added_effect": added,
         "added_strength": fits[added]["strength"] if added else None,
         "added_strength_se": fits[added]["strength_se"] if added else None,
+        "added_strength_correlation": fits[added]["strength_correlation"] if added else None,
         "gap_after": after["gap"],
         "gap_after_heldout": after["gap_heldout"],
         "gap_after_predicted": predicted,

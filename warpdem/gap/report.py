@@ -150,7 +150,13 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     if diag["added_effect"]:
         lines += [f"Strength of {diag['added_effect']} re-fitted by simulation: {_fmt(diag['added_strength'])}"
                   + (f" ± {_fmt(diag['added_strength_se'])} (standard error, linearised at the fit)"
-                     if diag.get("added_strength_se") else "") + ".", ""]
+                     if diag.get("added_strength_se") else "") + "."]
+        corr = {k: v for k, v in (diag.get("added_strength_correlation") or {}).items() if v is not None}
+        if corr:
+            top = max(corr, key=lambda k: abs(corr[k]))
+            lines += [f"It trades most with {top} (correlation {corr[top]:+.2f}); with each parameter: "
+                      + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()) + "."]
+        lines += [""]
     lines += [f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
              f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "
              f"{_fmt(diag['structural_gap_after_heldout'])}; shrinkage "
