@@ -352,7 +352,6 @@ class SolverDEM:
         count = self._host_view(c.neighbour_count)
         lower = self._host_view(self._lower_count)
         index = self._host_view(c.neighbour_index)
-        clump = self._host_view(m.sphere_clump)
         self._recorded(("scatter_work", id(c.neighbour_index)), kb.scatter_work, 1,
                        [slots, ns, c.neighbour_count, c.neighbour_index, self._lower_count,
                         c.reference_position, m.sphere_radius], [self._work]).launch()
@@ -377,9 +376,13 @@ class SolverDEM:
                                 (end - lo) * wp.types.type_size_in_bytes(a.dtype)) for a in self._thread_loads))
         self._contact_split = split
         self._thread_tails = tails
-        # each thread integrates the clumps of the spheres it evaluated (any cut gives the same
-        # bits): its spheres' loads and new positions then stay in its core's cache
-        cuts = [0] + [int(clump[lo]) for lo, _ in split[1:]] + [m.clump_capacity]
+        # the integration is cut into equal clump counts (any cut gives the same bits): cut like
+        # the contacts (by contact work, so 40 / 60 % of the settled bed's spheres), it left the
+        # thread with the loose top half integrating 1.5x the other's clumps while that one
+        # waited at the barrier; even cuts ran the bed's steps 1.02-1.09x faster on two threads
+        # (10,000 and 50,000 spheres, PERFORMANCE.md entry 49) despite the slab of loads and
+        # positions that then crosses between the cores
+        cuts = [int(v) for v in np.linspace(0, m.clump_capacity, threads + 1)]
         self._integration_cuts = cuts if all(a < b for a, b in zip(cuts, cuts[1:])) else None
 
     def update_spheres(self, state: State):
