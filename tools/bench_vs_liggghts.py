@@ -194,7 +194,7 @@ def kinetic_energy_host(v: np.ndarray, w: np.ndarray, radius: float = RADIUS) ->
 
 
 def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_steps: int,
-                device: str = "cpu", thermo_every: int = THERMO_EVERY) -> dict:
+                device: str = "cpu", thermo_every: int = THERMO_EVERY, sphere_orientation: bool = True) -> dict:
     """The same problem in warpdem: timings of both phases, the KE series, final state."""
     import warp as wp
 
@@ -215,7 +215,7 @@ def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_s
     add_box_walls(b, box)
     model = b.finalize(damping="edem")
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
-                     solver_options={"threads": threads, "skin": SKIN})
+                     solver_options={"threads": threads, "skin": SKIN, "sphere_orientation": sphere_orientation})
     ke = [(0, sim.kinetic_energy())]
     phase_s = []
     for steps in (pour_steps, bed_steps):
@@ -449,6 +449,9 @@ def main(argv=None) -> int:
                     help="run every case this many times, the codes alternating, and report the "
                          "median (each run's figure is kept in the JSON): for a noisy machine")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--sphere-orientation", choices=["on", "off"], default="on",
+                    help="off: warpdem leaves the spheres' orientation unintegrated, as LIGGGHTS' "
+                         "atom_style sphere has none (nothing else changes: SolverDEM's sphere_orientation)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
     ap.add_argument("--repose-seeds", type=int, nargs="*", default=None,
@@ -470,14 +473,15 @@ def main(argv=None) -> int:
         pos, box = initial_lattice(n, a.seed)
         row = {"n": n, "dt": DT, "pour_steps": a.pour_steps, "bed_steps": a.bed_steps,
                "rounds": a.rounds, "load_average": os.getloadavg()[0], "cores": os.cpu_count(),
-               "timings_s": {}}
+               "sphere_orientation": a.sphere_orientation, "timings_s": {}}
         runs, rates = {}, {}
         for _ in range(a.rounds):
             for p in a.procs:
                 lg = liggghts_case(exe, pos, box, p, a.pour_steps, a.bed_steps)
                 # Warp reports module loads on stdout; keep stdout for the JSON
                 with contextlib.redirect_stdout(sys.stderr):
-                    w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps)
+                    w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps,
+                                    sphere_orientation=a.sphere_orientation == "on")
                 runs.setdefault(p, (w, lg))   # (the physics checks: the first round's runs)
                 if lg["atoms_left"] != n:
                     raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
@@ -528,6 +532,8 @@ def print_row(row: dict, procs) -> None:
     n = row["n"]
     rounds = f", median of {row['rounds']} rounds" if row.get("rounds", 1) > 1 else ""
     print(f"\nN = {n}  (load average {row['load_average']:.2f} at start; million particle-steps/s{rounds})")
+    if row.get("sphere_orientation") == "off":
+        print("  (warpdem with the spheres' orientation unintegrated, as LIGGGHTS' atom_style sphere)")
     print(f"  {'phase':6s} {'procs':>5s} {'warpdem':>9s} {'LIGGGHTS':>9s} {'ratio':>6s}")
     for phase, suf in (("bed", ""), ("pour", "_pour")):
         for p in procs:

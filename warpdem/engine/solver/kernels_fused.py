@@ -53,7 +53,7 @@ def fused_steps_kernel(law: ContactLaw):
         lower_count: wp.array(dtype=wp.int32), shear: wp.array(dtype=wp.vec3), roll: wp.array(dtype=wp.vec3),
         wall_shear: wp.array(dtype=wp.vec3), wall_roll: wp.array(dtype=wp.vec3),
         wall_near: wp.array(dtype=wp.int32), reference_position: wp.array(dtype=wp.vec3), half_skin: float,
-        rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float,
+        rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float, turn_lone_spheres: int,
     ):
         if has_moving != 0:   # what SolverDEM._posed_walls does before the contacts
             for k in range(wall_count):
@@ -72,7 +72,7 @@ def fused_steps_kernel(law: ContactLaw):
                         v_in, w_in, clump_active, f_in, t_in, n_in, 1, sphere_count, lower_count, dt, 0,
                         clump_count,
                         sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out, p_out,
-                        rebuild_flag, clump_contact_count, f_in, t_in, n_in)
+                        rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres)
 
     @wp.kernel(module="unique", enable_backward=False)
     def fused_steps(
@@ -106,6 +106,7 @@ def fused_steps_kernel(law: ContactLaw):
         # (has_budget: rebuild once time - built_at >= budget, SolverDEM._maybe_rebuild's test)
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
+        turn_lone_spheres: int,
         # out: the steps taken
         steps_done: wp.array(dtype=wp.int32),
     ):
@@ -126,7 +127,7 @@ def fused_steps_kernel(law: ContactLaw):
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt)
+                         float(t), dt, turn_lone_spheres)
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
@@ -135,7 +136,7 @@ def fused_steps_kernel(law: ContactLaw):
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt)
+                         float(t), dt, turn_lone_spheres)
             t = t + dt64
             done += 1
         steps_done[0] = done
@@ -187,7 +188,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         load_f: wp.array(dtype=wp.vec3), load_t: wp.array(dtype=wp.vec3), load_n: wp.array(dtype=wp.int32),
         copies: int, load_bounds: wp.array(dtype=wp.int32),
         sync: wp.array(dtype=wp.int32), workers: int, member: int, barrier_count: int,
-        time: float, dt: float,
+        time: float, dt: float, turn_lone_spheres: int,
     ) -> int:
         if has_moving != 0:   # each member poses its own copy: no barrier needed for it
             for k in range(wall_count):
@@ -205,7 +206,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, load_f, load_t, load_n, copies, sphere_count, load_bounds, dt,
                         first_c, end_c, sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out,
-                        p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in)
+                        p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres)
         return ok * team_barrier(sync, workers, member, barrier_count + 1)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -243,6 +244,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         # the steps, as fused_steps takes them
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
+        turn_lone_spheres: int,
         # out: the steps this member took
         steps_done: wp.array(dtype=wp.int32),
         # host-thread team (warpdem.engine.solver.team)
@@ -270,7 +272,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt)
+                    float(t), dt, turn_lone_spheres)
             else:
                 ok = member_step(
                     sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
@@ -281,7 +283,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt)
+                    float(t), dt, turn_lone_spheres)
             if ok == 0:
                 sync[SLOT_FAILED * LINE] = 1
                 break

@@ -132,7 +132,10 @@ def integrate_range(
     # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
-    sphere_contact_count: wp.array(dtype=wp.int32)
+    sphere_contact_count: wp.array(dtype=wp.int32),
+    # 0: a lone sphere (a clump of one sphere at its centre) keeps its orientation, which
+    # nothing in the dynamics reads (SolverDEM's sphere_orientation)
+    turn_lone_spheres: int,
 ):
     """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
     kernel, kernels_contact.fused_steps_kernel).
@@ -193,14 +196,23 @@ def integrate_range(
     for c in range(first, last):
         x = position_out[c]
         q = orientation_out[c]
+        start = clump_sphere_start[c]
         if clump_active[c] != 0:
             inert = clump_inertia[c]
             if inert[0] == inert[1] and inert[1] == inert[2]:
-                q = rotate_by_f32(q, angular_velocity_out[c], dt)
-                orientation_out[c] = q
+                turn = turn_lone_spheres
+                if turn == 0:
+                    if clump_sphere_count[c] != 1:
+                        turn = 1
+                    else:
+                        o = sphere_offset[start]
+                        if o[0] != 0.0 or o[1] != 0.0 or o[2] != 0.0:
+                            turn = 1
+                if turn != 0:
+                    q = rotate_by_f32(q, angular_velocity_out[c], dt)
+                    orientation_out[c] = q
         # world sphere centres of the new pose, and whether one moved half the skin since the
         # last neighbour-list build
-        start = clump_sphere_start[c]
         for s in range(start, start + clump_sphere_count[c]):
             offset_s = sphere_offset[s]
             p = x
@@ -256,6 +268,7 @@ def integrate_clumps(
     sphere_force: wp.array(dtype=wp.vec3),
     sphere_torque: wp.array(dtype=wp.vec3),
     sphere_contact_count: wp.array(dtype=wp.int32),
+    turn_lone_spheres: int,
     # host-thread team (warpdem.engine.solver.team; role 0: none)
     sync: wp.array(dtype=wp.int32),
     sync_epoch: int,
@@ -272,7 +285,7 @@ def integrate_clumps(
         load_torque, load_count, load_copies, load_stride, load_bounds, dt, first, wp.min(first + block, end),
         sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
         angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
-        sphere_torque, sphere_contact_count)
+        sphere_torque, sphere_contact_count, turn_lone_spheres)
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 

@@ -86,11 +86,16 @@ class SolverDEM:
             spinning host threads (solver/team.py, ~3 us a hand-off) instead of a thread pool
             (~100 us on a VM); the same ranges and sums, so the same bits. The team's threads
             spin while a run steps (each holds a core) and sleep when it pauses.
+        sphere_orientation: integrate the orientation of lone spheres (clumps of one sphere at
+            their centre). Nothing in the dynamics reads it (their contacts, inertia and
+            placement do not depend on it) and LIGGGHTS' `atom_style sphere` has none; False
+            keeps it as created, which saves the quaternion update (about 0.2 ms of a 10,000-
+            sphere step, tools/PERFORMANCE.md entry 50). Every other output is the same bits.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
                  slots: int = 24, threads: int = 1, pair_once: bool = True,
-                 scatter: bool | None = None, team: bool = True):
+                 scatter: bool | None = None, team: bool = True, sphere_orientation: bool = True):
         self.model = model
         self.law = law or ContactLaw()
         self.skin = float(0.4 * model.min_radius if skin is None else skin)
@@ -101,6 +106,7 @@ class SolverDEM:
         if threads < 1:
             raise ConfigError(f"solver.threads = {threads} must be >= 1")
         self.slots = int(slots)
+        self.sphere_orientation = bool(sphere_orientation)
         self._cpu = wp.get_device(model.device).is_cpu
         self.threads = int(threads) if self._cpu else 1
         self._kernel = contact_kernel(self.law)
@@ -849,7 +855,8 @@ class SolverDEM:
                                            c.clump_contact_count, c.neighbour_count, c.neighbour_index,
                                            self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll,
                                            self._wall_near, c.reference_position, 0.5 * self.skin,
-                                           c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0],
+                                           c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0,
+                                           int(self.sphere_orientation)],
                      [self._steps_done]))
         budget = self._wall_budget
         for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
@@ -903,7 +910,8 @@ class SolverDEM:
                     self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_near,
                     c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
                     0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
-                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0], [self._steps_done, *self._team_args()]))
+                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation)],
+                    [self._steps_done, *self._team_args()]))
             lo, hi = self._contact_split[t]
             for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
                                 ("first_i", lo), ("end_i", hi), ("first_c", int(cuts[t])),
@@ -947,7 +955,7 @@ class SolverDEM:
                       state_out.clump_velocity, state_out.clump_angular_velocity,
                       state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
                       state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
-                      *self._team_args()]))
+                      int(self.sphere_orientation), *self._team_args()]))
         cmd.set("dt", float(dt))
         if part is not None:
             cmd.set("offset", lo)
