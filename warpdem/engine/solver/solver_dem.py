@@ -89,8 +89,9 @@ class SolverDEM:
         sphere_orientation: integrate the orientation of lone spheres (clumps of one sphere at
             their centre). Nothing in the dynamics reads it (their contacts, inertia and
             placement do not depend on it) and LIGGGHTS' `atom_style sphere` has none; False
-            keeps it as created, which saves the quaternion update (about 0.2 ms of a 10,000-
-            sphere step, tools/PERFORMANCE.md entry 50). Every other output is the same bits.
+            keeps it as created, which saves the quaternion update (0.2 ms of the integration
+            pass alone on 10,000 spheres; in the benchmark the one-thread pour 1.11x faster, the
+            settled bed 1.01x: tools/PERFORMANCE.md entry 50). Every other output is the same bits.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
