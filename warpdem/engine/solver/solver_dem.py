@@ -149,7 +149,7 @@ class SolverDEM:
         self._work = wp.zeros(model.sphere_count if self._thread_loads is not None else 1, dtype=wp.int64,
                               device=model.device)
         self._contact_split = None  # per thread: the spheres [lo, hi) whose contacts it evaluates
-        self._integration_cuts = None  # the clump ranges of the integration, cut alike
+        self._integration_cuts = None  # the clump ranges of the integration: equal clump counts (entry 49)
         self._pool = None
         # the scatter path's phases (lists, contacts, integration) all run on the host-thread
         # team (solver/team.py): hand-offs of ~3 us instead of a pool's ~100 us. Its kernels
