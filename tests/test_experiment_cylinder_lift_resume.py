@@ -33,8 +33,12 @@ def lift(out, extra=()):
     return obs, json.loads((out / "result.json").read_text())
 
 
-@pytest.fixture(scope="module")
-def uninterrupted(tmp_path_factory):
+#: the storage sorted by cell every 50 steps (the engine's default sorts only models of 4,096
+#: spheres or more): checkpoints then hold a permuted storage
+SORTED = ["device.sort_interval=50"]
+
+
+def reference_run(out, extra=()):
     """The reference run, recording the phase of every checkpoint it saves."""
     phases = []
     original = Simulation.save_checkpoint
@@ -45,17 +49,36 @@ def uninterrupted(tmp_path_factory):
 
     Simulation.save_checkpoint = recording
     try:
-        out = tmp_path_factory.mktemp("uninterrupted")
-        obs, result = lift(out)
+        obs, result = lift(out, extra)
     finally:
         Simulation.save_checkpoint = original
     return obs, result, phases, out
 
 
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    return reference_run(tmp_path_factory.mktemp("uninterrupted"))
+
+
+@pytest.fixture(scope="module")
+def uninterrupted_sorted(tmp_path_factory):
+    return reference_run(tmp_path_factory.mktemp("uninterrupted_sorted"), SORTED)
+
+
 @pytest.mark.parametrize("phase", ["lift", "rest"])
 def test_a_run_killed_in_the_lift_or_the_rest_resumes_to_the_same_result(uninterrupted, tmp_path,
                                                                           monkeypatch, phase):
-    ref_obs, ref, phases, ref_out = uninterrupted
+    assert uninterrupted[1]["info"]["storage_sorts"] == 0
+    kill_and_resume(uninterrupted, tmp_path, monkeypatch, phase)
+
+
+def test_a_run_with_its_storage_sorted_resumes_to_the_same_result(uninterrupted_sorted, tmp_path, monkeypatch):
+    assert uninterrupted_sorted[1]["info"]["storage_sorts"] > 10
+    kill_and_resume(uninterrupted_sorted, tmp_path, monkeypatch, "lift", SORTED)
+
+
+def kill_and_resume(reference, tmp_path, monkeypatch, phase, extra=()):
+    ref_obs, ref, phases, ref_out = reference
     assert phases[0] == "lift" and phases.count("lift") > 3 and phases.count("rest") > 3, phases
     # the last checkpoint is the third of that phase; the run goes on for three more frames and
     # is killed: those frames are in results.h5 but after the checkpoint, so they are redone
@@ -77,14 +100,14 @@ def test_a_run_killed_in_the_lift_or_the_rest_resumes_to_the_same_result(uninter
     monkeypatch.setattr(Simulation, "save_checkpoint", saving_until_last)
     monkeypatch.setattr(Simulation, "write_frame", killed_three_frames_after)
     with pytest.raises(Killed):
-        lift(tmp_path)
+        lift(tmp_path, extra)
     assert (tmp_path / "checkpoint.npz").exists() and not (tmp_path / "result.json").exists()
     with np.load(tmp_path / "checkpoint.npz") as z, ResultsReader(tmp_path / "results.h5") as r:
         assert int(r.steps[-1]) > int(z["step"])  # frames beyond the checkpoint were written
     monkeypatch.setattr(Simulation, "save_checkpoint", original_save)
     monkeypatch.setattr(Simulation, "write_frame", original_frame)
 
-    obs, result = lift(tmp_path)
+    obs, result = lift(tmp_path, extra)
     resumed = result["info"]["resumed_from"]
     assert resumed is not None and resumed["phase"] == phase and resumed["step"] > 0
     # the fill and settle were not redone: same bed, and the whole result bit for bit

@@ -4,6 +4,7 @@
     python tools/bench_vs_liggghts.py [--n 2000 10000 50000] [--pour-steps 5000] [--bed-steps 1000]
                                       [--procs 1 2] [--rounds 3] [--json] [--no-install]
     python tools/bench_vs_liggghts.py --repose-seeds 1 2 3   # the cylinder-lift cross-check
+    [--order random] [--sort-interval S] [--sphere-orientation off]   # variants, see --help
 
 The problem, identical in both codes: N monodisperse spheres (R = 2.5 mm, rho = 1000 kg/m^3,
 E = 15 MPa, nu = 0.28; e = 0.5, mu_s = 0.5, constant-torque rolling friction mu_r = 0.1) start
@@ -194,7 +195,8 @@ def kinetic_energy_host(v: np.ndarray, w: np.ndarray, radius: float = RADIUS) ->
 
 
 def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_steps: int,
-                device: str = "cpu", thermo_every: int = THERMO_EVERY, sphere_orientation: bool = True) -> dict:
+                device: str = "cpu", thermo_every: int = THERMO_EVERY, sphere_orientation: bool = True,
+                sort_interval: int | None = None) -> dict:
     """The same problem in warpdem: timings of both phases, the KE series, final state."""
     import warp as wp
 
@@ -215,7 +217,8 @@ def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_s
     add_box_walls(b, box)
     model = b.finalize(damping="edem")
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
-                     solver_options={"threads": threads, "skin": SKIN, "sphere_orientation": sphere_orientation})
+                     solver_options={"threads": threads, "skin": SKIN, "sphere_orientation": sphere_orientation},
+                     sort_interval=sort_interval)
     ke = [(0, sim.kinetic_energy())]
     phase_s = []
     for steps in (pour_steps, bed_steps):
@@ -452,6 +455,12 @@ def main(argv=None) -> int:
     ap.add_argument("--sphere-orientation", choices=["on", "off"], default="on",
                     help="off: warpdem leaves the spheres' orientation unintegrated, as LIGGGHTS' "
                          "atom_style sphere has none (nothing else changes: SolverDEM's sphere_orientation)")
+    ap.add_argument("--sort-interval", type=int, default=None,
+                    help="warpdem's storage sort by cell every this many steps (0: never; default: the "
+                         "engine's, every 1,000 steps from 4,096 spheres, as LIGGGHTS' atom_modify sort)")
+    ap.add_argument("--order", choices=["lattice", "random"], default="lattice",
+                    help="the order the spheres are created in, the same in both codes: layer by layer "
+                         "(memory order follows space) or a random permutation of it (seeded)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
     ap.add_argument("--repose-seeds", type=int, nargs="*", default=None,
@@ -471,9 +480,12 @@ def main(argv=None) -> int:
     results = []
     for n in a.n:
         pos, box = initial_lattice(n, a.seed)
+        if a.order == "random":
+            pos = pos[np.random.default_rng(a.seed).permutation(n)]
         row = {"n": n, "dt": DT, "pour_steps": a.pour_steps, "bed_steps": a.bed_steps,
                "rounds": a.rounds, "load_average": os.getloadavg()[0], "cores": os.cpu_count(),
-               "sphere_orientation": a.sphere_orientation, "timings_s": {}}
+               "sphere_orientation": a.sphere_orientation, "sort_interval": a.sort_interval,
+               "order": a.order, "timings_s": {}}
         runs, rates = {}, {}
         for _ in range(a.rounds):
             for p in a.procs:
@@ -481,7 +493,8 @@ def main(argv=None) -> int:
                 # Warp reports module loads on stdout; keep stdout for the JSON
                 with contextlib.redirect_stdout(sys.stderr):
                     w = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps,
-                                    sphere_orientation=a.sphere_orientation == "on")
+                                    sphere_orientation=a.sphere_orientation == "on",
+                                    sort_interval=a.sort_interval)
                 runs.setdefault(p, (w, lg))   # (the physics checks: the first round's runs)
                 if lg["atoms_left"] != n:
                     raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
@@ -532,6 +545,10 @@ def print_row(row: dict, procs) -> None:
     n = row["n"]
     rounds = f", median of {row['rounds']} rounds" if row.get("rounds", 1) > 1 else ""
     print(f"\nN = {n}  (load average {row['load_average']:.2f} at start; million particle-steps/s{rounds})")
+    if row.get("order") == "random":
+        print("  (spheres created in a random order in both codes)")
+    if row.get("sort_interval") is not None:
+        print(f"  (warpdem's storage sort by cell every {row['sort_interval']} steps; 0: never)")
     if row.get("sphere_orientation") == "off":
         print("  (warpdem with the spheres' orientation unintegrated, as LIGGGHTS' atom_style sphere)")
     print(f"  {'phase':6s} {'procs':>5s} {'warpdem':>9s} {'LIGGGHTS':>9s} {'ratio':>6s}")

@@ -153,13 +153,21 @@ class Scale:
 
 @dataclass
 class DeviceSpec:
-    """`device/`: Warp device and CPU host threads for the contact kernel."""
+    """`device/`: Warp device, CPU host threads for the contact kernel, and how often the
+    cylinder lift's (large) models sort their storage by cell (steps; 0 never; None: the
+    engine's default, Simulation.sort_interval)."""
 
     name: str = "cpu"
     threads: int = 1
+    sort_interval: int | None = None
 
     def __post_init__(self):
         import os
+
+        if self.sort_interval is not None and (isinstance(self.sort_interval, bool) or not isinstance(
+                self.sort_interval, int) or self.sort_interval < 0):
+            raise ConfigError(f"device.sort_interval = {self.sort_interval!r}: steps between sorts of the "
+                              f"storage by cell; allowed: null (the engine's default) or an integer >= 0 (0: never)")
 
         cpus = os.cpu_count() or 1
         if isinstance(self.threads, bool) or not isinstance(self.threads, int) or not 1 <= self.threads <= cpus:

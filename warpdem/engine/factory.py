@@ -78,13 +78,20 @@ class ParticleFactory:
         self.rng = rng
         self.velocity = np.asarray(velocity, float)
         self.attempts = int(attempts)
-        h = sim.model.host
+        self._read_model()
+        # inactive clumps keep their storage slots when the simulation sorts its storage
+        # (storage_order.cell_order), so these stay the slots to fill
+        self.pending = [int(c) for c in np.nonzero(sim.state.clump_active.numpy() == 0)[0]]
+
+    def _read_model(self):
+        """The model's sphere layout, read again before each insertion: a storage sort
+        (Simulation.sort_storage) moves the spheres of the active clumps' blocks."""
+        h = self.sim.model.host
         self._start = h["clump_sphere_start"]
         self._count = h["clump_sphere_count"]
         self._offset = h["sphere_offset"].astype(np.float64)
         self._radius = h["sphere_radius"].astype(np.float64)
         self._mass = h["clump_mass"]
-        self.pending = [int(c) for c in np.nonzero(sim.state.clump_active.numpy() == 0)[0]]
 
     @property
     def inserted_mass(self) -> float:
@@ -94,6 +101,7 @@ class ParticleFactory:
     def insert(self, max_mass: float | None = None, max_count: int | None = None) -> int:
         """Insert pending clumps in order until `max_mass` [kg] or `max_count` is reached, no
         pending clump is left, or one cannot be placed. Returns the number inserted."""
+        self._read_model()
         s = self.sim.state
         act = s.clump_active.numpy().copy()
         sph_act = act[self.sim.model.host["sphere_clump"]] == 1

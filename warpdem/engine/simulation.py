@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 import warp as wp
 
+from warpdem.engine import storage_order
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.motion import wall_pose_host
 from warpdem.engine.solver import SolverDEM
@@ -59,6 +60,11 @@ def _json_safe(o):
     return o
 
 
+#: steps between storage sorts (LIGGGHTS' atom_modify sort default) and the smallest model sorted
+SORT_INTERVAL = 1000
+SORT_MIN_SPHERES = 4096
+
+
 class Simulation:
     """A model, a contact law and a time step, advanced with output and safety checks.
 
@@ -73,13 +79,20 @@ class Simulation:
             only non-finite states are caught).
         checkpoint_interval_s: wall seconds between checkpoints (None: never).
         progress: show a tqdm progress bar on runs.
+        sort_interval: steps between sorts of the clumps' storage by cell (storage_order; 0
+            never). None: every SORT_INTERVAL steps for models of SORT_MIN_SPHERES spheres or
+            more, never for smaller ones (their arrays fit in cache whatever the order). Outputs
+            (frames, static data, checkpoints, error messages) use the order the model was built
+            in; the state's arrays are in storage order (clump_order maps them back). Code that
+            follows particular clumps through the state's arrays across steps passes 0.
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, dt: float,
                  output_dir: str | os.PathLike | None = None, config_yaml: str = "",
                  seed: int | None = None, solver_options: dict | None = None,
                  check_interval: int = 200, checkpoint_interval_s: float | None = None,
-                 progress: bool = False, viewer=None, max_speed: float | None = None):
+                 progress: bool = False, viewer=None, max_speed: float | None = None,
+                 sort_interval: int | None = None):
         if not dt > 0:
             raise ConfigError(f"dt = {dt!r} must be > 0")
         self.model = model
@@ -92,6 +105,14 @@ class Simulation:
         self._next.clump_active = self.state.clump_active
         self.contacts = self.solver.make_contacts()
         self.solver.update_spheres(self.state)
+        if sort_interval is None:
+            sort_interval = SORT_INTERVAL if model.sphere_count >= SORT_MIN_SPHERES else 0
+        self.sort_interval = int(check_range("simulation.sort_interval", sort_interval, 0, None))
+        #: storage slot -> the clump's index in the built model (and the same for spheres)
+        self.clump_order = np.arange(model.clump_capacity)
+        self.sphere_order = np.arange(model.sphere_count)
+        self._sorted_at = None
+        self.storage_sorts = 0   # reorders done (by sort_storage or a checkpoint's order)
         self.step_count = 0
         self.check_interval = int(check_interval)
         self.max_speed = None if max_speed is None else check_range("simulation.max_speed", max_speed, 0.0,
@@ -117,10 +138,45 @@ class Simulation:
         from warpdem.io.hdf5 import StaticData
 
         h = self.model.host
-        return StaticData(sphere_radius=h["sphere_radius"], sphere_clump=h["sphere_clump"],
-                          sphere_offset=h["sphere_offset"], clump_type=h["clump_type"],
-                          clump_mass=h["clump_mass"], type_names=self.model.type_names,
+        uc, us = self._user_clumps(), self._user_spheres()
+        return StaticData(sphere_radius=h["sphere_radius"][us],
+                          sphere_clump=self.clump_order[h["sphere_clump"][us]].astype(np.int32),
+                          sphere_offset=h["sphere_offset"][us], clump_type=h["clump_type"][uc],
+                          clump_mass=h["clump_mass"][uc], type_names=self.model.type_names,
                           walls=wall_records(self.model))
+
+    def _user_clumps(self) -> np.ndarray:
+        """Storage slot of each clump of the built model (storage[u] is clump u's value)."""
+        return storage_order.inverse(self.clump_order)
+
+    def _user_spheres(self) -> np.ndarray:
+        return storage_order.inverse(self.sphere_order)
+
+    def sort_storage(self) -> bool:
+        """Lay the clumps out in memory by the cell of their centre now (storage_order). The
+        dynamics are unchanged (the force sums' order is: rounding level); the state's arrays
+        are then in the new storage order, clump_order maps them back. False if the order
+        already was that."""
+        s = self.state
+        order = storage_order.cell_order(s.clump_position.numpy(), s.clump_active.numpy(), self.solver.cell)
+        self._sorted_at = self.step_count
+        if np.array_equal(order, np.arange(len(order))):
+            return False
+        self.reorder_storage(order)
+        return True
+
+    def reorder_storage(self, order: np.ndarray):
+        """Move the clump in storage slot order[s] to slot s (and its spheres with it), for any
+        permutation `order` (sort_storage passes the cell order)."""
+        order = np.asarray(order, np.int64)
+        perm = self.solver.reorder(order, [self.state, self._next], self.contacts)
+        self.storage_sorts += 1
+        self.clump_order = self.clump_order[order]
+        self.sphere_order = self.sphere_order[perm]
+        if self._last_good is not None:
+            for k, v in self._last_good.items():
+                if isinstance(v, np.ndarray):
+                    self._last_good[k] = v[order]
 
     def open_output(self, observable_names=()):
         if self.output_dir is None or self._writer is not None:
@@ -159,10 +215,11 @@ class Simulation:
             poses.append(np.concatenate([d, q]))
         counts = np.bincount(h["sphere_clump"], weights=s["sphere_contact_count"],
                              minlength=self.model.clump_capacity).astype(np.int32)
-        f = {"clump_position": s["clump_position"], "clump_orientation": s["clump_orientation"],
-             "clump_velocity": s["clump_velocity"], "clump_angular_velocity": s["clump_angular_velocity"],
-             "sphere_position": s["sphere_position"], "active": s["clump_active"].astype(np.uint8),
-             "clump_contacts": counts}
+        uc, us = self._user_clumps(), self._user_spheres()   # in the order the model was built
+        f = {"clump_position": s["clump_position"][uc], "clump_orientation": s["clump_orientation"][uc],
+             "clump_velocity": s["clump_velocity"][uc], "clump_angular_velocity": s["clump_angular_velocity"][uc],
+             "sphere_position": s["sphere_position"][us], "active": s["clump_active"][uc].astype(np.uint8),
+             "clump_contacts": counts[uc]}
         if poses:
             f["wall_pose"] = np.array(poses)
         return f
@@ -204,7 +261,7 @@ class Simulation:
         """Raise SimulationDiverged (step, clump, last finite values) if the state is not finite
         or, with max_speed set, if an active clump moves faster than max_speed (an unstable
         explicit step blows energy up long before it overflows to inf)."""
-        self.solver.check_finite(self.state, self.step_count, self._last_good)
+        self.solver.check_finite(self.state, self.step_count, self._last_good, self.clump_order)
         s = self.state
         if self.max_speed is not None:
             act = s.clump_active.numpy() == 1
@@ -217,7 +274,7 @@ class Simulation:
                     last = (f"; {self._last_good['time']:.6g} s earlier it moved at "
                             f"{float(np.linalg.norm(self._last_good['clump_velocity'][worst])):.3g} m/s")
                 raise SimulationDiverged(
-                    f"clump {worst} moves at {speed[worst]:.3g} m/s at step {self.step_count} "
+                    f"clump {self.clump_order[worst]} moves at {speed[worst]:.3g} m/s at step {self.step_count} "
                     f"(t = {s.time:.6g} s), above max_speed = {self.max_speed:.3g} m/s{last}: the "
                     f"explicit step is unstable (dt = {self.dt:.3g} s); lower the time-step "
                     f"fraction (scale.dt_fraction), e.g. multi-sphere clumps pressed face to "
@@ -254,7 +311,8 @@ class Simulation:
                       nb_count=c.neighbour_count.numpy(), nb_index=c.neighbour_index.numpy(),
                       shear=c.shear.numpy(), roll=c.roll.numpy(), wall_shear=c.wall_shear.numpy(),
                       wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy(),
-                      clump_contacts=c.clump_contact_count.numpy(),
+                      clump_contacts=c.clump_contact_count.numpy(), clump_order=self.clump_order,
+                      sorted_at=np.array(-1 if self._sorted_at is None else self._sorted_at),
                       meta=np.array(json.dumps({**self.checkpoint_meta, "wall_time_s": self.wall_time})))
         with atomic_open(path, "wb") as fh:
             np.savez(fh, **arrays)
@@ -267,6 +325,13 @@ class Simulation:
         is set aside as results.interrupted.h5 until then); the later ones are recomputed."""
         z = np.load(path)
         s = self.state
+        if "clump_order" in z:   # bring the storage to the saved order first (then the arrays fit)
+            saved = z["clump_order"].astype(np.int64)
+            order = self._user_clumps()[saved]
+            if not np.array_equal(order, np.arange(len(order))):
+                self.reorder_storage(order)
+            sorted_at = int(z["sorted_at"])
+            self._sorted_at = None if sorted_at < 0 else sorted_at
         for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity",
                      "clump_active", "sphere_position"):
             getattr(s, name).assign(z[name])
@@ -297,8 +362,13 @@ class Simulation:
     def step(self, n: int = 1):
         done = 0
         while done < n:
+            si = self.sort_interval
+            if si and self.step_count % si == 0 and self._sorted_at != self.step_count:
+                self.sort_storage()
             # up to the next health check, in as few launches as the solver can (step_many)
             k = min(n - done, self.check_interval - self.step_count % self.check_interval)
+            if si:
+                k = min(k, si - self.step_count % si)
             k = self.solver.step_many(self.state, self._next, None, self.contacts, self.dt, k)
             if k % 2 == 1:
                 self.state, self._next = self._next, self.state

@@ -105,7 +105,7 @@ class CylinderLift(Experiment):
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
-                         checkpoint_interval_s=None,
+                         checkpoint_interval_s=None, sort_interval=ctx.device.sort_interval,
                          max_speed=DIVERGED_SPEED_FACTOR * v_max)
         masses = model.host["clump_mass"]
         r_max = float(model.host["sphere_radius"].max())
@@ -194,6 +194,7 @@ class CylinderLift(Experiment):
                 "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
                 "lift_started_at": t_lift, "rested": bool(rested),
                 "carried_clumps": int(carried.sum()),
+                "storage_sorts": sim.storage_sorts,
                 "wall_time_s": time.perf_counter() - wall0 + (resumed or {}).get("wall_before_s", 0.0),
                 "resumed_from": resumed, "measure_fallback": self.measure_fallback,
                 "sphere_steps_per_s": n_spheres * sim.step_count / max(sim.wall_time, 1e-9),

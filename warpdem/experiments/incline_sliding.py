@@ -152,7 +152,8 @@ class InclineSliding(Experiment):
         ts = choose_dt(model, 0.5, fraction=ctx.scale.dt_fraction)
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
-                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer)
+                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         sort_interval=0)  # it follows its clumps by index through the state
         sim.run(self.settle_time, frame_interval=sec["frame_interval"], desc="settle")
         margin = int(self.detection.get("min_consecutive", 3))
         log = _TiltLog(pivots, self.settle_time, rate, max_angle, self.stop_distance,

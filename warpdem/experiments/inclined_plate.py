@@ -172,7 +172,8 @@ class InclinedPlate(Experiment):
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
-                         max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0))
+                         max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0),
+                         sort_interval=0)  # it follows its clumps by index through the state
         h_max = max(self.depths)
         t_max = sec["max_flight_time"] or (2.0 * math.sqrt(2.0 * h_max / G) + 0.1)
         rec = _FlightRecorder(model, impact, self.depths)

@@ -9,6 +9,7 @@ import time as _time
 import numpy as np
 import warp as wp
 
+from warpdem.engine import storage_order
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
@@ -201,6 +202,11 @@ class SolverDEM:
         # edited outside step()) gets the explicit check kernel
         self._checked_state = None
 
+    @property
+    def cell(self) -> float:
+        """[m] the neighbour search's cell edge: the largest sphere's diameter plus the skin."""
+        return self._cell
+
     def _team_args(self) -> list:
         """The trailing arguments of a team-capable kernel (epoch and role set per launch)."""
         return [self._sync, 0, kt.ROLE_NONE, self.threads - 1]
@@ -391,6 +397,72 @@ class SolverDEM:
         # positions that then crosses between the cores
         cuts = [int(v) for v in np.linspace(0, m.clump_capacity, threads + 1)]
         self._integration_cuts = cuts if all(a < b for a, b in zip(cuts, cuts[1:])) else None
+
+    def reorder(self, order: np.ndarray, states, contacts: Contacts) -> np.ndarray:
+        """Permute the storage of clumps and their spheres: new clump slot s holds old slot
+        order[s] (warpdem.engine.storage_order.cell_order). The model's per-clump and
+        per-sphere arrays (device and host, in place: every reference stays valid), each of
+        `states` and `contacts` are permuted alike, the lists renumbered with their history,
+        and a list rebuild is requested (it carries the history over, as at any rebuild). The
+        dynamics are the same; only the order of the force sums changes (rounding level).
+        Returns the sphere permutation (new sphere a is old sphere perm[a])."""
+        m = self.model
+        h = m.host
+        order = np.asarray(order, np.int64)
+        nc, ns = m.clump_capacity, m.sphere_count
+        if order.shape != (nc,) or not np.array_equal(np.sort(order), np.arange(nc)):
+            raise ConfigError(f"reorder: order must be a permutation of the {nc} clump slots")
+        perm, starts, sphere_clump = storage_order.sphere_order(order, h["clump_sphere_start"], h["clump_sphere_count"])
+
+        def permute(a: wp.array, p: np.ndarray, rows: int):
+            v = a.numpy()   # (rows * per_row, ...) -> rows of per_row entries, moved together
+            a.assign(np.ascontiguousarray(v.reshape((rows, -1) + v.shape[1:])[p].reshape(v.shape)))
+
+        # host copies: clump_* by clump, sphere_* by sphere; the block layout anew
+        for key, v in h.items():
+            if key == "clump_sphere_start":
+                v[...] = starts
+            elif key == "sphere_clump":
+                v[...] = sphere_clump
+            elif key.startswith("clump_") and len(v) == nc:
+                v[...] = v[order]
+            elif key.startswith("sphere_") and len(v) == ns:
+                v[...] = v[perm]
+        for name in ("clump_mass", "clump_inertia", "clump_sphere_count", "clump_type"):
+            permute(getattr(m, name), order, nc)
+        m.clump_sphere_start.assign(starts)
+        m.sphere_clump.assign(sphere_clump)
+        for name in ("sphere_offset", "sphere_radius", "sphere_material"):
+            permute(getattr(m, name), perm, ns)
+        done = set()
+        for s in states:
+            for name in ("clump_position", "clump_orientation", "clump_velocity",
+                         "clump_angular_velocity", "clump_active"):
+                a = getattr(s, name)
+                if id(a) not in done:   # two states may share an array (clump_active)
+                    done.add(id(a))
+                    permute(a, order, nc)
+            for name in ("sphere_position", "sphere_force", "sphere_torque", "sphere_contact_count"):
+                a = getattr(s, name)
+                if id(a) not in done:
+                    done.add(id(a))
+                    permute(a, perm, ns)
+        c = contacts
+        count = c.neighbour_count.numpy()
+        index = c.neighbour_index.numpy()
+        used = np.arange(self.slots)[None, :] < count[:, None]
+        rows = np.broadcast_to(np.arange(ns)[:, None], used.shape)[used]
+        # a half list holds only partners above their sphere (a restored full list may not)
+        half = bool(np.all(index.reshape(ns, self.slots)[used] > rows))
+        new = storage_order.remap_pair_lists(count, index, c.shear.numpy(), c.roll.numpy(), perm, self.slots, half)
+        for a, v in zip((c.neighbour_count, c.neighbour_index, c.shear, c.roll), new):
+            a.assign(v)
+        for a in (c.wall_shear, c.wall_roll, c.reference_position):
+            permute(a, perm, ns)
+        permute(c.clump_contact_count, order, nc)
+        self._checked_state = None
+        self._rebuild_pending = True
+        return perm
 
     def update_spheres(self, state: State):
         m = self.model
@@ -1001,8 +1073,10 @@ class SolverDEM:
         state_out.time = state_in.time + dt
         return True
 
-    def check_finite(self, state: State, step: int, last_good: dict | None = None):
-        """Raise SimulationDiverged naming the step, clump and its last finite values."""
+    def check_finite(self, state: State, step: int, last_good: dict | None = None,
+                     clump_order: np.ndarray | None = None):
+        """Raise SimulationDiverged naming the step, clump (its index in the built model, with
+        `clump_order` the storage -> build map) and its last finite values."""
         m = self.model
         self._bad.fill_(m.clump_capacity)
         wp.launch(ki.find_non_finite, dim=m.clump_capacity,
@@ -1010,7 +1084,8 @@ class SolverDEM:
                           state.clump_active], outputs=[self._bad], device=m.device)
         bad = int(self._bad.numpy()[0])
         if bad < m.clump_capacity:
-            msg = f"non-finite state at step {step} (t = {state.time:.6g} s) in clump {bad}"
+            name = bad if clump_order is None else int(clump_order[bad])
+            msg = f"non-finite state at step {step} (t = {state.time:.6g} s) in clump {name}"
             if last_good is not None:
                 msg += (f"; last finite values: position {last_good['clump_position'][bad].tolist()}, "
                         f"velocity {last_good['clump_velocity'][bad].tolist()}, "
