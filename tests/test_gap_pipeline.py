@@ -567,3 +567,40 @@ def test_control_variate_finds_what_three_seeds_miss():
                          for k in range(6))
     assert found[()] <= 1 and found[tuple(range(4, 24))] >= 4
     assert alarms == {(): 0, tuple(range(4, 24)): 0}
+
+
+def test_the_added_effects_refit_is_polished_to_convergence():
+    """gn_polish_steps: the verdict's re-fit (here none: gn_steps 0, the screen's start) goes on
+    from where it ended until a step gains less than GN_POLISH_DROP in chi2; the strength and
+    gaps reported are then the converged fit's, the same as a fit given the steps outright."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    out = {}
+    for steps, polish in ((0, 0), (0, 8), (2, 0)):
+        data = dict(CASES, gn_steps=steps, gn_polish_steps=polish, cases=[CASES["cases"][0]])
+        rec, d = run_case(make_setup(data), data, data["cases"][0], None)
+        out[steps, polish] = (rec, d["fits"]["velocity_restitution"])
+    (rec0, fit0), (rec_p, fit_p), (rec2, fit2) = out[0, 0], out[0, 8], out[2, 0]
+    assert rec0["verdict"] == rec_p["verdict"] == rec2["verdict"] == "velocity_restitution"
+    chi2 = lambda fit: min(h["chi2"] for h in fit["history"] if h["accepted"])  # noqa: E731
+    assert fit0["polish_steps"] == 0 and fit_p["polish_steps"] >= 1
+    assert chi2(fit_p) < 0.5 * chi2(fit0)                       # it was not converged, now it is
+    assert fit_p["history"][0] == fit0["history"][0]            # one history, continued
+    assert abs(fit_p["strength"] - fit2["strength"]) < 0.02 * fit2["strength"]
+    assert chi2(fit_p) == pytest.approx(chi2(fit2), rel=0.05)
+
+
+def test_gauss_newton_stops_once_a_step_gains_less_than_min_drop():
+    from warpdem.gap import core
+
+    design = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    truth = np.array([0.3, -0.2])
+    f = lambda p: design @ p + 0.05 * (design @ p) ** 2  # noqa: E731
+    y = f(truth)
+    full = core.gauss_newton(f, np.zeros(2), design, y, np.full(3, 0.01), steps=10)
+    early = core.gauss_newton(f, np.zeros(2), design, y, np.full(3, 0.01), steps=10, min_drop=1.0)
+    drops = -np.diff([h["chi2"] for h in full["history"] if h["accepted"]])
+    n_early = sum(h["accepted"] for h in early["history"]) - 1
+    # it stopped at the first accepted step whose gain was below 1 (and not before)
+    assert n_early == int(np.argmax(drops < 1.0)) + 1 < sum(h["accepted"] for h in full["history"]) - 1
+    assert early["chi2"] < 1.0

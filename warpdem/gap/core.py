@@ -632,7 +632,7 @@ def runnable_start(simulate, x0, k: int, halvings: int = 4, log=None) -> np.ndar
 
 
 def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 3, halvings: int = 2,
-                 trust_radius: float | None = None, log=None):
+                 trust_radius: float | None = None, log=None, min_drop: float = 0.0):
     """Re-calibrate x (k,) against y_real by simulation: Gauss-Newton on the whitened residual with
     the Jacobian jac (n, k) (by finite differences at x0), updated by Broyden's rule after each
     accepted simulated step; a step that does not lower chi2 is halved up to `halvings` times.
@@ -643,7 +643,8 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
     (simulate raises ConfigError: particles that no longer fit the experiment, say) is rejected
     like one that raises chi2, and halved; x0 itself must run. Returns dict with x, y, chi2
     history, the predicted and achieved chi2 of each step, the number of simulations, the final
-    whitened Jacobian and `covariance` (k, k), the linearised covariance of x there.
+    whitened Jacobian and `covariance` (k, k), the linearised covariance of x there. With
+    min_drop > 0 it stops (converged) after an accepted step that lowered chi2 by less than that.
     """
     x = np.asarray(x0, float).copy()
     sigma = np.asarray(sigma, float)
@@ -686,10 +687,11 @@ def gauss_newton(simulate, x0, jac, y_real, sigma, *, bounds=None, steps: int = 
                 if np.linalg.norm(step) > 1e-9 * max(float(np.linalg.norm(x)), 1.0):
                     dyw = (y_new - y) / sigma
                     jw = jw + np.outer(dyw - jw @ step, step) / float(step @ step)
+                drop = chi2 - chi2_new
                 x, y, chi2 = x_new, y_new, chi2_new
                 accepted = True
                 break
-        if not accepted:
+        if not accepted or (min_drop > 0 and drop < min_drop):
             break
     # the linearised covariance of x at the end (chi2 = sum of squared whitened residuals, so
     # (J'J)^-1 with the Jacobian as the simulated steps left it): the fitted values' standard errors

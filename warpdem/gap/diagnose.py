@@ -24,6 +24,9 @@ import numpy as np
 from warpdem.errors import ConfigError, check_range
 from warpdem.gap import core
 
+#: a polishing step (GapSetup.gn_polish_steps) that lowers chi2 by less than this ends the fit
+GN_POLISH_DROP = 0.5
+
 #: the record observables each simulated experiment produces
 SIMULATED = {"inclined_plate", "incline_sliding", "cylinder_lift"}
 #: an effect's finite-difference strength is cut (up to 3 times) until its signature moves the
@@ -90,11 +93,18 @@ class GapSetup:
     #: stay over `seeds`, common random numbers): three seeds misjudge a heavy-tailed reading's sd
     #: threefold (the bench's landing distance at 0.8 m), and that error is shared by every case
     noise_seeds: tuple = ()
+    #: after the verdict, the added effect's re-fit (and the oracle's, in a twin study) goes on
+    #: from where it ended by up to this many more steps, until a step lowers chi2 by less than
+    #: GN_POLISH_DROP: the verdict compares equal step counts, but the strength, the theta and the
+    #: gaps reported are the converged fit's (bench: velocity restitution's 3-step re-fit was
+    #: still falling, chi2 17.7 -> 10.8, on its last step). 0: the reported fit is the verdict's
+    gn_polish_steps: int = 0
 
     def __post_init__(self):
         if not self.seeds:
             raise ConfigError("gap setup: seeds is empty; need >= 1 seed")
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
+        check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         check_range("gap setup confirm_top", self.confirm_top, 0, 10)
         both = sorted(set(self.seeds) & set(self.noise_seeds))
@@ -477,9 +487,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
-    def recalibrate(effect: str | None, start: dict | None = None):
+    def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None):
         """GN over theta (and the effect's strength) on the calibration rows, by simulation;
-        from theta0, or from the theta of `start` (a fit's result)."""
+        from theta0, or from the theta of `start` (a fit's result); or, with `polish` (this
+        effect's fit), on from where that fit ended, with its last Jacobian, for up to
+        gn_polish_steps steps until converged."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
@@ -490,10 +502,14 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         s0 = 0.0
         if espec:
             s0 = float(np.clip(next(e.strength_estimate for e in ranking if e.effect == effect), lo[-1], hi[-1]))
-        th_start = start["theta"] if start else theta0
+        th_start = (polish or start or {}).get("theta") or theta0
+        if polish is not None and espec:
+            s0 = float(polish["strength"])
         x0 = np.r_[[th_start[p.name] for p in setup.parameters], [s0] if espec else []]
         jfull = jac
-        if espec:
+        if polish is not None:
+            jfull = polish["_jfull"]
+        elif espec:
             slope = core.response_slope(*ladder_arrays(effect), s0)
             jfull = np.column_stack([jac, slope])
         seen = {}
@@ -507,15 +523,20 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             seen[tuple(np.round(u, 12))] = y
             return y[cal]
 
-        if espec:
+        if espec and polish is None:
             # the profile may put the strength where the simulator cannot go (bench: polydispersity
             # whose widest stems no longer fit the plate spacing): start nearer zero
             x0 = core.runnable_start(simulate_scaled, x0 / x_scale, k_par, log=log) * x_scale
             if x0[-1] != s0:
                 jfull = np.column_stack([jac, core.response_slope(*ladder_arrays(effect), x0[-1])])
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_target[cal], sigma[cal],
-                                bounds=(lo / x_scale, hi / x_scale), steps=setup.gn_steps,
-                                trust_radius=setup.gn_trust_radius, log=log)
+                                bounds=(lo / x_scale, hi / x_scale),
+                                steps=setup.gn_polish_steps if polish is not None else setup.gn_steps,
+                                trust_radius=setup.gn_trust_radius, log=log,
+                                min_drop=GN_POLISH_DROP if polish is not None else 0.0)
+        # the Jacobian as the simulated steps left it (Broyden), for a polish to go on with
+        jfull = np.array(jfull, float, copy=True)
+        jfull[cal] = res["jac_whitened"] * sigma[cal][:, None] / x_scale[None, :]
         y_mean = seen[tuple(np.round(res["x"], 12))]
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
@@ -539,14 +560,18 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             d = np.sqrt(np.clip(np.diag(cov), 0.0, None))
             corr = {p.name: float(cov[k_par, j] / (d[k_par] * d[j])) if d[k_par] > 0 and d[j] > 0 else None
                     for j, p in enumerate(setup.parameters)}
+        history = [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]]
+        n_sims = res["simulations"]
+        if polish is not None:
+            history = polish["history"] + history[1:]
+            n_sims += polish["simulations"]
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "strength_se": se, "strength_correlation": corr,
+                "strength_se": se, "strength_correlation": corr, "_jfull": jfull,
+                "polish_steps": (len(res["history"]) - 1) if polish is not None else 0,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": held,
-                "simulations": res["simulations"],
-                "history": [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]],
-                "z": z}
+                "simulations": n_sims, "history": history, "z": z}
 
     log("gap: re-calibrating the base parameters alone (by simulation)")
     base_fit = recalibrate(None)
@@ -589,6 +614,10 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     if oracle_effect and oracle_effect not in fits:
         log(f"gap: oracle re-calibration with {oracle_effect}")
         fits[oracle_effect] = recalibrate(oracle_effect, start=base_fit)
+    if setup.gn_polish_steps:
+        for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
+            log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
+            fits[name] = recalibrate(name, polish=fits[name])
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
@@ -644,7 +673,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                   "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof.tolist(),
                   "difference_sd": np.sqrt(var_delta).tolist(), "base_offset": offset.tolist(),
                   "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
-        "fits": {k: {kk: vv for kk, vv in v.items() if kk != "z"} for k, v in fits.items()},
+        "fits": {k: {kk: vv for kk, vv in v.items() if kk not in ("z", "_jfull")} for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
                   "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
                   "real": r.value, "sigma_real": r.sigma, "sigma_real_dof": r.dof if math.isfinite(r.dof) else None,

@@ -118,6 +118,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                           None if e.get("high") is None else float(e["high"])) for e in data["effects"]]
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
                     gn_steps=int(data.get("gn_steps", 3)),
+                    gn_polish_steps=int(data.get("gn_polish_steps", 0)),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
                     confirm_top=int(data.get("confirm_top", 3)),
                     noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log)
