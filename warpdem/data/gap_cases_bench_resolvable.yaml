@@ -36,9 +36,6 @@ seeds: [1, 2, 3]
 noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
 truth_replicates: 5
 gn_steps: 3
-# added after the first two cases ran: their velocity-restitution re-fit was still falling on its
-# third step (chi2 17.7 -> 10.8); the reported fits go on to convergence (the verdict is unchanged)
-gn_polish_steps: 8
 design:
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.2}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
