@@ -81,7 +81,8 @@ class Simulation:
         progress: show a tqdm progress bar on runs.
         sort_interval: steps between sorts of the clumps' storage by cell (storage_order; 0
             never). None: every SORT_INTERVAL steps for models of SORT_MIN_SPHERES spheres or
-            more, never for smaller ones (their arrays fit in cache whatever the order). Outputs
+            more on the CPU, never for smaller ones (their arrays fit in cache whatever the
+            order) nor on a GPU (the sort is host NumPy). Outputs
             (frames, static data, checkpoints, error messages) use the order the model was built
             in; the state's arrays are in storage order (clump_order maps them back). Code that
             follows particular clumps through the state's arrays across steps passes 0.
@@ -106,7 +107,10 @@ class Simulation:
         self.contacts = self.solver.make_contacts()
         self.solver.update_spheres(self.state)
         if sort_interval is None:
-            sort_interval = SORT_INTERVAL if model.sphere_count >= SORT_MIN_SPHERES else 0
+            # (CPU only: the sort runs in NumPy on the host, seconds for millions of spheres, where
+            # a GPU would want it on the device)
+            cpu = wp.get_device(model.device).is_cpu
+            sort_interval = SORT_INTERVAL if cpu and model.sphere_count >= SORT_MIN_SPHERES else 0
         self.sort_interval = int(check_range("simulation.sort_interval", sort_interval, 0, None))
         #: storage slot -> the clump's index in the built model (and the same for spheres)
         self.clump_order = np.arange(model.clump_capacity)
