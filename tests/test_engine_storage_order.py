@@ -204,3 +204,16 @@ def test_default_sorts_only_large_models_and_bad_intervals_are_named():
     assert big.sort_interval == SORT_INTERVAL
     with pytest.raises(ConfigError, match="sort_interval"):
         make(sort_interval=-5)
+
+
+def test_two_threads_sort_alike_and_keep_one_threads_bits():
+    one, two = make(1, sort_interval=100), make(2, sort_interval=100)
+    one.step(700)
+    two.step(700)
+    assert one.storage_sorts == two.storage_sorts >= 5
+    assert np.array_equal(one.clump_order, two.clump_order)
+    f1, f2 = one.frame(), two.frame()
+    for key in f1:
+        assert np.array_equal(f1[key], f2[key]), key
+    one.close()
+    two.close()
