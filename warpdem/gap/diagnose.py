@@ -534,9 +534,10 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                                 steps=setup.gn_polish_steps if polish is not None else setup.gn_steps,
                                 trust_radius=setup.gn_trust_radius, log=log,
                                 min_drop=GN_POLISH_DROP if polish is not None else 0.0)
-        # the Jacobian as the simulated steps left it (Broyden), for a polish to go on with
-        jfull = np.array(jfull, float, copy=True)
-        jfull[cal] = res["jac_whitened"] * sigma[cal][:, None] / x_scale[None, :]
+        # the Jacobian as the simulated steps left it (Broyden), for a polish to go on with (the
+        # held-out variance below keeps the finite-difference one, as before polishing existed)
+        j_after = np.array(jfull, float, copy=True)
+        j_after[cal] = res["jac_whitened"] * sigma[cal][:, None] / x_scale[None, :]
         y_mean = seen[tuple(np.round(res["x"], 12))]
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
@@ -566,7 +567,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             history = polish["history"] + history[1:]
             n_sims += polish["simulations"]
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "strength_se": se, "strength_correlation": corr, "_jfull": jfull,
+                "strength_se": se, "strength_correlation": corr, "_jfull": j_after,
                 "polish_steps": (len(res["history"]) - 1) if polish is not None else 0,
                 "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
