@@ -69,6 +69,9 @@ def test_validate_on_toy_simulator(tmp_path):
     known = [v for v in corr.values() if v is not None]
     assert known and all(abs(v) <= 1 + 1e-9 for v in known)
     assert "It trades most with" in report
+    # noise-free toy: the re-fit and the screen read the same strength, no warning
+    assert diag_vr["added_strength_disagreement_sigma"] < 2.0 and diag_vr["added_strength_warning"] is None
+    assert by["vr"]["strength_warned"] is False
     assert "no profile records" in report and not (tmp_path / "out" / "vr" / "residual_profiles.png").exists()
     assert (tmp_path / "out" / "vr" / "gap_map.png").stat().st_size > 1000
     assert doc["complete"] is True and doc["cases_done"] == doc["cases_total"] == 4

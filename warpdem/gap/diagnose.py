@@ -24,8 +24,38 @@ import numpy as np
 from warpdem.errors import ConfigError, check_range
 from warpdem.gap import core
 
+#: the re-fitted strength and the screen's (profiled at the base parameters) further apart than
+#: this many combined standard errors: the strength trades with theta beyond what the linearised
+#: se says (bench: velocity restitution against the stem-steel restitution), reported as such
+STRENGTH_DISAGREEMENT_SIGMA = 2.0
+
 #: a polishing step (GapSetup.gn_polish_steps) that lowers chi2 by less than this ends the fit
 GN_POLISH_DROP = 0.5
+
+def strength_agreement(fit: dict | None, screened) -> dict:
+    """The added effect's strength as the screen read it (linear, at the base parameters) beside
+    the re-fit's, and how many combined standard errors apart they are. Far apart (more than
+    STRENGTH_DISAGREEMENT_SIGMA), the re-fit's strength moved with theta along a direction the
+    linearised se does not cover, and `added_strength_warning` says so."""
+    out = {"added_strength_screen": None, "added_strength_screen_se": None,
+           "added_strength_disagreement_sigma": None, "added_strength_warning": None}
+    if fit is None or screened is None or fit.get("strength") is None:
+        return out
+    s_fit, se_fit = fit["strength"], fit.get("strength_se")
+    s_scr, se_scr = screened.strength_estimate, screened.strength_se
+    out["added_strength_screen"], out["added_strength_screen_se"] = s_scr, se_scr
+    var = (se_fit or 0.0) ** 2 + (se_scr or 0.0) ** 2
+    if s_scr is None or not var > 0:
+        return out
+    k = abs(s_fit - s_scr) / math.sqrt(var)
+    out["added_strength_disagreement_sigma"] = k
+    if k > STRENGTH_DISAGREEMENT_SIGMA:
+        out["added_strength_warning"] = (
+            f"the strength re-fitted with the base parameters ({s_fit:.3g}) and the screen's at the base "
+            f"parameters ({s_scr:.3g}) are {k:.1f} standard errors apart: the strength trades with the "
+            f"parameters more than its standard error says; read it as uncertain between the two")
+    return out
+
 
 #: the record observables each simulated experiment produces
 SIMULATED = {"inclined_plate", "incline_sliding", "cylinder_lift"}
@@ -659,6 +689,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "added_strength": fits[added]["strength"] if added else None,
         "added_strength_se": fits[added]["strength_se"] if added else None,
         "added_strength_correlation": fits[added]["strength_correlation"] if added else None,
+        **strength_agreement(fits.get(added) if added else None, ev_added),
         "gap_after": after["gap"],
         "gap_after_heldout": after["gap_heldout"],
         "gap_after_predicted": predicted,

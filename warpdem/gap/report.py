@@ -156,6 +156,8 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
             top = max(corr, key=lambda k: abs(corr[k]))
             lines += [f"It trades most with {top} (correlation {corr[top]:+.2f}); with each parameter: "
                       + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()) + "."]
+        if diag.get("added_strength_warning"):
+            lines += [f"**Warning:** {diag['added_strength_warning']}."]
         lines += [""]
     lines += [f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
              f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "

@@ -232,6 +232,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         # how far the truth lies from the estimate in its own standard errors: an error the
         # data cannot resolve (|.| < 2) is not the diagnosis's fault
         rec["strength_error_in_se"] = (s_hat - float(case["strength"])) / se if se else None
+        rec["strength_disagreement_sigma"] = diag.get("added_strength_disagreement_sigma") \
+            if diag["added_effect"] == true else None
+        rec["strength_warned"] = bool(diag.get("added_strength_warning")) if diag["added_effect"] == true else None
         o = diag["oracle"]
         rec["oracle_strength"] = o["strength"]
         rec["oracle_strength_se"] = o.get("strength_se")
