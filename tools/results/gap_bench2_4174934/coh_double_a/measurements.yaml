@@ -7,7 +7,7 @@ provenance:
   seed: -1
   host: vm
   python: 3.11.7
-  created_utc: '2026-12-18T19:11:37Z'
+  created_utc: '2026-12-18T19:33:24Z'
 records:
 - id: inclined_plate_0_landing_distance_s1
   experiment: inclined_plate
