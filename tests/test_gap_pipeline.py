@@ -607,3 +607,66 @@ def test_gauss_newton_stops_once_a_step_gains_less_than_min_drop():
     # it stopped at the first accepted step whose gain was below 1 (and not before)
     assert n_early == int(np.argmax(drops < 1.0)) + 1 < sum(h["accepted"] for h in full["history"]) - 1
     assert early["chi2"] < 1.0
+
+
+def test_profile_interval_of_a_quadratic_profile_is_exact_and_open_where_it_never_rises():
+    from warpdem.gap.diagnose import PROFILE_DCHI2, profile_interval
+
+    s_hat, se, c0 = 2.0, 0.5, 7.0
+    pts = [(s, c0 + ((s - s_hat) / se) ** 2) for s in (0.9, 1.5, 2.0, 2.4, 3.3)]
+    iv = profile_interval(pts)
+    half = se * np.sqrt(PROFILE_DCHI2)          # 1.96 se
+    assert iv["interval"] == pytest.approx([s_hat - half, s_hat + half], rel=1e-12)
+    assert iv["minimum_strength"] == s_hat and iv["minimum_chi2"] == c0
+    # a side whose last point stays below the level is open; on the strength's bound it is closed
+    flat = [(0.0, 8.0), (1.0, 7.5), (2.0, 7.0), (3.0, 20.0)]
+    assert profile_interval(flat)["interval"][0] is None
+    assert profile_interval(flat, bounds=(0.0, None))["interval"][0] == 0.0
+    assert profile_interval(flat)["interval"][1] == pytest.approx(2.0 + np.sqrt(PROFILE_DCHI2 / 13.0))
+    # the lowest point need not be the fit's: the interval is about the lowest
+    assert profile_interval([(1.0, 5.0), (2.0, 7.0), (3.0, 30.0)])["minimum_strength"] == 1.0
+
+
+def test_the_strength_profile_by_simulation_matches_the_linear_interval_on_a_linear_model():
+    """profile_points: on the toy (its records linear in (e, s), noise-free simulation) theta
+    re-fitted with the strength held gives chi2 rising as ((s - s_hat) / se)^2, so the profile's
+    95 % interval is the re-fit's s +- 1.96 se; the twin record says whether it holds the truth."""
+    from warpdem.gap.diagnose import PROFILE_DCHI2
+    from warpdem.gap.validate import make_setup, run_case, summarize
+
+    data = dict(CASES, profile_points=3, cases=[CASES["cases"][0]])
+    rec, d = run_case(make_setup(data), data, data["cases"][0], None)
+    prof = d["added_strength_profile"]
+    s_hat, se = d["added_strength"], d["added_strength_se"]
+    assert d["added_effect"] == "velocity_restitution" and se > 0
+    fit = next(p for p in prof["points"] if p.get("fit"))
+    others = [p for p in prof["points"] if not p.get("fit")]
+    assert {np.sign(p["strength"] - s_hat) for p in others} == {-1.0, 1.0}
+    for p in others:
+        assert p["chi2"] - fit["chi2"] == pytest.approx(((p["strength"] - s_hat) / se) ** 2, rel=2e-3)
+        assert p["simulations"] >= 2            # theta was re-fitted, not just evaluated
+    half = 1.96 * se
+    assert d["added_strength_interval"] == pytest.approx([s_hat - half, s_hat + half], rel=2e-3)
+    assert prof["dchi2"] == PROFILE_DCHI2 and d["added_strength_interval_level"] == 0.95
+    lo, hi = rec["strength_interval"]
+    assert rec["truth_in_strength_interval"] == (lo <= rec["strength"] <= hi)
+    assert summarize([rec])["strength_interval_coverage"] == float(rec["truth_in_strength_interval"])
+    # off by default: no profile, no simulations for it
+    rec0, d0 = run_case(make_setup(dict(data, profile_points=0)), data, data["cases"][0], None)
+    assert d0["added_strength_profile"] is None and rec0["truth_in_strength_interval"] is None
+    assert d0["added_strength"] == s_hat
+
+
+def test_validate_only_runs_the_named_cases_and_names_an_unknown_one(tmp_path, capsys):
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(CASES))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out"), "--only", "vr",
+                     "--profile-points", "1"]) == 0
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    assert [c["name"] for c in doc["cases"]] == ["vr"] and doc["inputs"]["profile_points"] == 1
+    assert doc["cases"][0]["strength_interval"] is not None
+    assert (tmp_path / "out" / "vr" / "strength_profile.png").stat().st_size > 0
+    assert "likelihood interval" in (tmp_path / "out" / "vr" / "report.md").read_text()
+    assert "profile-likelihood interval" in (tmp_path / "out" / "validation.md").read_text()
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o2"), "--only", "vr,nope"]) == 2
+    assert "nope" in capsys.readouterr().err

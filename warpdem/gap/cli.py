@@ -72,6 +72,8 @@ def cmd_diagnose(args) -> int:
                 raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
         base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
     records = load_records(args.measurements)
+    if args.profile_points is not None:
+        base["profile_points"] = args.profile_points
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
@@ -127,6 +129,15 @@ def cmd_validate(args) -> int:
     from warpdem.run_info import run_metadata
 
     data = load_cases(args.cases)
+    if args.only:
+        wanted = [n.strip() for n in args.only.split(",") if n.strip()]
+        names = [c["name"] for c in data["cases"]]
+        unknown = [n for n in wanted if n not in names]
+        if unknown:
+            raise ConfigError(f"--only: {unknown} are not cases of {args.cases}; allowed: {names}")
+        data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
+    if args.profile_points is not None:
+        data["profile_points"] = args.profile_points
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
     setup.simulator.use_disk_cache(out / "simulations")
@@ -139,7 +150,8 @@ def cmd_validate(args) -> int:
         doc = {"summary": summary, "complete": complete, "cases_done": len(results),
                "cases_total": len(data["cases"]), "cases": results, "metadata": run_metadata(setup.seeds[0]),
                "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
-                          "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0,
+                          "jobs": args.jobs, "only": args.only, "profile_points": setup.profile_points,
+                          "wall_time_s": time.perf_counter() - t0,
                           "simulations": getattr(setup.simulator, "runs", None),
                           "simulations_reused": getattr(setup.simulator, "reused", None),
                           "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
@@ -173,6 +185,11 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--out", required=True)
     v.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     v.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
+    v.add_argument("--only", default=None, help="comma-separated case names: run these cases only")
+    for command in (d, v):
+        command.add_argument("--profile-points", type=int, default=None,
+                         help="profile the added strength by simulation, up to N strengths each side "
+                              "(0-6; default: the cases file's profile_points, else 0)")
     args = ap.parse_args(argv)
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)

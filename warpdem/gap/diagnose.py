@@ -32,6 +32,42 @@ STRENGTH_DISAGREEMENT_SIGMA = 2.0
 #: a polishing step (GapSetup.gn_polish_steps) that lowers chi2 by less than this ends the fit
 GN_POLISH_DROP = 0.5
 
+#: the strength's profile-likelihood interval (GapSetup.profile_points): the strengths where chi2,
+#: theta re-fitted at each, stays within this of its minimum (chi2 with 1 dof at 95 %: for a model
+#: linear in (theta, s) it is the re-fit's s +- 1.96 se exactly)
+PROFILE_DCHI2 = 3.841458820694124
+PROFILE_LEVEL = 0.95
+
+
+def profile_interval(points, bounds=(None, None)) -> dict:
+    """The likelihood interval of a profile: points [(strength, chi2)] (the fit among them).
+    Outward from the lowest chi2, each limit is where sqrt(chi2 - min) reaches
+    sqrt(PROFILE_DCHI2), interpolated linearly between the two points that bracket it (exact for a
+    quadratic profile). A side that never rises that far is open (None), unless its outermost
+    point sits on the strength's bound, which then closes it."""
+    pts = sorted((float(s), float(c)) for s, c in points if math.isfinite(c))
+    if not pts:
+        return {"interval": [None, None], "minimum_strength": None, "minimum_chi2": None}
+    m = min(range(len(pts)), key=lambda i: pts[i][1])
+    s_min, c_min = pts[m]
+    level = math.sqrt(PROFILE_DCHI2)
+
+    def limit(order, bound):
+        prev = (s_min, 0.0)
+        for i in order:
+            s_i, r_i = pts[i][0], math.sqrt(max(pts[i][1] - c_min, 0.0))
+            if r_i >= level:
+                (s_a, r_a) = prev
+                return s_a + (s_i - s_a) * (level - r_a) / (r_i - r_a)
+            prev = (s_i, r_i)
+        if bound is not None and abs(prev[0] - bound) <= 1e-12 * max(abs(bound), 1.0):
+            return float(bound)
+        return None
+
+    lo = limit(range(m - 1, -1, -1), bounds[0])
+    hi = limit(range(m + 1, len(pts)), bounds[1])
+    return {"interval": [lo, hi], "minimum_strength": s_min, "minimum_chi2": c_min}
+
 def strength_agreement(fit: dict | None, screened) -> dict:
     """The added effect's strength as the screen read it (linear, at the base parameters) beside
     the re-fit's, and how many combined standard errors apart they are. Far apart (more than
@@ -129,12 +165,18 @@ class GapSetup:
     #: gaps reported are the converged fit's (bench: velocity restitution's 3-step re-fit was
     #: still falling, chi2 17.7 -> 10.8, on its last step). 0: the reported fit is the verdict's
     gn_polish_steps: int = 0
+    #: the added effect's strength profiled by simulation: up to this many strengths on each side
+    #: of the re-fit (at 2, 4, 8, ... linearised se), theta re-fitted at each with the strength
+    #: held (gn_steps steps), for a likelihood interval (PROFILE_DCHI2) that follows the valley
+    #: along which the strength trades with theta, which the linearised se does not see. 0: none
+    profile_points: int = 0
 
     def __post_init__(self):
         if not self.seeds:
             raise ConfigError("gap setup: seeds is empty; need >= 1 seed")
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
         check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
+        check_range("gap setup profile_points", self.profile_points, 0, 6)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         check_range("gap setup confirm_top", self.confirm_top, 0, 10)
         both = sorted(set(self.seeds) & set(self.noise_seeds))
@@ -599,10 +641,64 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "strength_se": se, "strength_correlation": corr, "_jfull": j_after,
                 "polish_steps": (len(res["history"]) - 1) if polish is not None else 0,
-                "gap": core.rms(z[cal]), "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
+                "gap": core.rms(z[cal]), "chi2": float(res["chi2"]),
+                "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": held,
                 "simulations": n_sims, "history": history, "z": z}
+
+    def profile_point(fit: dict, s_held: float) -> dict:
+        """theta re-fitted by simulation on the calibration rows with the fit's effect held at
+        s_held: from the fit's theta, with its Jacobian's theta columns, gn_steps steps."""
+        effect, k_par = fit["effect"], len(setup.parameters)
+        lo = np.array([p.low for p in setup.parameters]) / scales
+        hi = np.array([p.high for p in setup.parameters]) / scales
+
+        def simulate_scaled(u):
+            x = u * scales
+            return mean_vec({p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
+                            {effect: float(s_held)})[cal]
+
+        u0 = np.array([fit["theta"][p.name] for p in setup.parameters]) / scales
+        res = core.gauss_newton(simulate_scaled, u0, fit["_jfull"][cal, :k_par] * scales, y_target[cal],
+                                sigma[cal], bounds=(lo, hi), steps=setup.gn_steps,
+                                trust_radius=setup.gn_trust_radius, log=log)
+        x = res["x"] * scales
+        return {"strength": float(s_held), "chi2": float(res["chi2"]),
+                "theta": {p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
+                "simulations": res["simulations"]}
+
+    def strength_profile(fit: dict) -> dict:
+        """The fit's strength profiled (GapSetup.profile_points): held at s +- 2, 4, 8, ... se
+        on each side (within the effect's bounds) until chi2 has risen PROFILE_DCHI2 above the
+        lowest seen, theta re-fitted at each; the likelihood interval from those points."""
+        espec = next(e for e in setup.effects if e.name == fit["effect"])
+        s_hat, se = fit["strength"], fit["strength_se"]
+        lo_s = -np.inf if espec.low is None else espec.low
+        hi_s = np.inf if espec.high is None else espec.high
+        if not se or not math.isfinite(se):
+            se = abs(fd_strength[espec.name])
+        points = [{"strength": s_hat, "chi2": fit["chi2"], "theta": fit["theta"], "simulations": 0, "fit": True}]
+        for side in (-1.0, 1.0):
+            for k in range(setup.profile_points):
+                s_k = float(np.clip(s_hat + side * 2.0 ** (k + 1) * se, lo_s, hi_s))
+                if any(abs(s_k - p["strength"]) <= 1e-12 * max(abs(s_k), 1e-30) for p in points):
+                    break    # at the bound already
+                log(f"gap: profiling {espec.name}: strength held at {s_k:.4g}, theta re-fitted")
+                try:
+                    points.append(profile_point(fit, s_k))
+                except ConfigError as err:
+                    log(f"gap: {espec.name} at {s_k:.4g} cannot be simulated; the profile stops there ({err})")
+                    break
+                c_min = min(p["chi2"] for p in points)
+                if points[-1]["chi2"] - c_min >= PROFILE_DCHI2:
+                    break
+        iv = profile_interval([(p["strength"], p["chi2"]) for p in points], (espec.low, espec.high))
+        log(f"gap: {espec.name} profile: {PROFILE_LEVEL:.0%} interval {iv['interval']} "
+            f"(re-fit {s_hat:.4g} +- {se:.3g} linearised)")
+        return {**iv, "level": PROFILE_LEVEL, "dchi2": PROFILE_DCHI2,
+                "points": sorted(points, key=lambda p: p["strength"]),
+                "simulations": int(sum(p["simulations"] for p in points))}
 
     log("gap: re-calibrating the base parameters alone (by simulation)")
     base_fit = recalibrate(None)
@@ -649,6 +745,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
             fits[name] = recalibrate(name, polish=fits[name])
+    profile = None
+    if added and setup.profile_points:
+        profile = strength_profile(fits[added])
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
@@ -690,6 +789,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "added_strength_se": fits[added]["strength_se"] if added else None,
         "added_strength_correlation": fits[added]["strength_correlation"] if added else None,
         **strength_agreement(fits.get(added) if added else None, ev_added),
+        "added_strength_interval": profile["interval"] if profile else None,
+        "added_strength_interval_level": PROFILE_LEVEL if profile else None,
+        "added_strength_profile": profile,
         "gap_after": after["gap"],
         "gap_after_heldout": after["gap_heldout"],
         "gap_after_predicted": predicted,

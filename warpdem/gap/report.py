@@ -136,6 +136,9 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     plt.close(fig)
 
     profiles = plot_residual_profiles(rows, diag["added_effect"], out / "residual_profiles.png")
+    prof = diag.get("added_strength_profile")
+    if prof:
+        plot_strength_profile(prof, diag["added_effect"], out / "strength_profile.png")
 
     lines = ["# Sim-to-real gap diagnosis", "",
              f"**Verdict: {diag['verdict']}** — {diag['verdict_reason']}", "",
@@ -158,6 +161,14 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
                       + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()) + "."]
         if diag.get("added_strength_warning"):
             lines += [f"**Warning:** {diag['added_strength_warning']}."]
+        if prof:
+            lo, hi = prof["interval"]
+            lines += ["", f"Profiled by simulation (theta re-fitted with the strength held at "
+                      f"{len(prof['points']) - 1} other strengths, {prof['simulations']} simulations): "
+                      f"{prof['level']:.0%} likelihood interval [{'open' if lo is None else _fmt(lo)}, "
+                      f"{'open' if hi is None else _fmt(hi)}] (chi2 within {prof['dchi2']:.2f} of its lowest, "
+                      f"{_fmt(prof['minimum_chi2'])} at {_fmt(prof['minimum_strength'])}; an open side never rose "
+                      "that far inside the strengths tried).", "", "![strength profile](strength_profile.png)"]
         lines += [""]
     lines += [f"Held-out structural gap (beyond the noise floor and the fit's own prediction uncertainty): base re-calibrated "
              f"{_fmt(diag['structural_gap_base_recalibrated_heldout'])}, after "
@@ -194,6 +205,32 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
     _write(out / "report.md", "\n".join(lines))
 
 
+def plot_strength_profile(prof: dict, effect: str, path: Path):
+    """chi2 of the calibration rows against the held strength (theta re-fitted at each), with the
+    likelihood interval's level and limits."""
+    import matplotlib.pyplot as plt
+
+    pts = prof["points"]
+    s = np.array([p["strength"] for p in pts])
+    c = np.array([p["chi2"] for p in pts])
+    fig, ax = plt.subplots(figsize=(5.5, 3.5))
+    ax.plot(s, c, "o-", color="tab:blue", label="theta re-fitted, strength held")
+    fit = [p for p in pts if p.get("fit")]
+    if fit:
+        ax.plot([fit[0]["strength"]], [fit[0]["chi2"]], "s", color="tab:red", label="re-fit")
+    ax.axhline(prof["minimum_chi2"] + prof["dchi2"], color="k", lw=0.8, ls="--",
+               label=f"{prof['level']:.0%} level (min + {prof['dchi2']:.2f})")
+    for lim in prof["interval"]:
+        if lim is not None:
+            ax.axvline(lim, color="tab:gray", lw=0.8)
+    ax.set_xlabel(f"{effect} strength")
+    ax.set_ylabel("chi2 (calibration rows)")
+    ax.legend(fontsize=7)
+    ax.set_title("strength profile by simulation")
+    _save_fig(fig, path)
+    plt.close(fig)
+
+
 def _recovered(case: dict) -> str:
     """The strength read, with its standard error and the truth's distance in them."""
     if case.get("recovered_strength") is None:
@@ -201,8 +238,13 @@ def _recovered(case: dict) -> str:
     se = case.get("recovered_strength_se")
     if not se:
         return _fmt(case["recovered_strength"])
-    return (f"{_fmt(case['recovered_strength'])} ± {_fmt(se)} (error "
+    text = (f"{_fmt(case['recovered_strength'])} ± {_fmt(se)} (error "
             f"{_fmt(case.get('strength_error_in_se'))} se)")
+    iv = case.get("strength_interval")
+    if iv is not None:
+        text += (f"; profile [{'open' if iv[0] is None else _fmt(iv[0])}, {'open' if iv[1] is None else _fmt(iv[1])}]"
+                 f"{' holds' if case.get('truth_in_strength_interval') else ' misses'} the truth")
+    return text
 
 
 def write_validation_report(out: Path, doc: dict):
@@ -220,6 +262,7 @@ def write_validation_report(out: Path, doc: dict):
              f"| median abs strength error | {_fmt(s['median_abs_strength_error'])} | <= 0.3 | {s['bars']['median_abs_strength_error<=0.3']} |",
              f"| share of identifiable cases with the strength within +-30 % | {_fmt(s.get('strength_within_0.3_rate'))} | >= 0.9 | {s['bars'].get('strength_within_0.3_rate>=0.9')} |",
              f"| (share with the truth within 2 standard errors of the strength read) | {_fmt(s.get('strength_within_2se_rate'))} | | |",
+             f"| (share whose 95 % profile-likelihood interval holds the truth, {s.get('strength_interval_cases', 0)} profiled) | {_fmt(s.get('strength_interval_coverage'))} | | |",
              f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
              f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
              f"| (median held-out shrinkage of the raw RMS gap, noise floor included) | {_fmt(s['median_heldout_gap_shrinkage'])} | | |",

@@ -119,6 +119,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
                     gn_steps=int(data.get("gn_steps", 3)),
                     gn_polish_steps=int(data.get("gn_polish_steps", 0)),
+                    profile_points=int(data.get("profile_points", 0)),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
                     confirm_top=int(data.get("confirm_top", 3)),
                     noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log)
@@ -235,6 +236,12 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         rec["strength_disagreement_sigma"] = diag.get("added_strength_disagreement_sigma") \
             if diag["added_effect"] == true else None
         rec["strength_warned"] = bool(diag.get("added_strength_warning")) if diag["added_effect"] == true else None
+        # the profile-likelihood interval (profile_points > 0) and whether it holds the truth (a
+        # side left open holds everything beyond its last point)
+        iv = diag.get("added_strength_interval") if diag["added_effect"] == true else None
+        rec["strength_interval"] = iv
+        rec["truth_in_strength_interval"] = None if iv is None else bool(
+            (iv[0] is None or iv[0] <= float(case["strength"])) and (iv[1] is None or float(case["strength"]) <= iv[1]))
         o = diag["oracle"]
         rec["oracle_strength"] = o["strength"]
         rec["oracle_strength_se"] = o.get("strength_se")
@@ -296,6 +303,12 @@ def summarize(cases: list[dict]) -> dict:
         "strength_within_2se_rate": (sum(abs(c["strength_error_in_se"]) <= 2.0 for c in ident
                                          if c.get("strength_error_in_se") is not None)
                                      / len(ident)) if ident else None,
+        # the profile intervals' coverage (cases with one): the share that holds the true strength
+        "strength_interval_coverage": (sum(c["truth_in_strength_interval"] for c in ident
+                                           if c.get("truth_in_strength_interval") is not None)
+                                       / n_iv) if (n_iv := sum(c.get("truth_in_strength_interval") is not None
+                                                               for c in ident)) else None,
+        "strength_interval_cases": sum(c.get("truth_in_strength_interval") is not None for c in ident),
         "median_heldout_shrinkage": med([c["heldout_structural_shrinkage"] for c in ident]),
         "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
