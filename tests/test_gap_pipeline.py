@@ -670,3 +670,25 @@ def test_validate_only_runs_the_named_cases_and_names_an_unknown_one(tmp_path, c
     assert "profile-likelihood interval" in (tmp_path / "out" / "validation.md").read_text()
     assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o2"), "--only", "vr,nope"]) == 2
     assert "nope" in capsys.readouterr().err
+
+
+def test_chi2_at_the_truth_is_the_records_own_and_a_converged_refit_is_not_above_it(tmp_path):
+    """The twin record's chi2_at_truth: the calibration rows' chi2 at (theta0, true strength),
+    checked against the closed-form toy and the measurements directly; the oracle's converged
+    re-fit (a linear model: GN's minimum is exact) cannot end above it."""
+    import math
+
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, cases=[CASES["cases"][0]])
+    rec, d = run_case(make_setup(data), data, data["cases"][0], tmp_path)
+    truth = ToySimulator()
+    chi2 = 0.0
+    for r in d["rows"]:
+        if r["heldout"]:
+            continue
+        y = truth.compute("inclined_plate", r["condition"], {}, {"velocity_restitution": 0.05}, 1)[r["observable"]]
+        chi2 += ((y - r["real"]) / r["sigma_real"]) ** 2   # noise-free simulation: sigma is the record's
+    assert rec["chi2_at_truth"] == pytest.approx(chi2, rel=1e-9) and math.isfinite(chi2) and chi2 > 0
+    assert rec["oracle_chi2"] <= rec["chi2_at_truth"] + 1e-9 and rec["refit_above_truth"] is False

@@ -349,12 +349,13 @@ def confirm_verdict(base_fit: dict, effect_fits: dict, ranking, n_cal: int, m: i
 
 def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
              oracle_effect: str | None = None, oracle_strength: float | None = None,
-             uncertainty_dof=None) -> dict:
+             uncertainty_dof=None, oracle_theta: dict | None = None) -> dict:
     """The whole diagnosis. heldout: condition patterns (dicts) whose records are not used to fit.
     add_effect: 'auto' (the verdict's effect, or the top candidate when ambiguous), an effect name,
     or None. oracle_effect: also re-calibrate with this effect (twin studies: the true one);
     oracle_strength: its true strength, to report how far it moves the records beyond what the
-    base parameters can mimic (whether these tests can detect it at all). uncertainty_dof: per
+    base parameters can mimic (whether these tests can detect it at all), and chi2 at the truth
+    (oracle_theta: the true parameters that differ from the base's; by default none do). uncertainty_dof: per
     record, the degrees of freedom of its uncertainty (build_rows; default from n_repeats).
     Returns the diagnosis dict (diagnosis.json) with numpy arrays under 'arrays' for the report."""
     log = setup.log
@@ -836,6 +837,20 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                            / (np.where(np.isfinite(nu), nu, 0.0) + 3.0), 1.0)
             out["oracle"]["unmimicable_sigma_at_strength"] = float(np.sqrt(np.sum(eff * d_perp ** 2)))
             out["oracle"]["unmimicable_sigma_at_strength_known_sigma"] = float(np.linalg.norm(d_perp))
+            # the truth itself, simulated at the replicate seeds and compared with the records as
+            # every fit is: a re-fit that ends above this chi2 missed a lower point (the fit's
+            # fault); one that ends below it found what the data and the simulation noise prefer
+            try:
+                y_true = mean_vec({**theta0, **(oracle_theta or {})}, {oracle_effect: float(oracle_strength)})
+            except ConfigError as err:
+                log(f"gap: the truth cannot be simulated at the replicate seeds ({err})")
+                y_true = None
+            if y_true is not None:
+                z_t = (y_true - y_target) / sigma
+                out["oracle"]["chi2_at_truth"] = float(np.sum(z_t[cal] ** 2))
+                out["oracle"]["gap_at_truth"] = core.rms(z_t[cal])
+                out["oracle"]["gap_heldout_at_truth"] = core.rms(z_t[~cal]) if (~cal).any() else None
+                out["oracle"]["chi2"] = o["chi2"]
     out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
                      "labels": [r.label for r in rows]}
     return out

@@ -263,6 +263,7 @@ def write_validation_report(out: Path, doc: dict):
              f"| share of identifiable cases with the strength within +-30 % | {_fmt(s.get('strength_within_0.3_rate'))} | >= 0.9 | {s['bars'].get('strength_within_0.3_rate>=0.9')} |",
              f"| (share with the truth within 2 standard errors of the strength read) | {_fmt(s.get('strength_within_2se_rate'))} | | |",
              f"| (share whose 95 % profile-likelihood interval holds the truth, {s.get('strength_interval_cases', 0)} profiled) | {_fmt(s.get('strength_interval_coverage'))} | | |",
+             f"| (identifiable cases whose re-fit with the true effect ended above the truth's own chi2: the fit stopped short) | {', '.join(s.get('refit_above_truth') or []) or 'none'} | | |",
              f"| median held-out structural shrinkage | {_fmt(s['median_heldout_shrinkage'])} | >= 0.7 | {s['bars']['median_heldout_shrinkage>=0.7']} |",
              f"| (oracle: re-calibrated with the true effect) | {_fmt(s['median_oracle_heldout_shrinkage'])} | | |",
              f"| (median held-out shrinkage of the raw RMS gap, noise floor included) | {_fmt(s['median_heldout_gap_shrinkage'])} | | |",

@@ -203,7 +203,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         heldout = [dict(d["condition"]) for d in data["design"] if d.get("heldout")]
     true = case["effect"]
     diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true,
-                    oracle_strength=None if true == "none" else float(case["strength"]), uncertainty_dof=dofs)
+                    oracle_strength=None if true == "none" else float(case["strength"]), uncertainty_dof=dofs,
+                    oracle_theta=case.get("theta_true"))
     names = [r["effect"] for r in diag["ranking"]]
     ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
     expect = case_expect(case)
@@ -247,6 +248,11 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         rec["oracle_strength_se"] = o.get("strength_se")
         rec["oracle_gap"] = o["gap"]
         rec["oracle_gap_heldout"] = o["gap_heldout"]
+        # chi2 of the calibration rows at the truth and at the oracle's re-fit: a re-fit above the
+        # truth's chi2 stopped short of the data's minimum (an optimisation failure, not noise)
+        rec["chi2_at_truth"] = o.get("chi2_at_truth")
+        rec["oracle_chi2"] = o.get("chi2")
+        rec["refit_above_truth"] = (o["chi2"] > o["chi2_at_truth"]) if o.get("chi2_at_truth") is not None else None
         base_h = diag["structural_gap_base_recalibrated_heldout"]
         if o["structural_gap_heldout"] is not None and base_h:
             rec["oracle_heldout_shrinkage"] = 1.0 - o["structural_gap_heldout"] / base_h
@@ -310,6 +316,8 @@ def summarize(cases: list[dict]) -> dict:
                                                                for c in ident)) else None,
         "strength_interval_cases": sum(c.get("truth_in_strength_interval") is not None for c in ident),
         "median_heldout_shrinkage": med([c["heldout_structural_shrinkage"] for c in ident]),
+        # identifiable cases whose oracle re-fit ended above the truth's own chi2
+        "refit_above_truth": [c["name"] for c in ident if c.get("refit_above_truth")],
         "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
         "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
