@@ -29,6 +29,8 @@ def test_shipped_ci_cases(tmp_path):
             (c["recovered_strength"] - c["strength"]) / c["recovered_strength_se"])
         # adding the effect shrinks the held-out gap left by re-calibrating the base alone
         assert c["gap_after_heldout"] < c["gap_base_recalibrated_heldout"]
+        # the truth simulated at the diagnosis seeds, as every fit is compared
+        assert c["chi2_at_truth"] > 0 and c["oracle_chi2"] > 0
     assert by["null_case"]["verdict"] == "none"
     mimic = by["velocity_restitution_one_height"]
     assert mimic["true_effect_identifiable"] is False and mimic["verdict"] != "velocity_restitution"
