@@ -692,3 +692,25 @@ def test_chi2_at_the_truth_is_the_records_own_and_a_converged_refit_is_not_above
         chi2 += ((y - r["real"]) / r["sigma_real"]) ** 2   # noise-free simulation: sigma is the record's
     assert rec["chi2_at_truth"] == pytest.approx(chi2, rel=1e-9) and math.isfinite(chi2) and chi2 > 0
     assert rec["oracle_chi2"] <= rec["chi2_at_truth"] + 1e-9 and rec["refit_above_truth"] is False
+
+
+def test_a_second_start_from_the_base_parameters_is_kept_when_it_fits_better():
+    """restart_steps: the added effect re-fitted again from the base parameters as given (at the
+    screen's strength); the lower chi2 of the two fits is reported, the other one's recorded.
+    Here the verdict's fit takes no step (gn_steps 0) and the second start converges (the toy is
+    linear), so the second is kept and matches a fit given the steps outright."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    out = {}
+    for steps, restart in ((0, 0), (0, 3), (3, 0)):
+        data = dict(CASES, gn_steps=steps, restart_steps=restart, cases=[CASES["cases"][0]])
+        rec, d = run_case(make_setup(data), data, data["cases"][0], None)
+        out[steps, restart] = (rec, d["fits"]["velocity_restitution"], d)
+    (_, fit0, _), (rec_r, fit_r, d_r), (_, fit3, _) = out[0, 0], out[0, 3], out[3, 0]
+    assert rec_r["verdict"] == "velocity_restitution"
+    assert fit_r["start"] == "base parameters" and fit_r["other_start"]["start"] == "base re-fit"
+    assert fit_r["other_start"]["chi2"] == pytest.approx(fit0["chi2"]) and fit_r["chi2"] < 0.5 * fit0["chi2"]
+    assert fit_r["strength"] == pytest.approx(fit3["strength"], rel=0.02)
+    assert d_r["added_strength"] == fit_r["strength"] and d_r["gap_after"] == pytest.approx(fit_r["gap"])
+    # and off by default
+    assert "start" not in fit0

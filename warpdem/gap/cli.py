@@ -74,6 +74,8 @@ def cmd_diagnose(args) -> int:
     records = load_records(args.measurements)
     if args.profile_points is not None:
         base["profile_points"] = args.profile_points
+    if args.restart_steps is not None:
+        base["restart_steps"] = args.restart_steps
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
@@ -138,6 +140,8 @@ def cmd_validate(args) -> int:
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     if args.profile_points is not None:
         data["profile_points"] = args.profile_points
+    if args.restart_steps is not None:
+        data["restart_steps"] = args.restart_steps
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
     setup.simulator.use_disk_cache(out / "simulations")
@@ -151,6 +155,7 @@ def cmd_validate(args) -> int:
                "cases_total": len(data["cases"]), "cases": results, "metadata": run_metadata(setup.seeds[0]),
                "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
                           "jobs": args.jobs, "only": args.only, "profile_points": setup.profile_points,
+                          "restart_steps": setup.restart_steps,
                           "wall_time_s": time.perf_counter() - t0,
                           "simulations": getattr(setup.simulator, "runs", None),
                           "simulations_reused": getattr(setup.simulator, "reused", None),
@@ -190,6 +195,9 @@ def main(argv: list[str] | None = None) -> int:
         command.add_argument("--profile-points", type=int, default=None,
                          help="profile the added strength by simulation, up to N strengths each side "
                               "(0-6; default: the cases file's profile_points, else 0)")
+        command.add_argument("--restart-steps", type=int, default=None,
+                             help="re-fit the added effect a second time from the base parameters as given, "
+                                  "N GN steps, and keep the lower chi2 (default: the file's restart_steps, else 0)")
     args = ap.parse_args(argv)
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)

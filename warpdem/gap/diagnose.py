@@ -170,6 +170,12 @@ class GapSetup:
     #: held (gn_steps steps), for a likelihood interval (PROFILE_DCHI2) that follows the valley
     #: along which the strength trades with theta, which the linearised se does not see. 0: none
     profile_points: int = 0
+    #: after the verdict, the added effect (and the oracle) is re-fitted a second time, from the
+    #: base parameters as given at the screen's strength, for this many GN steps, and the fit
+    #: with the lower chi2 is reported (bench: velocity restitution re-fitted from the base re-fit
+    #: kept e_stem_steel near the base re-fit's 0.33 and ended at chi2 10.8, while the truth
+    #: itself, e_stem_steel 0.44, gives 7.3). 0: no second start
+    restart_steps: int = 0
 
     def __post_init__(self):
         if not self.seeds:
@@ -177,6 +183,7 @@ class GapSetup:
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
         check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
         check_range("gap setup profile_points", self.profile_points, 0, 6)
+        check_range("gap setup restart_steps", self.restart_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         check_range("gap setup confirm_top", self.confirm_top, 0, 10)
         both = sorted(set(self.seeds) & set(self.noise_seeds))
@@ -560,11 +567,12 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
-    def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None):
+    def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None,
+                    steps: int | None = None):
         """GN over theta (and the effect's strength) on the calibration rows, by simulation;
         from theta0, or from the theta of `start` (a fit's result); or, with `polish` (this
         effect's fit), on from where that fit ended, with its last Jacobian, for up to
-        gn_polish_steps steps until converged."""
+        gn_polish_steps steps until converged. steps: GN steps (default gn_steps)."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
@@ -604,7 +612,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                 jfull = np.column_stack([jac, core.response_slope(*ladder_arrays(effect), x0[-1])])
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_target[cal], sigma[cal],
                                 bounds=(lo / x_scale, hi / x_scale),
-                                steps=setup.gn_polish_steps if polish is not None else setup.gn_steps,
+                                steps=setup.gn_polish_steps if polish is not None else
+                                (setup.gn_steps if steps is None else steps),
                                 trust_radius=setup.gn_trust_radius, log=log,
                                 min_drop=GN_POLISH_DROP if polish is not None else 0.0)
         # the Jacobian as the simulated steps left it (Broyden), for a polish to go on with (the
@@ -742,6 +751,24 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     if oracle_effect and oracle_effect not in fits:
         log(f"gap: oracle re-calibration with {oracle_effect}")
         fits[oracle_effect] = recalibrate(oracle_effect, start=base_fit)
+    if setup.restart_steps:
+        # a second start (GapSetup.restart_steps): the effect added to the base parameters as
+        # given, at the screen's strength, re-fitted from there; the lower chi2 of the two fits
+        # is kept (the verdict's fit starts from the base re-fit, whose theta has already
+        # absorbed what it could of the effect, and can stay in that valley)
+        for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
+            log(f"gap: re-fitting {name} from the base parameters as given ({setup.restart_steps} steps)")
+            alt = recalibrate(name, steps=setup.restart_steps)
+            first = fits[name]
+            keep = alt if alt["chi2"] < first["chi2"] else first
+            keep["start"] = "base parameters" if keep is alt else "base re-fit"
+            keep["other_start"] = {"start": "base re-fit" if keep is alt else "base parameters",
+                                   "chi2": (first if keep is alt else alt)["chi2"],
+                                   "strength": (first if keep is alt else alt)["strength"],
+                                   "simulations": (first if keep is alt else alt)["simulations"]}
+            log(f"gap: {name}: chi2 {first['chi2']:.4g} from the base re-fit (strength {first['strength']:.4g}), "
+                f"{alt['chi2']:.4g} from the base parameters ({alt['strength']:.4g}); kept the {keep['start']}'s")
+            fits[name] = keep
     if setup.gn_polish_steps:
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
