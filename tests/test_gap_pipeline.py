@@ -714,3 +714,25 @@ def test_a_second_start_from_the_base_parameters_is_kept_when_it_fits_better():
     assert d_r["added_strength"] == fit_r["strength"] and d_r["gap_after"] == pytest.approx(fit_r["gap"])
     # and off by default
     assert "start" not in fit0
+
+
+def test_a_profile_point_that_fits_better_than_the_refit_is_reported():
+    """The truth's e is 0.40 against the base's 0.44 and the verdict's re-fit takes no step
+    (gn_steps 0: it stays at the base parameters), while each profile point re-fits theta
+    (profile_steps 3): a profile point then has the lower chi2 and is reported, its gaps computed
+    there, the re-fit kept beside it."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    case = dict(CASES["cases"][0], theta_true={"e": 0.40})
+    data = dict(CASES, gn_steps=0, profile_points=1, profile_steps=3, cases=[case])
+    rec, d = run_case(make_setup(data), data, case, None)
+    fit = d["fits"]["velocity_restitution"]
+    pts = d["added_strength_profile"]["points"]
+    best = min(pts, key=lambda p: p["chi2"])
+    assert fit["start"] == "strength profile" and not best.get("fit")
+    assert fit["refit"]["chi2"] > best["chi2"] == pytest.approx(fit["chi2"], rel=1e-9)
+    assert d["added_strength"] == best["strength"] == rec["recovered_strength"]
+    assert d["theta_after"] == best["theta"] and fit["theta"]["e"] < 0.43      # theta moved with it
+    rows = [r for r in d["rows"] if not r["heldout"]]
+    assert d["gap_after"] == pytest.approx(np.sqrt(np.mean([r["z_after"] ** 2 for r in rows])))
+    assert d["oracle"]["strength"] == best["strength"]

@@ -176,6 +176,8 @@ class GapSetup:
     #: kept e_stem_steel near the base re-fit's 0.33 and ended at chi2 10.8, while the truth
     #: itself, e_stem_steel 0.44, gives 7.3). 0: no second start
     restart_steps: int = 0
+    #: GN steps of theta at each profile point (None: gn_steps)
+    profile_steps: int | None = None
 
     def __post_init__(self):
         if not self.seeds:
@@ -184,6 +186,8 @@ class GapSetup:
         check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
         check_range("gap setup profile_points", self.profile_points, 0, 6)
         check_range("gap setup restart_steps", self.restart_steps, 0, 20)
+        if self.profile_steps is not None:
+            check_range("gap setup profile_steps", self.profile_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
         check_range("gap setup confirm_top", self.confirm_top, 0, 10)
         both = sorted(set(self.seeds) & set(self.noise_seeds))
@@ -671,12 +675,36 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
         u0 = np.array([fit["theta"][p.name] for p in setup.parameters]) / scales
         res = core.gauss_newton(simulate_scaled, u0, fit["_jfull"][cal, :k_par] * scales, y_target[cal],
-                                sigma[cal], bounds=(lo, hi), steps=setup.gn_steps,
+                                sigma[cal], bounds=(lo, hi),
+                                steps=setup.gn_steps if setup.profile_steps is None else setup.profile_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
         x = res["x"] * scales
         return {"strength": float(s_held), "chi2": float(res["chi2"]),
                 "theta": {p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
                 "simulations": res["simulations"]}
+
+    def fit_at_point(fit: dict, theta: dict, strength: float) -> dict:
+        """`fit` moved to (theta, strength), a point already simulated (a profile's): its
+        residuals, gaps and held-out structural gap there (the prediction variance from the
+        fit's Jacobian); the strength's se and correlations stay the fit's (linearised there)."""
+        effect = fit["effect"]
+        x_scale = np.r_[scales, [fd_strength[effect]]]
+        y = mean_vec(theta, {effect: float(strength)})
+        z = (y - y_target) / sigma
+        held = None
+        if (~cal).any():
+            jw_all = fit["_jfull"] * x_scale / sigma[:, None]
+            var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
+            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+        moved = {k: v for k, v in fit.items() if k not in ("z",)}
+        moved.update({"theta": dict(theta), "strength": float(strength), "z": z,
+                      "gap": core.rms(z[cal]), "chi2": float(np.sum(z[cal] ** 2)),
+                      "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
+                      "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
+                      "structural_gap_heldout": held, "start": "strength profile",
+                      "refit": {"strength": fit["strength"], "chi2": fit["chi2"], "theta": fit["theta"],
+                                "start": fit.get("start")}})
+        return moved
 
     def strength_profile(fit: dict) -> dict:
         """The fit's strength profiled (GapSetup.profile_points): held at s +- 2, 4, 8, ... se
@@ -776,6 +804,14 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     profile = None
     if added and setup.profile_points:
         profile = strength_profile(fits[added])
+        best = min(profile["points"], key=lambda p: p["chi2"])
+        if not best.get("fit") and best["chi2"] < fits[added]["chi2"]:
+            # the profile found a lower chi2 than the re-fit (bench: cohesion re-fitted to 6.1e4 at
+            # chi2 19.5, held at 7.5e4 with theta re-fitted 2.5): by the fit's own criterion that
+            # point is the better fit, so it is reported, the re-fit's kept beside it
+            log(f"gap: the profile's {best['strength']:.4g} (chi2 {best['chi2']:.4g}) fits better than the "
+                f"re-fit's {fits[added]['strength']:.4g} (chi2 {fits[added]['chi2']:.4g}); reported instead")
+            fits[added] = fit_at_point(fits[added], best["theta"], best["strength"])
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
