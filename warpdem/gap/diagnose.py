@@ -68,6 +68,7 @@ def profile_interval(points, bounds=(None, None)) -> dict:
     hi = limit(range(m + 1, len(pts)), bounds[1])
     return {"interval": [lo, hi], "minimum_strength": s_min, "minimum_chi2": c_min}
 
+
 def strength_agreement(fit: dict | None, screened) -> dict:
     """The added effect's strength as the screen read it (linear, at the base parameters) beside
     the re-fit's, and how many combined standard errors apart they are. Far apart (more than
@@ -167,7 +168,7 @@ class GapSetup:
     gn_polish_steps: int = 0
     #: the added effect's strength profiled by simulation: up to this many strengths on each side
     #: of the re-fit (at 2, 4, 8, ... linearised se), theta re-fitted at each with the strength
-    #: held (gn_steps steps), for a likelihood interval (PROFILE_DCHI2) that follows the valley
+    #: held (profile_steps GN steps), for a likelihood interval (PROFILE_DCHI2) that follows the valley
     #: along which the strength trades with theta, which the linearised se does not see. 0: none
     profile_points: int = 0
     #: after the verdict, the added effect (and the oracle) is re-fitted a second time, from the
@@ -663,7 +664,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     def profile_point(fit: dict, s_held: float) -> dict:
         """theta re-fitted by simulation on the calibration rows with the fit's effect held at
-        s_held: from the fit's theta, with its Jacobian's theta columns, gn_steps steps."""
+        s_held: from the fit's theta, with its Jacobian's theta columns, profile_steps steps
+        (gn_steps when None)."""
         effect, k_par = fit["effect"], len(setup.parameters)
         lo = np.array([p.low for p in setup.parameters]) / scales
         hi = np.array([p.high for p in setup.parameters]) / scales
