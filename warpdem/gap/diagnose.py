@@ -572,6 +572,16 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
+    def heldout_structural_gap(z, jw_all):
+        """The held-out rows' structural gap at residuals z: a held-out prediction carries the
+        fitted parameters' own uncertainty (jw_all: the whitened Jacobian over every row), as a
+        right model re-fitted on noisy data still misses an unseen condition by that much (bench
+        null cases: e_stem_stem re-fitted 0.32 -> 0.23 moved the 0.5 m stem plate by ~1 sigma)."""
+        if not (~cal).any():
+            return None
+        var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
+        return core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+
     def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None,
                     steps: int | None = None):
         """GN over theta (and the effect's strength) on the calibration rows, by simulation;
@@ -629,14 +639,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
         z = (y_mean - y_target) / sigma
-        held = None
-        if (~cal).any():
-            # a held-out prediction carries the fitted parameters' own uncertainty: a right model
-            # re-fitted on noisy data still misses an unseen condition by that much (bench null
-            # cases: e_stem_stem re-fitted 0.32 -> 0.23 moved the 0.5 m stem plate by ~1 sigma)
-            jw_all = jfull * x_scale / sigma[:, None]
-            var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
-            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+        jw_held = jfull * x_scale / sigma[:, None]
+        held = heldout_structural_gap(z, jw_held)
         # the strength's standard error from the fit's last Jacobian (linearised; the simulated
         # response is noisy and curved, so read it as a scale, not an exact interval)
         se = float(np.sqrt(max(res["covariance"][k_par, k_par], 0.0)) * x_scale[k_par]) if espec else None
@@ -654,7 +658,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             history = polish["history"] + history[1:]
             n_sims += polish["simulations"]
         return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
-                "strength_se": se, "strength_correlation": corr, "_jfull": j_after,
+                "strength_se": se, "strength_correlation": corr, "_jfull": j_after, "_jw_held": jw_held,
                 "polish_steps": (len(res["history"]) - 1) if polish is not None else 0,
                 "gap": core.rms(z[cal]), "chi2": float(res["chi2"]),
                 "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
@@ -688,16 +692,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     def fit_at_point(fit: dict, theta: dict, strength: float) -> dict:
         """`fit` moved to (theta, strength), a point already simulated (a profile's): its
         residuals, gaps and held-out structural gap there (the prediction variance from the
-        fit's Jacobian); the strength's se and correlations stay the fit's (linearised there)."""
+        Jacobian the fit's own held-out gap used); the strength's se and correlations stay the fit's (linearised there)."""
         effect = fit["effect"]
-        x_scale = np.r_[scales, [fd_strength[effect]]]
         y = mean_vec(theta, {effect: float(strength)})
         z = (y - y_target) / sigma
-        held = None
-        if (~cal).any():
-            jw_all = fit["_jfull"] * x_scale / sigma[:, None]
-            var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
-            held = core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+        held = heldout_structural_gap(z, fit["_jw_held"])
         moved = {k: v for k, v in fit.items() if k not in ("z",)}
         moved.update({"theta": dict(theta), "strength": float(strength), "z": z,
                       "gap": core.rms(z[cal]), "chi2": float(np.sum(z[cal] ** 2)),
@@ -873,7 +872,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                   "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof.tolist(),
                   "difference_sd": np.sqrt(var_delta).tolist(), "base_offset": offset.tolist(),
                   "sim_sd_over_real_sigma_max": float(np.max(sd_sim / np.array([r.sigma for r in rows])))},
-        "fits": {k: {kk: vv for kk, vv in v.items() if kk not in ("z", "_jfull")} for k, v in fits.items()},
+        "fits": {k: {kk: vv for kk, vv in v.items() if kk not in ("z", "_jfull", "_jw_held")}
+                 for k, v in fits.items()},
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
                   "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
                   "real": r.value, "sigma_real": r.sigma, "sigma_real_dof": r.dof if math.isfinite(r.dof) else None,
