@@ -7,7 +7,7 @@ provenance:
   seed: -1
   host: vm
   python: 3.11.7
-  created_utc: '2026-12-19T21:05:56Z'
+  created_utc: '2026-12-19T21:50:13Z'
 records:
 - id: inclined_plate_0_landing_distance_s1
   experiment: inclined_plate
