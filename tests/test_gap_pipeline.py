@@ -736,3 +736,59 @@ def test_a_profile_point_that_fits_better_than_the_refit_is_reported():
     rows = [r for r in d["rows"] if not r["heldout"]]
     assert d["gap_after"] == pytest.approx(np.sqrt(np.mean([r["z_after"] ** 2 for r in rows])))
     assert d["oracle"]["strength"] == best["strength"]
+
+
+def test_all_seed_steps_read_and_refit_the_fits_at_every_seed_without_the_control_variate():
+    """all_seed_steps: the added effect's fit, the oracle's and the base re-fit are read at seeds
+    1-3 and the 12 noise seeds (plain means, no control variate) and re-fitted there. The chi2 and
+    gaps reported are then the all-seed means' against the records with sigma^2 = sigma_real^2 +
+    sd^2 / 15 (checked against the runs themselves, float64, to 1e-9), the fit before is kept
+    beside, and the truth is read both ways."""
+    from warpdem.gap import core
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=NOISE_SEEDS,
+                truth_replicates=3, all_seed_steps=3, cases=[CASES["cases"][0]])
+    setup = make_setup(data)
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    sim, theta0, seeds = setup.simulator, setup.simulator.theta0, [1, 2, 3] + NOISE_SEEDS
+    rows = d["rows"]
+    cal = np.array([not r["heldout"] for r in rows])
+    real = np.array([r["real"] for r in rows])
+    sig = np.sqrt(np.array([r["sigma_real"] for r in rows]) ** 2 + np.array(d["noise"]["sim_sd"]) ** 2 / 15)
+
+    def read(theta, strengths):
+        y = np.array([np.mean([sim.compute("inclined_plate", r["condition"], {**theta0, **theta}, strengths, s)
+                               [r["observable"]] for s in seeds]) for r in rows])
+        z = (y - real) / sig
+        return float(np.sum(z[cal] ** 2)), z
+
+    assert rec["verdict"] == "velocity_restitution" and d["fit_objective"] == "all seeds"
+    fit, base = d["fits"]["velocity_restitution"], d["fits"]["base"]
+    assert fit["objective"] == base["objective"] == "all seeds"
+    chi2, z = read(fit["theta"], {"velocity_restitution": fit["strength"]})
+    assert fit["chi2"] == pytest.approx(chi2, rel=1e-9) and d["added_strength"] == fit["strength"]
+    assert d["gap_after"] == pytest.approx(core.rms(z[cal]), rel=1e-9)
+    assert d["gap_after_heldout"] == pytest.approx(core.rms(z[~cal]), rel=1e-9)
+    assert [r["z_after"] for r in rows] == pytest.approx(z.tolist(), rel=1e-9)
+    chi2_b, _ = read(base["theta"], {})
+    assert base["chi2"] == pytest.approx(chi2_b, rel=1e-9)
+    # the control-variate fit it started from, read at all seeds, is the first all-seed point
+    before = fit["before_all_seeds"]
+    assert before["objective"] == "control variate"
+    first = next(h for h in fit["history"] if h.get("objective") == "all seeds")
+    assert first["chi2"] == pytest.approx(read(before["theta"], {"velocity_restitution": before["strength"]})[0],
+                                          rel=1e-9)
+    assert fit["chi2"] <= first["chi2"]
+    chi2_t, _ = read({}, {"velocity_restitution": 0.05})
+    assert d["oracle"]["chi2_at_truth"] == pytest.approx(chi2_t, rel=1e-9) == rec["chi2_at_truth"]
+    assert d["oracle"]["chi2_at_truth_control_variate"] != d["oracle"]["chi2_at_truth"]
+
+
+def test_all_seed_steps_need_noise_seeds():
+    from warpdem.gap.validate import make_setup
+
+    with pytest.raises(ConfigError, match="all_seed_steps = 2 needs noise_seeds"):
+        make_setup(dict(CASES, all_seed_steps=2))
+    with pytest.raises(ConfigError, match="all_seed_steps"):
+        make_setup(dict(CASES, noise_seeds=[9], all_seed_steps=21))

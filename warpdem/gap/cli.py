@@ -76,6 +76,8 @@ def cmd_diagnose(args) -> int:
         base["profile_points"] = args.profile_points
     if args.restart_steps is not None:
         base["restart_steps"] = args.restart_steps
+    if args.all_seed_steps is not None:
+        base["all_seed_steps"] = args.all_seed_steps
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
@@ -142,6 +144,8 @@ def cmd_validate(args) -> int:
         data["profile_points"] = args.profile_points
     if args.restart_steps is not None:
         data["restart_steps"] = args.restart_steps
+    if args.all_seed_steps is not None:
+        data["all_seed_steps"] = args.all_seed_steps
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
     setup.simulator.use_disk_cache(out / "simulations")
@@ -155,7 +159,7 @@ def cmd_validate(args) -> int:
                "cases_total": len(data["cases"]), "cases": results, "metadata": run_metadata(setup.seeds[0]),
                "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
                           "jobs": args.jobs, "only": args.only, "profile_points": setup.profile_points,
-                          "restart_steps": setup.restart_steps,
+                          "restart_steps": setup.restart_steps, "all_seed_steps": setup.all_seed_steps,
                           "wall_time_s": time.perf_counter() - t0,
                           "simulations": getattr(setup.simulator, "runs", None),
                           "simulations_reused": getattr(setup.simulator, "reused", None),
@@ -198,6 +202,10 @@ def main(argv: list[str] | None = None) -> int:
         command.add_argument("--restart-steps", type=int, default=None,
                              help="re-fit the added effect a second time from the base parameters as given, "
                                   "N GN steps, and keep the lower chi2 (default: the file's restart_steps, else 0)")
+        command.add_argument("--all-seed-steps", type=int, default=None,
+                             help="read the reported fits (and the base re-fit) at every seed, noise seeds too, "
+                                  "without the control variate, and re-fit there by up to N GN steps "
+                                  "(needs noise_seeds; default: the file's all_seed_steps, else 0)")
     args = ap.parse_args(argv)
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)

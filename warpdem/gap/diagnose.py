@@ -179,6 +179,14 @@ class GapSetup:
     restart_steps: int = 0
     #: GN steps of theta at each profile point (None: gn_steps)
     profile_steps: int | None = None
+    #: after the verdict (and any second start and polish), the added effect's fit, the oracle's
+    #: and the base re-fit are read at every seed (seeds + noise_seeds, plain means: no control
+    #: variate, whose base-point offset assumes the seeds' noise at a fitted point is the base
+    #: point's; bench: correlation 0.74-0.86 at the velocity-restitution fits, so the offset pulled
+    #: every case the same way) and re-fitted there by up to this many GN steps, until a step
+    #: lowers chi2 by less than GN_POLISH_DROP; the gaps, strength and profile reported are then
+    #: the all-seed ones. Each point costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
+    all_seed_steps: int = 0
 
     def __post_init__(self):
         if not self.seeds:
@@ -187,6 +195,10 @@ class GapSetup:
         check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
         check_range("gap setup profile_points", self.profile_points, 0, 6)
         check_range("gap setup restart_steps", self.restart_steps, 0, 20)
+        check_range("gap setup all_seed_steps", self.all_seed_steps, 0, 20)
+        if self.all_seed_steps and not self.noise_seeds:
+            raise ConfigError(f"gap setup all_seed_steps = {self.all_seed_steps} needs noise_seeds (the seeds "
+                              "beyond `seeds` to read the fits at); noise_seeds is empty")
         if self.profile_steps is not None:
             check_range("gap setup profile_steps", self.profile_steps, 0, 20)
         check_range("gap setup gn_trust_radius", self.gn_trust_radius, 0.0, None, low_open=True)
@@ -196,6 +208,19 @@ class GapSetup:
             raise ConfigError(f"gap setup: noise_seeds {list(self.noise_seeds)} repeat seeds {both} of "
                               f"seeds {list(self.seeds)}; they must be other seeds")
         self.log = self.log or (lambda msg: None)
+
+
+@dataclass
+class Objective:
+    """What a fit compares with the records: mean(theta, strengths) -> y (n,), a mean over
+    `seeds`, against target (n,) with whitening sigma (n,) and the rows' t dof (n,)."""
+
+    name: str
+    mean: object
+    target: np.ndarray
+    sigma: np.ndarray
+    dof: np.ndarray
+    seeds: tuple
 
 
 @dataclass
@@ -487,6 +512,31 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # every comparison with the records is of an R-seed mean against the records less the offset
     y_target = y_real - offset
     z0 = (y0 - y_target) / sigma
+    objectives = {"control variate" if setup.noise_seeds else "replicate seeds":
+                  Objective("control variate" if setup.noise_seeds else "replicate seeds", mean_vec, y_target,
+                            sigma, dof, tuple(setup.seeds))}
+    obj_fit = next(iter(objectives.values()))
+    if setup.noise_seeds:
+        seeds_all = tuple(setup.seeds) + tuple(setup.noise_seeds)
+
+        def all_seed_mean(theta, strengths):
+            """y averaged over every seed, no control variate; a lost reading counts as the base
+            model's at that seed (as in vec)."""
+            ev.prefetch([(theta, strengths, s) for s in seeds_all])
+            ys = np.array([ev(theta, strengths, s) for s in seeds_all])
+            ys = np.where(np.isfinite(ys), ys, noise_reps)
+            ok = np.isfinite(ys)
+            n_ok = ok.sum(axis=0)
+            m = np.where(ok, ys, 0.0).sum(axis=0) / np.maximum(n_ok, 1)
+            return np.where(n_ok > 0, m, y0_all)
+
+        # the all-seed mean's own noise is sd^2 / (R + R_noise): the base point's sd, as the
+        # control variate's first part, without the differences' part
+        var_all = sd_sim ** 2 / np.maximum(counts, 1)
+        dof_all = core.welch_dof([s_real2, var_all], [np.array([r.dof for r in rows]),
+                                                      np.where(noise_dof > 0, noise_dof, np.inf)])
+        objectives["all seeds"] = Objective("all seeds", all_seed_mean, y_real, np.sqrt(s_real2 + var_all),
+                                            dof_all, seeds_all)
     gsig = np.zeros((len(rows), len(setup.effects)))
     fd_strength = {}
     ladder = {}            # effect -> {strength: replicate-mean record change (n,)}: its response curve
@@ -572,7 +622,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     log(f"gap: before {decomp.gap:.3g}, structural {decomp.structural_gap:.3g} (p = {decomp.structural_p:.3g}); "
         f"verdict {verdict['verdict']}")
 
-    def heldout_structural_gap(z, jw_all):
+    def heldout_structural_gap(z, jw_all, obj=obj_fit):
         """The held-out rows' structural gap at residuals z: a held-out prediction carries the
         fitted parameters' own uncertainty (jw_all: the whitened Jacobian over every row), as a
         right model re-fitted on noisy data still misses an unseen condition by that much (bench
@@ -580,14 +630,15 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         if not (~cal).any():
             return None
         var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
-        return core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), dof[~cal])
+        return core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), obj.dof[~cal])
 
     def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None,
-                    steps: int | None = None):
+                    steps: int | None = None, obj: Objective = obj_fit):
         """GN over theta (and the effect's strength) on the calibration rows, by simulation;
         from theta0, or from the theta of `start` (a fit's result); or, with `polish` (this
-        effect's fit), on from where that fit ended, with its last Jacobian, for up to
-        gn_polish_steps steps until converged. steps: GN steps (default gn_steps)."""
+        effect's fit), on from where that fit ended, with its last Jacobian, until converged.
+        steps: GN steps (default gn_steps; gn_polish_steps with `polish`). obj: what the fit
+        compares with the records (the all-seed polish passes objectives["all seeds"])."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
@@ -615,7 +666,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             x = u * x_scale
             th = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
             st = {effect: float(x[k_par])} if espec else {}
-            y = mean_vec(th, st)
+            y = obj.mean(th, st)
             seen[tuple(np.round(u, 12))] = y
             return y[cal]
 
@@ -625,22 +676,22 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             x0 = core.runnable_start(simulate_scaled, x0 / x_scale, k_par, log=log) * x_scale
             if x0[-1] != s0:
                 jfull = np.column_stack([jac, core.response_slope(*ladder_arrays(effect), x0[-1])])
-        res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, y_target[cal], sigma[cal],
-                                bounds=(lo / x_scale, hi / x_scale),
-                                steps=setup.gn_polish_steps if polish is not None else
-                                (setup.gn_steps if steps is None else steps),
+        if steps is None:
+            steps = setup.gn_polish_steps if polish is not None else setup.gn_steps
+        res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, obj.target[cal], obj.sigma[cal],
+                                bounds=(lo / x_scale, hi / x_scale), steps=steps,
                                 trust_radius=setup.gn_trust_radius, log=log,
                                 min_drop=GN_POLISH_DROP if polish is not None else 0.0)
         # the Jacobian as the simulated steps left it (Broyden), for a polish to go on with (the
         # held-out variance below keeps the finite-difference one, as before polishing existed)
         j_after = np.array(jfull, float, copy=True)
-        j_after[cal] = res["jac_whitened"] * sigma[cal][:, None] / x_scale[None, :]
+        j_after[cal] = res["jac_whitened"] * obj.sigma[cal][:, None] / x_scale[None, :]
         y_mean = seen[tuple(np.round(res["x"], 12))]
         x = res["x"] * x_scale
         theta = {p.name: float(x[j]) for j, p in enumerate(setup.parameters)}
-        z = (y_mean - y_target) / sigma
-        jw_held = jfull * x_scale / sigma[:, None]
-        held = heldout_structural_gap(z, jw_held)
+        z = (y_mean - obj.target) / obj.sigma
+        jw_held = jfull * x_scale / obj.sigma[:, None]
+        held = heldout_structural_gap(z, jw_held, obj)
         # the strength's standard error from the fit's last Jacobian (linearised; the simulated
         # response is noisy and curved, so read it as a scale, not an exact interval)
         se = float(np.sqrt(max(res["covariance"][k_par, k_par], 0.0)) * x_scale[k_par]) if espec else None
@@ -655,33 +706,49 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         history = [{**h, "x": (np.asarray(h["x"]) * x_scale).tolist()} for h in res["history"]]
         n_sims = res["simulations"]
         if polish is not None:
-            history = polish["history"] + history[1:]
+            same = polish.get("objective", obj_fit.name) == obj.name
+            if not same:
+                history = [{**h, "objective": obj.name} for h in history]
+            history = polish["history"] + history[1 if same else 0:]
             n_sims += polish["simulations"]
-        return {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
+        fit = {"effect": effect, "theta": theta, "strength": float(x[k_par]) if espec else None,
                 "strength_se": se, "strength_correlation": corr, "_jfull": j_after, "_jw_held": jw_held,
                 "polish_steps": (len(res["history"]) - 1) if polish is not None else 0,
                 "gap": core.rms(z[cal]), "chi2": float(res["chi2"]),
-                "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
+                "deviance": float(np.sum(core.score_deviance(z[cal], obj.dof[cal]))),
                 "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                 "structural_gap_heldout": held,
-                "simulations": n_sims, "history": history, "z": z}
+                "simulations": n_sims, "history": history, "z": z, "objective": obj.name}
+        if polish is not None:
+            for key in ("start", "other_start", "refit", "before_all_seeds"):
+                if key in polish:
+                    fit[key] = polish[key]
+            if polish.get("objective", obj_fit.name) != obj.name:
+                # the fit as it stood under the other objective, kept beside (its chi2 is on that scale)
+                fit["before_all_seeds"] = {"objective": polish.get("objective", obj_fit.name),
+                                           "strength": polish["strength"], "chi2": polish["chi2"],
+                                           "theta": polish["theta"], "gap": polish["gap"],
+                                           "gap_heldout": polish["gap_heldout"],
+                                           "structural_gap_heldout": polish["structural_gap_heldout"]}
+        return fit
 
     def profile_point(fit: dict, s_held: float) -> dict:
         """theta re-fitted by simulation on the calibration rows with the fit's effect held at
         s_held: from the fit's theta, with its Jacobian's theta columns, profile_steps steps
         (gn_steps when None)."""
         effect, k_par = fit["effect"], len(setup.parameters)
+        obj = objectives[fit["objective"]]
         lo = np.array([p.low for p in setup.parameters]) / scales
         hi = np.array([p.high for p in setup.parameters]) / scales
 
         def simulate_scaled(u):
             x = u * scales
-            return mean_vec({p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
+            return obj.mean({p.name: float(x[j]) for j, p in enumerate(setup.parameters)},
                             {effect: float(s_held)})[cal]
 
         u0 = np.array([fit["theta"][p.name] for p in setup.parameters]) / scales
-        res = core.gauss_newton(simulate_scaled, u0, fit["_jfull"][cal, :k_par] * scales, y_target[cal],
-                                sigma[cal], bounds=(lo, hi),
+        res = core.gauss_newton(simulate_scaled, u0, fit["_jfull"][cal, :k_par] * scales, obj.target[cal],
+                                obj.sigma[cal], bounds=(lo, hi),
                                 steps=setup.gn_steps if setup.profile_steps is None else setup.profile_steps,
                                 trust_radius=setup.gn_trust_radius, log=log)
         x = res["x"] * scales
@@ -694,13 +761,14 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         residuals, gaps and held-out structural gap there (the prediction variance from the
         Jacobian the fit's own held-out gap used); the strength's se and correlations stay the fit's (linearised there)."""
         effect = fit["effect"]
-        y = mean_vec(theta, {effect: float(strength)})
-        z = (y - y_target) / sigma
-        held = heldout_structural_gap(z, fit["_jw_held"])
+        obj = objectives[fit["objective"]]
+        y = obj.mean(theta, {effect: float(strength)})
+        z = (y - obj.target) / obj.sigma
+        held = heldout_structural_gap(z, fit["_jw_held"], obj)
         moved = {k: v for k, v in fit.items() if k not in ("z",)}
         moved.update({"theta": dict(theta), "strength": float(strength), "z": z,
                       "gap": core.rms(z[cal]), "chi2": float(np.sum(z[cal] ** 2)),
-                      "deviance": float(np.sum(core.score_deviance(z[cal], dof[cal]))),
+                      "deviance": float(np.sum(core.score_deviance(z[cal], obj.dof[cal]))),
                       "gap_heldout": core.rms(z[~cal]) if (~cal).any() else None,
                       "structural_gap_heldout": held, "start": "strength profile",
                       "refit": {"strength": fit["strength"], "chi2": fit["chi2"], "theta": fit["theta"],
@@ -802,6 +870,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
             fits[name] = recalibrate(name, polish=fits[name])
+    if setup.all_seed_steps:
+        # every fit that is reported, the base re-fit included (the shrinkage compares the two),
+        # read at all seeds without the control variate and re-fitted there
+        obj_all = objectives["all seeds"]
+        for name in dict.fromkeys(n for n in ("base", added, oracle_effect) if n):
+            before = fits[name]
+            log(f"gap: the {name} fit read at all {len(obj_all.seeds)} seeds (no control variate) and re-fitted "
+                f"there (up to {setup.all_seed_steps} steps, to convergence)")
+            fits[name] = recalibrate(None if name == "base" else name, polish=before, obj=obj_all,
+                                     steps=setup.all_seed_steps)
+            log(f"gap: {name}: strength {before['strength']} -> {fits[name]['strength']}, "
+                f"chi2 at all seeds {fits[name]['history'][len(before['history'])]['chi2']:.4g} -> {fits[name]['chi2']:.4g}")
+        base_fit = fits["base"]
     profile = None
     if added and setup.profile_points:
         profile = strength_profile(fits[added])
@@ -868,6 +949,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "theta_after": after["theta"],
         "tension": tens,
         "provenance": provenance,
+        "fit_objective": after.get("objective", obj_fit.name),
         "noise": {"replicate_seeds": list(setup.seeds), "noise_seeds": list(setup.noise_seeds),
                   "sim_sd": sd_sim.tolist(), "sim_sd_dof": noise_dof.tolist(),
                   "difference_sd": np.sqrt(var_delta).tolist(), "base_offset": offset.tolist(),
@@ -905,17 +987,22 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # the truth itself, simulated at the replicate seeds and compared with the records as
             # every fit is: a re-fit that ends above this chi2 missed a lower point (the fit's
             # fault); one that ends below it found what the data and the simulation noise prefer
-            try:
-                y_true = mean_vec({**theta0, **(oracle_theta or {})}, {oracle_effect: float(oracle_strength)})
-            except ConfigError as err:
-                log(f"gap: the truth cannot be simulated at the replicate seeds ({err})")
-                y_true = None
-            if y_true is not None:
-                z_t = (y_true - y_target) / sigma
-                out["oracle"]["chi2_at_truth"] = float(np.sum(z_t[cal] ** 2))
-                out["oracle"]["gap_at_truth"] = core.rms(z_t[cal])
-                out["oracle"]["gap_heldout_at_truth"] = core.rms(z_t[~cal]) if (~cal).any() else None
-                out["oracle"]["chi2"] = o["chi2"]
+            # (read as the oracle's fit is: at all seeds after the all-seed polish)
+            truth = ({**theta0, **(oracle_theta or {})}, {oracle_effect: float(oracle_strength)})
+            obj_o = objectives[o["objective"]]
+            for obj_t, suffix in ((obj_o, ""), (obj_fit, "_" + obj_fit.name.replace(" ", "_"))):
+                if suffix and obj_t is obj_o:
+                    continue
+                try:
+                    y_true = obj_t.mean(*truth)
+                except ConfigError as err:
+                    log(f"gap: the truth cannot be simulated at the seeds {list(obj_t.seeds)} ({err})")
+                    continue
+                z_t = (y_true - obj_t.target) / obj_t.sigma
+                out["oracle"]["chi2_at_truth" + suffix] = float(np.sum(z_t[cal] ** 2))
+                out["oracle"]["gap_at_truth" + suffix] = core.rms(z_t[cal])
+                out["oracle"]["gap_heldout_at_truth" + suffix] = core.rms(z_t[~cal]) if (~cal).any() else None
+            out["oracle"]["chi2"] = o["chi2"]
     out["arrays"] = {"z_before": z0, "z_base": base_fit["z"], "z_after": after["z"], "cal": cal,
                      "labels": [r.label for r in rows]}
     return out

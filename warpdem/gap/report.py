@@ -150,6 +150,10 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
              f"{_fmt(diag['gap_base_recalibrated_heldout'])} |",
              f"| with {diag['added_effect']}, re-calibrated (predicted {_fmt(diag['gap_after_predicted'])}) | "
              f"{_fmt(diag['gap_after'])} | {_fmt(diag['gap_after_heldout'])} |", ""]
+    if diag.get("fit_objective") == "all seeds":
+        n_all = len(diag["noise"]["replicate_seeds"]) + len(diag["noise"]["noise_seeds"])
+        lines += [f"The re-calibrated rows are read at all {n_all} seeds (means without the control variate) and "
+                  "re-fitted there; the base model as given is read with the control variate.", ""]
     if diag["added_effect"]:
         lines += [f"Strength of {diag['added_effect']} re-fitted by simulation: {_fmt(diag['added_strength'])}"
                   + (f" ± {_fmt(diag['added_strength_se'])} (standard error, linearised at the fit)"
