@@ -184,8 +184,9 @@ class GapSetup:
     #: variate, whose base-point offset assumes the seeds' noise at a fitted point is the base
     #: point's; bench: correlation 0.74-0.86 at the velocity-restitution fits, so the offset pulled
     #: every case the same way) and re-fitted there by up to this many GN steps, until a step
-    #: lowers chi2 by less than GN_POLISH_DROP; the gaps, strength and profile reported are then
-    #: the all-seed ones. Each point costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
+    #: lowers chi2 by less than GN_POLISH_DROP; the gaps and strength reported are then the
+    #: all-seed ones (a strength profile stays the control variate's, run before). Each point
+    #: costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
     all_seed_steps: int = 0
 
     def __post_init__(self):
@@ -803,7 +804,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         iv = profile_interval([(p["strength"], p["chi2"]) for p in points], (espec.low, espec.high))
         log(f"gap: {espec.name} profile: {PROFILE_LEVEL:.0%} interval {iv['interval']} "
             f"(re-fit {s_hat:.4g} +- {se:.3g} linearised)")
-        return {**iv, "level": PROFILE_LEVEL, "dchi2": PROFILE_DCHI2,
+        return {**iv, "level": PROFILE_LEVEL, "dchi2": PROFILE_DCHI2, "objective": fit["objective"],
                 "points": sorted(points, key=lambda p: p["strength"]),
                 "simulations": int(sum(p["simulations"] for p in points))}
 
@@ -870,19 +871,6 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
             fits[name] = recalibrate(name, polish=fits[name])
-    if setup.all_seed_steps:
-        # every fit that is reported, the base re-fit included (the shrinkage compares the two),
-        # read at all seeds without the control variate and re-fitted there
-        obj_all = objectives["all seeds"]
-        for name in dict.fromkeys(n for n in ("base", added, oracle_effect) if n):
-            before = fits[name]
-            log(f"gap: the {name} fit read at all {len(obj_all.seeds)} seeds (no control variate) and re-fitted "
-                f"there (up to {setup.all_seed_steps} steps, to convergence)")
-            fits[name] = recalibrate(None if name == "base" else name, polish=before, obj=obj_all,
-                                     steps=setup.all_seed_steps)
-            log(f"gap: {name}: strength {before['strength']} -> {fits[name]['strength']}, "
-                f"chi2 at all seeds {fits[name]['history'][len(before['history'])]['chi2']:.4g} -> {fits[name]['chi2']:.4g}")
-        base_fit = fits["base"]
     profile = None
     if added and setup.profile_points:
         profile = strength_profile(fits[added])
@@ -894,6 +882,21 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             log(f"gap: the profile's {best['strength']:.4g} (chi2 {best['chi2']:.4g}) fits better than the "
                 f"re-fit's {fits[added]['strength']:.4g} (chi2 {fits[added]['chi2']:.4g}); reported instead")
             fits[added] = fit_at_point(fits[added], best["theta"], best["strength"])
+    if setup.all_seed_steps:
+        # every fit that is reported, the base re-fit included (the shrinkage compares the two),
+        # read at all seeds without the control variate and re-fitted there; after the profile,
+        # which is read with the control variate (at all seeds it would cost 1 + R_noise / R
+        # times as much) and may have moved the fit to one of its points
+        obj_all = objectives["all seeds"]
+        for name in dict.fromkeys(n for n in ("base", added, oracle_effect) if n):
+            before = fits[name]
+            log(f"gap: the {name} fit read at all {len(obj_all.seeds)} seeds (no control variate) and re-fitted "
+                f"there (up to {setup.all_seed_steps} steps, to convergence)")
+            fits[name] = recalibrate(None if name == "base" else name, polish=before, obj=obj_all,
+                                     steps=setup.all_seed_steps)
+            log(f"gap: {name}: strength {before['strength']} -> {fits[name]['strength']}, "
+                f"chi2 at all seeds {fits[name]['history'][len(before['history'])]['chi2']:.4g} -> {fits[name]['chi2']:.4g}")
+        base_fit = fits["base"]
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
