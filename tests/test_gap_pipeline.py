@@ -792,3 +792,21 @@ def test_all_seed_steps_need_noise_seeds():
         make_setup(dict(CASES, all_seed_steps=2))
     with pytest.raises(ConfigError, match="all_seed_steps"):
         make_setup(dict(CASES, noise_seeds=[9], all_seed_steps=21))
+
+
+def test_the_all_seed_refit_starts_where_the_control_variate_profile_left_the_fit():
+    """With profile_points and all_seed_steps the profile is read with the control variate (its
+    objective recorded) and may move the fit to one of its points; the all-seed re-fit then starts
+    from that point, and the profile's origin stays recorded."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    case = dict(CASES["cases"][0], theta_true={"e": 0.40})
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.002}, seeds=[1, 2, 3], noise_seeds=NOISE_SEEDS,
+                gn_steps=0, profile_points=1, profile_steps=3, all_seed_steps=2, cases=[case])
+    rec, d = run_case(make_setup(data), data, case, None)
+    fit, prof = d["fits"]["velocity_restitution"], d["added_strength_profile"]
+    best = min(prof["points"], key=lambda p: p["chi2"])
+    assert prof["objective"] == "control variate" and fit["objective"] == "all seeds"
+    assert fit["start"] == "strength profile" and "refit" in fit
+    assert fit["before_all_seeds"]["strength"] == best["strength"] and fit["before_all_seeds"]["theta"] == best["theta"]
+    assert d["added_strength"] == fit["strength"] == rec["recovered_strength"]
