@@ -810,3 +810,31 @@ def test_the_all_seed_refit_starts_where_the_control_variate_profile_left_the_fi
     assert fit["start"] == "strength profile" and "refit" in fit
     assert fit["before_all_seeds"]["strength"] == best["strength"] and fit["before_all_seeds"]["theta"] == best["theta"]
     assert d["added_strength"] == fit["strength"] == rec["recovered_strength"]
+
+
+def test_profile_all_seeds_profiles_the_all_seed_refit_at_every_seed():
+    """profile_all_seeds: the strength profile follows the all-seed re-fit and reads each of its
+    points at all 15 seeds (each point's chi2 checked against the runs themselves, float64)."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, simulator={"kind": "toy", "noise": 0.02}, seeds=[1, 2, 3], noise_seeds=NOISE_SEEDS,
+                truth_replicates=3, all_seed_steps=2, profile_points=1, profile_all_seeds=True,
+                cases=[CASES["cases"][0]])
+    setup = make_setup(data)
+    rec, d = run_case(setup, data, data["cases"][0], None)
+    sim, theta0, seeds = setup.simulator, setup.simulator.theta0, [1, 2, 3] + NOISE_SEEDS
+    rows = d["rows"]
+    cal = np.array([not r["heldout"] for r in rows])
+    real = np.array([r["real"] for r in rows])
+    sig = np.sqrt(np.array([r["sigma_real"] for r in rows]) ** 2 + np.array(d["noise"]["sim_sd"]) ** 2 / 15)
+    prof = d["added_strength_profile"]
+    assert prof["objective"] == "all seeds" and len(prof["points"]) == 3
+    for p in prof["points"]:
+        y = np.array([np.mean([sim.compute("inclined_plate", r["condition"], {**theta0, **p["theta"]},
+                                           {"velocity_restitution": p["strength"]}, s)[r["observable"]]
+                               for s in seeds]) for r in rows])
+        assert p["chi2"] == pytest.approx(float(np.sum(((y - real) / sig)[cal] ** 2)), rel=1e-9)
+    lo, hi = d["added_strength_interval"]
+    assert lo < d["added_strength"] < hi and rec["strength_interval"] == [lo, hi]
+    with pytest.raises(ConfigError, match="profile_all_seeds = True needs all_seed_steps"):
+        make_setup(dict(CASES, noise_seeds=[9], profile_all_seeds=True))

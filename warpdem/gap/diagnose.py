@@ -185,9 +185,13 @@ class GapSetup:
     #: point's; bench: correlation 0.74-0.86 at the velocity-restitution fits, so the offset pulled
     #: every case the same way) and re-fitted there by up to this many GN steps, until a step
     #: lowers chi2 by less than GN_POLISH_DROP; the gaps and strength reported are then the
-    #: all-seed ones (a strength profile stays the control variate's, run before). Each point
+    #: all-seed ones (a strength profile stays the control variate's, run before, unless profile_all_seeds). Each point
     #: costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
     all_seed_steps: int = 0
+    #: with all_seed_steps: the strength profile runs after the all-seed re-fit, at all seeds too
+    #: (its points then cost what the all-seed re-fit's do), instead of before it with the control
+    #: variate
+    profile_all_seeds: bool = False
 
     def __post_init__(self):
         if not self.seeds:
@@ -197,6 +201,9 @@ class GapSetup:
         check_range("gap setup profile_points", self.profile_points, 0, 6)
         check_range("gap setup restart_steps", self.restart_steps, 0, 20)
         check_range("gap setup all_seed_steps", self.all_seed_steps, 0, 20)
+        if self.profile_all_seeds and not self.all_seed_steps:
+            raise ConfigError("gap setup profile_all_seeds = True needs all_seed_steps >= 1 (the profile "
+                              "follows the all-seed re-fit); all_seed_steps is 0")
         if self.all_seed_steps and not self.noise_seeds:
             raise ConfigError(f"gap setup all_seed_steps = {self.all_seed_steps} needs noise_seeds (the seeds "
                               "beyond `seeds` to read the fits at); noise_seeds is empty")
@@ -871,10 +878,11 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
             fits[name] = recalibrate(name, polish=fits[name])
-    profile = None
-    if added and setup.profile_points:
-        profile = strength_profile(fits[added])
-        best = min(profile["points"], key=lambda p: p["chi2"])
+    def profile_added():
+        """The added strength's profile (GapSetup.profile_points) on the objective of its fit,
+        and that fit moved to a profile point that fits better."""
+        prof = strength_profile(fits[added])
+        best = min(prof["points"], key=lambda p: p["chi2"])
         if not best.get("fit") and best["chi2"] < fits[added]["chi2"]:
             # the profile found a lower chi2 than the re-fit (bench: cohesion re-fitted to 6.1e4 at
             # chi2 19.5, held at 7.5e4 with theta re-fitted 2.5): by the fit's own criterion that
@@ -882,11 +890,16 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             log(f"gap: the profile's {best['strength']:.4g} (chi2 {best['chi2']:.4g}) fits better than the "
                 f"re-fit's {fits[added]['strength']:.4g} (chi2 {fits[added]['chi2']:.4g}); reported instead")
             fits[added] = fit_at_point(fits[added], best["theta"], best["strength"])
+        return prof
+
+    profile = None
+    if added and setup.profile_points and not setup.profile_all_seeds:
+        profile = profile_added()
     if setup.all_seed_steps:
         # every fit that is reported, the base re-fit included (the shrinkage compares the two),
         # read at all seeds without the control variate and re-fitted there; after the profile,
-        # which is read with the control variate (at all seeds it would cost 1 + R_noise / R
-        # times as much) and may have moved the fit to one of its points
+        # which is read with the control variate (at all seeds it costs 1 + R_noise / R times as
+        # much: profile_all_seeds) and may have moved the fit to one of its points
         obj_all = objectives["all seeds"]
         for name in dict.fromkeys(n for n in ("base", added, oracle_effect) if n):
             before = fits[name]
@@ -897,6 +910,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             log(f"gap: {name}: strength {before['strength']} -> {fits[name]['strength']}, "
                 f"chi2 at all seeds {fits[name]['history'][len(before['history'])]['chi2']:.4g} -> {fits[name]['chi2']:.4g}")
         base_fit = fits["base"]
+    if added and setup.profile_points and setup.profile_all_seeds:
+        profile = profile_added()
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None

@@ -122,6 +122,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     profile_points=int(data.get("profile_points", 0)),
                     restart_steps=int(data.get("restart_steps", 0)),
                     all_seed_steps=int(data.get("all_seed_steps", 0)),
+                    profile_all_seeds=bool(data.get("profile_all_seeds", False)),
                     profile_steps=None if data.get("profile_steps") is None else int(data["profile_steps"]),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
                     confirm_top=int(data.get("confirm_top", 3)),
