@@ -738,6 +738,24 @@ def test_a_profile_point_that_fits_better_than_the_refit_is_reported():
     assert d["oracle"]["strength"] == best["strength"]
 
 
+def _all_seed_reader(setup, d):
+    """read(theta, strengths) -> (calibration chi2, z (n,)): the toy's runs averaged over seeds 1-3
+    and NOISE_SEEDS, against diagnosis d's records with sigma^2 = sigma_real^2 + sd^2 / 15."""
+    sim, theta0, seeds = setup.simulator, setup.simulator.theta0, [1, 2, 3] + NOISE_SEEDS
+    rows = d["rows"]
+    cal = np.array([not r["heldout"] for r in rows])
+    real = np.array([r["real"] for r in rows])
+    sig = np.sqrt(np.array([r["sigma_real"] for r in rows]) ** 2 + np.array(d["noise"]["sim_sd"]) ** 2 / 15)
+
+    def read(theta, strengths):
+        y = np.array([np.mean([sim.compute("inclined_plate", r["condition"], {**theta0, **theta}, strengths, s)
+                               [r["observable"]] for s in seeds]) for r in rows])
+        z = (y - real) / sig
+        return float(np.sum(z[cal] ** 2)), z
+
+    return read, cal
+
+
 def test_all_seed_steps_read_and_refit_the_fits_at_every_seed_without_the_control_variate():
     """all_seed_steps: the added effect's fit, the oracle's and the base re-fit are read at seeds
     1-3 and the 12 noise seeds (plain means, no control variate) and re-fitted there. The chi2 and
@@ -751,18 +769,8 @@ def test_all_seed_steps_read_and_refit_the_fits_at_every_seed_without_the_contro
                 truth_replicates=3, all_seed_steps=3, cases=[CASES["cases"][0]])
     setup = make_setup(data)
     rec, d = run_case(setup, data, data["cases"][0], None)
-    sim, theta0, seeds = setup.simulator, setup.simulator.theta0, [1, 2, 3] + NOISE_SEEDS
+    read, cal = _all_seed_reader(setup, d)
     rows = d["rows"]
-    cal = np.array([not r["heldout"] for r in rows])
-    real = np.array([r["real"] for r in rows])
-    sig = np.sqrt(np.array([r["sigma_real"] for r in rows]) ** 2 + np.array(d["noise"]["sim_sd"]) ** 2 / 15)
-
-    def read(theta, strengths):
-        y = np.array([np.mean([sim.compute("inclined_plate", r["condition"], {**theta0, **theta}, strengths, s)
-                               [r["observable"]] for s in seeds]) for r in rows])
-        z = (y - real) / sig
-        return float(np.sum(z[cal] ** 2)), z
-
     assert rec["verdict"] == "velocity_restitution" and d["fit_objective"] == "all seeds"
     fit, base = d["fits"]["velocity_restitution"], d["fits"]["base"]
     assert fit["objective"] == base["objective"] == "all seeds"
@@ -822,18 +830,11 @@ def test_profile_all_seeds_profiles_the_all_seed_refit_at_every_seed():
                 cases=[CASES["cases"][0]])
     setup = make_setup(data)
     rec, d = run_case(setup, data, data["cases"][0], None)
-    sim, theta0, seeds = setup.simulator, setup.simulator.theta0, [1, 2, 3] + NOISE_SEEDS
-    rows = d["rows"]
-    cal = np.array([not r["heldout"] for r in rows])
-    real = np.array([r["real"] for r in rows])
-    sig = np.sqrt(np.array([r["sigma_real"] for r in rows]) ** 2 + np.array(d["noise"]["sim_sd"]) ** 2 / 15)
+    read, _ = _all_seed_reader(setup, d)
     prof = d["added_strength_profile"]
     assert prof["objective"] == "all seeds" and len(prof["points"]) == 3
     for p in prof["points"]:
-        y = np.array([np.mean([sim.compute("inclined_plate", r["condition"], {**theta0, **p["theta"]},
-                                           {"velocity_restitution": p["strength"]}, s)[r["observable"]]
-                               for s in seeds]) for r in rows])
-        assert p["chi2"] == pytest.approx(float(np.sum(((y - real) / sig)[cal] ** 2)), rel=1e-9)
+        assert p["chi2"] == pytest.approx(read(p["theta"], {"velocity_restitution": p["strength"]})[0], rel=1e-9)
     lo, hi = d["added_strength_interval"]
     assert lo < d["added_strength"] < hi and rec["strength_interval"] == [lo, hi]
     with pytest.raises(ConfigError, match="profile_all_seeds = True needs all_seed_steps"):
