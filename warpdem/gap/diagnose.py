@@ -185,8 +185,8 @@ class GapSetup:
     #: point's; bench: correlation 0.74-0.86 at the velocity-restitution fits, so the offset pulled
     #: every case the same way) and re-fitted there by up to this many GN steps, until a step
     #: lowers chi2 by less than GN_POLISH_DROP; the gaps and strength reported are then the
-    #: all-seed ones (a strength profile stays the control variate's, run before, unless profile_all_seeds). Each point
-    #: costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
+    #: all-seed ones (a strength profile stays the control variate's, run before, unless
+    #: profile_all_seeds). Each point costs 1 + len(noise_seeds) / len(seeds) times a fit's. 0: off
     all_seed_steps: int = 0
     #: with all_seed_steps: the strength profile runs after the all-seed re-fit, at all seeds too
     #: (its points then cost what the all-seed re-fit's do), instead of before it with the control
@@ -520,10 +520,9 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # every comparison with the records is of an R-seed mean against the records less the offset
     y_target = y_real - offset
     z0 = (y0 - y_target) / sigma
-    objectives = {"control variate" if setup.noise_seeds else "replicate seeds":
-                  Objective("control variate" if setup.noise_seeds else "replicate seeds", mean_vec, y_target,
-                            sigma, dof, tuple(setup.seeds))}
-    obj_fit = next(iter(objectives.values()))
+    obj_fit = Objective("control variate" if setup.noise_seeds else "replicate seeds", mean_vec, y_target,
+                        sigma, dof, tuple(setup.seeds))
+    objectives = {obj_fit.name: obj_fit}
     if setup.noise_seeds:
         seeds_all = tuple(setup.seeds) + tuple(setup.noise_seeds)
 
