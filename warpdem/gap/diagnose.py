@@ -1007,9 +1007,10 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # (read as the oracle's fit is: at all seeds after the all-seed polish)
             truth = ({**theta0, **(oracle_theta or {})}, {oracle_effect: float(oracle_strength)})
             obj_o = objectives[o["objective"]]
-            for obj_t, suffix in ((obj_o, ""), (obj_fit, "_" + obj_fit.name.replace(" ", "_"))):
-                if suffix and obj_t is obj_o:
-                    continue
+            reads = [(obj_o, "")]
+            if obj_o is not obj_fit:     # and as the fits before the all-seed polish read it
+                reads.append((obj_fit, "_" + obj_fit.name.replace(" ", "_")))
+            for obj_t, suffix in reads:
                 try:
                     y_true = obj_t.mean(*truth)
                 except ConfigError as err:
