@@ -661,9 +661,10 @@ def test_validate_only_runs_the_named_cases_and_names_an_unknown_one(tmp_path, c
     path = tmp_path / "cases.yaml"
     path.write_text(yaml.safe_dump(CASES))
     assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out"), "--only", "vr",
-                     "--profile-points", "1"]) == 0
+                     "--profile-points", "1", "--profile-refine", "2"]) == 0
     doc = json.loads((tmp_path / "out" / "validation.json").read_text())
     assert [c["name"] for c in doc["cases"]] == ["vr"] and doc["inputs"]["profile_points"] == 1
+    assert doc["inputs"]["profile_refine"] == 2
     assert doc["cases"][0]["strength_interval"] is not None
     assert (tmp_path / "out" / "vr" / "strength_profile.png").stat().st_size > 0
     assert "likelihood interval" in (tmp_path / "out" / "vr" / "report.md").read_text()
@@ -839,3 +840,71 @@ def test_profile_all_seeds_profiles_the_all_seed_refit_at_every_seed():
     assert lo < d["added_strength"] < hi and rec["strength_interval"] == [lo, hi]
     with pytest.raises(ConfigError, match="profile_all_seeds = True needs all_seed_steps"):
         make_setup(dict(CASES, noise_seeds=[9], profile_all_seeds=True))
+
+
+def test_profile_refinement_simulates_the_limits_that_a_steep_profile_interpolates():
+    """profile_refine_targets on a profile quartic below its minimum, quadratic above: the grid's
+    low limit, interpolated across a rise 2.3x past the level, is 0.34 off the exact root; the
+    safeguarded regula falsi closes on it within 0.005 in three rounds and then stops. A
+    quadratic profile (where the interpolation is exact) asks for nothing."""
+    from warpdem.gap.diagnose import PROFILE_DCHI2, PROFILE_REFINE_SAFEGUARD, profile_interval, profile_refine_targets
+
+    def chi2(s):
+        return 5.0 + 4.0 * (2.0 - s) ** 4 if s < 2.0 else 5.0 + ((s - 2.0) / 0.5) ** 2
+
+    exact = [2.0 - (PROFILE_DCHI2 / 4.0) ** 0.25, 2.0 + 0.5 * np.sqrt(PROFILE_DCHI2)]
+    pts = [(s, chi2(s)) for s in (0.5, 2.0, 2.5, 3.0)]
+    grid = profile_interval(pts)["interval"]
+    assert abs(grid[0] - exact[0]) > 0.3 and grid[1] == pytest.approx(exact[1], rel=1e-12)
+    for _ in range(6):
+        iv = profile_interval(pts)
+        targets = profile_refine_targets(pts)
+        if not targets:
+            break
+        (b,) = [b for b in iv["brackets"] if b is not None and b["overshoot"] > 1.5]
+        for s in targets:          # inside the bracket, never nearer its ends than the safeguard
+            t = (s - b["inside"]) / (b["outside"] - b["inside"])
+            assert PROFILE_REFINE_SAFEGUARD - 1e-12 <= t <= 1.0 - PROFILE_REFINE_SAFEGUARD + 1e-12
+        pts += [(s, chi2(s)) for s in targets]
+    assert profile_refine_targets(pts) == [] and len(pts) == 4 + 3
+    refined = profile_interval(pts)["interval"]
+    assert abs(refined[0] - exact[0]) < 0.005 and refined[1] == pytest.approx(exact[1], rel=1e-12)
+    quad = [(s, 5.0 + ((s - 2.0) / 0.5) ** 2) for s in (1.0, 2.0, 3.0)]
+    assert profile_refine_targets(quad) == []
+
+
+def test_the_refined_profile_points_are_simulated_and_a_lower_one_is_reported():
+    """profile_refine on the toy, where the verdict's fit took no step (gn_steps 0, truth e 0.40):
+    the fit's own point sits far above the valley that the profile points (theta re-fitted) trace,
+    so the grid's limit is interpolated across a rise ~30x past the level. Each refined point is
+    re-fitted by simulation, lies on the converged fit's exact quadratic profile, is placed where
+    profile_refine_targets put it, and the lowest is reported: nearer the converged strength."""
+    from warpdem.gap.diagnose import profile_refine_targets
+    from warpdem.gap.validate import make_setup, run_case
+
+    case = dict(CASES["cases"][0], theta_true={"e": 0.40})
+    runs = {}
+    for refine in (0, 3):
+        data = dict(CASES, gn_steps=0, profile_points=1, profile_steps=3, profile_refine=refine, cases=[case])
+        runs[refine] = run_case(make_setup(data), data, case, None)[1]
+    data = dict(CASES, gn_steps=6, cases=[case])
+    conv = run_case(make_setup(data), data, case, None)[1]
+    s_star, se_star = conv["added_strength"], conv["added_strength_se"]
+    c_star = conv["fits"]["velocity_restitution"]["chi2"]
+    pts0 = runs[0]["added_strength_profile"]["points"]
+    pts3 = runs[3]["added_strength_profile"]["points"]
+    refined = [p for p in pts3 if p.get("refined")]
+    assert not any(p.get("refined") for p in pts0) and len(refined) == 3
+    assert {(p["strength"], p["chi2"]) for p in pts0} <= {(p["strength"], p["chi2"]) for p in pts3}
+    grid = [(p["strength"], p["chi2"]) for p in pts0]
+    for p in sorted(refined, key=lambda p: abs(p["strength"] - grid[0][0])):
+        (target,) = profile_refine_targets(grid)
+        assert p["strength"] == pytest.approx(target, rel=1e-12) and p["simulations"] >= 2
+        assert p["chi2"] == pytest.approx(c_star + ((p["strength"] - s_star) / se_star) ** 2, rel=2e-3)
+        grid.append((p["strength"], p["chi2"]))
+    assert runs[3]["added_strength"] == min(refined, key=lambda p: p["chi2"])["strength"]
+    assert abs(runs[3]["added_strength"] - s_star) < 0.5 * abs(runs[0]["added_strength"] - s_star)
+    with pytest.raises(ConfigError, match="profile_refine = 2 needs profile_points"):
+        make_setup(dict(CASES, profile_refine=2))
+    with pytest.raises(ConfigError, match="profile_refine"):
+        make_setup(dict(CASES, profile_points=1, profile_refine=9))

@@ -74,6 +74,8 @@ def cmd_diagnose(args) -> int:
     records = load_records(args.measurements)
     if args.profile_points is not None:
         base["profile_points"] = args.profile_points
+    if args.profile_refine is not None:
+        base["profile_refine"] = args.profile_refine
     if args.restart_steps is not None:
         base["restart_steps"] = args.restart_steps
     if args.all_seed_steps is not None:
@@ -144,6 +146,8 @@ def cmd_validate(args) -> int:
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     if args.profile_points is not None:
         data["profile_points"] = args.profile_points
+    if args.profile_refine is not None:
+        data["profile_refine"] = args.profile_refine
     if args.restart_steps is not None:
         data["restart_steps"] = args.restart_steps
     if args.all_seed_steps is not None:
@@ -163,6 +167,7 @@ def cmd_validate(args) -> int:
                "cases_total": len(data["cases"]), "cases": results, "metadata": run_metadata(setup.seeds[0]),
                "inputs": {"cases": str(args.cases), "scale": args.scale or data["simulator"].get("scale"),
                           "jobs": args.jobs, "only": args.only, "profile_points": setup.profile_points,
+                          "profile_refine": setup.profile_refine,
                           "restart_steps": setup.restart_steps, "all_seed_steps": setup.all_seed_steps,
                           "profile_all_seeds": setup.profile_all_seeds,
                           "wall_time_s": time.perf_counter() - t0,
@@ -204,6 +209,9 @@ def main(argv: list[str] | None = None) -> int:
         command.add_argument("--profile-points", type=int, default=None,
                          help="profile the added strength by simulation, up to N strengths each side "
                               "(0-6; default: the cases file's profile_points, else 0)")
+        command.add_argument("--profile-refine", type=int, default=None,
+                             help="then up to N rounds of a point at each interval limit that the grid "
+                                  "interpolates across a steep rise (0-6; default: the file's profile_refine, else 0)")
         command.add_argument("--restart-steps", type=int, default=None,
                              help="re-fit the added effect a second time from the base parameters as given, "
                                   "N GN steps, and keep the lower chi2 (default: the file's restart_steps, else 0)")

@@ -38,6 +38,18 @@ GN_POLISH_DROP = 0.5
 PROFILE_DCHI2 = 3.841458820694124
 PROFILE_LEVEL = 0.95
 
+#: a limit of the profile interval interpolated towards a point whose sqrt(chi2 - min) is over
+#: this many times sqrt(PROFILE_DCHI2) is refined (GapSetup.profile_refine): so steep a rise past
+#: the level is not the quadratic the interpolation is exact for, and the limit, and any lower chi2
+#: between the points, may lie anywhere in the bracket (bench: velocity restitution's profile
+#: jumped from chi2 9.7 to 38.4 across two se, where the truth itself read 11.7)
+PROFILE_REFINE_OVERSHOOT = 1.5
+
+#: a refined point is placed at the interpolated limit, but no nearer either end of its bracket than
+#: this fraction of it (a safeguarded regula falsi: a far outer point would otherwise pull every new
+#: point to within a sliver of the inner one)
+PROFILE_REFINE_SAFEGUARD = 0.25
+
 
 def profile_interval(points, bounds=(None, None)) -> dict:
     """The likelihood interval of a profile: points [(strength, chi2)] (the fit among them).
@@ -52,21 +64,43 @@ def profile_interval(points, bounds=(None, None)) -> dict:
     s_min, c_min = pts[m]
     level = math.sqrt(PROFILE_DCHI2)
 
+    brackets = []
+
     def limit(order, bound):
         prev = (s_min, 0.0)
         for i in order:
             s_i, r_i = pts[i][0], math.sqrt(max(pts[i][1] - c_min, 0.0))
             if r_i >= level:
                 (s_a, r_a) = prev
+                brackets.append({"inside": s_a, "outside": s_i, "overshoot": r_i / level})
                 return s_a + (s_i - s_a) * (level - r_a) / (r_i - r_a)
             prev = (s_i, r_i)
+        brackets.append(None)
         if bound is not None and abs(prev[0] - bound) <= 1e-12 * max(abs(bound), 1.0):
             return float(bound)
         return None
 
     lo = limit(range(m - 1, -1, -1), bounds[0])
     hi = limit(range(m + 1, len(pts)), bounds[1])
-    return {"interval": [lo, hi], "minimum_strength": s_min, "minimum_chi2": c_min}
+    # per side (low, high): the two points the limit is interpolated between and how far past the
+    # level the outer one rose (in units of sqrt(PROFILE_DCHI2)); None where the side is open
+    return {"interval": [lo, hi], "minimum_strength": s_min, "minimum_chi2": c_min, "brackets": brackets}
+
+
+def profile_refine_targets(points, bounds=(None, None)) -> list:
+    """The strengths a refinement round (GapSetup.profile_refine) simulates next, from a profile's
+    points [(strength, chi2)]: for each side of profile_interval whose limit is interpolated
+    towards a point that rose over PROFILE_REFINE_OVERSHOOT times past the level, the limit,
+    kept PROFILE_REFINE_SAFEGUARD of the bracket from either end. Empty when no limit needs it."""
+    iv = profile_interval(points, bounds)
+    out = []
+    for lim, b in zip(iv["interval"], iv["brackets"]):
+        if b is None or lim is None or b["overshoot"] <= PROFILE_REFINE_OVERSHOOT:
+            continue
+        t = (lim - b["inside"]) / (b["outside"] - b["inside"])
+        t = min(max(t, PROFILE_REFINE_SAFEGUARD), 1.0 - PROFILE_REFINE_SAFEGUARD)
+        out.append(b["inside"] + t * (b["outside"] - b["inside"]))
+    return out
 
 
 def strength_agreement(fit: dict | None, screened) -> dict:
@@ -179,6 +213,12 @@ class GapSetup:
     restart_steps: int = 0
     #: GN steps of theta at each profile point (None: gn_steps)
     profile_steps: int | None = None
+    #: after the profile's grid, up to this many rounds that place a point at each interval limit
+    #: interpolated across a bracket whose outer point rose more than PROFILE_REFINE_OVERSHOOT
+    #: times past the level (regula falsi on sqrt(chi2 - min), theta re-fitted at each), so a limit
+    #: is simulated, not read off a line across a curved profile; a lower chi2 found on the way is
+    #: the profile's new minimum. 0: the grid's points only
+    profile_refine: int = 0
     #: after the verdict (and any second start and polish), the added effect's fit, the oracle's
     #: and the base re-fit are read at every seed (seeds + noise_seeds, plain means: no control
     #: variate, whose base-point offset assumes the seeds' noise at a fitted point is the base
@@ -199,6 +239,10 @@ class GapSetup:
         check_range("gap setup gn_steps", self.gn_steps, 0, 20)
         check_range("gap setup gn_polish_steps", self.gn_polish_steps, 0, 20)
         check_range("gap setup profile_points", self.profile_points, 0, 6)
+        check_range("gap setup profile_refine", self.profile_refine, 0, 6)
+        if self.profile_refine and not self.profile_points:
+            raise ConfigError(f"gap setup profile_refine = {self.profile_refine} needs profile_points >= 1 "
+                              "(it refines the profile's grid); profile_points is 0")
         check_range("gap setup restart_steps", self.restart_steps, 0, 20)
         check_range("gap setup all_seed_steps", self.all_seed_steps, 0, 20)
         if self.profile_all_seeds and not self.all_seed_steps:
@@ -807,6 +851,19 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                 c_min = min(p["chi2"] for p in points)
                 if points[-1]["chi2"] - c_min >= PROFILE_DCHI2:
                     break
+        for rnd in range(setup.profile_refine):
+            wanted = [s_k for s_k in profile_refine_targets([(p["strength"], p["chi2"]) for p in points],
+                                                            (espec.low, espec.high))
+                      if not any(abs(s_k - p["strength"]) <= 1e-9 * max(abs(s_k), 1e-30) for p in points)]
+            if not wanted:
+                break
+            for s_k in wanted:
+                log(f"gap: refining {espec.name}'s profile (round {rnd + 1}): strength held at the "
+                    f"interpolated limit {s_k:.4g}, theta re-fitted")
+                try:
+                    points.append({**profile_point(fit, s_k), "refined": True})
+                except ConfigError as err:
+                    log(f"gap: {espec.name} at {s_k:.4g} cannot be simulated; not refined there ({err})")
         iv = profile_interval([(p["strength"], p["chi2"]) for p in points], (espec.low, espec.high))
         log(f"gap: {espec.name} profile: {PROFILE_LEVEL:.0%} interval {iv['interval']} "
             f"(re-fit {s_hat:.4g} +- {se:.3g} linearised)")

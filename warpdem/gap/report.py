@@ -168,7 +168,10 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
         if prof:
             lo, hi = prof["interval"]
             lines += ["", f"Profiled by simulation (theta re-fitted with the strength held at "
-                      f"{len(prof['points']) - 1} other strengths, {prof['simulations']} simulations): "
+                      f"{len(prof['points']) - 1} other strengths"
+                      + (f", {sum(1 for p in prof['points'] if p.get('refined'))} of them at interpolated limits"
+                         if any(p.get("refined") for p in prof["points"]) else "")
+                      + f", {prof['simulations']} simulations): "
                       f"{prof['level']:.0%} likelihood interval [{'open' if lo is None else _fmt(lo)}, "
                       f"{'open' if hi is None else _fmt(hi)}] (chi2 within {prof['dchi2']:.2f} of its lowest, "
                       f"{_fmt(prof['minimum_chi2'])} at {_fmt(prof['minimum_strength'])}; an open side never rose "
@@ -222,6 +225,10 @@ def plot_strength_profile(prof: dict, effect: str, path: Path):
     fit = [p for p in pts if p.get("fit")]
     if fit:
         ax.plot([fit[0]["strength"]], [fit[0]["chi2"]], "s", color="tab:red", label="re-fit")
+    refined = [p for p in pts if p.get("refined")]
+    if refined:
+        ax.plot([p["strength"] for p in refined], [p["chi2"] for p in refined], "D", mfc="none",
+                color="tab:green", label="refined at an interpolated limit")
     ax.axhline(prof["minimum_chi2"] + prof["dchi2"], color="k", lw=0.8, ls="--",
                label=f"{prof['level']:.0%} level (min + {prof['dchi2']:.2f})")
     for lim in prof["interval"]:

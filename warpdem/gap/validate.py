@@ -120,6 +120,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     gn_steps=int(data.get("gn_steps", 3)),
                     gn_polish_steps=int(data.get("gn_polish_steps", 0)),
                     profile_points=int(data.get("profile_points", 0)),
+                    profile_refine=int(data.get("profile_refine", 0)),
                     restart_steps=int(data.get("restart_steps", 0)),
                     all_seed_steps=int(data.get("all_seed_steps", 0)),
                     profile_all_seeds=bool(data.get("profile_all_seeds", False)),
