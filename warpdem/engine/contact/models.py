@@ -8,10 +8,7 @@ signature, so the kernel factory composes any combination with `wp.static`:
     tangential(vt, n, delta, r_star, m_star, g_star, beta, mu_s, f_rep, shear, dt) -> (ft, shear)
     rolling(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt, i_guard)
         -> (torque, roll); i_roll is Ai et al.'s equivalent rolling inertia, i_guard the
-        inertia one contact may use to stop the relative rotation in a step. A rolling model may
-        also give `make_pair()`: (n, w_rel, f_rep, k_secant, lever_i, lever_j, r_star, i_roll,
-        mu_r, roll, dt, i_guard) -> (torque on i, torque on j, roll), both sides of a pair at
-        once with the same bits as two calls (the pair-once kernels use it)
+        inertia one contact may use to stop the relative rotation in a step
     cohesion(k, area) -> attractive force magnitude
 
 Conventions: n is the unit normal from body i to body j, vn = (v_i - v_j) . n > 0 approaching,
@@ -134,23 +131,6 @@ def _rolling_type_a(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, l
     return -torque_mag * (w_rel / w_mag), wp.vec3(0.0)
 
 
-@wp.func
-def _rolling_type_a_pair(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever_i: float,
-                         lever_j: float, r_star: float, i_roll: float, mu_r: float, roll: wp.vec3,
-                         dt: float, i_guard: float):
-    # _rolling_type_a from both sides at once: j's view (-n, -w_rel) has the same |w_rel| and the
-    # negated direction, so its torque is +torque_mag_j w_rel/|w_rel|, the same bits as calling
-    # _rolling_type_a for j, with one length and one division instead of two
-    w_mag = wp.length(w_rel)
-    if w_mag <= 0.0 or mu_r <= 0.0:
-        return wp.vec3(0.0), wp.vec3(0.0), wp.vec3(0.0)
-    w_hat = w_rel / w_mag
-    stop = w_mag * i_guard / dt
-    torque_i = wp.min(mu_r * f_rep * lever_i, stop)
-    torque_j = wp.min(mu_r * f_rep * lever_j, stop)
-    return -torque_i * w_hat, torque_j * w_hat, wp.vec3(0.0)
-
-
 @dataclass(frozen=True)
 class RollingTypeA:
     """Type A, constant directional torque (EDEM standard, LIGGGHTS `cdt`):
@@ -163,9 +143,6 @@ class RollingTypeA:
 
     def make(self):
         return _rolling_type_a
-
-    def make_pair(self):
-        return _rolling_type_a_pair
 
 
 @dataclass(frozen=True)

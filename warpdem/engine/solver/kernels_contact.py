@@ -69,28 +69,6 @@ def composed_law_func(law: ContactLaw):
 
 
 @functools.cache
-def rolling_pair_func(rolling):
-    """Both sides of a pair's rolling torque as one wp.func (cached per model): the model's own
-    make_pair() where it has one, else its make() called for i and for j's view (normal,
-    relative rotation and history negated, as j's own slot would hold them)."""
-    if hasattr(rolling, "make_pair"):
-        return rolling.make_pair()
-    rolling_f = rolling.make()
-
-    @wp.func
-    def rolling_pair(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever_i: float,
-                     lever_j: float, r_star: float, i_roll: float, mu_r: float, roll: wp.vec3,
-                     dt: float, i_guard: float):
-        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
-                                                  i_roll, mu_r, roll, dt, i_guard)
-        torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
-                                                i_roll, mu_r, -roll, dt, i_guard)
-        return torque_i, torque_j, roll_new
-
-    return rolling_pair
-
-
-@functools.cache
 def wall_loads_func(law: ContactLaw):
     """Sphere i's wall contacts as one wp.func (cached per law), for both contact kernels:
     (force, torque, contacts) in, the same with each near wall added, wall after wall."""
@@ -330,7 +308,7 @@ def pair_once_kernels(law: ContactLaw):
     """
     normal_f = law.normal.make()
     tangential_f = law.tangential.make()
-    rolling_pair_f = rolling_pair_func(law.rolling)
+    rolling_f = law.rolling.make()
     cohesion_f = law.cohesion.make()
     # type A and no rolling resistance keep no rolling history (they return zero): the roll
     # slots then stay zero and are neither read nor written (24 bytes less per contact)
@@ -349,8 +327,11 @@ def pair_once_kernels(law: ContactLaw):
         f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
         ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
                                                 f_rep, shear, dt)
-        torque_i, torque_j, roll_new = wp.static(rolling_pair_f)(
-            n, w_rel, f_rep, k_secant, lever_i, lever_j, r_star, i_roll, mu_r, roll, dt, i_guard)
+        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
+                                                  i_roll, mu_r, roll, dt, i_guard)
+        # j's view: normal, relative rotation and history negated (as j's own slot held them)
+        torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
+                                                i_roll, mu_r, -roll, dt, i_guard)
         f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque_i, torque_j, shear_new, roll_new
