@@ -91,3 +91,38 @@ def test_step_many_without_the_fused_path_is_one_step():
     sim.solver.fused = False
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 10) == 1
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 0) == 0
+
+
+def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes():
+    """The one-thread fused steps read each contact partner from packed records
+    (SolverDEM.pack_partners; packed at a launch's first step, kept current by the integration):
+    the same bits as reading the arrays: rods (levers off the centre), type A with its guard
+    (which reads the partner's contact count) and type C (history), across a host edit between launches (every velocity changed),
+    which the next launch's full pack must see."""
+    from engine_helpers import granular_box, rod_box
+
+    from warpdem.engine.contact.models import RollingTypeC
+
+    rolling_box = lambda: granular_box(rolling_friction=0.1)   # noqa: E731
+    for rolling, make in ((RollingTypeA(), rod_box), (RollingTypeA(), rolling_box), (RollingTypeC(), rolling_box)):
+        runs = {}
+        for packed in (True, False):
+            sim = Sim(make(), ContactLaw(rolling=rolling), threads=1)
+            sim.solver.pack_partners = packed
+            advance(sim, 1e-4, 300, True)
+            v = sim.state.clump_velocity.numpy()
+            v[:, 0] += 0.05
+            sim.state.clump_velocity.assign(v)
+            advance(sim, 1e-4, 300, True)
+            out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
+            out["history"] = sim.contacts.shear.numpy().copy()
+            out["roll"] = sim.contacts.roll.numpy().copy()
+            runs[packed] = (out, sim.solver._partner_records is not None)
+            sim.solver.close()
+        assert runs[True][1] and not runs[False][1]
+        a, b = runs[True][0], runs[False][0]
+        assert np.abs(a["history"]).max() > 0        # particle pairs touched (slots hold history)
+        if isinstance(rolling, RollingTypeC):
+            assert np.abs(a["roll"]).max() > 0
+        for name in a:
+            assert np.array_equal(a[name], b[name]), f"{type(rolling).__name__}: {name}"

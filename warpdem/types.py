@@ -35,6 +35,33 @@ WALL_LIST_STRIDE = wp.constant(WALL_NEAR_SLOTS + 1)
 
 
 @wp.struct
+class SphereRecord:
+    """What a contact partner's sphere read needs, packed (one cache line holds 2.7 of them):
+    the one-thread fused steps copy it from the model and state at each step (SolverDEM.step_many;
+    tools/PERFORMANCE.md entry 55). position [m], radius [m], owning clump, material index."""
+
+    position: wp.vec3
+    radius: float
+    clump: wp.int32
+    material: wp.int32
+
+
+@wp.struct
+class ClumpRecord:
+    """What a touching partner's clump read needs, packed (60 B): position [m], velocity [m/s],
+    angular velocity [rad/s] (world), principal inertia [kg m^2], mass [kg], the previous step's
+    contact count (the rolling guard's share) and the active flag."""
+
+    position: wp.vec3
+    velocity: wp.vec3
+    angular_velocity: wp.vec3
+    inertia: wp.vec3
+    mass: float
+    contact_count: wp.int32
+    active: wp.int32
+
+
+@wp.struct
 class WallData:
     """One wall in its reference pose, plus its prescribed motion.
 

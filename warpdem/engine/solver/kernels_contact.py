@@ -19,7 +19,7 @@ from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.solver.kernels_integrate import summed_loads
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.engine.solver.team import team_begin, team_end
-from warpdem.types import WALL_LIST_STRIDE, WallData
+from warpdem.types import WALL_LIST_STRIDE, ClumpRecord, SphereRecord, WallData
 
 
 @wp.func
@@ -281,6 +281,36 @@ def sum_thread_loads(
         sphere_contact_count[i] = n
 
 
+@wp.func
+def pack_partner_records(
+    sphere_clump: wp.array(dtype=wp.int32), sphere_radius: wp.array(dtype=float),
+    sphere_material: wp.array(dtype=wp.int32), clump_mass: wp.array(dtype=float),
+    clump_inertia: wp.array(dtype=wp.vec3), clump_position: wp.array(dtype=wp.vec3),
+    clump_velocity: wp.array(dtype=wp.vec3), clump_angular_velocity: wp.array(dtype=wp.vec3),
+    clump_active: wp.array(dtype=wp.int32), clump_contact_count: wp.array(dtype=wp.int32),
+    sphere_position: wp.array(dtype=wp.vec3), sphere_count: int, clump_count: int,
+    sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+):
+    """The records scatter_range reads with packed != 0, copied from the model and the state."""
+    for i in range(sphere_count):
+        r = SphereRecord()
+        r.position = sphere_position[i]
+        r.radius = sphere_radius[i]
+        r.clump = sphere_clump[i]
+        r.material = sphere_material[i]
+        sphere_rec[i] = r
+    for c in range(clump_count):
+        q = ClumpRecord()
+        q.position = clump_position[c]
+        q.velocity = clump_velocity[c]
+        q.angular_velocity = clump_angular_velocity[c]
+        q.inertia = clump_inertia[c]
+        q.mass = clump_mass[c]
+        q.contact_count = clump_contact_count[c]
+        q.active = clump_active[c]
+        clump_rec[c] = q
+
+
 @functools.cache
 def pair_once_kernels(law: ContactLaw):
     """(pair_kernel, gather_kernel, scatter_kernel) for `law`: each particle pair evaluated once,
@@ -339,6 +369,50 @@ def pair_once_kernels(law: ContactLaw):
     add_walls = wall_loads_func(law)  # the same law as for particle pairs
 
     @wp.func
+    def touching_pair(
+        s: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float,
+        ii: float, imin_i: float, n_i: float, mat_i: int, rj: float, dvec: wp.vec3, dist: float,
+        delta: float, xj: wp.vec3, vj: wp.vec3, wj: wp.vec3, mj: float, inert_j: wp.vec3, count_j: int,
+        mat_j: int, material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        dt: float,
+    ):
+        """A touching pair (i, j) of slot s, owned by i, from its partner's values (however they
+        were read): updates the slot's history and returns (force on i, torque on i, torque on j)."""
+        n = dvec / dist
+        c = pi + n * (ri - 0.5 * delta)
+        v_rel = (vi + wp.cross(wi, c - xi)) - (vj + wp.cross(wj, c - xj))
+        lever_i = wp.length(c - xi)
+        lever_j = wp.length(c - xj)
+        i_roll = float(0.0)
+        if wp.static(needs_roll_inertia):
+            ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
+            i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
+        i_guard = float(0.0)
+        if wp.static(needs_guard):
+            i_guard = guard_inertia(imin_i, inert_j, n_i, count_j)
+        pair = mat_i * material_count + mat_j
+        roll_old = wp.vec3(0.0)
+        if wp.static(roll_history):
+            roll_old = roll[s]
+        fp, tp_i, tp_j, sh, ro = pair_law(
+            delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
+            i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+            pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
+            shear[s], roll_old, dt, i_guard)
+        shear[s] = sh
+        if wp.static(roll_history):
+            roll[s] = ro
+        return fp, wp.cross(c - xi, fp) + tp_i, wp.cross(c - xj, -fp) + tp_j
+
+    @wp.func
     def evaluate_pair(
         s: int, j: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float,
         ii: float, imin_i: float, n_i: float, mat_i: int,
@@ -390,37 +464,67 @@ def pair_once_kernels(law: ContactLaw):
             if wp.static(roll_history):
                 roll[s] = wp.vec3(0.0)
         else:
-            n = dvec / dist
-            c = pi + n * (ri - 0.5 * delta)
-            xj = clump_position[cj]
-            wj = clump_angular_velocity[cj]
-            v_rel = (vi + wp.cross(wi, c - xi)) - (clump_velocity[cj] + wp.cross(wj, c - xj))
-            mj = clump_mass[cj]
-            lever_i = wp.length(c - xi)
-            lever_j = wp.length(c - xj)
-            i_roll = float(0.0)
-            if wp.static(needs_roll_inertia):
-                inert_j = clump_inertia[cj]
-                ij = (inert_j[0] + inert_j[1] + inert_j[2]) / 3.0
-                i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
-            i_guard = float(0.0)
+            i_roll_j = wp.vec3(0.0)
+            if wp.static(needs_roll_inertia or needs_guard):
+                i_roll_j = clump_inertia[cj]
+            count_j = int(0)
             if wp.static(needs_guard):
-                i_guard = guard_inertia(imin_i, clump_inertia[cj], n_i, clump_contact_count[cj])
-            pair = mat_i * material_count + sphere_material[j]
-            roll_old = wp.vec3(0.0)
+                count_j = clump_contact_count[cj]
+            f, t_i, t_j = touching_pair(
+                s, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, rj, dvec, dist, delta,
+                clump_position[cj], clump_velocity[cj], clump_angular_velocity[cj], clump_mass[cj], i_roll_j,
+                count_j, sphere_material[j], material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s,
+                pair_mu_r, pair_cohesion, shear, roll, dt)
+        return touch, f, t_i, t_j
+
+    @wp.func
+    def evaluate_pair_packed(
+        s: int, j: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float,
+        ii: float, imin_i: float, n_i: float, mat_i: int,
+        sphere_rec: wp.array(dtype=SphereRecord),
+        clump_rec: wp.array(dtype=ClumpRecord),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        dt: float,
+    ):
+        """evaluate_pair with the partner read from packed records (SphereRecord, ClumpRecord):
+        the same arithmetic on the same values, so the same bits, from two cache lines instead
+        of up to eleven arrays (tools/PERFORMANCE.md entry 55)."""
+        sj = sphere_rec[j]
+        rj = sj.radius
+        dvec = sj.position - pi
+        r_sum = ri + rj
+        d2 = wp.dot(dvec, dvec)
+        touch = int(0)
+        dist = float(0.0)
+        delta = float(0.0)
+        cr = ClumpRecord()
+        if d2 < r_sum * r_sum:
+            cr = clump_rec[sj.clump]
+            dist = wp.sqrt(d2)
+            delta = r_sum - dist
+            if delta > 0.0 and dist > 0.0 and cr.active != 0:
+                touch = 1
+        f = wp.vec3(0.0)
+        t_i = wp.vec3(0.0)
+        t_j = wp.vec3(0.0)
+        if touch == 0:
+            shear[s] = wp.vec3(0.0)
             if wp.static(roll_history):
-                roll_old = roll[s]
-            fp, tp_i, tp_j, sh, ro = pair_law(
-                delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j,
-                i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
-                pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
-                shear[s], roll_old, dt, i_guard)
-            shear[s] = sh
-            if wp.static(roll_history):
-                roll[s] = ro
-            f = fp
-            t_i = wp.cross(c - xi, fp) + tp_i
-            t_j = wp.cross(c - xj, -fp) + tp_j
+                roll[s] = wp.vec3(0.0)
+        else:
+            f, t_i, t_j = touching_pair(
+                s, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, rj, dvec, dist, delta,
+                cr.position, cr.velocity, cr.angular_velocity, cr.mass, cr.inertia, cr.contact_count,
+                sj.material, material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                pair_cohesion, shear, roll, dt)
         return touch, f, t_i, t_j
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -619,6 +723,11 @@ def pair_once_kernels(law: ContactLaw):
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
         wall_near: wp.array(dtype=wp.int32),
+        # the partners' data packed (pack_partner_records), read instead of the arrays where
+        # packed != 0 (the same bits; any arrays otherwise)
+        sphere_rec: wp.array(dtype=SphereRecord),
+        clump_rec: wp.array(dtype=ClumpRecord),
+        packed: int,
         # out: zeroed before the launch; partners j > i receive their reactions here
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -656,12 +765,22 @@ def pair_once_kernels(law: ContactLaw):
                 mat_i = sphere_material[i]
                 for s in range(first, last):
                     j = neighbour_index[s]
-                    touch, f, t_i, t_j = evaluate_pair(
-                        s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
-                        sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
-                        material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
-                        pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
-                        clump_active, clump_contact_count, sphere_position, shear, roll, dt)
+                    touch = int(0)
+                    f = wp.vec3(0.0)
+                    t_i = wp.vec3(0.0)
+                    t_j = wp.vec3(0.0)
+                    if packed != 0:
+                        touch, f, t_i, t_j = evaluate_pair_packed(
+                            s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, sphere_rec, clump_rec,
+                            material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                            pair_cohesion, shear, roll, dt)
+                    else:
+                        touch, f, t_i, t_j = evaluate_pair(
+                            s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
+                            sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia,
+                            material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r,
+                            pair_cohesion, clump_position, clump_velocity, clump_angular_velocity,
+                            clump_active, clump_contact_count, sphere_position, shear, roll, dt)
                     if touch != 0:
                         # (most listed pairs are apart: they add zeros, so skip them)
                         force += f
@@ -718,6 +837,9 @@ def pair_once_kernels(law: ContactLaw):
         wall_shear: wp.array(dtype=wp.vec3),
         wall_roll: wp.array(dtype=wp.vec3),
         wall_near: wp.array(dtype=wp.int32),
+        sphere_rec: wp.array(dtype=SphereRecord),
+        clump_rec: wp.array(dtype=ClumpRecord),
+        packed: int,
         # out: zeroed before the launch; partners j > i receive their reactions here
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -737,7 +859,7 @@ def pair_once_kernels(law: ContactLaw):
             wall_count, slots, clump_position, clump_velocity, clump_angular_velocity, clump_active,
             clump_contact_count, sphere_position, time, dt, first_i, wp.min(first_i + block, end),
             neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-            sphere_force, sphere_torque, sphere_contact_count)
+            sphere_rec, clump_rec, packed, sphere_force, sphere_torque, sphere_contact_count)
         team_end(sync, sync_epoch, sync_role, sync_workers)
 
     scatter_forces.scatter_range = scatter_range   # (for fused_steps_kernel)

@@ -18,11 +18,11 @@ import functools
 import warp as wp
 
 from warpdem.engine.contact.models import ContactLaw
-from warpdem.engine.solver.kernels_contact import pair_once_kernels
+from warpdem.engine.solver.kernels_contact import pack_partner_records, pair_once_kernels
 from warpdem.engine.solver.kernels_integrate import integrate_range
 from warpdem.engine.solver.kernels_walls import posed_wall
 from warpdem.engine.solver.team import LINE, SLOT_FAILED, team_barrier, team_begin, team_end
-from warpdem.types import WallData
+from warpdem.types import ClumpRecord, SphereRecord, WallData
 
 
 @functools.cache
@@ -54,6 +54,7 @@ def fused_steps_kernel(law: ContactLaw):
         wall_shear: wp.array(dtype=wp.vec3), wall_roll: wp.array(dtype=wp.vec3),
         wall_near: wp.array(dtype=wp.int32), reference_position: wp.array(dtype=wp.vec3), half_skin: float,
         rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float, turn_lone_spheres: int,
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
     ):
         if has_moving != 0:   # what SolverDEM._posed_walls does before the contacts
             for k in range(wall_count):
@@ -62,17 +63,22 @@ def fused_steps_kernel(law: ContactLaw):
             f_in[s] = wp.vec3(0.0)
             t_in[s] = wp.vec3(0.0)
             n_in[s] = 0
+        if packed == 1:   # the partners' data in records, in full (later steps: the integration keeps them)
+            pack_partner_records(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, x_in,
+                                 v_in, w_in, clump_active, clump_contact_count, p_in, sphere_count, clump_count,
+                                 sphere_rec, clump_rec)
         scatter_range(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, 0, sphere_count,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-                      f_in, t_in, n_in)
+                      sphere_rec, clump_rec, packed, f_in, t_in, n_in)
         # (one load buffer: its bounds are not read, any int array stands in for them)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, f_in, t_in, n_in, 1, sphere_count, lower_count, dt, 0,
                         clump_count,
                         sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out, p_out,
-                        rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres)
+                        rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres,
+                        sphere_rec, clump_rec, packed)
 
     @wp.kernel(module="unique", enable_backward=False)
     def fused_steps(
@@ -107,12 +113,19 @@ def fused_steps_kernel(law: ContactLaw):
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
         turn_lone_spheres: int,
+        # the partners' records, packed at each step where packed != 0 (one_step)
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
         # out: the steps taken
         steps_done: wp.array(dtype=wp.int32),
     ):
         t = t0
         done = int(0)
         for k in range(n_steps):
+            # records: packed in full at the launch's first step (the host may have changed anything
+            # between launches), kept current by the integration after that
+            packed_k = packed
+            if k > 0 and packed != 0:
+                packed_k = 2
             if k > 0:
                 # the host would rebuild before this step: stop and let it
                 if rebuild_flag[0] != 0:
@@ -127,7 +140,7 @@ def fused_steps_kernel(law: ContactLaw):
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k)
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
@@ -136,7 +149,7 @@ def fused_steps_kernel(law: ContactLaw):
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k)
             t = t + dt64
             done += 1
         steps_done[0] = done
@@ -189,6 +202,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         copies: int, load_bounds: wp.array(dtype=wp.int32),
         sync: wp.array(dtype=wp.int32), workers: int, member: int, barrier_count: int,
         time: float, dt: float, turn_lone_spheres: int,
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
     ) -> int:
         if has_moving != 0:   # each member poses its own copy: no barrier needed for it
             for k in range(wall_count):
@@ -201,12 +215,13 @@ def team_fused_steps_kernel(law: ContactLaw):
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, first_i, end_i,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-                      own_f, own_t, own_n)
+                      sphere_rec, clump_rec, 0, own_f, own_t, own_n)
         ok = team_barrier(sync, workers, member, barrier_count)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, load_f, load_t, load_n, copies, sphere_count, load_bounds, dt,
                         first_c, end_c, sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out,
-                        p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres)
+                        p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres,
+                        sphere_rec, clump_rec, 0)
         return ok * team_barrier(sync, workers, member, barrier_count + 1)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -245,6 +260,8 @@ def team_fused_steps_kernel(law: ContactLaw):
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
         turn_lone_spheres: int,
+        # (the scatter's partner records: not packed on the team, any arrays)
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
         # out: the steps this member took
         steps_done: wp.array(dtype=wp.int32),
         # host-thread team (warpdem.engine.solver.team)
@@ -272,7 +289,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec)
             else:
                 ok = member_step(
                     sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
@@ -283,7 +300,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec)
             if ok == 0:
                 sync[SLOT_FAILED * LINE] = 1
                 break

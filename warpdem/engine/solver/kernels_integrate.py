@@ -12,6 +12,7 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 import warp as wp
 
 from warpdem.engine.solver.team import team_begin, team_end
+from warpdem.types import ClumpRecord, SphereRecord
 
 # forward only (no autodiff): the adjoint code doubled build time and code size
 wp.set_module_options({"enable_backward": False})
@@ -136,6 +137,11 @@ def integrate_range(
     # 0: a lone sphere (a clump of one sphere at its centre) keeps its orientation, which
     # nothing in the dynamics reads (SolverDEM's sphere_orientation)
     turn_lone_spheres: int,
+    # the contact partners' records (kernels_contact.pack_partner_records), kept current with the
+    # new pose where write_records != 0 (the fused one-thread steps; any arrays otherwise)
+    sphere_rec: wp.array(dtype=SphereRecord),
+    clump_rec: wp.array(dtype=ClumpRecord),
+    write_records: int,
 ):
     """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
     kernel, kernels_contact.fused_steps_kernel).
@@ -192,6 +198,14 @@ def integrate_range(
         orientation_out[c] = q
         velocity_out[c] = v
         angular_velocity_out[c] = w
+        if write_records != 0:
+            rec = clump_rec[c]
+            rec.position = x
+            rec.velocity = v
+            rec.angular_velocity = w
+            if clump_active[c] != 0:
+                rec.contact_count = n_contacts
+            clump_rec[c] = rec
     moved = int(0)
     for c in range(first, last):
         x = position_out[c]
@@ -219,6 +233,10 @@ def integrate_range(
             if offset_s[0] != 0.0 or offset_s[1] != 0.0 or offset_s[2] != 0.0:
                 p = x + wp.quat_rotate(q, offset_s)  # (a lone sphere sits at its clump's centre)
             sphere_position_out[s] = p
+            if write_records != 0:
+                srec = sphere_rec[s]
+                srec.position = p
+                sphere_rec[s] = srec
             if wp.length_sq(p - reference_position[s]) > half_skin * half_skin:
                 moved = 1
     if moved != 0:
@@ -269,6 +287,9 @@ def integrate_clumps(
     sphere_torque: wp.array(dtype=wp.vec3),
     sphere_contact_count: wp.array(dtype=wp.int32),
     turn_lone_spheres: int,
+    sphere_rec: wp.array(dtype=SphereRecord),
+    clump_rec: wp.array(dtype=ClumpRecord),
+    write_records: int,
     # host-thread team (warpdem.engine.solver.team; role 0: none)
     sync: wp.array(dtype=wp.int32),
     sync_epoch: int,
@@ -285,7 +306,7 @@ def integrate_clumps(
         load_torque, load_count, load_copies, load_stride, load_bounds, dt, first, wp.min(first + block, end),
         sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
         angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
-        sphere_torque, sphere_contact_count, turn_lone_spheres)
+        sphere_torque, sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records)
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 

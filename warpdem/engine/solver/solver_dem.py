@@ -18,7 +18,7 @@ from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
 from warpdem.engine.solver.kernels_fused import fused_steps_kernel, team_fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
-from warpdem.types import WALL_MESH, WALL_NEAR_SLOTS, Contacts, Control, Model, State
+from warpdem.types import WALL_MESH, WALL_NEAR_SLOTS, ClumpRecord, Contacts, Control, Model, SphereRecord, State
 
 
 _memset = ctypes.memset
@@ -192,6 +192,12 @@ class SolverDEM:
         self._last_scatter = None
         # step_many: several steps in one launch on that path (kernels_fused.py); a switch
         self.fused = True
+        # those fused steps read each contact partner from packed records, copied once a step
+        # (kernels_contact.pack_partner_records; the same bits; tools/PERFORMANCE.md entry 55); a switch
+        self.pack_partners = True
+        self._partner_records = None
+        self._no_records = (wp.zeros(1, dtype=SphereRecord, device=model.device),
+                            wp.zeros(1, dtype=ClumpRecord, device=model.device))
         # the walls as the contact kernels read them (_posed_walls): (model walls, posed array,
         # any moving wall to pose, the time it was posed at)
         self._posed = (None, None, False, None)
@@ -778,7 +784,8 @@ class SolverDEM:
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
                 lambda: (self._common_inputs(state, c, dt, lo, hi) + [
                     c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
-                    c.wall_shear, c.wall_roll, self._wall_near], list(loads) + self._team_args()))
+                    c.wall_shear, c.wall_roll, self._wall_near, *self._no_records, 0],
+                    list(loads) + self._team_args()))
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
             return cmd
@@ -914,8 +921,13 @@ class SolverDEM:
         m = self.model
         self._maybe_rebuild(state_a, contacts)
         c = contacts
+        packed = bool(self.pack_partners)
+        if packed and self._partner_records is None:
+            self._partner_records = (wp.zeros(m.sphere_count, dtype=SphereRecord, device=m.device),
+                                     wp.zeros(m.clump_capacity, dtype=ClumpRecord, device=m.device))
+        records = self._partner_records if packed else self._no_records
         key = ("fused", id(state_a.clump_position), id(state_a.sphere_position), id(state_b.clump_position),
-               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls))
+               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed)
         states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
                    st.sphere_position, st.sphere_force, st.sphere_torque, st.sphere_contact_count)
                   for st in (state_a, state_b)]
@@ -929,7 +941,7 @@ class SolverDEM:
                                            self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll,
                                            self._wall_near, c.reference_position, 0.5 * self.skin,
                                            c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0,
-                                           int(self.sphere_orientation)],
+                                           int(self.sphere_orientation), *records, int(packed)],
                      [self._steps_done]))
         budget = self._wall_budget
         for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
@@ -983,7 +995,7 @@ class SolverDEM:
                     self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_near,
                     c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
                     0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
-                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation)],
+                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *self._no_records],
                     [self._steps_done, *self._team_args()]))
             lo, hi = self._contact_split[t]
             for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
@@ -1028,7 +1040,7 @@ class SolverDEM:
                       state_out.clump_velocity, state_out.clump_angular_velocity,
                       state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
                       state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
-                      int(self.sphere_orientation), *self._team_args()]))
+                      int(self.sphere_orientation), *self._no_records, 0, *self._team_args()]))
         cmd.set("dt", float(dt))
         if part is not None:
             cmd.set("offset", lo)
