@@ -10,7 +10,8 @@ alternating, CPU time:
 
 * `unpacked`: the engine's layout, the partner read from 11 arrays and its loads in 3;
 * `packed`: a sphere record (position, radius, clump, material; 24 B), a clump record (position,
-  velocity, angular velocity, inertia, mass, contact count, active; 60 B) and a load record;
+  velocity, angular velocity, inertia, mass, contact count, active; 60 B): the engine's
+  `SphereRecord` / `ClumpRecord` (entry 56), and a load record;
 * `engine`: the solver's own contact pass (walls and the zeroing included), for scale;
 * `views`: the engine's kernel on strided views into packed buffers (model constants in two
   records, the clump's position, velocity and angular velocity in a third, the loads in a fourth):
@@ -34,7 +35,9 @@ import bench_vs_liggghts as bench  # noqa: E402
 from profile_contact import make_sim  # noqa: E402
 
 from warpdem.engine.contact.models import _hertz_normal, _mindlin_tangential, _rolling_type_a  # noqa: E402
-from warpdem.engine.solver.kernels_contact import guard_inertia  # noqa: E402
+from warpdem.engine.solver.kernels_contact import guard_inertia, pack_partner_records  # noqa: E402
+from warpdem.types import ClumpRecord as ClumpRec  # noqa: E402
+from warpdem.types import SphereRecord as SphereRec  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--n", type=int, default=10_000, help="spheres")
@@ -135,25 +138,6 @@ def unpacked(sphere_clump: wp.array(dtype=wp.int32), sphere_radius: wp.array(dty
 
 
 @wp.struct
-class SphereRec:
-    pos: wp.vec3
-    radius: float
-    clump: wp.int32
-    material: wp.int32
-
-
-@wp.struct
-class ClumpRec:
-    x: wp.vec3
-    v: wp.vec3
-    w: wp.vec3
-    inertia: wp.vec3
-    mass: float
-    count: wp.int32
-    active: wp.int32
-
-
-@wp.struct
 class LoadRec:
     force: wp.vec3
     torque: wp.vec3
@@ -173,14 +157,14 @@ def packed(sph: wp.array(dtype=SphereRec), clu: wp.array(dtype=ClumpRec), pe: wp
         force = li_rec.force
         torque = li_rec.torque
         contacts = li_rec.count
-        pi = si.pos
+        pi = si.position
         ri = si.radius
         imin_i = wp.min(ci.inertia[0], wp.min(ci.inertia[1], ci.inertia[2]))
-        n_i = float(wp.max(ci.count, 1))
+        n_i = float(wp.max(ci.contact_count, 1))
         for k in range(i * slots + lower_count[i], i * slots + neighbour_count[i]):
             j = neighbour_index[k]
             sj = sph[j]
-            dvec = sj.pos - pi
+            dvec = sj.position - pi
             r_sum = ri + sj.radius
             d2 = wp.dot(dvec, dvec)
             touch = int(0)
@@ -198,20 +182,20 @@ def packed(sph: wp.array(dtype=SphereRec), clu: wp.array(dtype=ClumpRec), pe: wp
                 delta = r_sum - dist
                 n = dvec / dist
                 cp = pi + n * (ri - 0.5 * delta)
-                v_rel = (ci.v + wp.cross(ci.w, cp - ci.x)) - (cjr.v + wp.cross(cjr.w, cp - cjr.x))
-                li = wp.length(cp - ci.x)
-                lj = wp.length(cp - cjr.x)
-                ig = guard_inertia(imin_i, cjr.inertia, n_i, cjr.count)
+                v_rel = (ci.velocity + wp.cross(ci.angular_velocity, cp - ci.position)) - (cjr.velocity + wp.cross(cjr.angular_velocity, cp - cjr.position))
+                li = wp.length(cp - ci.position)
+                lj = wp.length(cp - cjr.position)
+                ig = guard_inertia(imin_i, cjr.inertia, n_i, cjr.contact_count)
                 p = si.material * nmat + sj.material
-                f, ti, tj, sh = law(delta, n, v_rel, ci.w - cjr.w, ri * rj / r_sum, ci.mass * cjr.mass / (ci.mass + cjr.mass),
+                f, ti, tj, sh = law(delta, n, v_rel, ci.angular_velocity - cjr.angular_velocity, ri * rj / r_sum, ci.mass * cjr.mass / (ci.mass + cjr.mass),
                                     li, lj, pe[p], pg[p], pb[p], pm[p], pr[p], shear[k], dt, ig)
                 shear[k] = sh
                 force += f
-                torque += wp.cross(cp - ci.x, f) + ti
+                torque += wp.cross(cp - ci.position, f) + ti
                 contacts += 1
                 lj_rec = loads[j]
                 lj_rec.force = lj_rec.force - f
-                lj_rec.torque = lj_rec.torque + wp.cross(cp - cjr.x, -f) + tj
+                lj_rec.torque = lj_rec.torque + wp.cross(cp - cjr.position, -f) + tj
                 lj_rec.count = lj_rec.count + 1
                 loads[j] = lj_rec
         out = LoadRec()
@@ -232,13 +216,13 @@ u_in = [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clum
         c.neighbour_count, c.neighbour_index, lower, shear_a, slots, ns, dt, fo, to, co]
 # pack
 sph_np = np.zeros(ns, dtype=np.dtype(SphereRec.numpy_dtype()))
-sph_np["pos"] = s.sphere_position.numpy(); sph_np["radius"] = m.sphere_radius.numpy()
+sph_np["position"] = s.sphere_position.numpy(); sph_np["radius"] = m.sphere_radius.numpy()
 sph_np["clump"] = m.sphere_clump.numpy(); sph_np["material"] = m.sphere_material.numpy()
 ncl = s.clump_position.shape[0]
 clu_np = np.zeros(ncl, dtype=np.dtype(ClumpRec.numpy_dtype()))
-clu_np["x"] = s.clump_position.numpy(); clu_np["v"] = s.clump_velocity.numpy(); clu_np["w"] = s.clump_angular_velocity.numpy()
+clu_np["position"] = s.clump_position.numpy(); clu_np["velocity"] = s.clump_velocity.numpy(); clu_np["angular_velocity"] = s.clump_angular_velocity.numpy()
 clu_np["inertia"] = m.clump_inertia.numpy(); clu_np["mass"] = m.clump_mass.numpy()
-clu_np["count"] = cc.numpy(); clu_np["active"] = s.clump_active.numpy()
+clu_np["contact_count"] = cc.numpy(); clu_np["active"] = s.clump_active.numpy()
 sph = wp.array(sph_np, dtype=SphereRec); clu = wp.array(clu_np, dtype=ClumpRec)
 loads = wp.zeros(ns, dtype=LoadRec)
 p_in = [sph, clu, *law_in, c.neighbour_count, c.neighbour_index, lower, shear_b, slots, ns, dt, loads]
@@ -281,23 +265,9 @@ def pack(sphere_clump: wp.array(dtype=wp.int32), sphere_radius: wp.array(dtype=f
          clump_active: wp.array(dtype=wp.int32), clump_contact_count: wp.array(dtype=wp.int32),
          sphere_position: wp.array(dtype=wp.vec3), ns: int, nc: int,
          sph: wp.array(dtype=SphereRec), clu: wp.array(dtype=ClumpRec)):
-    for i in range(ns):
-        r = SphereRec()
-        r.pos = sphere_position[i]
-        r.radius = sphere_radius[i]
-        r.clump = sphere_clump[i]
-        r.material = sphere_material[i]
-        sph[i] = r
-    for k in range(nc):
-        q = ClumpRec()
-        q.x = clump_position[k]
-        q.v = clump_velocity[k]
-        q.w = clump_angular_velocity[k]
-        q.inertia = clump_inertia[k]
-        q.mass = clump_mass[k]
-        q.count = clump_contact_count[k]
-        q.active = clump_active[k]
-        clu[k] = q
+    pack_partner_records(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, clump_position,
+                         clump_velocity, clump_angular_velocity, clump_active, clump_contact_count, sphere_position,
+                         ns, nc, sph, clu)
 
 
 pk_in = [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia, s.clump_position,
