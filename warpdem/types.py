@@ -37,8 +37,9 @@ WALL_LIST_STRIDE = wp.constant(WALL_NEAR_SLOTS + 1)
 @wp.struct
 class SphereRecord:
     """What a contact partner's sphere read needs, packed (one cache line holds 2.7 of them):
-    the one-thread fused steps copy it from the model and state at each step (SolverDEM.step_many;
-    tools/PERFORMANCE.md entry 55). position [m], radius [m], owning clump, material index."""
+    the one-thread fused steps copy it from the model and state at a launch's first step and the
+    integration keeps it current (SolverDEM.step_many; tools/PERFORMANCE.md entries 55-56).
+    position [m], radius [m], owning clump, material index."""
 
     position: wp.vec3
     radius: float

@@ -464,15 +464,15 @@ def pair_once_kernels(law: ContactLaw):
             if wp.static(roll_history):
                 roll[s] = wp.vec3(0.0)
         else:
-            i_roll_j = wp.vec3(0.0)
+            inert_j = wp.vec3(0.0)
             if wp.static(needs_roll_inertia or needs_guard):
-                i_roll_j = clump_inertia[cj]
+                inert_j = clump_inertia[cj]
             count_j = int(0)
             if wp.static(needs_guard):
                 count_j = clump_contact_count[cj]
             f, t_i, t_j = touching_pair(
                 s, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, rj, dvec, dist, delta,
-                clump_position[cj], clump_velocity[cj], clump_angular_velocity[cj], clump_mass[cj], i_roll_j,
+                clump_position[cj], clump_velocity[cj], clump_angular_velocity[cj], clump_mass[cj], inert_j,
                 count_j, sphere_material[j], material_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s,
                 pair_mu_r, pair_cohesion, shear, roll, dt)
         return touch, f, t_i, t_j

@@ -113,7 +113,7 @@ def fused_steps_kernel(law: ContactLaw):
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
         turn_lone_spheres: int,
-        # the partners' records, packed at each step where packed != 0 (one_step)
+        # the partners' records where packed != 0: packed at the first step, kept current by the integration
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
         # out: the steps taken
         steps_done: wp.array(dtype=wp.int32),
