@@ -17,6 +17,7 @@ import warp as wp
 
 from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.solver.kernels_integrate import summed_loads
+from warpdem.engine.solver import kernels_vector_law as kv
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import WALL_LIST_STRIDE, ClumpRecord, SphereRecord, WallData
@@ -346,6 +347,9 @@ def pair_once_kernels(law: ContactLaw):
     # pair quantities only some rolling models use (a model that does not say gets both)
     needs_roll_inertia = getattr(law.rolling, "uses_roll_inertia", True)
     needs_guard = getattr(law.rolling, "uses_guard", True)
+    # the law on eight pairs at a time where packed records are read (kernels_vector_law)
+    vector_law = kv.supports(law)
+    vector_rolling = int(type(law.rolling) is RollingTypeA)
 
     @wp.func
     def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
@@ -686,6 +690,134 @@ def pair_once_kernels(law: ContactLaw):
             sphere_contact_count[i] = contacts
 
     @wp.func
+    def scatter_range_vector(
+        sphere_clump: wp.array(dtype=wp.int32),
+        sphere_radius: wp.array(dtype=float),
+        sphere_material: wp.array(dtype=wp.int32),
+        clump_mass: wp.array(dtype=float),
+        clump_inertia: wp.array(dtype=wp.vec3),
+        material_count: int,
+        pair_e_star: wp.array(dtype=float),
+        pair_g_star: wp.array(dtype=float),
+        pair_beta: wp.array(dtype=float),
+        pair_mu_s: wp.array(dtype=float),
+        pair_mu_r: wp.array(dtype=float),
+        pair_cohesion: wp.array(dtype=float),
+        walls: wp.array(dtype=WallData),
+        wall_count: int,
+        slots: int,
+        clump_position: wp.array(dtype=wp.vec3),
+        clump_velocity: wp.array(dtype=wp.vec3),
+        clump_angular_velocity: wp.array(dtype=wp.vec3),
+        clump_active: wp.array(dtype=wp.int32),
+        clump_contact_count: wp.array(dtype=wp.int32),
+        sphere_position: wp.array(dtype=wp.vec3),
+        time: float,
+        dt: float,
+        first_i: int,
+        end_i: int,
+        neighbour_count: wp.array(dtype=wp.int32),
+        neighbour_index: wp.array(dtype=wp.int32),
+        lower_count: wp.array(dtype=wp.int32),
+        shear: wp.array(dtype=wp.vec3),
+        roll: wp.array(dtype=wp.vec3),
+        wall_shear: wp.array(dtype=wp.vec3),
+        wall_roll: wp.array(dtype=wp.vec3),
+        wall_near: wp.array(dtype=wp.int32),
+        sphere_rec: wp.array(dtype=SphereRecord),
+        clump_rec: wp.array(dtype=ClumpRecord),
+        scratch: kv.PairScratch,
+        sphere_force: wp.array(dtype=wp.vec3),
+        sphere_torque: wp.array(dtype=wp.vec3),
+        sphere_contact_count: wp.array(dtype=wp.int32)
+    ):
+        """scatter_range's loop in chunks of spheres, three passes each: list the chunk's touching
+        pairs (zeroing the history of the pairs apart, as evaluate_pair_packed does), evaluate the
+        law on them eight at a time (kernels_vector_law), then add each sphere's pairs in list
+        order, scatter the reactions and add the walls, sphere after sphere. Every sum is taken
+        in scatter_range's order, and the law gives the scalar law's bits, so the loads and the
+        histories are scatter_range's bits."""
+        pair_index = scratch.pair_index
+        pair_dist = scratch.pair_dist
+        result = scratch.result
+        capacity = scratch.capacity
+        i = first_i
+        while i < end_i:
+            chunk_start = i
+            count = int(0)
+            # (a sphere lists at most `slots` pairs: the chunk ends before one could overflow)
+            while i < end_i and count + slots <= capacity:
+                if clump_active[sphere_clump[i]] != 0:
+                    base = i * slots
+                    pi = sphere_position[i]
+                    ri = sphere_radius[i]
+                    for s in range(base + lower_count[i], base + neighbour_count[i]):
+                        j = neighbour_index[s]
+                        sj = sphere_rec[j]
+                        dvec = sj.position - pi
+                        r_sum = ri + sj.radius
+                        d2 = wp.dot(dvec, dvec)
+                        touch = int(0)
+                        dist = float(0.0)
+                        if d2 < r_sum * r_sum:
+                            dist = wp.sqrt(d2)
+                            delta = r_sum - dist
+                            if delta > 0.0 and dist > 0.0 and clump_rec[sj.clump].active != 0:
+                                touch = 1
+                        if touch == 0:
+                            shear[s] = wp.vec3(0.0)
+                        else:
+                            pair_index[3 * count] = s
+                            pair_index[3 * count + 1] = i
+                            pair_index[3 * count + 2] = j
+                            pair_dist[count] = dist
+                            count += 1
+                i += 1
+            if count > 0:
+                kv.vector_pair_law(pair_index, pair_dist, count, sphere_rec, clump_rec, pair_e_star, pair_g_star,
+                                   pair_beta, pair_mu_s, pair_mu_r, material_count, shear, dt,
+                                   wp.static(kv.DAMPING_PREFACTOR), wp.static(vector_rolling),
+                                   scratch.gathered, result, capacity)
+            e = int(0)
+            for k in range(chunk_start, i):
+                ck = sphere_clump[k]
+                force = sphere_force[k]
+                torque = sphere_torque[k]
+                contacts = sphere_contact_count[k]
+                if clump_active[ck] == 0:
+                    force = wp.vec3(0.0)
+                    torque = wp.vec3(0.0)
+                    contacts = 0
+                elif lower_count[k] < neighbour_count[k] or wall_near[k * WALL_LIST_STRIDE] != 0:
+                    while e < count:
+                        if pair_index[3 * e + 1] != k:
+                            break
+                        j = pair_index[3 * e + 2]
+                        f = wp.vec3(result[kv.result_index(e, 0)], result[kv.result_index(e, 1)],
+                                    result[kv.result_index(e, 2)])
+                        force += f
+                        torque += wp.vec3(result[kv.result_index(e, 3)], result[kv.result_index(e, 4)],
+                                          result[kv.result_index(e, 5)])
+                        contacts += 1
+                        sphere_force[j] = sphere_force[j] - f
+                        sphere_torque[j] = sphere_torque[j] + wp.vec3(
+                            result[kv.result_index(e, 6)], result[kv.result_index(e, 7)], result[kv.result_index(e, 8)])
+                        sphere_contact_count[j] = sphere_contact_count[j] + 1
+                        e += 1
+                    if wall_near[k * WALL_LIST_STRIDE] != 0:
+                        inert_k = clump_inertia[ck]
+                        force, torque, contacts = add_walls(
+                            k, sphere_position[k], sphere_radius[k], clump_position[ck], clump_velocity[ck],
+                            clump_angular_velocity[ck], clump_mass[ck], (inert_k[0] + inert_k[1] + inert_k[2]) / 3.0,
+                            wp.min(inert_k[0], wp.min(inert_k[1], inert_k[2])),
+                            float(wp.max(clump_contact_count[ck], 1)), sphere_material[k], material_count,
+                            pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
+                            wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
+                sphere_force[k] = force
+                sphere_torque[k] = torque
+                sphere_contact_count[k] = contacts
+
+    @wp.func
     def scatter_range(
         # model
         sphere_clump: wp.array(dtype=wp.int32),
@@ -728,13 +860,26 @@ def pair_once_kernels(law: ContactLaw):
         sphere_rec: wp.array(dtype=SphereRecord),
         clump_rec: wp.array(dtype=ClumpRecord),
         packed: int,
+        # the vector law's buffers (capacity 0: the scalar law)
+        scratch: kv.PairScratch,
         # out: zeroed before the launch; partners j > i receive their reactions here
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
         sphere_contact_count: wp.array(dtype=wp.int32)
     ):
         """The scatter kernel's work on the spheres [first_i, end_i) (see scatter_kernel), also
-        called by the fused multi-step kernel (fused_steps_kernel)."""
+        called by the fused multi-step kernel (fused_steps_kernel). With packed records and a
+        law kernels_vector_law evaluates, scatter_range_vector does it, to the same bits."""
+        if wp.static(vector_law):
+            if packed != 0 and scratch.capacity > 0:
+                scatter_range_vector(
+                    sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
+                    pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
+                    slots, clump_position, clump_velocity, clump_angular_velocity, clump_active,
+                    clump_contact_count, sphere_position, time, dt, first_i, end_i, neighbour_count,
+                    neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near, sphere_rec,
+                    clump_rec, scratch, sphere_force, sphere_torque, sphere_contact_count)
+                return
         for i in range(first_i, end_i):
             ci = sphere_clump[i]
             # the reactions of i's partners j < i, added in ascending j (the gather's order)
@@ -840,6 +985,7 @@ def pair_once_kernels(law: ContactLaw):
         sphere_rec: wp.array(dtype=SphereRecord),
         clump_rec: wp.array(dtype=ClumpRecord),
         packed: int,
+        scratch: kv.PairScratch,
         # out: zeroed before the launch; partners j > i receive their reactions here
         sphere_force: wp.array(dtype=wp.vec3),
         sphere_torque: wp.array(dtype=wp.vec3),
@@ -859,7 +1005,7 @@ def pair_once_kernels(law: ContactLaw):
             wall_count, slots, clump_position, clump_velocity, clump_angular_velocity, clump_active,
             clump_contact_count, sphere_position, time, dt, first_i, wp.min(first_i + block, end),
             neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-            sphere_rec, clump_rec, packed, sphere_force, sphere_torque, sphere_contact_count)
+            sphere_rec, clump_rec, packed, scratch, sphere_force, sphere_torque, sphere_contact_count)
         team_end(sync, sync_epoch, sync_role, sync_workers)
 
     scatter_forces.scatter_range = scatter_range   # (for fused_steps_kernel)

@@ -19,6 +19,7 @@ import warp as wp
 
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver.kernels_contact import pack_partner_records, pair_once_kernels
+from warpdem.engine.solver.kernels_vector_law import PairScratch
 from warpdem.engine.solver.kernels_integrate import integrate_range
 from warpdem.engine.solver.kernels_walls import posed_wall
 from warpdem.engine.solver.team import LINE, SLOT_FAILED, team_barrier, team_begin, team_end
@@ -55,6 +56,7 @@ def fused_steps_kernel(law: ContactLaw):
         wall_near: wp.array(dtype=wp.int32), reference_position: wp.array(dtype=wp.vec3), half_skin: float,
         rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float, turn_lone_spheres: int,
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        scratch: PairScratch,
     ):
         if has_moving != 0:   # what SolverDEM._posed_walls does before the contacts
             for k in range(wall_count):
@@ -71,7 +73,7 @@ def fused_steps_kernel(law: ContactLaw):
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, 0, sphere_count,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-                      sphere_rec, clump_rec, packed, f_in, t_in, n_in)
+                      sphere_rec, clump_rec, packed, scratch, f_in, t_in, n_in)
         # (one load buffer: its bounds are not read, any int array stands in for them)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, f_in, t_in, n_in, 1, sphere_count, lower_count, dt, 0,
@@ -115,6 +117,8 @@ def fused_steps_kernel(law: ContactLaw):
         turn_lone_spheres: int,
         # the partners' records where packed != 0: packed at the first step, kept current by the integration
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        # the vector law's buffers (kernels_vector_law; capacity 0: the scalar law)
+        scratch: PairScratch,
         # out: the steps taken
         steps_done: wp.array(dtype=wp.int32),
     ):
@@ -140,7 +144,7 @@ def fused_steps_kernel(law: ContactLaw):
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
@@ -149,7 +153,7 @@ def fused_steps_kernel(law: ContactLaw):
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
             t = t + dt64
             done += 1
         steps_done[0] = done
@@ -202,7 +206,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         copies: int, load_bounds: wp.array(dtype=wp.int32),
         sync: wp.array(dtype=wp.int32), workers: int, member: int, barrier_count: int,
         time: float, dt: float, turn_lone_spheres: int,
-        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), scratch: PairScratch,
     ) -> int:
         if has_moving != 0:   # each member poses its own copy: no barrier needed for it
             for k in range(wall_count):
@@ -215,7 +219,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, first_i, end_i,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-                      sphere_rec, clump_rec, 0, own_f, own_t, own_n)
+                      sphere_rec, clump_rec, 0, scratch, own_f, own_t, own_n)
         ok = team_barrier(sync, workers, member, barrier_count)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, load_f, load_t, load_n, copies, sphere_count, load_bounds, dt,
@@ -260,8 +264,8 @@ def team_fused_steps_kernel(law: ContactLaw):
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
         turn_lone_spheres: int,
-        # (the scatter's partner records: not packed on the team, any arrays)
-        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+        # (the scatter's partner records and the vector law's buffers: not used on the team, stand-ins)
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), scratch: PairScratch,
         # out: the steps this member took
         steps_done: wp.array(dtype=wp.int32),
         # host-thread team (warpdem.engine.solver.team)
@@ -289,7 +293,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, scratch)
             else:
                 ok = member_step(
                     sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
@@ -300,7 +304,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, scratch)
             if ok == 0:
                 sync[SLOT_FAILED * LINE] = 1
                 break

@@ -13,6 +13,7 @@ from warpdem.engine import storage_order
 from warpdem.engine.contact.models import ContactLaw
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
+from warpdem.engine.solver import kernels_vector_law as kv
 from warpdem.engine.solver import kernels_walls as kw
 from warpdem.engine.solver import team as kt
 from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels, sum_thread_loads
@@ -198,6 +199,11 @@ class SolverDEM:
         self._partner_records = None
         self._no_records = (wp.zeros(1, dtype=SphereRecord, device=model.device),
                             wp.zeros(1, dtype=ClumpRecord, device=model.device))
+        # where they read records, those steps evaluate a law kernels_vector_law supports eight pairs
+        # at a time (the same bits; tools/PERFORMANCE.md entry 59); a switch
+        self.vector_law = True
+        self._pair_scratch = None
+        self._no_scratch = kv.make_scratch(0, model.device)
         # the walls as the contact kernels read them (_posed_walls): (model walls, posed array,
         # any moving wall to pose, the time it was posed at)
         self._posed = (None, None, False, None)
@@ -784,7 +790,7 @@ class SolverDEM:
                 ("scatter", threads, t) + ident, self._scatter_kernel, self._tasks(hi - lo),
                 lambda: (self._common_inputs(state, c, dt, lo, hi) + [
                     c.neighbour_count, c.neighbour_index, self._lower_count, c.shear, c.roll,
-                    c.wall_shear, c.wall_roll, self._wall_near, *self._no_records, 0],
+                    c.wall_shear, c.wall_roll, self._wall_near, *self._no_records, 0, self._no_scratch],
                     list(loads) + self._team_args()))
             cmd.set("time", float(state.time))
             cmd.set("dt", float(dt))
@@ -926,8 +932,13 @@ class SolverDEM:
             self._partner_records = (wp.zeros(m.sphere_count, dtype=SphereRecord, device=m.device),
                                      wp.zeros(m.clump_capacity, dtype=ClumpRecord, device=m.device))
         records = self._partner_records if packed else self._no_records
+        scratch = self._no_scratch
+        if packed and self.vector_law and kv.supports(self.law):
+            if self._pair_scratch is None:
+                self._pair_scratch = kv.make_scratch(kv.scratch_capacity(self.slots), m.device)
+            scratch = self._pair_scratch
         key = ("fused", id(state_a.clump_position), id(state_a.sphere_position), id(state_b.clump_position),
-               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed)
+               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed, id(scratch))
         states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
                    st.sphere_position, st.sphere_force, st.sphere_torque, st.sphere_contact_count)
                   for st in (state_a, state_b)]
@@ -941,7 +952,7 @@ class SolverDEM:
                                            self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll,
                                            self._wall_near, c.reference_position, 0.5 * self.skin,
                                            c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0,
-                                           int(self.sphere_orientation), *records, int(packed)],
+                                           int(self.sphere_orientation), *records, int(packed), scratch],
                      [self._steps_done]))
         budget = self._wall_budget
         for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
@@ -995,7 +1006,8 @@ class SolverDEM:
                     self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_near,
                     c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
                     0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
-                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *self._no_records],
+                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *self._no_records,
+                    self._no_scratch],
                     [self._steps_done, *self._team_args()]))
             lo, hi = self._contact_split[t]
             for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
