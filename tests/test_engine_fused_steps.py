@@ -93,8 +93,10 @@ def test_step_many_without_the_fused_path_is_one_step():
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 0) == 0
 
 
-def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes():
-    """The one-thread fused steps read each contact partner from packed records
+@pytest.mark.parametrize("threads", [1, 2])
+def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes(threads):
+    """The fused steps (one thread, and the two-thread team, where each member packs its part)
+    read each contact partner from packed records
     (SolverDEM.pack_partners; packed at a launch's first step, kept current by the integration):
     the same bits as reading the arrays: rods (levers off the centre), type A with its guard
     (which reads the partner's contact count) and type C (history), across a host edit between launches (every velocity changed),
@@ -107,7 +109,7 @@ def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes():
     for rolling, make in ((RollingTypeA(), rod_box), (RollingTypeA(), rolling_box), (RollingTypeC(), rolling_box)):
         runs = {}
         for packed in (True, False):
-            sim = Sim(make(), ContactLaw(rolling=rolling), threads=1)
+            sim = Sim(make(), ContactLaw(rolling=rolling), threads=threads)
             sim.solver.pack_partners = packed
             advance(sim, 1e-4, 300, True)
             v = sim.state.clump_velocity.numpy()
@@ -118,6 +120,8 @@ def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes():
             out["history"] = sim.contacts.shear.numpy().copy()
             out["roll"] = sim.contacts.roll.numpy().copy()
             runs[packed] = (out, sim.solver._partner_records is not None)
+            if threads > 1:
+                assert sim.solver._contact_split is not None   # (the team scattered)
             sim.solver.close()
         assert runs[True][1] and not runs[False][1]
         a, b = runs[True][0], runs[False][0]

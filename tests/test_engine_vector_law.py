@@ -1,4 +1,4 @@
-"""The fused one-thread steps evaluate the Hertz-Mindlin law eight touching pairs at a time
+"""The fused steps (one thread, and the two-thread team) evaluate the Hertz-Mindlin law eight touching pairs at a time
 (kernels_vector_law, SolverDEM.vector_law): the same bits as the scalar law, on spheres of two
 materials and rods (levers off the centre), with type A rolling and without, with clumps
 switched off mid-run, and with chunks so small that most hold one sphere and a padded vector."""
@@ -47,8 +47,8 @@ def two_material_box(seed=11, n_side=5):
     return b.finalize()
 
 
-def run(make, law, vector: bool, switch_off=()):
-    sim = Sim(make(), law, threads=1)
+def run(make, law, vector: bool, switch_off=(), threads=1):
+    sim = Sim(make(), law, threads=threads)
     sim.solver.vector_law = vector
     advance(sim, 1e-4, 250, True)
     if switch_off:   # clumps leave mid-run (their partners then skip them)
@@ -62,6 +62,8 @@ def run(make, law, vector: bool, switch_off=()):
     out["counts"] = sim.previous.sphere_contact_count.numpy().copy()
     out["history"] = sim.contacts.shear.numpy().copy()
     used = sim.solver._pair_scratch is not None
+    if threads > 1:
+        assert sim.solver._contact_split is not None   # (the team scattered)
     sim.solver.close()
     return out, used
 
@@ -73,15 +75,17 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("threads", [1, 2])
 @pytest.mark.parametrize("chunk_pairs", [kv.CHUNK_PAIRS, 8])
 @pytest.mark.parametrize("case", list(CASES))
-def test_vector_law_gives_the_scalar_laws_bits(case, chunk_pairs, monkeypatch):
+def test_vector_law_gives_the_scalar_laws_bits(case, chunk_pairs, threads, monkeypatch):
+    """One thread, and the two-thread team (each member with its own buffers, over its range)."""
     make, law, switch_off = CASES[case]
     # chunk_pairs 8: a chunk's capacity is then the list length (24 slots), so most chunks hold a
     # sphere or two and end in a padded vector
     monkeypatch.setattr(kv, "CHUNK_PAIRS", chunk_pairs)
-    vector, used = run(make, law, True, switch_off)
-    scalar, unused = run(make, law, False, switch_off)
+    vector, used = run(make, law, True, switch_off, threads)
+    scalar, unused = run(make, law, False, switch_off, threads)
     assert used and not unused
     assert vector["counts"].sum() > 20 and np.abs(vector["history"]).max() > 0   # pairs touched
     for name in vector:

@@ -267,7 +267,7 @@ def pack(sphere_clump: wp.array(dtype=wp.int32), sphere_radius: wp.array(dtype=f
          sph: wp.array(dtype=SphereRec), clu: wp.array(dtype=ClumpRec)):
     pack_partner_records(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, clump_position,
                          clump_velocity, clump_angular_velocity, clump_active, clump_contact_count, sphere_position,
-                         ns, nc, sph, clu)
+                         0, ns, 0, nc, sph, clu)
 
 
 pk_in = [m.sphere_clump, m.sphere_radius, m.sphere_material, m.clump_mass, m.clump_inertia, s.clump_position,

@@ -289,18 +289,20 @@ def pack_partner_records(
     clump_inertia: wp.array(dtype=wp.vec3), clump_position: wp.array(dtype=wp.vec3),
     clump_velocity: wp.array(dtype=wp.vec3), clump_angular_velocity: wp.array(dtype=wp.vec3),
     clump_active: wp.array(dtype=wp.int32), clump_contact_count: wp.array(dtype=wp.int32),
-    sphere_position: wp.array(dtype=wp.vec3), sphere_count: int, clump_count: int,
-    sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+    sphere_position: wp.array(dtype=wp.vec3), first_sphere: int, end_sphere: int, first_clump: int,
+    end_clump: int, sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
 ):
-    """The records scatter_range reads with packed != 0, copied from the model and the state."""
-    for i in range(sphere_count):
+    """The records scatter_range reads with packed != 0, copied from the model and the state for
+    the spheres [first_sphere, end_sphere) and the clumps [first_clump, end_clump) (all of them
+    on one thread; each team member its part, then a barrier)."""
+    for i in range(first_sphere, end_sphere):
         r = SphereRecord()
         r.position = sphere_position[i]
         r.radius = sphere_radius[i]
         r.clump = sphere_clump[i]
         r.material = sphere_material[i]
         sphere_rec[i] = r
-    for c in range(clump_count):
+    for c in range(first_clump, end_clump):
         q = ClumpRecord()
         q.position = clump_position[c]
         q.velocity = clump_velocity[c]

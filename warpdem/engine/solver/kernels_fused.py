@@ -67,8 +67,8 @@ def fused_steps_kernel(law: ContactLaw):
             n_in[s] = 0
         if packed == 1:   # the partners' data in records, in full (later steps: the integration keeps them)
             pack_partner_records(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, x_in,
-                                 v_in, w_in, clump_active, clump_contact_count, p_in, sphere_count, clump_count,
-                                 sphere_rec, clump_rec)
+                                 v_in, w_in, clump_active, clump_contact_count, p_in, 0, sphere_count, 0,
+                                 clump_count, sphere_rec, clump_rec)
         scatter_range(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, 0, sphere_count,
@@ -206,11 +206,20 @@ def team_fused_steps_kernel(law: ContactLaw):
         copies: int, load_bounds: wp.array(dtype=wp.int32),
         sync: wp.array(dtype=wp.int32), workers: int, member: int, barrier_count: int,
         time: float, dt: float, turn_lone_spheres: int,
-        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), scratch: PairScratch,
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        scratch: PairScratch,
     ) -> int:
         if has_moving != 0:   # each member poses its own copy: no barrier needed for it
             for k in range(wall_count):
                 walls[k] = posed_wall(walls_ref[k], time)
+        ok = int(1)
+        if packed == 1:   # each member packs its part of the records, then all wait (count 1)
+            threads = workers + 1
+            pack_partner_records(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, x_in,
+                                 v_in, w_in, clump_active, clump_contact_count, p_in,
+                                 member * sphere_count // threads, (member + 1) * sphere_count // threads,
+                                 first_c, end_c, sphere_rec, clump_rec)
+            ok = team_barrier(sync, workers, member, barrier_count - 1)
         for s in range(zero_first, zero_end):   # what _scatter_forces' memsets do
             own_f[s] = wp.vec3(0.0)
             own_t[s] = wp.vec3(0.0)
@@ -219,13 +228,13 @@ def team_fused_steps_kernel(law: ContactLaw):
                       pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls, wall_count,
                       slots, x_in, v_in, w_in, clump_active, clump_contact_count, p_in, time, dt, first_i, end_i,
                       neighbour_count, neighbour_index, lower_count, shear, roll, wall_shear, wall_roll, wall_near,
-                      sphere_rec, clump_rec, 0, scratch, own_f, own_t, own_n)
-        ok = team_barrier(sync, workers, member, barrier_count)
+                      sphere_rec, clump_rec, packed, scratch, own_f, own_t, own_n)
+        ok = ok * team_barrier(sync, workers, member, barrier_count)
         integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity, x_in, q_in,
                         v_in, w_in, clump_active, load_f, load_t, load_n, copies, sphere_count, load_bounds, dt,
                         first_c, end_c, sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out,
                         p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres,
-                        sphere_rec, clump_rec, 0)
+                        sphere_rec, clump_rec, packed)
         return ok * team_barrier(sync, workers, member, barrier_count + 1)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -264,8 +273,11 @@ def team_fused_steps_kernel(law: ContactLaw):
         n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64,
         has_budget: int, built_at: wp.float64, budget: wp.float64,
         turn_lone_spheres: int,
-        # (the scatter's partner records and the vector law's buffers: not used on the team, stand-ins)
-        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), scratch: PairScratch,
+        # the partners' records where packed != 0 (as fused_steps: packed at the first step, each
+        # member its part, then kept current by each member's integration), and this member's
+        # vector law buffers (kernels_vector_law; capacity 0: the scalar law)
+        sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        scratch: PairScratch,
         # out: the steps this member took
         steps_done: wp.array(dtype=wp.int32),
         # host-thread team (warpdem.engine.solver.team)
@@ -275,7 +287,14 @@ def team_fused_steps_kernel(law: ContactLaw):
         member = sync_role - 1
         t = t0
         done = int(0)
+        # barrier counts: the pack's 1 where packed, then two per step
+        first_count = 1
+        if packed != 0:
+            first_count = 2
         for k in range(n_steps):
+            packed_k = packed
+            if k > 0 and packed != 0:
+                packed_k = 2
             if k > 0:
                 # the host would rebuild before this step (all members read the same values)
                 if rebuild_flag[0] != 0:
@@ -292,8 +311,8 @@ def team_fused_steps_kernel(law: ContactLaw):
                     clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear, roll,
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
-                    load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, scratch)
+                    load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + first_count,
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
             else:
                 ok = member_step(
                     sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
@@ -303,8 +322,8 @@ def team_fused_steps_kernel(law: ContactLaw):
                     clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear, roll,
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
-                    load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + 1,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, scratch)
+                    load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + first_count,
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
             if ok == 0:
                 sync[SLOT_FAILED * LINE] = 1
                 break

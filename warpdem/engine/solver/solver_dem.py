@@ -193,8 +193,9 @@ class SolverDEM:
         self._last_scatter = None
         # step_many: several steps in one launch on that path (kernels_fused.py); a switch
         self.fused = True
-        # those fused steps read each contact partner from packed records, copied once a step
-        # (kernels_contact.pack_partner_records; the same bits; tools/PERFORMANCE.md entry 55); a switch
+        # those fused steps (one thread and the team) read each contact partner from packed
+        # records, packed at a launch's first step and kept current by the integration
+        # (kernels_contact.pack_partner_records; the same bits; tools/PERFORMANCE.md entries 55-57); a switch
         self.pack_partners = True
         self._partner_records = None
         self._no_records = (wp.zeros(1, dtype=SphereRecord, device=model.device),
@@ -927,16 +928,8 @@ class SolverDEM:
         m = self.model
         self._maybe_rebuild(state_a, contacts)
         c = contacts
-        packed = bool(self.pack_partners)
-        if packed and self._partner_records is None:
-            self._partner_records = (wp.zeros(m.sphere_count, dtype=SphereRecord, device=m.device),
-                                     wp.zeros(m.clump_capacity, dtype=ClumpRecord, device=m.device))
-        records = self._partner_records if packed else self._no_records
-        scratch = self._no_scratch
-        if packed and self.vector_law and kv.supports(self.law):
-            if self._pair_scratch is None:
-                self._pair_scratch = kv.make_scratch(kv.scratch_capacity(self.slots), m.device)
-            scratch = self._pair_scratch
+        packed, records = self._records()
+        scratch = self._scratch(0) if packed else self._no_scratch
         key = ("fused", id(state_a.clump_position), id(state_a.sphere_position), id(state_b.clump_position),
                id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed, id(scratch))
         states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
@@ -968,6 +961,27 @@ class SolverDEM:
         self._checked_state = pair[k % 2]
         return k
 
+    def _records(self) -> tuple[bool, tuple]:
+        """(whether the fused steps read partners from packed records, the records or stand-ins)."""
+        packed = bool(self.pack_partners)
+        if not packed:
+            return False, self._no_records
+        m = self.model
+        if self._partner_records is None:
+            self._partner_records = (wp.zeros(m.sphere_count, dtype=SphereRecord, device=m.device),
+                                     wp.zeros(m.clump_capacity, dtype=ClumpRecord, device=m.device))
+        return True, self._partner_records
+
+    def _scratch(self, member: int):
+        """Launch thread `member`'s buffers for the vector law (kernels_vector_law), or stand-ins
+        where it is off or does not support this law."""
+        if not (self.vector_law and kv.supports(self.law)):
+            return self._no_scratch
+        if self._pair_scratch is None:
+            capacity = kv.scratch_capacity(self.slots)
+            self._pair_scratch = [kv.make_scratch(capacity, self.model.device) for _ in range(max(self.threads, 1))]
+        return self._pair_scratch[member]
+
     def _team_steps(self, state_a: State, state_b: State, contacts: Contacts, dt: float, n: int) -> int:
         """step_many on the host-thread team: up to n steps in one launch per team member
         (kernels_fused.team_fused_steps_kernel), the same bits as n calls of step()."""
@@ -992,11 +1006,12 @@ class SolverDEM:
         cuts = self._integration_cuts or list(np.linspace(0, m.clump_capacity, self.threads + 1).astype(int))
         bounds = self._host_view(self._load_bounds)
         budget = self._wall_budget
+        packed, records = self._records()
         cmds = []
         for t in range(self.threads):
             key = ("team_fused", t, id(state_a.clump_position), id(state_a.sphere_position),
                    id(state_b.clump_position), id(c.neighbour_index), id(c.shear), id(c.reference_position),
-                   id(m.walls))
+                   id(m.walls), packed, self.vector_law)
             cmd = self._recorded(
                 key, team_fused_steps_kernel(self.law), 1,
                 lambda t=t: (self._law_inputs() + [
@@ -1006,8 +1021,8 @@ class SolverDEM:
                     self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll, self._wall_near,
                     c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
                     0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
-                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *self._no_records,
-                    self._no_scratch],
+                    0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *records, int(packed),
+                    self._scratch(t) if packed else self._no_scratch],
                     [self._steps_done, *self._team_args()]))
             lo, hi = self._contact_split[t]
             for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
