@@ -740,19 +740,46 @@ def pair_once_kernels(law: ContactLaw):
         in scatter_range's order, and the law gives the scalar law's bits, so the loads and the
         histories are scatter_range's bits."""
         pair_index = scratch.pair_index
+        pair_dist = scratch.pair_dist
         result = scratch.result
         capacity = scratch.capacity
         i = first_i
         while i < end_i:
             chunk_start = i
-            kv.list_touching_pairs(i, end_i, slots, capacity, sphere_rec, clump_rec, neighbour_count,
-                                   neighbour_index, lower_count, pair_e_star, pair_g_star, pair_beta, pair_mu_s,
-                                   pair_mu_r, material_count, shear, pair_index, scratch.gathered, scratch.chunk)
-            count = scratch.chunk[0]
-            i = scratch.chunk[1]
+            count = int(0)
+            # (a sphere lists at most `slots` pairs: the chunk ends before one could overflow)
+            while i < end_i and count + slots <= capacity:
+                if clump_active[sphere_clump[i]] != 0:
+                    base = i * slots
+                    pi = sphere_position[i]
+                    ri = sphere_radius[i]
+                    for s in range(base + lower_count[i], base + neighbour_count[i]):
+                        j = neighbour_index[s]
+                        sj = sphere_rec[j]
+                        dvec = sj.position - pi
+                        r_sum = ri + sj.radius
+                        d2 = wp.dot(dvec, dvec)
+                        touch = int(0)
+                        dist = float(0.0)
+                        if d2 < r_sum * r_sum:
+                            dist = wp.sqrt(d2)
+                            delta = r_sum - dist
+                            if delta > 0.0 and dist > 0.0 and clump_rec[sj.clump].active != 0:
+                                touch = 1
+                        if touch == 0:
+                            shear[s] = wp.vec3(0.0)
+                        else:
+                            pair_index[3 * count] = s
+                            pair_index[3 * count + 1] = i
+                            pair_index[3 * count + 2] = j
+                            pair_dist[count] = dist
+                            count += 1
+                i += 1
             if count > 0:
-                kv.vector_pair_law(pair_index, count, shear, dt, wp.static(kv.DAMPING_PREFACTOR),
-                                   wp.static(vector_rolling), scratch.gathered, result)
+                kv.vector_pair_law(pair_index, pair_dist, count, sphere_rec, clump_rec, pair_e_star, pair_g_star,
+                                   pair_beta, pair_mu_s, pair_mu_r, material_count, shear, dt,
+                                   wp.static(kv.DAMPING_PREFACTOR), wp.static(vector_rolling),
+                                   scratch.gathered, result, capacity)
             e = int(0)
             for k in range(chunk_start, i):
                 ck = sphere_clump[k]

@@ -60,16 +60,16 @@ assert _CLUMP == {"position": 0, "velocity": 12, "angular_velocity": 24, "inerti
 
 @wp.struct
 class PairScratch:
-    """Per-launch-thread buffers of the vector law: the touching pairs a chunk lists (slot, sphere
-    i, partner j per pair), the chunk's pair count and end (`chunk`), the gathered inputs and the
+    """Per-launch-thread buffers of the vector law: the touching pairs listed by the scatter loop
+    (slot, sphere i, partner j per pair; their centre distance [m]), the gathered inputs and the
     results, each in blocks of LANES pairs: row q of pair e at (e // LANES) * LANES * rows +
     LANES * q + e % LANES (GATHERED_ROWS rows in, RESULT_ROWS out; see result_index).
     capacity 0: no buffers (the scalar path)."""
 
     pair_index: wp.array(dtype=wp.int32)
+    pair_dist: wp.array(dtype=float)
     gathered: wp.array(dtype=float)
     result: wp.array(dtype=float)
-    chunk: wp.array(dtype=wp.int32)
     capacity: int
 
 
@@ -90,118 +90,11 @@ def make_scratch(capacity: int, device) -> PairScratch:
         raise ValueError(f"vector law scratch capacity = {capacity} must be a multiple of {LANES}")
     n = max(capacity, LANES)
     s.pair_index = wp.zeros(3 * n, dtype=wp.int32, device=device)
-    s.gathered = wp.zeros(GATHERED_ROWS * n if capacity else 1, dtype=float, device=device)
-    s.result = wp.zeros(RESULT_ROWS * n if capacity else 1, dtype=float, device=device)
-    s.chunk = wp.zeros(2, dtype=wp.int32, device=device)
+    s.pair_dist = wp.zeros(n, dtype=float, device=device)
+    s.gathered = wp.zeros(GATHERED_ROWS * n, dtype=float, device=device) if capacity else s.pair_dist
+    s.result = wp.zeros(RESULT_ROWS * n, dtype=float, device=device) if capacity else s.pair_dist
     s.capacity = int(capacity)
     return s
-
-
-
-_LIST_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
-const char* S = (const char*)sphere_rec.data;
-const char* C = (const char*)clump_rec.data;
-const int* NC = (const int*)neighbour_count.data;
-const int* NI = (const int*)neighbour_index.data;
-const int* LC = (const int*)lower_count.data;
-const float* PE = (const float*)pair_e_star.data;
-const float* PG = (const float*)pair_g_star.data;
-const float* PB = (const float*)pair_beta.data;
-const float* PM = (const float*)pair_mu_s.data;
-const float* PR = (const float*)pair_mu_r.data;
-float* SH = (float*)shear.data;
-int* P = (int*)pair_index.data;
-float* G = (float*)gathered.data;
-int count = 0;
-int i = first_i;
-// (a sphere lists at most `slots` pairs: the chunk ends before one could overflow)
-while (i < end_i && count + slots <= capacity) {
-    const char* si = S + 24 * (long long)i;
-    const float* fi = (const float*)si;
-    const float* ci = (const float*)(C + 60 * (long long)(*(const int*)(si + 16)));
-    if (*(const int*)(ci + 14) != 0) {   // i's clump takes part
-        const wp::vec3 pi(fi[0], fi[1], fi[2]);
-        const float ri = fi[3];
-        const int mat_i = *(const int*)(si + 20);
-        const float imin_i = wp::min(ci[9], wp::min(ci[10], ci[11]));
-        const float n_i = static_cast<float>(wp::max(*(const int*)(ci + 13), 1));
-        const long long base = (long long)i * slots;
-        for (long long s = base + LC[i]; s < base + NC[i]; ++s) {
-            const int j = NI[s];
-            const char* sj = S + 24 * (long long)j;
-            const float* fj = (const float*)sj;
-            // evaluate_pair_packed's test, operation for operation
-            const wp::vec3 pj(fj[0], fj[1], fj[2]);
-            const wp::vec3 dvec = wp::sub(pj, pi);
-            const float r_sum = ri + fj[3];
-            const float d2 = wp::dot(dvec, dvec);
-            const float reach = r_sum * r_sum;
-            bool touch = false;
-            float dist = 0.0f;
-            const float* cj = nullptr;
-            if (d2 < reach) {
-                dist = wp::sqrt(d2);
-                const float delta = r_sum - dist;
-                cj = (const float*)(C + 60 * (long long)(*(const int*)(sj + 16)));
-                touch = delta > 0.0f && dist > 0.0f && *(const int*)(cj + 14) != 0;
-            }
-            if (!touch) {
-                SH[3 * s] = 0.0f; SH[3 * s + 1] = 0.0f; SH[3 * s + 2] = 0.0f;
-                continue;
-            }
-            P[3 * count] = (int)s; P[3 * count + 1] = i; P[3 * count + 2] = j;
-            // the pair's inputs into its block of eight pairs: row q at block + 8 q + lane
-            // (a block's rows contiguous: rows a chunk apart shared a few L1 sets, entry 59)
-            float* g = G + (count / 8) * (8 * 41) + (count % 8);
-            const int p = mat_i * material_count + *(const int*)(sj + 20);
-            g[0] = dist;
-            g[1 * 8] = fi[0]; g[2 * 8] = fi[1]; g[3 * 8] = fi[2]; g[4 * 8] = ri;
-            g[5 * 8] = fj[0]; g[6 * 8] = fj[1]; g[7 * 8] = fj[2]; g[8 * 8] = fj[3];
-            for (int q = 0; q < 9; ++q) g[(9 + q) * 8] = ci[q];    // position, velocity, angular velocity
-            for (int q = 0; q < 9; ++q) g[(18 + q) * 8] = cj[q];
-            g[27 * 8] = imin_i;                                     // smallest principal inertia
-            g[28 * 8] = wp::min(cj[9], wp::min(cj[10], cj[11]));
-            g[29 * 8] = n_i;                                        // previous step's contacts
-            g[30 * 8] = static_cast<float>(wp::max(*(const int*)(cj + 13), 1));
-            g[31 * 8] = ci[12]; g[32 * 8] = cj[12];                 // masses
-            g[33 * 8] = PE[p]; g[34 * 8] = PG[p]; g[35 * 8] = PB[p]; g[36 * 8] = PM[p]; g[37 * 8] = PR[p];
-            g[38 * 8] = SH[3 * s]; g[39 * 8] = SH[3 * s + 1]; g[40 * 8] = SH[3 * s + 2];
-            ++count;
-        }
-    }
-    ++i;
-}
-if (count % 8 != 0) {   // the last block's spare lanes repeat its last pair (their results are not used)
-    float* block = G + (count / 8) * (8 * 41);
-    const int last = (count - 1) % 8;
-    for (int lane = count % 8; lane < 8; ++lane)
-        for (int q = 0; q < 41; ++q) block[8 * q + lane] = block[8 * q + last];
-}
-int* out = (int*)chunk.data;
-out[0] = count;
-out[1] = i;
-#endif
-"""
-
-
-@wp.func_native(_LIST_SNIPPET)
-def list_touching_pairs(
-    first_i: int, end_i: int, slots: int, capacity: int,
-    sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
-    neighbour_count: wp.array(dtype=wp.int32), neighbour_index: wp.array(dtype=wp.int32),
-    lower_count: wp.array(dtype=wp.int32),
-    pair_e_star: wp.array(dtype=float), pair_g_star: wp.array(dtype=float), pair_beta: wp.array(dtype=float),
-    pair_mu_s: wp.array(dtype=float), pair_mu_r: wp.array(dtype=float), material_count: int,
-    shear: wp.array(dtype=wp.vec3), pair_index: wp.array(dtype=wp.int32), gathered: wp.array(dtype=float),
-    chunk: wp.array(dtype=wp.int32),
-):
-    """A chunk of spheres from first_i (< end_i) whose touching pairs fit in `capacity`: lists
-    them (slot, i, j into pair_index, in scatter_range's order), gathers each one's inputs from
-    the records for vector_pair_law and zeroes the history of the listed pairs apart, as
-    evaluate_pair_packed does. chunk[0] = the pairs listed, chunk[1] = the sphere after the
-    chunk. CPU only."""
-    ...
 
 
 @wp.func
@@ -217,10 +110,46 @@ typedef float wd_v8u __attribute__((ext_vector_type(8), aligned(4)));
 typedef int wd_v8i __attribute__((ext_vector_type(8)));
 struct wd_V3 { wd_v8 x, y, z; };
 const int* P = (const int*)pair_index.data;
+const float* D = (const float*)pair_dist.data;
+const char* S = (const char*)sphere_rec.data;
+const char* C = (const char*)clump_rec.data;
+const float* PE = (const float*)pair_e_star.data;
+const float* PG = (const float*)pair_g_star.data;
+const float* PB = (const float*)pair_beta.data;
+const float* PM = (const float*)pair_mu_s.data;
+const float* PR = (const float*)pair_mu_r.data;
 float* SH = (float*)shear.data;
-const float* G = (const float*)gathered.data;
+float* G = (float*)gathered.data;
 float* O = (float*)result.data;
-const int padded = ((count + 7) / 8) * 8;   // (list_touching_pairs filled the last block's spare lanes)
+// the lanes past the last pair repeat it (their results are not used)
+const int padded = ((count + 7) / 8) * 8;
+// gather: each pair's inputs into its block of eight pairs, row q at G[(e / 8) * 8 * ROWS + 8 * q + e % 8]
+// (a block's rows are contiguous: rows a chunk apart would share a few L1 sets)
+for (int e = 0; e < padded; ++e) {
+    const int src = e < count ? e : count - 1;
+    const int s = P[3 * src], i = P[3 * src + 1], j = P[3 * src + 2];
+    const char* si = S + 24 * i;
+    const char* sj = S + 24 * j;
+    const float* fi = (const float*)si;
+    const float* fj = (const float*)sj;
+    const int mat_i = *(const int*)(si + 20), mat_j = *(const int*)(sj + 20);
+    const float* ci = (const float*)(C + 60 * (long long)(*(const int*)(si + 16)));
+    const float* cj = (const float*)(C + 60 * (long long)(*(const int*)(sj + 16)));
+    const int p = mat_i * material_count + mat_j;
+    float* g = G + (e / 8) * (8 * 41) + (e % 8);
+    g[0] = D[src];
+    g[1 * 8] = fi[0]; g[2 * 8] = fi[1]; g[3 * 8] = fi[2]; g[4 * 8] = fi[3];
+    g[5 * 8] = fj[0]; g[6 * 8] = fj[1]; g[7 * 8] = fj[2]; g[8 * 8] = fj[3];
+    for (int q = 0; q < 9; ++q) g[(9 + q) * 8] = ci[q];    // position, velocity, angular velocity
+    for (int q = 0; q < 9; ++q) g[(18 + q) * 8] = cj[q];
+    g[27 * 8] = wp::min(ci[9], wp::min(ci[10], ci[11]));  // smallest principal inertia
+    g[28 * 8] = wp::min(cj[9], wp::min(cj[10], cj[11]));
+    g[29 * 8] = static_cast<float>(wp::max(*(const int*)(ci + 13), 1));  // previous contacts
+    g[30 * 8] = static_cast<float>(wp::max(*(const int*)(cj + 13), 1));
+    g[31 * 8] = ci[12]; g[32 * 8] = cj[12];              // masses
+    g[33 * 8] = PE[p]; g[34 * 8] = PG[p]; g[35 * 8] = PB[p]; g[36 * 8] = PM[p]; g[37 * 8] = PR[p];
+    g[38 * 8] = SH[3 * s]; g[39 * 8] = SH[3 * s + 1]; g[40 * 8] = SH[3 * s + 2];
+}
 #define WD_LD(q) (*(const wd_v8u*)(G + e * 41 + 8 * (q)))
 #define WD_SUB(a, b) wd_V3{(a).x - (b).x, (a).y - (b).y, (a).z - (b).z}
 #define WD_ADD(a, b) wd_V3{(a).x + (b).x, (a).y + (b).y, (a).z + (b).z}
@@ -396,10 +325,15 @@ for (int e = 0; e < padded; e += 8) {
 
 @wp.func_native(_SNIPPET)
 def vector_pair_law(
-    pair_index: wp.array(dtype=wp.int32), count: int, shear: wp.array(dtype=wp.vec3), dt: float, damp: float,
-    rolling: int, gathered: wp.array(dtype=float), result: wp.array(dtype=float),
+    pair_index: wp.array(dtype=wp.int32), pair_dist: wp.array(dtype=float), count: int,
+    sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+    pair_e_star: wp.array(dtype=float), pair_g_star: wp.array(dtype=float), pair_beta: wp.array(dtype=float),
+    pair_mu_s: wp.array(dtype=float), pair_mu_r: wp.array(dtype=float), material_count: int,
+    shear: wp.array(dtype=wp.vec3), dt: float, damp: float, rolling: int,
+    gathered: wp.array(dtype=float), result: wp.array(dtype=float), capacity: int,
 ):
-    """The law for the `count` (>= 1) pairs list_touching_pairs listed and gathered: each pair's
-    force on i, torque on i and torque on j into `result` (result_index), its new tangential
-    history into its slot. rolling: 1 for type A, 0 for none. CPU only."""
+    """The law for the `count` (>= 1) listed touching pairs (slot, i, j; distance) from the
+    partner records: each pair's force on i, torque on i and torque on j into `result`
+    (result_index), its new tangential history into its slot. rolling: 1 for type A, 0 for
+    none. CPU only."""
     ...
