@@ -1,8 +1,9 @@
 """Where the fused one-thread step spends its time, instruction by instruction (Linux `perf`).
 
-    python tools/profile_fused_perf.py [--n 10000] [--steps 2000] [--top 30] [--regions 0x200]
+    python tools/profile_fused_perf.py [--n 10000] [--steps 2000] [--before 5000] [--top 30] [--regions 0x200]
 
-Pours and settles the benchmark's box (tools/bench_vs_liggghts.py, one thread), then samples
+Pours and settles the benchmark's box (tools/bench_vs_liggghts.py, one thread; `--before` steps,
+0 for the free fall at the pour's start, after 50 steps), then samples
 the process with `perf record -e cpu-clock` while it runs `--steps` fused steps. Warp loads its
 CPU kernels from an object file into memory of its own (no symbols for perf), so this maps each
 sample to the fused kernel's object file in Warp's kernel cache: the sample's address less the
@@ -37,6 +38,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10_000, help="spheres")
     ap.add_argument("--steps", type=int, default=2000, help="fused steps sampled")
+    ap.add_argument("--before", type=int, default=5000, help="steps run before sampling (5000: the settled bed)")
     ap.add_argument("--top", type=int, default=30, help="hottest instructions shown")
     ap.add_argument("--regions", type=lambda v: int(v, 0), default=0x200, help="region size [bytes]")
     args = ap.parse_args()
@@ -50,9 +52,10 @@ def main():
 
     positions, box = bench.initial_lattice(args.n)
     sim = make_sim(positions, box, {"threads": 1})
-    sim.step(5000)
-    sim.solver.request_rebuild()
-    sim.step(20)
+    sim.step(max(args.before, 50))   # (at least a few: the fused kernel is loaded by its first launch)
+    if args.before > 0:
+        sim.solver.request_rebuild()
+        sim.step(20)
 
     kernel = fused_steps_kernel(sim.solver.law)
     module_exec = next(iter(kernel.module.execs.values()))
