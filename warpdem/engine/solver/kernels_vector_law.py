@@ -1,7 +1,7 @@
 """The Hertz-Mindlin pair law on eight touching pairs at a time, for the CPU's vector units.
 
 Warp's CPU backend compiles each thread's work as scalar code: the contact law of one pair is
-a long chain of dependent float operations with eleven square roots and about fifteen
+a long chain of dependent float operations with eleven square roots and twenty-one
 divisions, ~75 ns per touching pair on the development VM with every input in L1
 (tools/PERFORMANCE.md entry 58). Here the law is evaluated for eight pairs per instruction
 (clang's vector extensions, through ``wp.func_native``): the scatter loop first lists its
@@ -51,11 +51,13 @@ def _offsets(struct) -> dict:
 
 
 # the native code reads the records by byte offset: it must agree with their Warp layout
-_SPHERE = _offsets(SphereRecord)
-_CLUMP = _offsets(ClumpRecord)
-assert _SPHERE == {"position": 0, "radius": 12, "clump": 16, "material": 20, "size": 24}, _SPHERE
-assert _CLUMP == {"position": 0, "velocity": 12, "angular_velocity": 24, "inertia": 36, "mass": 48,
-                  "contact_count": 52, "active": 56, "size": 60}, _CLUMP
+_SPHERE_LAYOUT = {"position": 0, "radius": 12, "clump": 16, "material": 20, "size": 24}
+_CLUMP_LAYOUT = {"position": 0, "velocity": 12, "angular_velocity": 24, "inertia": 36, "mass": 48,
+                 "contact_count": 52, "active": 56, "size": 60}
+for _record, _layout in ((SphereRecord, _SPHERE_LAYOUT), (ClumpRecord, _CLUMP_LAYOUT)):
+    if _offsets(_record) != _layout:
+        raise RuntimeError(f"{_record.__name__}'s layout {_offsets(_record)} is not the {_layout} "
+                           "that kernels_vector_law's native code reads: update both together")
 
 
 @wp.struct
