@@ -56,6 +56,7 @@ def fused_steps_kernel(law: ContactLaw):
         wall_near: wp.array(dtype=wp.int32), reference_position: wp.array(dtype=wp.vec3), half_skin: float,
         rebuild_flag: wp.array(dtype=wp.int32), time: float, dt: float, turn_lone_spheres: int,
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        lone_spheres: int,
         scratch: PairScratch,
     ):
         if has_moving != 0:   # what SolverDEM._posed_walls does before the contacts
@@ -80,7 +81,7 @@ def fused_steps_kernel(law: ContactLaw):
                         clump_count,
                         sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out, p_out,
                         rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres,
-                        sphere_rec, clump_rec, packed)
+                        sphere_rec, clump_rec, packed, lone_spheres)
 
     @wp.kernel(module="unique", enable_backward=False)
     def fused_steps(
@@ -117,6 +118,7 @@ def fused_steps_kernel(law: ContactLaw):
         turn_lone_spheres: int,
         # the partners' records where packed != 0: packed at the first step, kept current by the integration
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        lone_spheres: int,
         # the vector law's buffers (kernels_vector_law; capacity 0: the scalar law)
         scratch: PairScratch,
         # out: the steps taken
@@ -144,7 +146,7 @@ def fused_steps_kernel(law: ContactLaw):
                          a_x, a_q, a_v, a_w, a_p, a_f, a_t, a_n, b_x, b_q, b_v, b_w, b_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, lone_spheres, scratch)
             else:
                 one_step(sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
                          pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls_ref,
@@ -153,7 +155,7 @@ def fused_steps_kernel(law: ContactLaw):
                          b_x, b_q, b_v, b_w, b_p, b_f, b_t, b_n, a_x, a_q, a_v, a_w, a_p,
                          clump_active, clump_contact_count, neighbour_count, neighbour_index, lower_count, shear,
                          roll, wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
-                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
+                         float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, lone_spheres, scratch)
             t = t + dt64
             done += 1
         steps_done[0] = done
@@ -207,6 +209,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         sync: wp.array(dtype=wp.int32), workers: int, member: int, barrier_count: int,
         time: float, dt: float, turn_lone_spheres: int,
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        lone_spheres: int,
         scratch: PairScratch,
     ) -> int:
         if has_moving != 0:   # each member poses its own copy: no barrier needed for it
@@ -234,7 +237,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                         v_in, w_in, clump_active, load_f, load_t, load_n, copies, sphere_count, load_bounds, dt,
                         first_c, end_c, sphere_offset, reference_position, half_skin, x_out, q_out, v_out, w_out,
                         p_out, rebuild_flag, clump_contact_count, f_in, t_in, n_in, turn_lone_spheres,
-                        sphere_rec, clump_rec, packed)
+                        sphere_rec, clump_rec, packed, lone_spheres)
         return ok * team_barrier(sync, workers, member, barrier_count + 1)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -277,6 +280,7 @@ def team_fused_steps_kernel(law: ContactLaw):
         # member its part, then kept current by each member's integration), and this member's
         # vector law buffers (kernels_vector_law; capacity 0: the scalar law)
         sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord), packed: int,
+        lone_spheres: int,
         scratch: PairScratch,
         # out: the steps this member took
         steps_done: wp.array(dtype=wp.int32),
@@ -312,7 +316,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + first_count,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, lone_spheres, scratch)
             else:
                 ok = member_step(
                     sphere_clump, sphere_radius, sphere_material, clump_mass, clump_inertia, material_count,
@@ -323,7 +327,7 @@ def team_fused_steps_kernel(law: ContactLaw):
                     wall_shear, wall_roll, wall_near, reference_position, half_skin, rebuild_flag,
                     own_f, own_t, own_n, zero_first, zero_end, first_i, end_i, first_c, end_c,
                     load_f, load_t, load_n, copies, load_bounds, sync, sync_workers, member, 2 * k + first_count,
-                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, scratch)
+                    float(t), dt, turn_lone_spheres, sphere_rec, clump_rec, packed_k, lone_spheres, scratch)
             if ok == 0:
                 sync[SLOT_FAILED * LINE] = 1
                 break

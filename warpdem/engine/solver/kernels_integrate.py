@@ -11,6 +11,7 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
+from warpdem.engine.solver.kernels_vector_law import CLUMP_RECORD_LAYOUT, SPHERE_RECORD_LAYOUT
 from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import ClumpRecord, SphereRecord
 
@@ -92,6 +93,159 @@ def summed_loads(s: int, copies: int, stride: int, bounds: wp.array(dtype=wp.int
     return f, t, n
 
 
+_LONE_SPHERES_SNIPPET = r"""
+#if !defined(__CUDA_ARCH__)
+typedef wp::vec_t<3, wp::float32> wd_V3;
+typedef wp::quat_t<wp::float32> wd_Q;
+const float* MASS = (const float*)clump_mass.data;
+const wd_V3* INERT = (const wd_V3*)clump_inertia.data;
+const int* START = (const int*)clump_sphere_start.data;
+const wd_V3* XI = (const wd_V3*)position_in.data;
+const wd_Q* QI = (const wd_Q*)orientation_in.data;
+const wd_V3* VI = (const wd_V3*)velocity_in.data;
+const wd_V3* WI = (const wd_V3*)angular_velocity_in.data;
+const int* ACTIVE = (const int*)clump_active.data;
+const wd_V3* LF = (const wd_V3*)load_force.data;
+const wd_V3* LT = (const wd_V3*)load_torque.data;
+const int* LN = (const int*)load_count.data;
+const int* LB = (const int*)load_bounds.data;
+const wd_V3* REF = (const wd_V3*)reference_position.data;
+wd_V3* XO = (wd_V3*)position_out.data;
+wd_Q* QO = (wd_Q*)orientation_out.data;
+wd_V3* VO = (wd_V3*)velocity_out.data;
+wd_V3* WO = (wd_V3*)angular_velocity_out.data;
+wd_V3* PO = (wd_V3*)sphere_position_out.data;
+int* CCC = (int*)clump_contact_count.data;
+wd_V3* SF = (wd_V3*)sphere_force.data;
+wd_V3* ST = (wd_V3*)sphere_torque.data;
+int* SN = (int*)sphere_contact_count.data;
+char* SR = (char*)sphere_rec.data;
+char* CR = (char*)clump_rec.data;
+const wp::float32 skin_sq = wp::mul(half_skin, half_skin);
+int moved = 0;
+for (int c = first; c < last; ++c) {
+    wd_V3 x = XI[c];
+    wd_Q q = QI[c];
+    wd_V3 v = VI[c];
+    wd_V3 w = WI[c];
+    const wp::float32 m = MASS[c];
+    wd_V3 f = wp::mul(gravity, m);
+    wd_V3 t = wd_V3(wp::float32(0.0));
+    int n_contacts = 0;
+    const int s = START[c];
+    wd_V3 fs, ts;
+    int ns;
+    if (load_copies == 1) {
+        fs = LF[s];
+        ts = LT[s];
+        ns = LN[s];
+    } else {   // summed_loads' sum, in buffer order, the first term as it is
+        fs = wd_V3(wp::float32(0.0));
+        ts = wd_V3(wp::float32(0.0));
+        ns = 0;
+        int started = 0;
+        for (int k = 0; k < load_copies; ++k) {
+            if (s >= LB[2 * k] && s < LB[2 * k + 1]) {
+                const int o = k * load_stride + s;
+                if (started == 0) {
+                    fs = LF[o];
+                    ts = LT[o];
+                    ns = LN[o];
+                    started = 1;
+                } else {
+                    fs = wp::add(fs, LF[o]);
+                    ts = wp::add(ts, LT[o]);
+                    ns = ns + LN[o];
+                }
+            }
+        }
+        SF[s] = fs;
+        ST[s] = ts;
+        SN[s] = ns;
+    }
+    f = wp::add(f, fs);
+    t = wp::add(t, ts);
+    n_contacts = n_contacts + ns;
+    const int active = ACTIVE[c];
+    if (active != 0) {
+        CCC[c] = n_contacts;
+        v = wp::add(v, wp::mul(f, wp::div(dt, m)));
+        x = wp::add(x, wp::mul(v, dt));
+        const wd_V3 inert = INERT[c];
+        w = wp::add(w, wp::mul(t, wp::div(dt, inert[0])));
+        if (turn_lone_spheres != 0) {   // rotate_by_f32, operation by operation
+            const wp::float32 h2 = wp::mul(wp::mul(wp::mul(wp::float32(0.25), dt), dt), wp::dot(w, w));
+            wp::float32 sin_over_w, cos_h;
+            if (h2 < wp::float32(0.0001)) {
+                sin_over_w = wp::mul(wp::mul(wp::float32(0.5), dt),
+                                     wp::sub(wp::float32(1.0), wp::div(h2, wp::float32(6.0))));
+                cos_h = wp::sub(wp::float32(1.0),
+                                wp::mul(h2, wp::sub(wp::float32(0.5), wp::div(h2, wp::float32(24.0)))));
+            } else {
+                const wp::float32 wl = wp::sqrt(wp::dot(w, w));
+                const wp::float32 h = wp::mul(wp::mul(wp::float32(0.5), wl), dt);
+                sin_over_w = wp::div(wp::sin(h), wl);
+                cos_h = wp::cos(h);
+            }
+            const wd_V3 rv = wp::mul(w, sin_over_w);
+            const wd_Q turned = wp::mul(wd_Q(rv[0], rv[1], rv[2], cos_h), q);
+            q = wp::mul(turned, wp::sub(wp::float32(1.5), wp::mul(wp::float32(0.5), wp::dot(turned, turned))));
+        }
+    }
+    XO[c] = x;
+    QO[c] = q;
+    VO[c] = v;
+    WO[c] = w;
+    PO[s] = x;
+    if (write_records != 0) {
+        char* cr = CR + (size_t)CLUMP_SIZE * c;
+        memcpy(cr + CLUMP_POSITION, &x, 12);
+        memcpy(cr + CLUMP_VELOCITY, &v, 12);
+        memcpy(cr + CLUMP_ANGULAR_VELOCITY, &w, 12);
+        if (active != 0)
+            memcpy(cr + CLUMP_CONTACT_COUNT, &n_contacts, 4);
+        memcpy(SR + (size_t)SPHERE_SIZE * s + SPHERE_POSITION, &x, 12);
+    }
+    if (wp::length_sq(wp::sub(x, REF[s])) > skin_sq)
+        moved = 1;
+}
+if (moved != 0)
+    ((int*)rebuild_flag.data)[0] = 1;
+#endif
+"""
+for _name, _value in (("CLUMP_SIZE", CLUMP_RECORD_LAYOUT["size"]), ("CLUMP_POSITION", CLUMP_RECORD_LAYOUT["position"]),
+                      ("CLUMP_VELOCITY", CLUMP_RECORD_LAYOUT["velocity"]),
+                      ("CLUMP_ANGULAR_VELOCITY", CLUMP_RECORD_LAYOUT["angular_velocity"]),
+                      ("CLUMP_CONTACT_COUNT", CLUMP_RECORD_LAYOUT["contact_count"]),
+                      ("SPHERE_SIZE", SPHERE_RECORD_LAYOUT["size"]), ("SPHERE_POSITION", SPHERE_RECORD_LAYOUT["position"])):
+    _LONE_SPHERES_SNIPPET = _LONE_SPHERES_SNIPPET.replace(_name, str(_value))
+
+
+@wp.func_native(_LONE_SPHERES_SNIPPET)
+def integrate_lone_spheres(
+    clump_mass: wp.array(dtype=float), clump_inertia: wp.array(dtype=wp.vec3),
+    clump_sphere_start: wp.array(dtype=wp.int32), gravity: wp.vec3,
+    position_in: wp.array(dtype=wp.vec3), orientation_in: wp.array(dtype=wp.quat),
+    velocity_in: wp.array(dtype=wp.vec3), angular_velocity_in: wp.array(dtype=wp.vec3),
+    clump_active: wp.array(dtype=wp.int32), load_force: wp.array(dtype=wp.vec3),
+    load_torque: wp.array(dtype=wp.vec3), load_count: wp.array(dtype=wp.int32), load_copies: int,
+    load_stride: int, load_bounds: wp.array(dtype=wp.int32), dt: float, first: int, last: int,
+    reference_position: wp.array(dtype=wp.vec3), half_skin: float,
+    position_out: wp.array(dtype=wp.vec3), orientation_out: wp.array(dtype=wp.quat),
+    velocity_out: wp.array(dtype=wp.vec3), angular_velocity_out: wp.array(dtype=wp.vec3),
+    sphere_position_out: wp.array(dtype=wp.vec3), rebuild_flag: wp.array(dtype=wp.int32),
+    clump_contact_count: wp.array(dtype=wp.int32), sphere_force: wp.array(dtype=wp.vec3),
+    sphere_torque: wp.array(dtype=wp.vec3), sphere_contact_count: wp.array(dtype=wp.int32),
+    turn_lone_spheres: int, sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+    write_records: int,
+):
+    """integrate_range's work where every clump is a lone sphere (one sphere at its centre,
+    isotropic inertia: SolverDEM's lone_spheres), in one pass of native code over raw pointers:
+    the same wp:: operations in the same order, hence the same bits, without Warp's per-access
+    array arithmetic on ~20 arrays. Contiguous arrays only; CPU only."""
+    ...
+
+
 @wp.func
 def integrate_range(
     # model
@@ -142,6 +296,8 @@ def integrate_range(
     sphere_rec: wp.array(dtype=SphereRecord),
     clump_rec: wp.array(dtype=ClumpRecord),
     write_records: int,
+    # 1: every clump is a lone sphere (SolverDEM.lone_spheres): integrate_lone_spheres does it all
+    lone_spheres: int,
 ):
     """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
     kernel, kernels_contact.fused_steps_kernel).
@@ -151,6 +307,14 @@ def integrate_range(
     long chain of dependent float operations; in a pass of its own the CPU overlaps it across
     clumps: the pass alone on 10,000 spheres 0.45 -> 0.385 ms, the benchmark's pour 1.04-1.09x
     faster, the settled bed unchanged (tools/PERFORMANCE.md entry 44); the same bits."""
+    if lone_spheres != 0:
+        integrate_lone_spheres(clump_mass, clump_inertia, clump_sphere_start, gravity, position_in, orientation_in,
+                               velocity_in, angular_velocity_in, clump_active, load_force, load_torque, load_count,
+                               load_copies, load_stride, load_bounds, dt, first, last, reference_position, half_skin,
+                               position_out, orientation_out, velocity_out, angular_velocity_out,
+                               sphere_position_out, rebuild_flag, clump_contact_count, sphere_force, sphere_torque,
+                               sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records)
+        return
     for c in range(first, last):
         x = position_in[c]
         q = orientation_in[c]
@@ -290,6 +454,7 @@ def integrate_clumps(
     sphere_rec: wp.array(dtype=SphereRecord),
     clump_rec: wp.array(dtype=ClumpRecord),
     write_records: int,
+    lone_spheres: int,
     # host-thread team (warpdem.engine.solver.team; role 0: none)
     sync: wp.array(dtype=wp.int32),
     sync_epoch: int,
@@ -306,7 +471,8 @@ def integrate_clumps(
         load_torque, load_count, load_copies, load_stride, load_bounds, dt, first, wp.min(first + block, end),
         sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
         angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
-        sphere_torque, sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records)
+        sphere_torque, sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records,
+        lone_spheres)
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 

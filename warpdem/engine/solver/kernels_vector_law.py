@@ -50,14 +50,15 @@ def _offsets(struct) -> dict:
     return {name: dtype.fields[name][1] for name in dtype.names} | {"size": dtype.itemsize}
 
 
-# the native code reads the records by byte offset: it must agree with their Warp layout
-_SPHERE_LAYOUT = {"position": 0, "radius": 12, "clump": 16, "material": 20, "size": 24}
-_CLUMP_LAYOUT = {"position": 0, "velocity": 12, "angular_velocity": 24, "inertia": 36, "mass": 48,
-                 "contact_count": 52, "active": 56, "size": 60}
-for _record, _layout in ((SphereRecord, _SPHERE_LAYOUT), (ClumpRecord, _CLUMP_LAYOUT)):
+#: byte offsets of the records' fields that native code reads and writes (here and in
+#: kernels_integrate): checked against their Warp layout on import
+SPHERE_RECORD_LAYOUT = {"position": 0, "radius": 12, "clump": 16, "material": 20, "size": 24}
+CLUMP_RECORD_LAYOUT = {"position": 0, "velocity": 12, "angular_velocity": 24, "inertia": 36, "mass": 48,
+                       "contact_count": 52, "active": 56, "size": 60}
+for _record, _layout in ((SphereRecord, SPHERE_RECORD_LAYOUT), (ClumpRecord, CLUMP_RECORD_LAYOUT)):
     if _offsets(_record) != _layout:
         raise RuntimeError(f"{_record.__name__}'s layout {_offsets(_record)} is not the {_layout} "
-                           "that kernels_vector_law's native code reads: update both together")
+                           "that the native code of kernels_vector_law and kernels_integrate reads: update them together")
 
 
 @wp.struct

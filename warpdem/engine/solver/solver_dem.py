@@ -25,6 +25,20 @@ from warpdem.types import WALL_MESH, WALL_NEAR_SLOTS, ClumpRecord, Contacts, Con
 _memset = ctypes.memset
 
 
+def _all_lone_spheres(model: Model) -> bool:
+    """Whether every clump of `model` is one sphere at its centre with isotropic inertia (the
+    case kernels_integrate.integrate_lone_spheres handles), its arrays contiguous."""
+    if model.clump_capacity == 0 or model.sphere_count != model.clump_capacity:
+        return False
+    arrays = (model.clump_mass, model.clump_inertia, model.clump_sphere_start, model.clump_sphere_count,
+              model.sphere_offset)
+    if not all(a.is_contiguous for a in arrays):
+        return False
+    inertia = model.clump_inertia.numpy()
+    return bool((model.clump_sphere_count.numpy() == 1).all() and (model.sphere_offset.numpy() == 0.0).all()
+                and (inertia[:, 0] == inertia[:, 1]).all() and (inertia[:, 1] == inertia[:, 2]).all())
+
+
 class _Replay:
     """Replays a recorded CPU launch with its argument struct packed once.
 
@@ -203,6 +217,11 @@ class SolverDEM:
         # where they read records, those steps evaluate a law kernels_vector_law supports eight pairs
         # at a time (the same bits; tools/PERFORMANCE.md entry 59); a switch
         self.vector_law = True
+        # a model of lone spheres only (each clump one sphere at its centre, isotropic inertia,
+        # as the builder makes them) is integrated by native code over raw pointers
+        # (kernels_integrate.integrate_lone_spheres; the same bits; tools/PERFORMANCE.md entry 64); a switch
+        self.native_lone_spheres = True
+        self._all_lone = self._cpu and _all_lone_spheres(model)
         self._pair_scratch = None
         self._no_scratch = kv.make_scratch(0, model.device)
         # the walls as the contact kernels read them (_posed_walls): (model walls, posed array,
@@ -931,7 +950,8 @@ class SolverDEM:
         packed, records = self._records()
         scratch = self._scratch(0) if packed else self._no_scratch
         key = ("fused", id(state_a.clump_position), id(state_a.sphere_position), id(state_b.clump_position),
-               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed, id(scratch))
+               id(c.neighbour_index), id(c.shear), id(c.reference_position), id(m.walls), packed, id(scratch),
+               self._lone_spheres)
         states = [(st.clump_position, st.clump_orientation, st.clump_velocity, st.clump_angular_velocity,
                    st.sphere_position, st.sphere_force, st.sphere_torque, st.sphere_contact_count)
                   for st in (state_a, state_b)]
@@ -945,7 +965,7 @@ class SolverDEM:
                                            self._lower_count, c.shear, c.roll, c.wall_shear, c.wall_roll,
                                            self._wall_near, c.reference_position, 0.5 * self.skin,
                                            c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0,
-                                           int(self.sphere_orientation), *records, int(packed), scratch],
+                                           int(self.sphere_orientation), *records, int(packed), self._lone_spheres, scratch],
                      [self._steps_done]))
         budget = self._wall_budget
         for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
@@ -960,6 +980,11 @@ class SolverDEM:
             pair[(i + 1) % 2].time = pair[i % 2].time + dt
         self._checked_state = pair[k % 2]
         return k
+
+    @property
+    def _lone_spheres(self) -> int:
+        """1 where the integration runs kernels_integrate.integrate_lone_spheres."""
+        return int(self.native_lone_spheres and self._all_lone)
 
     def _records(self) -> tuple[bool, tuple]:
         """(whether the fused steps read partners from packed records, the records or stand-ins)."""
@@ -1011,7 +1036,7 @@ class SolverDEM:
         for t in range(self.threads):
             key = ("team_fused", t, id(state_a.clump_position), id(state_a.sphere_position),
                    id(state_b.clump_position), id(c.neighbour_index), id(c.shear), id(c.reference_position),
-                   id(m.walls), packed, self.vector_law)
+                   id(m.walls), packed, self.vector_law, self._lone_spheres)
             cmd = self._recorded(
                 key, team_fused_steps_kernel(self.law), 1,
                 lambda t=t: (self._law_inputs() + [
@@ -1022,7 +1047,7 @@ class SolverDEM:
                     c.reference_position, 0.5 * self.skin, c.rebuild_flag, *self._thread_views[t],
                     0, 0, 0, 0, 0, 0, *self._thread_loads, self.threads, self._load_bounds,
                     0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, int(self.sphere_orientation), *records, int(packed),
-                    self._scratch(t) if packed else self._no_scratch],
+                    self._lone_spheres, self._scratch(t) if packed else self._no_scratch],
                     [self._steps_done, *self._team_args()]))
             lo, hi = self._contact_split[t]
             for name, value in (("zero_first", int(bounds[2 * t])), ("zero_end", int(bounds[2 * t + 1])),
@@ -1055,7 +1080,7 @@ class SolverDEM:
         where = (lo, hi) if part is None else ("part", part)
         cmd = self._recorded(
             ("integrate", *where, copies, id(state_in.clump_position), id(state_out.clump_position),
-             id(contacts.reference_position)),
+             id(contacts.reference_position), self._lone_spheres),
             ki.integrate_clumps, self._tasks(hi - lo),
             lambda: ([m.clump_mass, m.clump_inertia, m.clump_sphere_start, m.clump_sphere_count,
                       m.gravity, state_in.clump_position, state_in.clump_orientation,
@@ -1067,7 +1092,8 @@ class SolverDEM:
                       state_out.clump_velocity, state_out.clump_angular_velocity,
                       state_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
                       state_in.sphere_force, state_in.sphere_torque, state_in.sphere_contact_count,
-                      int(self.sphere_orientation), *self._no_records, 0, *self._team_args()]))
+                      int(self.sphere_orientation), *self._no_records, 0, self._lone_spheres,
+                      *self._team_args()]))
         cmd.set("dt", float(dt))
         if part is not None:
             cmd.set("offset", lo)
