@@ -173,24 +173,6 @@ for (int c = first; c < last; ++c) {
         x = wp::add(x, wp::mul(v, dt));
         const wd_V3 inert = INERT[c];
         w = wp::add(w, wp::mul(t, wp::div(dt, inert[0])));
-        if (turn_lone_spheres != 0) {   // rotate_by_f32, operation by operation
-            const wp::float32 h2 = wp::mul(wp::mul(wp::mul(wp::float32(0.25), dt), dt), wp::dot(w, w));
-            wp::float32 sin_over_w, cos_h;
-            if (h2 < wp::float32(0.0001)) {
-                sin_over_w = wp::mul(wp::mul(wp::float32(0.5), dt),
-                                     wp::sub(wp::float32(1.0), wp::div(h2, wp::float32(6.0))));
-                cos_h = wp::sub(wp::float32(1.0),
-                                wp::mul(h2, wp::sub(wp::float32(0.5), wp::div(h2, wp::float32(24.0)))));
-            } else {
-                const wp::float32 wl = wp::sqrt(wp::dot(w, w));
-                const wp::float32 h = wp::mul(wp::mul(wp::float32(0.5), wl), dt);
-                sin_over_w = wp::div(wp::sin(h), wl);
-                cos_h = wp::cos(h);
-            }
-            const wd_V3 rv = wp::mul(w, sin_over_w);
-            const wd_Q turned = wp::mul(wd_Q(rv[0], rv[1], rv[2], cos_h), q);
-            q = wp::mul(turned, wp::sub(wp::float32(1.5), wp::mul(wp::float32(0.5), wp::dot(turned, turned))));
-        }
     }
     XO[c] = x;
     QO[c] = q;
@@ -211,6 +193,58 @@ for (int c = first; c < last; ++c) {
 }
 if (moved != 0)
     ((int*)rebuild_flag.data)[0] = 1;
+if (turn_lone_spheres == 0)
+    return;
+// rotate_by_f32 on the active spheres, eight at a time: each lane does its operations in its
+// order, with its contractions (dot and the quaternion product written as vec.h and quat.h
+// write them, every other operation a statement of its own), so the same bits; a lane whose
+// turn is too large for the Taylor polynomials takes the exact branch on its own
+typedef float wd_v8 __attribute__((ext_vector_type(8)));
+const wp::float32 h2_scale = wp::mul(wp::mul(wp::float32(0.25), dt), dt);
+const wp::float32 half_dt = wp::mul(wp::float32(0.5), dt);
+for (int c0 = first; c0 < last; c0 += 8) {
+    wd_v8 qx, qy, qz, qw, wx, wy, wz;
+    for (int l = 0; l < 8; ++l) {   // (lanes past the range repeat its last clump, not stored)
+        const int c = c0 + l < last ? c0 + l : last - 1;
+        const wd_Q qq = QO[c];
+        const wd_V3 ww = WO[c];
+        qx[l] = qq.x; qy[l] = qq.y; qz[l] = qq.z; qw[l] = qq.w;
+        wx[l] = ww[0]; wy[l] = ww[1]; wz[l] = ww[2];
+    }
+    const wd_v8 w2 = wx * wx + wy * wy + wz * wz;
+    const wd_v8 h2 = h2_scale * w2;
+    const wd_v8 h2_6 = h2 / wp::float32(6.0);
+    const wd_v8 one_minus = wp::float32(1.0) - h2_6;
+    wd_v8 sin_over_w = half_dt * one_minus;
+    const wd_v8 h2_24 = h2 / wp::float32(24.0);
+    const wd_v8 half_minus = wp::float32(0.5) - h2_24;
+    const wd_v8 h2_half = h2 * half_minus;
+    wd_v8 cos_h = wp::float32(1.0) - h2_half;
+    for (int l = 0; l < 8; ++l) {
+        if (!(h2[l] < wp::float32(0.0001))) {
+            const wp::float32 wl = wp::sqrt(w2[l]);
+            const wp::float32 h = wp::mul(wp::mul(wp::float32(0.5), wl), dt);
+            sin_over_w[l] = wp::div(wp::sin(h), wl);
+            cos_h[l] = wp::cos(h);
+        }
+    }
+    const wd_v8 rx = wx * sin_over_w;
+    const wd_v8 ry = wy * sin_over_w;
+    const wd_v8 rz = wz * sin_over_w;
+    // quat(r, cos_h) * q
+    const wd_v8 tx = cos_h * qx + qw * rx + ry * qz - qy * rz;
+    const wd_v8 ty = cos_h * qy + qw * ry + rz * qx - qz * rx;
+    const wd_v8 tz = cos_h * qz + qw * rz + rx * qy - qx * ry;
+    const wd_v8 tw = cos_h * qw - rx * qx - ry * qy - rz * qz;
+    const wd_v8 t2 = tx * tx + ty * ty + tz * tz + tw * tw;
+    const wd_v8 half_t2 = wp::float32(0.5) * t2;
+    const wd_v8 newton = wp::float32(1.5) - half_t2;
+    const wd_v8 ox = tx * newton, oy = ty * newton, oz = tz * newton, ow = tw * newton;
+    for (int l = 0; l < 8 && c0 + l < last; ++l) {
+        if (ACTIVE[c0 + l] != 0)
+            QO[c0 + l] = wd_Q(ox[l], oy[l], oz[l], ow[l]);
+    }
+}
 #endif
 """
 for _name, _value in (("CLUMP_SIZE", CLUMP_RECORD_LAYOUT["size"]), ("CLUMP_POSITION", CLUMP_RECORD_LAYOUT["position"]),
