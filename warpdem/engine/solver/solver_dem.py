@@ -655,8 +655,12 @@ class SolverDEM:
         active = self._host_view(state.clump_active)[m.host["sphere_clump"]] != 0
         if not active.any():
             return None
-        p = self._host_view(state.sphere_position)[active]
-        lo, hi = p.min(axis=0), p.max(axis=0)
+        p = self._host_view(state.sphere_position)
+        if not active.all():
+            p = p[active]
+        # (per column: numpy's axis-0 reduction of an (n, 3) array took 0.35 ms per 10,000 spheres)
+        lo = np.array([p[:, k].min() for k in range(3)])
+        hi = np.array([p[:, k].max() for k in range(3)])
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             return None
         dims = np.floor((hi - lo) / self._cell).astype(np.int64) + 1
