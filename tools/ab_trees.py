@@ -9,13 +9,14 @@ rate (million particle-steps per second, CPU time) and, per tree, the median, an
 the per-cycle ratios B / A, which is less sensitive to drift than the ratio of medians. Compare
 the physics separately: a variant meant to be bit-identical must pass the engine tests.
 
-    python tools/ab_trees.py TREE_A TREE_B --paired [--blocks 30] [--n 10000]
+    python tools/ab_trees.py TREE_A TREE_B --paired [--blocks 30] [--n 10000] [--phase bed|pour]
 
 runs the two trees at the same time instead, one process pinned to each core, each timing the
 same settled bed (poured alike: both trees give the same bits) in blocks of 200 steps; the
 ratio of blocks run side by side cancels the drift both cores see at once. It then swaps the
 cores and repeats, so a faster core favours neither. Prints the median block ratio B / A of
-each half and of both.
+each half and of both. `--phase pour` times the pour from the lattice instead, in blocks of 250
+steps (20 blocks a pour, repeated as needed), so block k of each tree is the same part of it.
 """
 
 from __future__ import annotations
@@ -48,22 +49,31 @@ from pathlib import Path
 sys.path.insert(0, sys.argv[1] + "/tools")
 import bench_vs_liggghts as bench
 from profile_contact import make_sim
-n, blocks, steps = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+n, blocks, steps, phase = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
 positions, box = bench.initial_lattice(n)
-sim = make_sim(positions, box, {"threads": 1})
-sim.step(5000)                 # the pour (the same bits in both trees)
-sim.solver.request_rebuild()
-sim.step(20)
+def poured():
+    sim = make_sim(positions, box, {"threads": 1})
+    sim.step(20)
+    return sim
+sim = poured()
+if phase == "bed":
+    sim.step(5000)             # the pour (the same bits in both trees)
+    sim.solver.request_rebuild()
+    sim.step(20)
 print("ready", flush=True)
 sys.stdin.readline()           # start together
+done = 0
 for _ in range(blocks):
+    if phase == "pour" and done + steps > 5000:   # the pour again, from the lattice
+        sim, done = poured(), 0
     t0 = time.process_time()
     sim.step(steps)
+    done += steps
     print("rate", n * steps / (time.process_time() - t0) / 1e6, flush=True)
 """
 
 
-def paired(tree_a: Path, tree_b: Path, n: int, blocks: int, steps: int = 200) -> list[list[float]]:
+def paired(tree_a: Path, tree_b: Path, n: int, blocks: int, steps: int = 200, phase: str = "bed") -> list[list[float]]:
     """Per half (A on core 0, then on core 1): the block ratios B / A of the two trees run side
     by side."""
     halves = []
@@ -73,7 +83,7 @@ def paired(tree_a: Path, tree_b: Path, n: int, blocks: int, steps: int = 200) ->
             env = {**os.environ, "PYTHONPATH": str(tree)}
             procs.append(subprocess.Popen(
                 ["taskset", "-c", str(core), sys.executable, "-c", BLOCK_WORKER, str(tree), str(n),
-                 str(blocks), str(steps)], cwd=tree, env=env, stdin=subprocess.PIPE,
+                 str(blocks), str(steps), phase], cwd=tree, env=env, stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE, text=True))
         for p in procs:   # (Warp's module-load messages come first)
             while (line := p.stdout.readline()) and line.strip() != "ready":
@@ -103,6 +113,9 @@ def main(argv=None) -> int:
     ap.add_argument("--paired", action="store_true", help="run the trees side by side, one per core")
     ap.add_argument("--blocks", type=int, default=30, help="timed blocks of 200 steps per half (--paired)")
     ap.add_argument("--n", type=int, default=10_000, help="spheres (--paired)")
+    ap.add_argument("--phase", choices=["bed", "pour"], default="bed",
+                    help="--paired: time the settled bed, or the pour from the lattice (blocks of 250 steps, "
+                         "the pour repeated as blocks need; block k of one tree beside block k of the other)")
     ap.add_argument("extra", nargs="*", help="arguments for profile_contact.py (after --)")
     args = ap.parse_args(argv)
     if not 1 <= args.cycles <= 100:
@@ -115,7 +128,8 @@ def main(argv=None) -> int:
     if args.paired:
         if (os.cpu_count() or 1) < 2:
             ap.error("--paired needs two CPU cores")
-        halves = paired(args.tree_a.resolve(), args.tree_b.resolve(), args.n, args.blocks)
+        halves = paired(args.tree_a.resolve(), args.tree_b.resolve(), args.n, args.blocks,
+                        250 if args.phase == "pour" else 200, args.phase)
         print(f"B / A, both halves: median {statistics.median(halves[0] + halves[1]):.3f} "
               f"over {len(halves[0]) + len(halves[1])} block pairs")
         return 0

@@ -736,8 +736,9 @@ def pair_once_kernels(law: ContactLaw):
         """scatter_range's loop in chunks of spheres, three passes each: list the chunk's touching
         pairs (zeroing the history of the pairs apart, as evaluate_pair_packed does), evaluate the
         law on them eight at a time (kernels_vector_law), then add each sphere's pairs in list
-        order, scatter the reactions and add the walls, sphere after sphere. Every sum is taken
-        in scatter_range's order, and the law gives the scalar law's bits, so the loads and the
+        order and scatter the reactions, sphere after sphere (kernels_vector_law.sum_pair_loads),
+        and last add the walls of the spheres near one. Every sum is taken in scatter_range's
+        order (nothing scatters into a sphere after its own turn), and the law gives the scalar law's bits, so the loads and the
         histories are scatter_range's bits."""
         pair_index = scratch.pair_index
         pair_dist = scratch.pair_dist
@@ -780,33 +781,12 @@ def pair_once_kernels(law: ContactLaw):
                                    pair_beta, pair_mu_s, pair_mu_r, material_count, shear, dt,
                                    wp.static(kv.DAMPING_PREFACTOR), wp.static(vector_rolling),
                                    scratch.gathered, result, capacity)
-            e = int(0)
+            kv.sum_pair_loads(sphere_clump, clump_active, lower_count, neighbour_count, pair_index, result, count,
+                              chunk_start, i, sphere_force, sphere_torque, sphere_contact_count)
             for k in range(chunk_start, i):
-                ck = sphere_clump[k]
-                force = sphere_force[k]
-                torque = sphere_torque[k]
-                contacts = sphere_contact_count[k]
-                if clump_active[ck] == 0:
-                    force = wp.vec3(0.0)
-                    torque = wp.vec3(0.0)
-                    contacts = 0
-                elif lower_count[k] < neighbour_count[k] or wall_near[k * WALL_LIST_STRIDE] != 0:
-                    while e < count:
-                        if pair_index[3 * e + 1] != k:
-                            break
-                        j = pair_index[3 * e + 2]
-                        f = wp.vec3(result[kv.result_index(e, 0)], result[kv.result_index(e, 1)],
-                                    result[kv.result_index(e, 2)])
-                        force += f
-                        torque += wp.vec3(result[kv.result_index(e, 3)], result[kv.result_index(e, 4)],
-                                          result[kv.result_index(e, 5)])
-                        contacts += 1
-                        sphere_force[j] = sphere_force[j] - f
-                        sphere_torque[j] = sphere_torque[j] + wp.vec3(
-                            result[kv.result_index(e, 6)], result[kv.result_index(e, 7)], result[kv.result_index(e, 8)])
-                        sphere_contact_count[j] = sphere_contact_count[j] + 1
-                        e += 1
-                    if wall_near[k * WALL_LIST_STRIDE] != 0:
+                if wall_near[k * WALL_LIST_STRIDE] != 0:
+                    ck = sphere_clump[k]
+                    if clump_active[ck] != 0:
                         inert_k = clump_inertia[ck]
                         force, torque, contacts = add_walls(
                             k, sphere_position[k], sphere_radius[k], clump_position[ck], clump_velocity[ck],
@@ -814,10 +794,11 @@ def pair_once_kernels(law: ContactLaw):
                             wp.min(inert_k[0], wp.min(inert_k[1], inert_k[2])),
                             float(wp.max(clump_contact_count[ck], 1)), sphere_material[k], material_count,
                             pair_e_star, pair_g_star, pair_beta, pair_mu_s, pair_mu_r, pair_cohesion, walls,
-                            wall_count, wall_shear, wall_roll, wall_near, time, dt, force, torque, contacts)
-                sphere_force[k] = force
-                sphere_torque[k] = torque
-                sphere_contact_count[k] = contacts
+                            wall_count, wall_shear, wall_roll, wall_near, time, dt, sphere_force[k],
+                            sphere_torque[k], sphere_contact_count[k])
+                        sphere_force[k] = force
+                        sphere_torque[k] = torque
+                        sphere_contact_count[k] = contacts
 
     @wp.func
     def scatter_range(

@@ -340,3 +340,63 @@ def vector_pair_law(
     (result_index), its new tangential history into its slot. rolling: 1 for type A, 0 for
     none. CPU only."""
     ...
+
+
+_SUM_SNIPPET = r"""
+#if !defined(__CUDA_ARCH__)
+typedef wp::vec_t<3, wp::float32> wd_V3;
+const int* CLUMP = (const int*)sphere_clump.data;
+const int* ACTIVE = (const int*)clump_active.data;
+const int* LOWER = (const int*)lower_count.data;
+const int* COUNT = (const int*)neighbour_count.data;
+const int* P = (const int*)pair_index.data;
+const float* R = (const float*)result.data;
+wd_V3* SF = (wd_V3*)sphere_force.data;
+wd_V3* ST = (wd_V3*)sphere_torque.data;
+int* SN = (int*)sphere_contact_count.data;
+int e = 0;
+for (int k = chunk_start; k < chunk_end; ++k) {
+    wd_V3 force = SF[k];
+    wd_V3 torque = ST[k];
+    int contacts = SN[k];
+    if (ACTIVE[CLUMP[k]] == 0) {
+        force = wd_V3(wp::float32(0.0));
+        torque = wd_V3(wp::float32(0.0));
+        contacts = 0;
+    } else if (LOWER[k] < COUNT[k]) {
+        while (e < count && P[3 * e + 1] == k) {
+            const int j = P[3 * e + 2];
+            const float* r = R + (e / 8) * (8 * 9) + e % 8;
+            const wd_V3 f(r[0], r[8], r[16]);
+            force = wp::add(force, f);
+            torque = wp::add(torque, wd_V3(r[24], r[32], r[40]));
+            contacts = contacts + 1;
+            SF[j] = wp::sub(SF[j], f);
+            ST[j] = wp::add(ST[j], wd_V3(r[48], r[56], r[64]));
+            SN[j] = SN[j] + 1;
+            ++e;
+        }
+    }
+    SF[k] = force;
+    ST[k] = torque;
+    SN[k] = contacts;
+}
+#endif
+"""
+
+
+@wp.func_native(_SUM_SNIPPET)
+def sum_pair_loads(
+    sphere_clump: wp.array(dtype=wp.int32), clump_active: wp.array(dtype=wp.int32),
+    lower_count: wp.array(dtype=wp.int32), neighbour_count: wp.array(dtype=wp.int32),
+    pair_index: wp.array(dtype=wp.int32), result: wp.array(dtype=float), count: int, chunk_start: int,
+    chunk_end: int, sphere_force: wp.array(dtype=wp.vec3), sphere_torque: wp.array(dtype=wp.vec3),
+    sphere_contact_count: wp.array(dtype=wp.int32),
+):
+    """The chunk's spheres [chunk_start, chunk_end) in order: each adds its listed pairs' force,
+    torque and count (in list order, from `result`) to what its lower partners scattered into it
+    and scatters the reactions into the partners; an inactive one gets zeros. The walls are added
+    after (kernels_contact), which keeps each sum's order: nothing scatters into a sphere after
+    its own turn. CPU only."""
+    ...
+
