@@ -752,29 +752,9 @@ def pair_once_kernels(law: ContactLaw):
             while i < end_i and count + slots <= capacity:
                 if clump_active[sphere_clump[i]] != 0:
                     base = i * slots
-                    pi = sphere_position[i]
-                    ri = sphere_radius[i]
-                    for s in range(base + lower_count[i], base + neighbour_count[i]):
-                        j = neighbour_index[s]
-                        sj = sphere_rec[j]
-                        dvec = sj.position - pi
-                        r_sum = ri + sj.radius
-                        d2 = wp.dot(dvec, dvec)
-                        touch = int(0)
-                        dist = float(0.0)
-                        if d2 < r_sum * r_sum:
-                            dist = wp.sqrt(d2)
-                            delta = r_sum - dist
-                            if delta > 0.0 and dist > 0.0 and clump_rec[sj.clump].active != 0:
-                                touch = 1
-                        if touch == 0:
-                            shear[s] = wp.vec3(0.0)
-                        else:
-                            pair_index[3 * count] = s
-                            pair_index[3 * count + 1] = i
-                            pair_index[3 * count + 2] = j
-                            pair_dist[count] = dist
-                            count += 1
+                    count = kv.list_sphere_pairs(i, base + lower_count[i], base + neighbour_count[i], count,
+                                                 neighbour_index, sphere_position, sphere_radius, sphere_rec,
+                                                 clump_rec, pair_index, pair_dist, shear)
                 i += 1
             if count > 0:
                 kv.vector_pair_law(pair_index, pair_dist, count, sphere_rec, clump_rec, pair_e_star, pair_g_star,

@@ -15,6 +15,11 @@ the results are the scalar law's bits (tests/test_engine_vector_law.py).
 
 Only the law `HertzNormal` + `MindlinTangential` + (`RollingTypeA` or `NullRolling`) +
 `NullCohesion` has this form (`supports(law)`); every other law keeps the scalar path.
+
+The scatter loop's other two passes on that path are native code here too, over raw pointers
+(tools/PERFORMANCE.md entries 66-67): listing a sphere's touching pairs (`list_sphere_pairs`)
+and adding each sphere's pairs and scattering the reactions (`sum_pair_loads`), with the same
+operations in the same order.
 """
 
 from __future__ import annotations
@@ -398,5 +403,68 @@ def sum_pair_loads(
     and scatters the reactions into the partners; an inactive one gets zeros. The walls are added
     after (kernels_contact), which keeps each sum's order: nothing scatters into a sphere after
     its own turn. CPU only."""
+    ...
+
+
+_LIST_SNIPPET = r"""
+#if !defined(__CUDA_ARCH__)
+typedef wp::vec_t<3, wp::float32> wd_V3;
+const int* NI = (const int*)neighbour_index.data;
+const char* S = (const char*)sphere_rec.data;
+const char* C = (const char*)clump_rec.data;
+int* P = (int*)pair_index.data;
+float* D = (float*)pair_dist.data;
+wd_V3* SH = (wd_V3*)shear.data;
+const wd_V3 pi = ((const wd_V3*)sphere_position.data)[i];
+const wp::float32 ri = ((const float*)sphere_radius.data)[i];
+const wd_V3 zero(wp::float32(0.0));
+int c = count;
+for (int s = first_slot; s < end_slot; ++s) {
+    const int j = NI[s];
+    const char* sj = S + SPHERE_SIZE * j;
+    wd_V3 pj;
+    memcpy(&pj, sj + SPHERE_POSITION, 12);
+    const wp::float32 rj = *(const float*)(sj + SPHERE_RADIUS);
+    const int cj = *(const int*)(sj + SPHERE_CLUMP);
+    const wd_V3 dvec = wp::sub(pj, pi);
+    const wp::float32 r_sum = wp::add(ri, rj);
+    const wp::float32 d2 = wp::dot(dvec, dvec);
+    if (d2 < wp::mul(r_sum, r_sum)) {
+        const wp::float32 dist = wp::sqrt(d2);
+        const wp::float32 delta = wp::sub(r_sum, dist);
+        const int partner_active = *(const int*)(C + (size_t)CLUMP_SIZE * cj + CLUMP_ACTIVE);
+        const int touch = (delta > wp::float32(0.0)) & (dist > wp::float32(0.0)) & (partner_active != 0);
+        // (written whether or not it touches: the next pair overwrites a pair apart)
+        P[3 * c] = s;
+        P[3 * c + 1] = i;
+        P[3 * c + 2] = j;
+        D[c] = dist;
+        c += touch;
+        if (!touch)
+            SH[s] = zero;
+    } else {
+        SH[s] = zero;   // a pair apart loses its history
+    }
+}
+return c;
+#endif
+"""
+for _name, _value in (("SPHERE_SIZE", SPHERE_RECORD_LAYOUT["size"]), ("SPHERE_POSITION", SPHERE_RECORD_LAYOUT["position"]),
+                      ("SPHERE_RADIUS", SPHERE_RECORD_LAYOUT["radius"]), ("SPHERE_CLUMP", SPHERE_RECORD_LAYOUT["clump"]),
+                      ("CLUMP_SIZE", CLUMP_RECORD_LAYOUT["size"]), ("CLUMP_ACTIVE", CLUMP_RECORD_LAYOUT["active"])):
+    _LIST_SNIPPET = _LIST_SNIPPET.replace(_name, str(_value))
+
+
+@wp.func_native(_LIST_SNIPPET)
+def list_sphere_pairs(
+    i: int, first_slot: int, end_slot: int, count: int, neighbour_index: wp.array(dtype=wp.int32),
+    sphere_position: wp.array(dtype=wp.vec3), sphere_radius: wp.array(dtype=float),
+    sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
+    pair_index: wp.array(dtype=wp.int32), pair_dist: wp.array(dtype=float), shear: wp.array(dtype=wp.vec3),
+) -> int:
+    """Sphere i's listed pairs in slots [first_slot, end_slot): each touching one (centres
+    closer than the radii, the partner's clump active) appended to the chunk's list after its
+    `count` pairs (slot, i, partner; centre distance), each one apart with its history zeroed;
+    returns the new count. The scalar law's test, operation for operation. CPU only."""
     ...
 
