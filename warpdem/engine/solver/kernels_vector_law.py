@@ -447,6 +447,8 @@ for (int s = first_slot; s < end_slot; ++s) {
     }
 }
 return c;
+#else
+return count;
 #endif
 """
 for _name, _value in (("SPHERE_SIZE", SPHERE_RECORD_LAYOUT["size"]), ("SPHERE_POSITION", SPHERE_RECORD_LAYOUT["position"]),
