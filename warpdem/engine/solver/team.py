@@ -64,7 +64,10 @@ ROLE_MAIN = 1   # publishes GO first, then waits for every worker after its own 
 # worker k (1-based) has role 1 + k: publishes DONE after its range
 
 
+# (host threads only: on a GPU no kernel runs with a team role, and CUDA has no __atomic_*
+# builtins, so there the functions compile to nothing)
 @wp.func_native("""
+#if !defined(__CUDA_ARCH__)
 int* p = (int*)flag.data;
 long long n = 0;
 while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
@@ -73,6 +76,7 @@ while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
 #endif
     if (++n > max_spins) return 0;
 }
+#endif
 return 1;
 """)
 def spin_until(flag: wp.array(dtype=wp.int32), slot: int, target: int, max_spins: wp.int64) -> int:
@@ -80,7 +84,9 @@ def spin_until(flag: wp.array(dtype=wp.int32), slot: int, target: int, max_spins
 
 
 @wp.func_native("""
+#if !defined(__CUDA_ARCH__)
 __atomic_store_n(((int*)flag.data) + slot, value, __ATOMIC_RELEASE);
+#endif
 """)
 def publish(flag: wp.array(dtype=wp.int32), slot: int, value: int):
     ...

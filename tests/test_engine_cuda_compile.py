@@ -1,0 +1,55 @@
+"""The GPU path compiles for CUDA (NVRTC, ahead of time: no GPU or driver needed): the solver's
+modules and the contact kernels composed for the study's laws, for sm_90. The CPU-only native
+code (the host-thread team's atomics, the vector law, the native integration and listing) is
+guarded out of CUDA builds; before session 19 the team's atomics broke every one of these
+modules on a GPU, unseen because no test compiled them."""
+
+from __future__ import annotations
+
+import pytest
+import warp as wp
+
+from warpdem.engine.contact.models import ContactLaw, RollingTypeA, RollingTypeC, SJKRCohesion
+from warpdem.engine.contact.models_effects import BlendedRolling, ViscoelasticHertzNormal
+from warpdem.engine.solver import kernels_broadphase, kernels_contact, kernels_integrate, kernels_walls, team
+from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels
+
+LAWS = {
+    "Hertz-Mindlin": ContactLaw(),
+    "type A": ContactLaw(rolling=RollingTypeA()),
+    "type C + SJKR": ContactLaw(rolling=RollingTypeC(), cohesion=SJKRCohesion()),
+    "effects": ContactLaw(normal=ViscoelasticHertzNormal(1e-3), rolling=BlendedRolling(0.5)),
+}
+
+
+def modules():
+    out = {"integrate": kernels_integrate, "broadphase": kernels_broadphase, "walls": kernels_walls,
+           "team": team, "contact": kernels_contact}
+    for name, law in LAWS.items():
+        out[f"contact kernel, {name}"] = contact_kernel(law).module
+        pair, gather = pair_once_kernels(law)[:2]
+        out[f"pair-once pair kernel, {name}"] = pair.module
+        out[f"pair-once gather kernel, {name}"] = gather.module
+    return out
+
+
+def _compile(module, tmp_path):
+    wp.compile_aot_module(module, arch=90, module_dir=str(tmp_path), use_ptx=True)
+
+
+@pytest.fixture(scope="module")
+def nvrtc(tmp_path_factory):
+    @wp.kernel
+    def probe(a: wp.array(dtype=float)):
+        a[wp.tid()] = 1.0
+
+    try:
+        _compile(probe.module, tmp_path_factory.mktemp("probe"))
+    except Exception as error:   # (a Warp build without NVRTC)
+        pytest.skip(f"no CUDA compiler in this Warp build: {error}")
+
+
+@pytest.mark.parametrize("name", list(modules()))
+def test_gpu_path_compiles_for_cuda(name, nvrtc, tmp_path):
+    _compile(modules()[name], tmp_path)
+    assert list(tmp_path.glob("*.ptx")), f"{name}: no PTX written"
