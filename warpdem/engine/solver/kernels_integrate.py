@@ -274,9 +274,10 @@ def integrate_lone_spheres(
     write_records: int,
 ):
     """integrate_range's work where every clump is a lone sphere (one sphere at its centre,
-    isotropic inertia: SolverDEM's lone_spheres), in one pass of native code over raw pointers:
-    the same wp:: operations in the same order, hence the same bits, without Warp's per-access
-    array arithmetic on ~20 arrays. Contiguous arrays only; CPU only."""
+    isotropic inertia: SolverDEM._lone_spheres), in native code over raw pointers: one pass
+    for the motion, a second that turns the active spheres eight at a time; the same wp::
+    operations in the same order, hence the same bits, without Warp's per-access array
+    arithmetic on ~20 arrays. Contiguous arrays only; CPU only."""
     ...
 
 
@@ -330,7 +331,7 @@ def integrate_range(
     sphere_rec: wp.array(dtype=SphereRecord),
     clump_rec: wp.array(dtype=ClumpRecord),
     write_records: int,
-    # 1: every clump is a lone sphere (SolverDEM.lone_spheres): integrate_lone_spheres does it all
+    # 1: every clump is a lone sphere (SolverDEM._lone_spheres): integrate_lone_spheres does it all
     lone_spheres: int,
 ):
     """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
