@@ -102,3 +102,9 @@ def test_vector_law_supports_only_its_own_law():
     with pytest.raises(ValueError, match="multiple of 8"):
         kv.make_scratch(12, "cpu")
     assert kv.scratch_capacity(24) == max(kv.CHUNK_PAIRS, 24) and kv.scratch_capacity(1000) == 1000
+
+
+def test_native_snippets_read_the_records_layout():
+    assert kv.with_record_offsets("SPHERE_RADIUS + CLUMP_ACTIVE * CLUMP_SIZE") == "12 + 56 * 60"
+    with pytest.raises(KeyError, match="SPHERE_VELOCITY: sphere records have no field 'velocity'"):
+        kv.with_record_offsets("SPHERE_VELOCITY")

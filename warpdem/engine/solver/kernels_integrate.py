@@ -11,7 +11,7 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
-from warpdem.engine.solver.kernels_vector_law import CLUMP_RECORD_LAYOUT, SPHERE_RECORD_LAYOUT
+from warpdem.engine.solver.kernels_vector_law import with_record_offsets
 from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import ClumpRecord, SphereRecord
 
@@ -247,12 +247,7 @@ for (int c0 = first; c0 < last; c0 += 8) {
 }
 #endif
 """
-for _name, _value in (("CLUMP_SIZE", CLUMP_RECORD_LAYOUT["size"]), ("CLUMP_POSITION", CLUMP_RECORD_LAYOUT["position"]),
-                      ("CLUMP_VELOCITY", CLUMP_RECORD_LAYOUT["velocity"]),
-                      ("CLUMP_ANGULAR_VELOCITY", CLUMP_RECORD_LAYOUT["angular_velocity"]),
-                      ("CLUMP_CONTACT_COUNT", CLUMP_RECORD_LAYOUT["contact_count"]),
-                      ("SPHERE_SIZE", SPHERE_RECORD_LAYOUT["size"]), ("SPHERE_POSITION", SPHERE_RECORD_LAYOUT["position"])):
-    _LONE_SPHERES_SNIPPET = _LONE_SPHERES_SNIPPET.replace(_name, str(_value))
+_LONE_SPHERES_SNIPPET = with_record_offsets(_LONE_SPHERES_SNIPPET)
 
 
 @wp.func_native(_LONE_SPHERES_SNIPPET)

@@ -25,6 +25,7 @@ operations in the same order.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import warp as wp
@@ -64,6 +65,22 @@ for _record, _layout in ((SphereRecord, SPHERE_RECORD_LAYOUT), (ClumpRecord, CLU
     if _offsets(_record) != _layout:
         raise RuntimeError(f"{_record.__name__}'s layout {_offsets(_record)} is not the {_layout} "
                            "that the native code of kernels_vector_law and kernels_integrate reads: update them together")
+
+
+def with_record_offsets(snippet: str) -> str:
+    """`snippet` with each SPHERE_<FIELD> / CLUMP_<FIELD> token (FIELD a record field, or SIZE)
+    replaced by that byte offset (or the record's size), for native code that reads records."""
+    layouts = {"SPHERE": SPHERE_RECORD_LAYOUT, "CLUMP": CLUMP_RECORD_LAYOUT}
+
+    def offset(match):
+        layout = layouts[match.group(1)]
+        field = match.group(2).lower()
+        if field not in layout:
+            raise KeyError(f"native snippet token {match.group(0)}: {match.group(1).lower()} records have "
+                           f"no field {field!r} (fields: {', '.join(layout)})")
+        return str(layout[field])
+
+    return re.sub(r"\b(SPHERE|CLUMP)_([A-Z_]+)\b", offset, snippet)
 
 
 @wp.struct
@@ -451,10 +468,7 @@ return c;
 return count;
 #endif
 """
-for _name, _value in (("SPHERE_SIZE", SPHERE_RECORD_LAYOUT["size"]), ("SPHERE_POSITION", SPHERE_RECORD_LAYOUT["position"]),
-                      ("SPHERE_RADIUS", SPHERE_RECORD_LAYOUT["radius"]), ("SPHERE_CLUMP", SPHERE_RECORD_LAYOUT["clump"]),
-                      ("CLUMP_SIZE", CLUMP_RECORD_LAYOUT["size"]), ("CLUMP_ACTIVE", CLUMP_RECORD_LAYOUT["active"])):
-    _LIST_SNIPPET = _LIST_SNIPPET.replace(_name, str(_value))
+_LIST_SNIPPET = with_record_offsets(_LIST_SNIPPET)
 
 
 @wp.func_native(_LIST_SNIPPET)
