@@ -908,3 +908,28 @@ def test_the_refined_profile_points_are_simulated_and_a_lower_one_is_reported():
         make_setup(dict(CASES, profile_refine=2))
     with pytest.raises(ConfigError, match="profile_refine"):
         make_setup(dict(CASES, profile_points=1, profile_refine=9))
+
+
+@pytest.mark.parametrize("name", ["gap_cases_bench.yaml", "gap_cases_bench_resolvable.yaml"])
+def test_the_bench_cases_files_switch_on_the_post_verdict_fits(name):
+    """The bench files run what the README's figures were read with: the second start, the all-seed
+    re-fit, the strength profiled at all seeds and its limits refined (each a field of the file)."""
+    from importlib.resources import files
+
+    from warpdem.gap.validate import make_setup
+
+    setup = make_setup(yaml.safe_load(files("warpdem.data").joinpath(name).read_text()))
+    assert (setup.restart_steps, setup.all_seed_steps, setup.profile_points, setup.profile_refine,
+            setup.profile_all_seeds) == (6, 3, 2, 2, True)
+
+
+def test_the_command_line_switches_off_what_the_cases_file_switches_on(tmp_path):
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(dict(CASES, noise_seeds=NOISE_SEEDS, restart_steps=2, all_seed_steps=1,
+                                        profile_points=1, profile_refine=1, profile_all_seeds=True)))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out"), "--only", "null_a",
+                     "--restart-steps", "0", "--all-seed-steps", "0", "--profile-points", "0",
+                     "--profile-refine", "0", "--no-profile-all-seeds"]) == 0
+    inputs = json.loads((tmp_path / "out" / "validation.json").read_text())["inputs"]
+    assert (inputs["restart_steps"], inputs["all_seed_steps"], inputs["profile_points"], inputs["profile_refine"],
+            inputs["profile_all_seeds"]) == (0, 0, 0, 0, False)

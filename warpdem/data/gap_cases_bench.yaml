@@ -41,6 +41,15 @@ seeds: [1, 2, 3]
 noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
 truth_replicates: 5
 gn_steps: 3
+# After the verdict (README, "Gap diagnosis", sessions 15-17): a second start of the added
+# effect's fit from the base parameters, the fits read and re-fitted at all 15 seeds without
+# the control variate, the strength profiled there (2 points each side) and the interval's
+# limits refined by simulation. Each is 0/false on the command line to switch it off.
+restart_steps: 6
+all_seed_steps: 3
+profile_points: 2
+profile_refine: 2
+profile_all_seeds: true
 design:
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.05}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}
   - {experiment: inclined_plate, condition: {partner: steel, drop_height: 0.2}, observables: [landing_distance_s1, landing_distance_s2], cv_percent: 9.03, n_repeats: 25}

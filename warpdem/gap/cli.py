@@ -80,8 +80,8 @@ def cmd_diagnose(args) -> int:
         base["restart_steps"] = args.restart_steps
     if args.all_seed_steps is not None:
         base["all_seed_steps"] = args.all_seed_steps
-    if args.profile_all_seeds:
-        base["profile_all_seeds"] = True
+    if args.profile_all_seeds is not None:
+        base["profile_all_seeds"] = args.profile_all_seeds
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
@@ -152,8 +152,8 @@ def cmd_validate(args) -> int:
         data["restart_steps"] = args.restart_steps
     if args.all_seed_steps is not None:
         data["all_seed_steps"] = args.all_seed_steps
-    if args.profile_all_seeds:
-        data["profile_all_seeds"] = True
+    if args.profile_all_seeds is not None:
+        data["profile_all_seeds"] = args.profile_all_seeds
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
     setup.simulator.use_disk_cache(out / "simulations")
@@ -219,9 +219,10 @@ def main(argv: list[str] | None = None) -> int:
                              help="read the reported fits (and the base re-fit) at every seed, noise seeds too, "
                                   "without the control variate, and re-fit there by up to N GN steps "
                                   "(needs noise_seeds; default: the file's all_seed_steps, else 0)")
-        command.add_argument("--profile-all-seeds", action="store_true",
+        command.add_argument("--profile-all-seeds", action=argparse.BooleanOptionalAction, default=None,
                              help="with --all-seed-steps: profile the strength after the all-seed re-fit, "
-                                  "at all seeds too (default: before it, with the control variate)")
+                                  "at all seeds too (default: the file's profile_all_seeds, else before it, "
+                                  "with the control variate)")
     args = ap.parse_args(argv)
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)
