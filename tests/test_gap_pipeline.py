@@ -933,3 +933,16 @@ def test_the_command_line_switches_off_what_the_cases_file_switches_on(tmp_path)
     inputs = json.loads((tmp_path / "out" / "validation.json").read_text())["inputs"]
     assert (inputs["restart_steps"], inputs["all_seed_steps"], inputs["profile_points"], inputs["profile_refine"],
             inputs["profile_all_seeds"]) == (0, 0, 0, 0, False)
+
+
+def test_diagnose_command_on_a_twin_cases_measurements(tmp_path):
+    """`gap diagnose` on the measurements a twin case wrote names the same effect, with the
+    command line's post-verdict options applied over the base file's."""
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(dict(CASES, profile_points=0)))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "v"), "--only", "vr"]) == 0
+    assert cli.main(["diagnose", "--measurements", str(tmp_path / "v" / "vr" / "measurements.yaml"),
+                     "--base", str(path), "--out", str(tmp_path / "d"), "--profile-points", "1"]) == 0
+    d = json.loads((tmp_path / "d" / "diagnosis.json").read_text())
+    assert d["verdict"] == "velocity_restitution"
+    assert d["added_strength_interval"] is not None   # profiled: the command line's profile_points = 1

@@ -53,6 +53,16 @@ def _log(msg):
     print(msg, flush=True)
 
 
+FIT_OPTIONS = ("profile_points", "profile_refine", "restart_steps", "all_seed_steps", "profile_all_seeds")
+
+
+def _apply_fit_options(args, data: dict) -> None:
+    """The post-verdict options given on the command line replace the cases file's."""
+    for name in FIT_OPTIONS:
+        if getattr(args, name) is not None:
+            data[name] = getattr(args, name)
+
+
 def cmd_diagnose(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.diagnose import diagnose
@@ -72,16 +82,7 @@ def cmd_diagnose(args) -> int:
                 raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
         base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
     records = load_records(args.measurements)
-    if args.profile_points is not None:
-        base["profile_points"] = args.profile_points
-    if args.profile_refine is not None:
-        base["profile_refine"] = args.profile_refine
-    if args.restart_steps is not None:
-        base["restart_steps"] = args.restart_steps
-    if args.all_seed_steps is not None:
-        base["all_seed_steps"] = args.all_seed_steps
-    if args.profile_all_seeds is not None:
-        base["profile_all_seeds"] = args.profile_all_seeds
+    _apply_fit_options(args, base)
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
@@ -144,16 +145,7 @@ def cmd_validate(args) -> int:
         if unknown:
             raise ConfigError(f"--only: {unknown} are not cases of {args.cases}; allowed: {names}")
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
-    if args.profile_points is not None:
-        data["profile_points"] = args.profile_points
-    if args.profile_refine is not None:
-        data["profile_refine"] = args.profile_refine
-    if args.restart_steps is not None:
-        data["restart_steps"] = args.restart_steps
-    if args.all_seed_steps is not None:
-        data["all_seed_steps"] = args.all_seed_steps
-    if args.profile_all_seeds is not None:
-        data["profile_all_seeds"] = args.profile_all_seeds
+    _apply_fit_options(args, data)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
     setup.simulator.use_disk_cache(out / "simulations")
