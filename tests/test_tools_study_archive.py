@@ -1,8 +1,12 @@
-"""tools/study_archive.py: a sweep packed on one machine resumes on another without rerunning a
-finished job; binary and oversized files stay out; a corrupted archive is refused."""
+"""tools/study_archive.py: a sweep packed on one machine (into one .tar.gz or a folder) resumes on
+another without rerunning a finished job; binary and oversized files stay out; a corrupted archive,
+or one naming a path outside itself, is refused."""
 
+import io
 import json
+import os
 import subprocess
+import tarfile
 import sys
 from pathlib import Path
 
@@ -48,7 +52,7 @@ def test_packed_sweep_resumes_elsewhere_without_rerunning(tmp_path):
     (first / "report").mkdir()   # a finished chain's report, its figure and its LIGGGHTS snippet
     (first / "report" / "contour.png").write_bytes(b"\x89PNG\r\n" + bytes(1000))
     (first / "report" / "liggghts_materials.in").write_text("fix m all property/global youngsModulus peratomtype 1e7\n")
-    archive = tmp_path / "repo" / "tools" / "results" / "stage"
+    archive = tmp_path / "kept" / "stage"
     m = study_archive.pack(first, archive, max_kb=256)
     assert "point_000/result.json" in m["files"] and "point_000/.hydra/overrides.yaml" in m["files"]
     assert m["left_out"]["point_000/results.h5"]["why"] == "not a text result file"
@@ -157,3 +161,61 @@ def test_checkpoints_of_cut_off_jobs_travel_compressed_with_checkpoints(tmp_path
     assert not (out / "stage" / "point_000" / "checkpoint.npz").exists()
     with pytest.raises(SystemExit, match="max-checkpoint-mb"):
         study_archive.pack(study, tmp_path / "bad", checkpoints=True, max_checkpoint_mb=0)
+
+
+def test_tarball_is_one_file_and_resumes_the_sweep(tmp_path):
+    first = tmp_path / "machine1" / "stage"
+    run_stage(SPEC, first, _launcher(first, []))
+    archive = tmp_path / "kept" / "stage.tar.gz"
+    m = study_archive.pack(first, archive)
+    assert archive.is_file() and list(archive.parent.iterdir()) == [archive]   # no .part left
+    assert (archive.stat().st_mode & 0o777) == 0o666 & ~_umask()
+    with tarfile.open(archive, "r:gz") as tar:
+        names = set(tar.getnames())
+    assert names == set(m["files"]) | {"MANIFEST.json"}
+    second = tmp_path / "machine2" / "stage"
+    restored, present = study_archive.unpack(archive, second)
+    assert restored == len(m["files"]) and present == 0
+    calls = []
+    assert run_stage(SPEC, second, _launcher(second, calls)).n_reused == 4 and calls == []
+
+
+def _umask():
+    u = os.umask(0)
+    os.umask(u)
+    return u
+
+
+def test_tarball_or_manifest_naming_a_path_outside_is_refused(tmp_path):
+    bad = tmp_path / "bad.tar.gz"
+    with tarfile.open(bad, "w:gz") as tar:
+        data = b"{}"
+        info = tarfile.TarInfo("../escaped.json")
+        info.size = len(data)
+        tar.addfile(info, io.BytesIO(data))
+    with pytest.raises(SystemExit, match="a path outside the archive"):
+        study_archive.unpack(bad, tmp_path / "out")
+    assert not (tmp_path / "escaped.json").exists() and not (tmp_path / "out").exists()
+
+    folder = tmp_path / "arc"
+    folder.mkdir()
+    (folder / "MANIFEST.json").write_text(json.dumps({"files": {"../x.json": {"sha256": "0"}}}))
+    with pytest.raises(SystemExit, match="MANIFEST.json names '../x.json'"):
+        study_archive.unpack(folder, tmp_path / "out")
+
+    (tmp_path / "not.tgz").write_bytes(b"not a tarball")
+    with pytest.raises(SystemExit, match="is not a readable .tar.gz"):
+        study_archive.unpack(tmp_path / "not.tgz", tmp_path / "out")
+
+
+def test_command_line_tarball(tmp_path):
+    src = tmp_path / "src"
+    (src / "p").mkdir(parents=True)
+    (src / "p" / "result.json").write_text('{"observables": {"y": 2}}')
+    tool = [sys.executable, str(ROOT / "tools" / "study_archive.py")]
+    r = subprocess.run(tool + ["pack", str(src), str(tmp_path / "s.tar.gz")], capture_output=True, text=True)
+    assert r.returncode == 0 and "packed 1 files" in r.stdout, r.stderr
+    r = subprocess.run(tool + ["unpack", str(tmp_path / "s.tar.gz"), str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and "restored 1 files" in r.stdout, r.stderr
+    assert (tmp_path / "out" / "p" / "result.json").read_text() == '{"observables": {"y": 2}}'

@@ -1,8 +1,12 @@
 """Carry a long study (a calibration chain, a gap study) across machines that do not keep outputs/.
 
-    python tools/study_archive.py pack OUT_DIR ARCHIVE_DIR      # the small files, into the repo
-    python tools/study_archive.py pack --checkpoints OUT_DIR ARCHIVE_DIR   # and runs cut off mid-way
-    python tools/study_archive.py unpack ARCHIVE_DIR OUT_DIR    # back, then rerun the same command
+    python tools/study_archive.py pack OUT_DIR STUDY.tar.gz     # the small files, one compressed file
+    python tools/study_archive.py pack --checkpoints OUT_DIR STUDY.tar.gz  # and runs cut off mid-way
+    python tools/study_archive.py unpack STUDY.tar.gz OUT_DIR   # back, then rerun the same command
+
+The archive is kept outside the source tree (a study is reproduced by its command; the archive
+only saves rerunning it). A destination not ending in .tar.gz or .tgz is written as a folder
+with the same contents.
 
 A bench study needs more machine time than one session has, and a fresh checkout starts with an
 empty outputs/. What a sweep or a gap study needs to resume is small: each finished job's
@@ -30,6 +34,8 @@ import json
 import os
 import shutil
 import sys
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
@@ -40,6 +46,19 @@ TEXT_SUFFIXES = (".json", ".yaml", ".yml", ".csv", ".md", ".log", ".txt",
 # a finished study's report figures, kept so its report.md reads in the repo (same size cap)
 FIGURE_SUFFIXES = (".png", ".svg")
 MANIFEST = "MANIFEST.json"
+TARBALL_SUFFIXES = (".tar.gz", ".tgz")
+
+
+def _is_tarball(path: Path) -> bool:
+    return path.name.lower().endswith(TARBALL_SUFFIXES)
+
+
+def _safe_rel(rel: str, where: str) -> str:
+    """`rel` as read from an archive, refused unless it is a plain relative path inside it."""
+    parts = Path(rel).parts
+    if not rel or Path(rel).is_absolute() or ".." in parts or "\\" in rel:
+        raise SystemExit(f"unpack: {where} names {rel!r}, a path outside the archive")
+    return rel
 
 
 def _sha256(path: Path) -> str:
@@ -68,8 +87,28 @@ def _pack_checkpoint(path: Path, target: Path, max_mb: float) -> str | None:
 def pack(src: Path, dest: Path, max_kb: float = 256.0, checkpoints: bool = False,
          max_checkpoint_mb: float = 8.0) -> dict:
     """Mirror the small text files of `src` into `dest` (with `checkpoints`, also the checkpoints
-    of jobs cut off mid-way, compressed); returns the manifest written there."""
+    of jobs cut off mid-way, compressed); returns the manifest written there. `dest` ending in
+    .tar.gz/.tgz is one compressed file, written beside itself and renamed into place."""
     src, dest = Path(src), Path(dest)
+    if not _is_tarball(dest):
+        return _pack_dir(src, dest, max_kb, checkpoints, max_checkpoint_mb)
+    if not src.is_dir():
+        raise SystemExit(f"pack: source {str(src)!r} is not a directory")
+    with tempfile.TemporaryDirectory(prefix="study_archive_") as tmp:
+        staged = Path(tmp) / "study"
+        manifest = _pack_dir(src, staged, max_kb, checkpoints, max_checkpoint_mb)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        part = dest.with_name(dest.name + ".part")
+        with tarfile.open(part, "w:gz") as tar:
+            for path in sorted(staged.rglob("*")):
+                if path.is_file():
+                    tar.add(path, arcname=path.relative_to(staged).as_posix(), recursive=False)
+        os.replace(part, dest)
+    return manifest
+
+
+def _pack_dir(src: Path, dest: Path, max_kb: float, checkpoints: bool,
+              max_checkpoint_mb: float) -> dict:
     if not src.is_dir():
         raise SystemExit(f"pack: source {str(src)!r} is not a directory")
     if max_kb <= 0:
@@ -119,11 +158,36 @@ def pack(src: Path, dest: Path, max_kb: float = 256.0, checkpoints: bool = False
 def unpack(archive: Path, out: Path) -> tuple[int, int]:
     """Copy an archive's files into `out` (existing files kept); returns (restored, already there)."""
     archive, out = Path(archive), Path(out)
+    if archive.is_file() and _is_tarball(archive):
+        with tempfile.TemporaryDirectory(prefix="study_archive_") as tmp:
+            _extract(archive, Path(tmp))
+            return _unpack_dir(Path(tmp), out)
+    return _unpack_dir(archive, out)
+
+
+def _extract(archive: Path, into: Path) -> None:
+    """Unpack a tarball made by `pack`: regular files and folders at plain relative paths only."""
+    try:
+        with tarfile.open(archive, "r:gz") as tar:
+            members = tar.getmembers()
+            for m in members:
+                _safe_rel(m.name, str(archive))
+                if not (m.isfile() or m.isdir()):
+                    raise SystemExit(f"unpack: {archive} holds {m.name!r}, which is not a plain file")
+            # the "data" filter (Python >= 3.11.4) refuses the same again, and device files
+            kw = {"filter": "data"} if hasattr(tarfile, "data_filter") else {}
+            tar.extractall(into, members=members, **kw)
+    except (tarfile.TarError, EOFError, OSError) as e:
+        raise SystemExit(f"unpack: {archive} is not a readable .tar.gz ({e})") from None
+
+
+def _unpack_dir(archive: Path, out: Path) -> tuple[int, int]:
     mf = archive / MANIFEST
     if not mf.is_file():
         raise SystemExit(f"unpack: {str(archive)!r} has no {MANIFEST} (not made by `pack`)")
     files = json.loads(mf.read_text())["files"]
     for rel, meta in files.items():  # all or nothing: check before copying anything
+        _safe_rel(rel, MANIFEST)
         f = archive / rel
         if not f.is_file():
             raise SystemExit(f"unpack: {rel} is listed in {MANIFEST} but missing from the archive")
@@ -146,7 +210,7 @@ def unpack(archive: Path, out: Path) -> tuple[int, int]:
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    p = sub.add_parser("pack", help="copy a study's small result files into an archive folder")
+    p = sub.add_parser("pack", help="copy a study's small result files into one .tar.gz (or a folder)")
     p.add_argument("src")
     p.add_argument("dest")
     p.add_argument("--max-kb", type=float, default=256.0, help="largest file kept (KiB, default 256)")
@@ -154,7 +218,7 @@ def main(argv: list[str]) -> int:
                    help="also keep the checkpoints of jobs cut off mid-way (compressed)")
     p.add_argument("--max-checkpoint-mb", type=float, default=8.0,
                    help="largest compressed checkpoint kept (MiB, default 8)")
-    u = sub.add_parser("unpack", help="restore an archive into a study's output folder")
+    u = sub.add_parser("unpack", help="restore an archive (.tar.gz or folder) into a study's output folder")
     u.add_argument("archive")
     u.add_argument("out")
     a = ap.parse_args(argv)
