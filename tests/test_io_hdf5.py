@@ -250,7 +250,7 @@ def test_sigkill_mid_run_keeps_every_completed_frame(tmp_path, kill_after):
             np.testing.assert_array_equal(got["active"], frame["active"])
     # The sidecar written during the run only refers to frames that exist.
     xmf = path.with_suffix(".xmf")
-    n_in_sidecar = len(ET.parse(xmf).getroot().findall("Domain/Grid/Grid"))
+    n_in_sidecar = len(ET.parse(xmf).getroot().find("Domain/Grid").findall("Grid"))
     assert 1 <= n_in_sidecar <= r.n_frames
     write_xdmf(path)
     _check_xdmf(xmf, r.n_frames)

@@ -35,6 +35,9 @@ class Factor:
             raise ConfigError(f"factor name = {self.name!r} is not an identifier (letters, digits, _)")
         if not isinstance(self.path, str) or not _PATH_RE.match(self.path):
             raise ConfigError(f"factor {self.name}: path = {self.path!r} is not a dotted config path")
+        from warpdem.safeconfig import check_config_path
+
+        check_config_path(f"factor {self.name}: path", self.path)   # no `_target_`-like part, no hydra.*
         for key in ("low", "high"):
             v = getattr(self, key)
             try:
@@ -98,6 +101,8 @@ class FactorSpace:
         """From a list of mappings with keys name, path, low, high (label, units optional)."""
         factors = []
         for i, item in enumerate(items):
+            if not isinstance(item, Mapping):
+                raise ConfigError(f"factors[{i}] = {item!r} is not a mapping {{name, path, low, high}}")
             item = dict(item)
             missing = [k for k in ("name", "path", "low", "high") if k not in item]
             if missing:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -29,6 +30,8 @@ from warpdem.doe.designs import make_design
 from warpdem.doe.factors import FactorSpace, format_value
 from warpdem.doe.table import read_csv_rows, write_csv_atomic, write_text_atomic
 from warpdem.errors import ConfigError
+from warpdem.fileio import move_aside
+from warpdem.runlock import run_folder
 
 log = logging.getLogger(__name__)
 
@@ -74,7 +77,33 @@ class StageSpec:
         kw["factors"] = FactorSpace.from_config(cfg["factors"])
         kw["design"] = dict(cfg["design"])
         kw["fixed"] = dict(cfg.get("fixed") or {})
+        _check_spec_data(kw)
         return cls(**kw)
+
+
+_JOB_SUBDIR = re.compile(r"^[A-Za-z0-9_\-]*\{run(?::0?[1-9]d)?\}[A-Za-z0-9_.\-]*$")
+
+
+def _check_spec_data(kw: dict) -> None:
+    """A spec may come from a file: its overrides must be config paths and plain values (no
+    mapping or interpolation Hydra would read as config, so nothing it names is instantiated),
+    and the names that become paths must stay inside the sweep folder."""
+    from warpdem.fileio import check_path_name
+    from warpdem.safeconfig import canonical_override, check_config_path
+
+    for k, v in kw["fixed"].items():
+        field_name = f"hydra.sweeper.fixed.{k}"
+        if not isinstance(k, str):
+            raise ConfigError(f"{field_name}: the key must be a config path")
+        canonical_override(field_name, f"{k}=0" if v is None else f"{k}={_fmt(v)}")
+    if kw.get("seed_path") is not None:
+        check_config_path("hydra.sweeper.seed_path", kw["seed_path"])
+    for key in ("table", "result_file"):
+        if key in kw:
+            check_path_name(f"hydra.sweeper.{key}", kw[key])
+    if "job_subdir" in kw and (not isinstance(kw["job_subdir"], str) or not _JOB_SUBDIR.match(kw["job_subdir"])):
+        raise ConfigError(f"hydra.sweeper.job_subdir = {kw['job_subdir']!r}; allowed: a folder name of letters, "
+                          "digits, '_', '-', '.' holding {run} once (e.g. point_{run:03d})")
 
 
 def load_spec_file(path) -> dict:
@@ -82,7 +111,9 @@ def load_spec_file(path) -> dict:
     p = Path(path)
     if not p.is_file():
         raise ConfigError(f"hydra.sweeper.spec = {str(path)!r} does not exist")
-    data = yaml.safe_load(p.read_text()) or {}
+    from warpdem.yamlfile import load_yaml_file
+
+    data = load_yaml_file(p, what="sweep spec") or {}   # file, line and column of a YAML error
     if not isinstance(data, dict):
         raise ConfigError(f"hydra.sweeper.spec = {str(path)!r} must hold a mapping, got {type(data).__name__}")
     return data
@@ -130,8 +161,8 @@ def _fmt(v) -> str:
 def read_result_file(path: Path) -> dict:
     """Observables from a job's result.json; raises ConfigError naming the file if malformed."""
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as e:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:   # ValueError: bad JSON or not UTF-8 text
         raise ConfigError(f"{path}: unreadable result file ({e})") from None
     obs = data.get("observables") if isinstance(data, dict) else None
     if not isinstance(obs, dict):
@@ -145,8 +176,8 @@ def _task_overrides_of(job_dir: Path) -> list[str] | None:
     if not f.is_file():
         return None
     try:
-        data = yaml.safe_load(f.read_text())
-    except yaml.YAMLError:
+        data = yaml.safe_load(f.read_text(encoding="utf-8"))
+    except (OSError, ValueError, yaml.YAMLError):   # unreadable: the point is run again
         return None
     return [str(x) for x in data] if isinstance(data, list) else None
 
@@ -230,9 +261,25 @@ class StageResult:
 
 def run_stage(spec: StageSpec, sweep_dir, launch: LaunchFn, extra_overrides: Sequence[str] = (),
               metadata: dict | None = None) -> StageResult:
-    """Plan the points, reuse earlier results, launch the rest in batches, write the table."""
-    sweep_dir = Path(sweep_dir)
-    sweep_dir.mkdir(parents=True, exist_ok=True)
+    """Plan the points, reuse earlier results, launch the rest in batches, write the table.
+    One sweep per folder: a second one into ``sweep_dir`` while this runs is refused
+    (warpdem.runlock.FolderLocked) before it writes anything."""
+    with run_folder(sweep_dir, what=f"DOE sweep {spec.stage!r}", finished_marker=None):
+        return _run_stage(spec, Path(sweep_dir), launch, extra_overrides, metadata)
+
+
+def _set_aside(job_dir: Path) -> Path:
+    """Move a finished job folder that is to be run again out of the way (nothing is lost)."""
+    for k in range(1, 1000):
+        aside = job_dir.with_name(f"{job_dir.name}.replaced_{k}")
+        if not aside.exists():
+            move_aside(job_dir, aside)
+            return aside
+    raise ConfigError(f"{job_dir}: too many earlier copies ({job_dir.name}.replaced_*); remove some")
+
+
+def _run_stage(spec: StageSpec, sweep_dir: Path, launch: LaunchFn, extra_overrides: Sequence[str],
+               metadata: dict | None) -> StageResult:
     points = plan_points(spec, extra_overrides)
     table_path = sweep_dir / spec.table
     outcomes: dict[int, Outcome] = {}
@@ -270,6 +317,11 @@ def run_stage(spec: StageSpec, sweep_dir, launch: LaunchFn, extra_overrides: Seq
     batch = spec.max_batch_size or max(len(todo), 1)
     for start in range(0, len(todo), batch):
         chunk = todo[start : start + batch]
+        for p in chunk:   # a point run again (a failed response, retry_failed) gets a fresh folder
+            jd = sweep_dir / spec.job_subdir.format(run=p.run)
+            if (jd / spec.result_file).exists():
+                log.info(f"DOE stage {spec.stage!r}: point {p.run} runs again; its earlier folder is "
+                         f"kept as {_set_aside(jd)}")
         jobs = [p.overrides + [f"hydra.sweep.subdir={spec.job_subdir.format(run=p.run)}"] for p in chunk]
         results = launch(jobs, chunk[0].run)
         if len(results) != len(chunk):

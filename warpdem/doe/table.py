@@ -1,15 +1,17 @@
-"""CSV tables: read into columns, write atomically (temp file in the same folder + os.replace)."""
+"""CSV tables: read into columns, write atomically (warpdem.fileio)."""
 
 from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from warpdem.csvtable import read_csv
 from warpdem.errors import ConfigError
 from warpdem.fileio import atomic_write_text
 
@@ -35,24 +37,29 @@ def write_csv_atomic(path, rows: Sequence[Mapping], columns: Sequence[str] | Non
 
 
 def read_csv_rows(path) -> list[dict[str, str]]:
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"table file = {str(path)!r} does not exist")
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+    """The data rows of a CSV table (warpdem.csvtable.read_csv: duplicated or unnamed columns,
+    missing or extra cells, binary content are errors naming the file and line; `#` comment
+    lines and a UTF-8 BOM are accepted). Each row's `.line` is its line in the file."""
+    return read_csv(path, what="table file")[1]
 
 
-def numeric_columns(rows: list[dict[str, str]], names: Iterable[str], path="table") -> dict[str, np.ndarray]:
-    """Float arrays for the named columns; errors name the column, row and value."""
+def numeric_columns(rows: list[dict[str, str]], names: Iterable[str], path="table",
+                    finite: bool = False) -> dict[str, np.ndarray]:
+    """Float arrays for the named columns; errors name the column, line, row and value.
+    finite: NaN and +-inf cells are errors too."""
     out = {}
     for name in names:
         if rows and name not in rows[0]:
             raise ConfigError(f"{path}: column {name!r} not found; columns are {list(rows[0])}")
         vals = []
         for i, r in enumerate(rows):
+            at = f"line {r.line}, " if getattr(r, "line", 0) else ""
             try:
-                vals.append(float(r[name]))
+                v = float(r[name])
             except (TypeError, ValueError):
-                raise ConfigError(f"{path}: column {name!r}, row {i + 1} = {r[name]!r} is not a number") from None
+                raise ConfigError(f"{path}: {at}column {name!r}, row {i + 1} = {r[name]!r} is not a number") from None
+            if finite and not math.isfinite(v):
+                raise ConfigError(f"{path}: {at}column {name!r}, row {i + 1} = {r[name]!r} is not a finite number")
+            vals.append(v)
         out[name] = np.asarray(vals, dtype=float)
     return out

@@ -17,23 +17,15 @@ diagnosis.json + report.md + figures, or validation.json + validation.md + one f
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import yaml
 
 from warpdem.errors import ConfigError
-
-
-def _write_text_atomic(path: Path, text: str):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+from warpdem.experiments.conditions import check_identifier, plain_value
+from warpdem.runlock import hold_until_exit
 
 
 def _parse_heldout(items) -> list[dict]:
@@ -44,13 +36,50 @@ def _parse_heldout(items) -> list[dict]:
             if "=" not in kv:
                 raise ConfigError(f"--heldout {item!r}: expected key=value[,key=value]")
             k, v = kv.split("=", 1)
-            pat[k] = yaml.safe_load(v)
+            try:
+                value = yaml.safe_load(v)
+            except yaml.YAMLError:
+                value = v
+            check_identifier(f"--heldout {item!r}: key", k.strip())
+            pat[k.strip()] = plain_value(f"--heldout {item!r}: {k.strip()}", value)
         out.append(pat)
     return out
 
 
+_progress = None   # the running command's progress line (warpdem.progress.Progress)
+_log_stream = None  # --json: log lines go to stderr, stdout holds the JSON only
+
+
 def _log(msg):
-    print(msg, flush=True)
+    if _progress is not None:
+        _progress.print(msg, file=_log_stream)
+    else:
+        print(msg, flush=True, file=_log_stream)
+
+
+def _print_json(doc: dict):
+    import json
+
+    from warpdem.experiments.base import finite_or_none, json_safe
+
+    print(json.dumps(finite_or_none(json_safe(doc)), allow_nan=False), flush=True)
+
+
+def _start_progress(simulator):
+    """One progress line over the command's simulations, in place of a log line per simulation."""
+    global _progress
+    from warpdem.progress import Progress
+
+    _progress = Progress(None, label="gap")
+    simulator.attach_progress(_progress)
+    return _progress
+
+
+def _stop_progress():
+    global _progress
+    if _progress is not None:
+        _progress.close()
+    _progress = None
 
 
 FIT_OPTIONS = ("profile_points", "profile_refine", "restart_steps", "all_seed_steps", "profile_all_seeds")
@@ -65,14 +94,14 @@ def _apply_fit_options(args, data: dict) -> None:
 
 def cmd_diagnose(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
-    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.diagnose import check_conditions, diagnose
     from warpdem.gap.report import write_diagnosis_report
-    from warpdem.gap.validate import make_setup
+    from warpdem.gap.validate import load_base, make_setup
     from warpdem.measure.records import load_records
     from warpdem.run_info import run_metadata
 
     base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_cases_ci.yaml"
-    base = yaml.safe_load(base_path.read_text())
+    base = load_base(base_path)
     if args.effects:
         wanted = [e.strip() for e in args.effects.split(",") if e.strip()]
         known = {e["name"]: e for e in base["effects"]}
@@ -83,13 +112,18 @@ def cmd_diagnose(args) -> int:
         base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
     records = load_records(args.measurements)
     _apply_fit_options(args, base)
+    heldout = _parse_heldout(args.heldout)
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
+    check_conditions(records, setup.simulator, heldout)   # before anything is written or run
+    hold_until_exit(args.out, what="gap diagnose")
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
     t0 = time.perf_counter()
+    _start_progress(setup.simulator).set_stage("diagnose")
     try:
-        diag = diagnose(records, setup, heldout=_parse_heldout(args.heldout))
+        diag = diagnose(records, setup, heldout=heldout)
     finally:
         setup.simulator.close()
+        _stop_progress()
     arrays = diag.pop("arrays")
     diag["metadata"] = run_metadata(setup.seeds[0])
     diag["inputs"] = {"measurements": str(args.measurements), "base": str(base_path), "scale": args.scale,
@@ -97,21 +131,30 @@ def cmd_diagnose(args) -> int:
     out = Path(args.out)
     write_json_atomic(out / "diagnosis.json", finite_or_none(diag))
     write_diagnosis_report(out, diag, arrays)
-    print(f"[gap] verdict: {diag['verdict']}; report in {out / 'report.md'}")
+    if args.json:
+        _print_json({"command": "gap diagnose", "verdict": diag["verdict"], "out": str(out),
+                     "report": str(out / "report.md"), "diagnosis": str(out / "diagnosis.json")})
+    else:
+        print(f"[gap] verdict: {diag['verdict']}; report in {out / 'report.md'}")
     return 0
 
 
 def _validate_cases(setup, data, out: Path, results: list, after_case=lambda: None):
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.report import write_diagnosis_report
+    from warpdem.fileio import path_inside
     from warpdem.gap.validate import case_expect, run_case
 
+    n_cases = len(data["cases"])
     for k, case in enumerate(data["cases"], 1):
+        if _progress is not None:
+            _progress.set_stage(f"case {k}/{n_cases} {case['name']}")
         _log(f"[gap validate] case {case['name']} ({k} of {len(data['cases'])}): {case['effect']} "
              f"{case.get('strength', '')}")
         tc = time.perf_counter()
+        case_dir = path_inside(out, case["name"], field=f"cases[{k - 1}].name")
         try:
-            rec, diag = run_case(setup, data, case, out / case["name"])
+            rec, diag = run_case(setup, data, case, case_dir)
         except ConfigError as exc:
             # a case the simulator cannot run (a strength whose particles no longer fit the
             # experiment, say): recorded with its error, reported, and the study goes on
@@ -119,16 +162,26 @@ def _validate_cases(setup, data, out: Path, results: list, after_case=lambda: No
                             "seed": case["seed"], "expect": case_expect(case),
                             "error": str(exc), "wall_time_s": time.perf_counter() - tc})
             _log(f"[gap validate]   FAILED: {exc}")
+            _estimate_total(k, n_cases)
             after_case()
             continue
         arrays = diag.pop("arrays")
-        write_json_atomic(out / case["name"] / "diagnosis.json", finite_or_none(diag))
-        write_diagnosis_report(out / case["name"], diag, arrays)
+        write_json_atomic(case_dir / "diagnosis.json", finite_or_none(diag))
+        write_diagnosis_report(case_dir, diag, arrays)
         rec["wall_time_s"] = time.perf_counter() - tc
         results.append(rec)
         _log(f"[gap validate]   verdict {rec['verdict']}, rank {rec['rank_of_true_effect']}, "
              f"{rec['wall_time_s']:.0f} s")
+        _estimate_total(k, n_cases)
         after_case()
+
+
+def _estimate_total(cases_done: int, n_cases: int):
+    """The study's size, estimated from the cases done (each case runs its own fits)."""
+    if _progress is not None and cases_done < n_cases:
+        _progress.set_total(round(_progress.done * n_cases / cases_done), estimated=True)
+    elif _progress is not None:
+        _progress.set_total(_progress.done)
 
 
 def cmd_validate(args) -> int:
@@ -148,6 +201,7 @@ def cmd_validate(args) -> int:
     _apply_fit_options(args, data)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     out = Path(args.out)
+    hold_until_exit(out, what="gap validate")
     setup.simulator.use_disk_cache(out / "simulations")
     t0 = time.perf_counter()
     results = []
@@ -170,12 +224,18 @@ def cmd_validate(args) -> int:
         write_validation_report(out, doc)
         return doc
 
+    _start_progress(setup.simulator)
     try:
         _validate_cases(setup, data, out, results, after_case=lambda: write(False))
     finally:
         setup.simulator.close()
+        _stop_progress()
     doc = write(True)
-    print(f"[gap validate] {doc['summary']}")
+    if args.json:
+        _print_json({"command": "gap validate", "summary": doc["summary"], "out": str(out),
+                     "report": str(out / "validation.md"), "validation": str(out / "validation.json")})
+    else:
+        print(f"[gap validate] {doc['summary']}")
     return 0
 
 
@@ -198,6 +258,8 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
     v.add_argument("--only", default=None, help="comma-separated case names: run these cases only")
     for command in (d, v):
+        command.add_argument("--json", action="store_true",
+                             help="print the result as JSON on stdout (log lines go to stderr)")
         command.add_argument("--profile-points", type=int, default=None,
                          help="profile the added strength by simulation, up to N strengths each side "
                               "(0-6; default: the cases file's profile_points, else 0)")
@@ -216,11 +278,13 @@ def main(argv: list[str] | None = None) -> int:
                                   "at all seeds too (default: the file's profile_all_seeds, else before it, "
                                   "with the control variate)")
     args = ap.parse_args(argv)
+    global _log_stream
+    _log_stream = sys.stderr if args.json else None
     try:
         return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)
     except ConfigError as exc:
-        print(f"warpdem gap: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"error: {exc}", file=sys.stderr)
+        return getattr(exc, "exit_code", 2)   # 1: the output folder is in use by another run
 
 
 if __name__ == "__main__":

@@ -436,6 +436,17 @@ def confirm_verdict(base_fit: dict, effect_fits: dict, ranking, n_cal: int, m: i
                    f"(p = {t['p_value']:.3g} < {alpha:.3g}), gap {base_fit['gap']:.3g} -> {t['gap']:.3g}"}
 
 
+def check_conditions(records, simulator, heldout=(), uncertainty_dof=None) -> None:
+    """ConfigError unless the simulator can set every condition of the records the diagnosis
+    simulates (checked against the experiment's condition schema before the first simulation)."""
+    check = getattr(simulator, "check_condition", None)
+    if check is None:
+        return
+    rows, _ = build_rows(records, heldout, uncertainty_dof)
+    for experiment, items in dict.fromkeys((r.experiment, tuple(sorted(r.condition.items()))) for r in rows):
+        check(experiment, dict(items))
+
+
 def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "auto",
              oracle_effect: str | None = None, oracle_strength: float | None = None,
              uncertainty_dof=None, oracle_theta: dict | None = None) -> dict:
@@ -454,6 +465,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     cal = np.array([not r.heldout for r in rows])
     if not cal.any():
         raise ConfigError("every record is held out; nothing left to calibrate on")
+    check_conditions(records, setup.simulator, heldout, uncertainty_dof)
     ev = Evaluator(setup, rows)
     theta0 = {}
     for p in setup.parameters:
@@ -524,8 +536,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     # simulation noise pooled over the base point and its finite-difference neighbours (each a
     # small step away, so the same noise). Its degrees of freedom are counted as R - 1 all the
     # same: the neighbours run at the same seeds (common random numbers), so their deviations
-    # largely repeat the base point's (session 6 found the bench's seeds 1-3 giving s1 at 0.8 m a
-    # sd of 0.004 against 0.012 over 15 other seeds); the rows' t models carry that uncertainty.
+    # largely repeat the base point's (the bench's seeds 1-3 give s1 at 0.8 m a sd of 0.004 against
+    # 0.012 over 15 other seeds); the rows' t models carry that uncertainty.
     # With noise_seeds the sd is the base point's over every seed instead, R + R_noise - 1 dof
     n_rep = len(setup.seeds)
     s_real2 = np.array([r.sigma for r in rows]) ** 2

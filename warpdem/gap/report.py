@@ -4,25 +4,19 @@ diagnosis, validation.md for a twin-experiment study. Files written atomically."
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from warpdem.fileio import atomic_save_figure, atomic_write_text
+
 
 def _save_fig(fig, path: Path):
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    os.replace(tmp, path)
+    atomic_save_figure(fig, path, dpi=110, bbox_inches="tight")
 
 
 def _write(path: Path, text: str):
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+    atomic_write_text(path, text)
 
 
 def _fmt(v, spec=".3g"):

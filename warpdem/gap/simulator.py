@@ -9,29 +9,24 @@ condition is a measurement record's condition dict, theta {parameter name: value
 from __future__ import annotations
 
 import hashlib
-import json
 import math
 import os
+import re
 import time
 from pathlib import Path
 
 import numpy as np
 
+from warpdem.diskcache import ignore_entry, read_sealed, seal
 from warpdem.errors import ConfigError
+from warpdem.experiments.conditions import check_identifier, condition_settings
 from warpdem.run_info import code_fingerprint
+from warpdem.safeconfig import (build_experiment, canonical_override, check_config_path, check_targets,
+                                format_value, parse_value)
 
-#: record condition key -> config override path, per experiment. None: descriptive only (fixed by
-#: the experiment as configured; the key is recorded but not varied).
-CONDITION_OVERRIDES = {
-    "inclined_plate": {"partner": "experiment.partner", "drop_height": "experiment.drop_height",
-                       "particle": "experiment.particle", "body": None, "plate_angle": None},
-    "incline_sliding": {"partner": "experiment.partner", "particle": "experiment.particle", "body": None},
-    "cylinder_lift": {"lift_speed": "experiment.lift_speed", "diameter": "scale.cylinder_lift.diameter",
-                      "cylinder_diameter": None, "cylinder_height": None, "base": None},
-}
-
-#: a record's `body: stem | leaf` names the particle type the experiment throws
-BODY_PARTICLE = {"stem": "long_stem", "leaf": "broken_leaf"}
+#: the experiments the simulator can run; their condition keys, units, ranges and the config
+#: values they set are declared once, in warpdem.experiments.conditions.SCHEMAS
+SIMULATED_EXPERIMENTS = ("inclined_plate", "incline_sliding", "cylinder_lift")
 
 
 def _nanmean(a) -> float:
@@ -68,7 +63,43 @@ def extract_observables(experiment: str, observables: dict, details: dict) -> di
             out["height_profile"] = (np.asarray(prof["r"], float), np.asarray(prof["h"], float))
         return out
     raise ConfigError(f"experiment = {experiment!r} has no observable mapping; allowed: "
-                      f"{sorted(CONDITION_OVERRIDES)}")
+                      f"{sorted(SIMULATED_EXPERIMENTS)}")
+
+
+_OBSERVABLE_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,127}$")
+
+
+def _observables_from_doc(doc):
+    """A cache file's observables {name: float | (coordinate (k,), value (k,))}, or a string
+    saying why its content is not that shape."""
+    scalars, profiles = doc["scalars"], doc["profiles"]
+    if not isinstance(scalars, dict) or not isinstance(profiles, dict):
+        return "scalars and profiles must be mappings"
+    out = {}
+    for k, v in scalars.items():
+        if not isinstance(k, str) or not _OBSERVABLE_NAME.match(k):
+            return f"observable name {k!r} is not a plain name"
+        if v is None:
+            out[k] = float("nan")
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            return f"scalars.{k} = {v!r} is not a finite number or null"
+        else:
+            out[k] = float(v)
+    for k, v in profiles.items():
+        if not isinstance(k, str) or not _OBSERVABLE_NAME.match(k) or k in out:
+            return f"profile name {k!r} is not a plain name of its own"
+        if not isinstance(v, list) or len(v) != 2 or not all(isinstance(a, list) for a in v):
+            return f"profiles.{k} must be [coordinates, values]"
+        c, y = v
+        if len(c) != len(y) or not c:
+            return f"profiles.{k} has {len(c)} coordinates and {len(y)} values"
+        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in c + y):
+            return f"profiles.{k} holds something other than numbers"
+        c, y = np.asarray(c, float), np.asarray(y, float)
+        if not np.all(np.isfinite(c)):
+            return f"profiles.{k} has a non-finite coordinate"
+        out[k] = (c, y)
+    return out
 
 
 def _compute_timed(sim, request):
@@ -97,12 +128,13 @@ class CachedSimulator:
         self.runs = 0
         self.wall_time = 0.0     # summed over simulations (with jobs > 1 more than the elapsed time)
         self.log = log or (lambda msg: None)
+        self.progress = None     # a warpdem.progress.Progress counting the simulations (attach_progress)
         self._pool = None
 
     def __getstate__(self):
         # what a worker needs: the configuration, not the cache, the pool or the log callback
         state = dict(self.__dict__)
-        state.update(cache={}, _pool=None, log=None, cache_dir=None)
+        state.update(cache={}, _pool=None, log=None, cache_dir=None, progress=None)
         return state
 
     def __setstate__(self, state):
@@ -111,6 +143,19 @@ class CachedSimulator:
 
     def key(self, experiment, condition, theta, strengths, seed):
         raise NotImplementedError
+
+    def attach_progress(self, progress):
+        """Count every simulation on `progress` (run, read back, failed); its line replaces the
+        per-simulation log lines."""
+        self.progress = progress
+
+    def _count(self, failed: int = 0, reused: int = 0):
+        if self.progress is not None:
+            self.progress.advance(failed=failed, reused=reused)
+
+    def _starting(self):
+        if self.progress is not None:
+            self.progress.started()
 
     def compute(self, experiment, condition, theta, strengths, seed) -> dict:
         raise NotImplementedError
@@ -128,20 +173,32 @@ class CachedSimulator:
         return self.cache_dir / (hashlib.sha256(repr(key).encode()).hexdigest()[:24] + ".json")
 
     def _from_disk(self, key) -> bool:
-        """Load key's observables from cache_dir into the cache; False when not there."""
+        """Load key's observables from cache_dir into the cache; False when not there or not
+        usable. A file whose checksum, fingerprint or shape is wrong is reported (a warning
+        naming it) and ignored, so the point is simulated again and the file replaced."""
         if self.cache_dir is None:
             return False
         path = self._disk_path(key)
-        try:
-            doc = json.loads(path.read_text())
-        except (OSError, ValueError):
+        if not path.exists():
             return False
-        if doc.get("key") != repr(key) or doc.get("code") != self._code:
-            return False   # another point (a hash collision), or made by other code
-        out = {k: (float("nan") if v is None else v) for k, v in doc["scalars"].items()}
-        out.update({k: (np.asarray(c, float), np.asarray(v, float)) for k, (c, v) in doc["profiles"].items()})
+        doc = read_sealed(path)
+        if doc is None:
+            return False
+        if set(doc) != {"key", "code", "scalars", "profiles"}:
+            ignore_entry(path, f"fields {sorted(doc)}; expected ['code', 'key', 'profiles', 'scalars']")
+            return False
+        if doc["key"] != repr(key):
+            ignore_entry(path, "it holds another simulation (its key differs)")
+            return False
+        if doc["code"] != self._code:
+            return False   # made by other code: not an error, just not reusable
+        out = _observables_from_doc(doc)
+        if isinstance(out, str):
+            ignore_entry(path, out)
+            return False
         self.cache[key] = out
         self.reused += 1
+        self._count(reused=1)
         return True
 
     def _to_disk(self, key, out):
@@ -155,14 +212,17 @@ class CachedSimulator:
                 profiles[k] = [np.asarray(v[0], float).tolist(), np.asarray(v[1], float).tolist()]
             else:
                 scalars[k] = None if v is None or not math.isfinite(float(v)) else float(v)
-        atomic_write_json(self._disk_path(key), {"key": repr(key), "code": self._code, "scalars": scalars,
-                                                 "profiles": profiles})
+        atomic_write_json(self._disk_path(key), seal({"key": repr(key), "code": self._code, "scalars": scalars,
+                                                      "profiles": profiles}))
 
     def _store(self, request, key, out, dt):
         self.runs += 1
         self.wall_time += dt
         self.cache[key] = out
         self._to_disk(key, out)
+        if self.progress is not None:
+            self._count()
+            return
         experiment, condition, theta, strengths, seed = request
         self.log(f"    sim {experiment} {condition} theta={theta} effects={strengths} seed={seed}: {dt:.1f} s")
 
@@ -170,7 +230,12 @@ class CachedSimulator:
         request = (experiment, dict(condition), theta, strengths, seed)
         key = self.key(*request)
         if key not in self.cache and not self._from_disk(key):
-            out, dt = _compute_timed(self, request)
+            self._starting()
+            try:
+                out, dt = _compute_timed(self, request)
+            except Exception:
+                self._count(failed=1)
+                raise
             self._store(request, key, out, dt)
         return self.cache[key]
 
@@ -192,9 +257,14 @@ class CachedSimulator:
             from concurrent.futures import ProcessPoolExecutor
 
             self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=mp.get_context("spawn"))
+        self._starting()
         futures = [(k, req, self._pool.submit(_compute_timed, self, req)) for k, req in todo.items()]
         for k, req, fut in futures:          # stored in request order, whatever finishes first
-            out, dt = fut.result()
+            try:
+                out, dt = fut.result()
+            except Exception:
+                self._count(failed=1)
+                raise
             self._store(req, k, out, dt)
 
     def close(self):
@@ -221,48 +291,80 @@ class HydraSimulator(CachedSimulator):
     {key: value}} extra settings of an effect when it is switched on; jobs: worker processes for
     prefetched points. Results are cached in memory by their full override list, so a repeated
     point is never re-simulated.
+
+    Everything here may come from a data file (a cases or base file, a measurements file), so it
+    is data, never code: each override is parsed by warpdem.safeconfig's grammar and written out
+    again from checked numbers and names; a record's condition is checked against the
+    experiment's schema (warpdem.experiments.conditions) and only its checked numbers and names
+    reach the config; the composed config may name only warpdem's own classes; the experiment
+    is built from plain values, not by a recursive instantiate.
     """
 
     def __init__(self, scale: str = "ci", parameters: dict | None = None, overrides=(),
                  experiment_overrides: dict | None = None, effect_settings: dict | None = None,
                  log=None, jobs: int = 1):
         super().__init__(jobs=jobs, log=log)
-        self.scale = scale
-        self.parameters = dict(parameters or {})
-        self.overrides = list(overrides)
-        self.experiment_overrides = {k: list(v) for k, v in (experiment_overrides or {}).items()}
-        self.effect_settings = dict(effect_settings or {})
+        self.scale = check_identifier("simulator.scale", scale)
+        params = parameters or {}
+        if not isinstance(params, dict):
+            raise ConfigError(f"parameters = {params!r}: expected {{name: config path}}")
+        self.parameters = {check_identifier("parameters[].name", name): check_config_path(f"parameters.{name}.path", path)
+                           for name, path in params.items()}
+        if isinstance(overrides, str) or not isinstance(overrides, (list, tuple)):
+            raise ConfigError(f"simulator.overrides = {overrides!r}: expected a list of key=value")
+        self.overrides = [canonical_override(f"simulator.overrides[{j}]", o) for j, o in enumerate(overrides)]
+        exp_ov = experiment_overrides or {}
+        if not isinstance(exp_ov, dict):
+            raise ConfigError(f"simulator.experiment_overrides = {exp_ov!r}: expected {{experiment: [key=value]}}")
+        self.experiment_overrides = {}
+        for exp, ovs in exp_ov.items():
+            if exp not in SIMULATED_EXPERIMENTS:
+                raise ConfigError(f"simulator.experiment_overrides.{exp}: allowed experiments: "
+                                  f"{list(SIMULATED_EXPERIMENTS)}")
+            if isinstance(ovs, str) or not isinstance(ovs, (list, tuple)):
+                raise ConfigError(f"simulator.experiment_overrides.{exp} = {ovs!r}: expected a list of key=value")
+            self.experiment_overrides[exp] = [canonical_override(f"simulator.experiment_overrides.{exp}[{j}]", o)
+                                              for j, o in enumerate(ovs)]
+        settings = effect_settings or {}
+        if not isinstance(settings, dict):
+            raise ConfigError(f"simulator.effect_settings = {settings!r}: expected {{effect: {{key: value}}}}")
+        self.effect_settings = {}
+        for name, kv in settings.items():
+            check_identifier("simulator.effect_settings key", name)
+            if not isinstance(kv, dict):
+                raise ConfigError(f"simulator.effect_settings.{name} = {kv!r}: expected {{key: value}}")
+            self.effect_settings[name] = {
+                check_identifier(f"simulator.effect_settings.{name} key", k):
+                    format_value(parse_value(f"simulator.effect_settings.{name}.{k}", v)) for k, v in kv.items()}
 
     def condition_overrides(self, experiment: str, condition: dict) -> list[str]:
-        if experiment not in CONDITION_OVERRIDES:
+        """The overrides a record's condition makes: `path=value` from its checked values only."""
+        if experiment not in SIMULATED_EXPERIMENTS:
             raise ConfigError(f"record experiment = {experiment!r} cannot be simulated; allowed: "
-                              f"{sorted(CONDITION_OVERRIDES)}")
-        table = CONDITION_OVERRIDES[experiment]
-        out = []
-        for key, value in condition.items():
-            if key not in table:
-                raise ConfigError(f"condition.{key} = {value!r} of experiment {experiment!r} is not a "
-                                  f"condition the simulator knows; allowed: {sorted(table)}")
-            if key == "body" and "particle" not in condition:
-                if value not in BODY_PARTICLE:
-                    raise ConfigError(f"condition.body = {value!r}; allowed: {sorted(BODY_PARTICLE)}")
-                out.append(f"experiment.particle={BODY_PARTICLE[value]}")
-            elif table[key] is not None:
-                out.append(f"{table[key]}={value}")
-        return out
+                              f"{list(SIMULATED_EXPERIMENTS)}")
+        return [f"{path}={format_value(value)}" for path, value in condition_settings(experiment, condition)]
+
+    def check_condition(self, experiment: str, condition: dict) -> None:
+        """ConfigError unless the condition can be simulated (called for every record before
+        the first simulation)."""
+        self.condition_overrides(experiment, condition)
 
     def overrides_for(self, experiment, condition, theta, strengths, seed) -> list[str]:
+        if experiment not in SIMULATED_EXPERIMENTS:
+            raise ConfigError(f"record experiment = {experiment!r} cannot be simulated; allowed: "
+                              f"{list(SIMULATED_EXPERIMENTS)}")
         ov = [f"experiment={experiment}", f"scale={self.scale}", "progress=false", f"seed={int(seed)}"]
         ov += self.overrides + self.experiment_overrides.get(experiment, [])
         ov += self.condition_overrides(experiment, condition)
         for name, value in (theta or {}).items():
             if name not in self.parameters:
                 raise ConfigError(f"parameter {name!r} is not one of {sorted(self.parameters)}")
-            ov.append(f"{self.parameters[name]}={float(value)!r}")
+            ov.append(f"{self.parameters[name]}={format_value(float(value))}")
         for name, s in sorted((strengths or {}).items()):
             if s == 0.0:
                 continue  # strength 0 is the base model: leave the effect out entirely
-            ov += [f"+effect@effects.{name}={name}", f"effects.{name}.strength={float(s)!r}"]
+            check_identifier("effect name", name)
+            ov += [f"+effect@effects.{name}={name}", f"effects.{name}.strength={format_value(float(s))}"]
             for key, value in self.effect_settings.get(name, {}).items():
                 ov.append(f"effects.{name}.{key}={value}")
         return ov
@@ -273,27 +375,28 @@ class HydraSimulator(CachedSimulator):
         from warpdem.app import CONF_DIR
 
         with initialize_config_dir(CONF_DIR, version_base="1.3"):
-            return compose("config", overrides=list(overrides))
+            cfg = compose("config", overrides=list(overrides))
+        check_targets(cfg, where="gap simulation config")
+        return cfg
 
     def key(self, experiment, condition, theta, strengths, seed):
         return tuple(self.overrides_for(experiment, condition, theta, strengths, seed))
 
     def compute(self, experiment, condition, theta, strengths, seed) -> dict:
-        import warp as wp
-        from hydra.utils import instantiate
-
         from warpdem.app import build_context
+        from warpdem.progress import quiet_warp
 
-        wp.config.quiet = True
+        quiet_warp()
         cfg = self.compose(self.overrides_for(experiment, condition, theta, strengths, seed))
         ctx = build_context(cfg, None)
-        result = instantiate(cfg.experiment).run(ctx)
+        result = build_experiment(cfg.experiment).run(ctx)
         return extract_observables(experiment, result.observables, result.details)
 
     def used_value(self, path: str, experiment: str = "cylinder_lift"):
         """The value a config path takes in the base configuration (for provenance checks)."""
         from omegaconf import OmegaConf
 
+        check_config_path("parameter path", path)
         # experiment-specific overrides do not apply to another experiment's config
         common = [o for o in self.overrides if not o.lstrip("+~").startswith("experiment.")]
         cfg = self.compose([f"experiment={experiment}", f"scale={self.scale}"] + common)

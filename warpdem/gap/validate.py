@@ -37,7 +37,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from warpdem.errors import ConfigError, check_range
 from warpdem.gap import core
@@ -58,29 +57,177 @@ def case_expect(case: dict) -> str:
     return case.get("expect", "identifiable" if case["effect"] != "none" else "none")
 
 
-def load_cases(path) -> dict:
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"cases file {str(path)!r} cannot be read: {exc.strerror}") from None
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise ConfigError(f"{path}: format = {data.get('format') if isinstance(data, dict) else data!r}, "
-                          f"expected {FORMAT!r}")
-    for key in ("simulator", "parameters", "effects", "design", "cases"):
+_TOP_KEYS = {"format", "version", "description", "simulator", "parameters", "effects", "seeds", "noise_seeds",
+             "truth_replicates", "gn_steps", "gn_polish_steps", "confirm_top", "gn_trust_radius", "profile_points",
+             "profile_refine", "profile_steps", "restart_steps", "all_seed_steps", "profile_all_seeds", "design",
+             "cases"}
+_SIM_KEYS = {"kind", "scale", "overrides", "experiment_overrides", "effect_settings", "noise"}
+_INT_KEYS = ("gn_steps", "gn_polish_steps", "confirm_top", "profile_points", "profile_refine", "profile_steps",
+             "restart_steps", "all_seed_steps", "truth_replicates")
+
+
+def _mapping(where, v, keys=None, required=()):
+    if not isinstance(v, dict):
+        raise ConfigError(f"{where} = {v!r}: expected a mapping")
+    if keys is not None:
+        unknown = sorted(str(k) for k in set(v) - set(keys))
+        if unknown:
+            raise ConfigError(f"{where}: unknown field(s) {unknown}; allowed: {sorted(keys)}")
+    for k in required:
+        if k not in v or v[k] is None:
+            raise ConfigError(f"{where}.{k} is missing")
+    return v
+
+
+def _list(where, v, nonempty=True):
+    if not isinstance(v, list) or (nonempty and not v):
+        raise ConfigError(f"{where} = {v!r}: expected a{' non-empty' if nonempty else ''} list")
+    return v
+
+
+def _int(where, v, low=0, high=None):
+    if isinstance(v, bool) or not isinstance(v, int) or v < low or (high is not None and v > high):
+        raise ConfigError(f"{where} = {v!r}; allowed: an integer in [{low}, {'inf' if high is None else high}]")
+    return v
+
+
+def _finite(where, v, low=None, high=None, low_open=False):
+    x = check_range(where, v, low, high, low_open=low_open)
+    if not math.isfinite(x):
+        raise ConfigError(f"{where} = {v!r} is not a finite number")
+    return x
+
+
+def check_gap_data(data, name: str, cases: bool) -> dict:
+    """The parsed cases (cases=True) or base file, its shape checked: each section the right
+    type, names plain, numbers finite, every design condition checked against its
+    experiment's schema, case names safe as folder names and unique. ConfigError names the
+    file and the field."""
+    from warpdem.experiments.conditions import check_condition, check_identifier, plain_value
+    from warpdem.fileio import check_path_name
+    from warpdem.gap.simulator import SIMULATED_EXPERIMENTS
+    from warpdem.measure.records import OBSERVABLES
+    from warpdem.safeconfig import check_config_path
+
+    if not isinstance(data, dict):
+        raise ConfigError(f"{name}: the top level must be a mapping (format, simulator, parameters, ...); "
+                          f"got {type(data).__name__}")
+    if cases or "format" in data:
+        if data.get("format") != FORMAT:
+            raise ConfigError(f"{name}: format = {data.get('format')!r}, expected {FORMAT!r}")
+    if data.get("version", 1) != 1:
+        raise ConfigError(f"{name}: version = {data.get('version')!r}; supported: [1]")
+    _mapping(name, data, _TOP_KEYS)
+    need = ("simulator", "parameters", "effects") + (("design", "cases") if cases else ())
+    for key in need:
         if not data.get(key):
-            raise ConfigError(f"{path}: {key} is missing or empty")
+            raise ConfigError(f"{name}: {key} is missing or empty")
+    sim = _mapping(f"{name}: simulator", data["simulator"], _SIM_KEYS)
+    kind = sim.get("kind", "hydra")
+    if kind not in ("hydra", "toy"):
+        raise ConfigError(f"{name}: simulator.kind = {kind!r}; allowed: hydra, toy")
+    for i, p in enumerate(_list(f"{name}: parameters", data["parameters"])):
+        w = f"{name}: parameters[{i}]"
+        _mapping(w, p, {"name", "path", "step", "low", "high", "value"}, ("name", "step", "low", "high"))
+        check_identifier(f"{w}.name", p["name"])
+        if kind == "hydra":
+            if p.get("path") is None:
+                raise ConfigError(f"{w}.path is missing")
+            check_config_path(f"{w}.path", p["path"])
+        lo, hi = _finite(f"{w}.low", p["low"]), _finite(f"{w}.high", p["high"])
+        if not lo <= hi:
+            raise ConfigError(f"{w}: low = {lo!r} > high = {hi!r}")
+        _finite(f"{w}.step", p["step"], 0.0, None, low_open=True)
+        if p.get("value") is not None:
+            _finite(f"{w}.value", p["value"])
+    pnames = [p["name"] for p in data["parameters"]]
+    for i, e in enumerate(_list(f"{name}: effects", data["effects"])):
+        w = f"{name}: effects[{i}]"
+        _mapping(w, e, {"name", "typical", "low", "high"}, ("name", "typical"))
+        check_identifier(f"{w}.name", e["name"])
+        _finite(f"{w}.typical", e["typical"])
+        for k in ("low", "high"):
+            if e.get(k) is not None:
+                _finite(f"{w}.{k}", e[k])
+    for key in ("seeds", "noise_seeds"):
+        if key in data:
+            for j, v in enumerate(_list(f"{name}: {key}", data[key], nonempty=key == "seeds")):
+                _int(f"{name}: {key}[{j}]", v)
+    for key in _INT_KEYS:
+        if data.get(key) is not None:
+            _int(f"{name}: {key}", data[key])
+    if data.get("gn_trust_radius") is not None:
+        _finite(f"{name}: gn_trust_radius", data["gn_trust_radius"], 0.0, None, low_open=True)
+    if data.get("profile_all_seeds") is not None and not isinstance(data["profile_all_seeds"], bool):
+        raise ConfigError(f"{name}: profile_all_seeds = {data['profile_all_seeds']!r}; allowed: true or false")
+    for i, d in enumerate(_list(f"{name}: design", data["design"]) if "design" in data else []):
+        w = f"{name}: design[{i}]"
+        _mapping(w, d, {"experiment", "condition", "observables", "cv_percent", "n_repeats", "heldout"},
+                 ("experiment", "condition", "observables", "cv_percent", "n_repeats"))
+        if d["experiment"] not in SIMULATED_EXPERIMENTS:
+            raise ConfigError(f"{w}.experiment = {d['experiment']!r}; allowed: {list(SIMULATED_EXPERIMENTS)}")
+        check_condition(d["experiment"], d["condition"], where=f"{w}.condition")
+        for j, o in enumerate(_list(f"{w}.observables", d["observables"])):
+            if o not in OBSERVABLES[d["experiment"]]:
+                raise ConfigError(f"{w}.observables[{j}] = {o!r}; allowed: {list(OBSERVABLES[d['experiment']])}")
+        _finite(f"{w}.cv_percent", d["cv_percent"], 0.0, None)
+        _int(f"{w}.n_repeats", d["n_repeats"], 1)
+        if not isinstance(d.get("heldout", False), bool):
+            raise ConfigError(f"{w}.heldout = {d['heldout']!r}; allowed: true or false")
+    seen = {}
+    for i, c in enumerate(_list(f"{name}: cases", data["cases"]) if "cases" in data else []):
+        w = f"{name}: cases[{i}]"
+        _mapping(w, c, {"name", "effect", "strength", "seed", "expect", "heldout", "theta_true"})
+        for key in ("name", "effect", "seed"):
+            if key not in c:
+                raise ConfigError(f"{w}.{key} is missing")
+        check_path_name(f"{w}.name", c["name"])   # the case's output folder
+        if c["name"] in seen:
+            raise ConfigError(f"{w}.name = {c['name']!r} repeats cases[{seen[c['name']]}]")
+        seen[c["name"]] = i
+        for j, h in enumerate(_list(f"{w}.heldout", c["heldout"], nonempty=False) if "heldout" in c else []):
+            for k, v in _mapping(f"{w}.heldout[{j}]", h).items():
+                check_identifier(f"{w}.heldout[{j}] key", k)
+                plain_value(f"{w}.heldout[{j}].{k}", v)
+        for k, v in _mapping(f"{w}.theta_true", c["theta_true"]).items() if c.get("theta_true") is not None else ():
+            if k not in pnames:
+                raise ConfigError(f"{w}.theta_true.{k}: not a parameter; allowed: {pnames}")
+            _finite(f"{w}.theta_true.{k}", v)
+    return data
+
+
+def load_cases(path) -> dict:
+    """The checked content of a cases file; ConfigError names the file, the line of the item
+    (case, design point, parameter, effect) and the field."""
+    from warpdem.yamlfile import with_item_line
+
+    try:
+        return _load_cases(Path(path))
+    except ConfigError as exc:
+        raise with_item_line(exc, str(path), path) from None
+
+
+def load_base(path) -> dict:
+    """The checked content of a base file (a cases file's sections but cases and design)."""
+    from warpdem.yamlfile import load_yaml_file, with_item_line
+
+    try:
+        return check_gap_data(load_yaml_file(path, what="base file"), str(path), cases=False)
+    except ConfigError as exc:
+        raise with_item_line(exc, str(path), path) from None
+
+
+def _load_cases(path: Path) -> dict:
+    from warpdem.yamlfile import load_yaml_file
+
+    data = load_yaml_file(path, what="cases file")
+    check_gap_data(data, str(path), cases=True)
     reps = data.get("truth_replicates", 1)
     if not isinstance(reps, int) or isinstance(reps, bool) or not 1 <= reps <= 20:
         raise ConfigError(f"{path}: truth_replicates = {reps!r}; allowed: an integer in [1, 20]")
     if len(data["design"]) > 99:
         raise ConfigError(f"{path}: design has {len(data['design'])} conditions; allowed: at most 99")
     for i, c in enumerate(data["cases"]):
-        for key in ("name", "effect", "seed"):
-            if key not in c:
-                raise ConfigError(f"{path}: cases[{i}].{key} is missing")
-        if not isinstance(c["name"], str) or not c["name"]:
-            raise ConfigError(f"{path}: cases[{i}].name = {c['name']!r} must be a non-empty string")
         names = [e["name"] for e in data["effects"]]
         if c["effect"] != "none" and c["effect"] not in names:
             raise ConfigError(f"{path}: cases[{i}].effect = {c['effect']!r}; allowed: none or {names}")
@@ -88,7 +235,7 @@ def load_cases(path) -> dict:
             raise ConfigError(f"{path}: cases[{i}].expect = {c.get('expect')!r}; allowed: {list(EXPECT)}")
         check_range(f"{path}: cases[{i}].seed", c["seed"], 0, 99)
         if c["effect"] != "none":
-            if check_range(f"cases[{i}].strength", c.get("strength")) == 0.0:
+            if check_range(f"{path}: cases[{i}].strength", c.get("strength")) == 0.0:
                 raise ConfigError(f"{path}: cases[{i}].strength = 0 with effect {c['effect']!r}: "
                                   "a case with an effect needs a non-zero strength (use effect: none)")
     return data

@@ -69,38 +69,181 @@ Crash safety
 The writer uses HDF5's single-writer/multiple-reader mode (``libver="latest"``, SWMR), which
 orders its metadata writes so that the file on disk stays consistent at every moment, and it
 flushes every dataset after each frame, ``/frames/time`` last. The length of ``/frames/time``
-is the commit marker: a reader (:class:`ResultsReader`, which opens with ``swmr=True`` so a file
-whose writer died still opens) gets every frame whose ``write_frame`` returned and never a
-partial one. A plain ``File.flush()`` without SWMR was measured to leave, rarely, a frame whose
+is the commit marker: a reader (:class:`ResultsReader`) gets every frame whose ``write_frame``
+returned and never a partial one. After each frame the writer clears the "open for write"
+flags of the superblock on disk, so a killed run's file opens in plain h5py (and ParaView); a
+reader opens a file in SWMR mode only while its writer lives (SWMR read mode retries damaged
+metadata for minutes), and checks the superblock and file length first. A plain ``File.flush()`` without SWMR was measured to leave, rarely, a frame whose
 time row was on disk but whose position rows were not (1 in 30 SIGKILLs), hence SWMR.
 
-The XDMF sidecar ``<stem>.xmf`` beside the file lets ParaView (Xdmf3 reader) open the spheres as
-a point cloud over time (one Polyvertex grid per frame in a temporal collection, hyperslabs into
-``/frames/sphere_position``, attributes radius, clump_id and type). It is rewritten atomically at
-close and at most every ``xdmf_interval_s`` seconds while frames are written, so it always
-refers only to frames that exist; :func:`write_xdmf` regenerates it from any results file.
+The XDMF sidecar ``<stem>.xmf`` beside the file lets ParaView open the whole scene over time:
+the spheres (positions, radius, clump_id, type), the clumps (velocity, angular velocity, active
+flag) and the walls in their pose of each frame; its layout is in :mod:`warpdem.io.xdmf`, which
+also exports VTU/PVD files. It is rewritten atomically at close and at most every
+``xdmf_interval_s`` seconds while frames are written, so it always refers only to frames that
+exist; :func:`write_xdmf` regenerates it from any results file.
 """
 
 from __future__ import annotations
 
+import fcntl
+import io
 import json
 import os
+import shutil
+import signal
 import time as _time
+import weakref
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
-from xml.sax.saxutils import quoteattr
 
 import h5py
 import numpy as np
 
 from warpdem.errors import ConfigError, SimulationDiverged
-from warpdem.fileio import atomic_write_text
+from warpdem.fileio import publish
 
 FORMAT_NAME = "warpdem-results"
 FORMAT_VERSION = 1
 WALL_KINDS = ("plane", "rectangle", "cylinder", "disc", "mesh")
 _CHUNK_TARGET_BYTES = 1 << 18  # ~256 KiB chunks: large enough for throughput, small for latency
+
+
+# --------------------------------------------------------------------------- file integrity
+
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+_SUPERBLOCK_V3_LEN = 48   # with 8-byte offsets: 12 + 4 addresses + checksum
+_WRITE_LOCK_SUFFIX = ".writing"
+
+
+def _lookup3(data: bytes, initval: int = 0) -> int:
+    """Bob Jenkins' lookup3 ``hashlittle``, the checksum of HDF5's version 2/3 superblock."""
+    m = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & m
+
+    n = len(data)
+    a = b = c = (0xDEADBEEF + n + initval) & m
+    i = 0
+    while n > 12:
+        a = (a + int.from_bytes(data[i:i + 4], "little")) & m
+        b = (b + int.from_bytes(data[i + 4:i + 8], "little")) & m
+        c = (c + int.from_bytes(data[i + 8:i + 12], "little")) & m
+        a = (a - c) & m; a ^= rot(c, 4); c = (c + b) & m      # noqa: E702
+        b = (b - a) & m; b ^= rot(a, 6); a = (a + c) & m      # noqa: E702
+        c = (c - b) & m; c ^= rot(b, 8); b = (b + a) & m      # noqa: E702
+        a = (a - c) & m; a ^= rot(c, 16); c = (c + b) & m     # noqa: E702
+        b = (b - a) & m; b ^= rot(a, 19); a = (a + c) & m     # noqa: E702
+        c = (c - b) & m; c ^= rot(b, 4); b = (b + a) & m      # noqa: E702
+        i += 12
+        n -= 12
+    if n == 0:
+        return c
+    tail = data[i:] + bytes(12 - n)
+    a = (a + int.from_bytes(tail[0:4], "little")) & m
+    b = (b + int.from_bytes(tail[4:8], "little")) & m
+    c = (c + int.from_bytes(tail[8:12], "little")) & m
+    c ^= b; c = (c - rot(b, 14)) & m      # noqa: E702
+    a ^= c; a = (a - rot(c, 11)) & m      # noqa: E702
+    b ^= a; b = (b - rot(a, 25)) & m      # noqa: E702
+    c ^= b; c = (c - rot(b, 16)) & m      # noqa: E702
+    a ^= c; a = (a - rot(c, 4)) & m       # noqa: E702
+    b ^= a; b = (b - rot(a, 14)) & m      # noqa: E702
+    c ^= b; c = (c - rot(b, 24)) & m      # noqa: E702
+    return c
+
+
+def _clear_open_flags(fd: int) -> None:
+    """Make the file on disk what a plain (non-SWMR) reader accepts, as ``h5clear -s
+    --increment`` does: clear the "open for (SWMR) write" flags HDF5 keeps in a version 3
+    superblock while the file is open, and record the file's length as its end of file (a SWMR
+    writer leaves an older one on disk). HDF5 refuses a plain open of a file with the flags set,
+    so a killed writer's file would open only in SWMR read mode (not in ParaView); the writer
+    calls this after every flush (HDF5 never reads its superblock back while open)."""
+    head = os.pread(fd, _SUPERBLOCK_V3_LEN, 0)
+    if len(head) < _SUPERBLOCK_V3_LEN or head[:8] != _HDF5_SIGNATURE or head[8] != 3 or head[9] != 8:
+        return
+    size = os.fstat(fd).st_size
+    body = head[:11] + b"\x00" + head[12:28] + size.to_bytes(8, "little") + head[36:44]
+    if body != head[:44]:
+        os.pwrite(fd, body + _lookup3(body).to_bytes(4, "little"), 0)
+
+
+def _superblock_eof(head: bytes) -> int | None:
+    """The end-of-file address the superblock records (None: a layout this check does not know)."""
+    version = head[8]
+    if version in (0, 1):
+        off = 24 + (4 if version == 1 else 0)
+        size_off = head[13]
+        if size_off != 8:
+            return None
+        return int.from_bytes(head[off + 16:off + 24], "little")
+    if version in (2, 3):
+        if head[9] != 8:
+            return None
+        return int.from_bytes(head[28:36], "little")
+    return None
+
+
+def _check_hdf5_file(path: Path) -> None:
+    """ConfigError unless ``path`` starts with an HDF5 superblock and is as long as it says."""
+    try:
+        size = path.stat().st_size
+        with open(path, "rb") as fh:
+            head = fh.read(64)
+    except OSError as e:
+        raise ConfigError(f"{path} is not a readable HDF5 file: {e.strerror}") from None
+    if len(head) < 8 or head[:8] != _HDF5_SIGNATURE:
+        raise ConfigError(f"{path} is not a readable HDF5 file: no HDF5 signature at its start ("
+                          f"{size} bytes); expected a warpdem results.h5")
+    eof = _superblock_eof(head) if len(head) >= 48 else None
+    if len(head) < 48:
+        raise ConfigError(f"{path} is not a readable HDF5 file: truncated file ({size} bytes, shorter "
+                          f"than its superblock)")
+    # a writer killed inside a flush left HDF5's own end of file, which may run ahead of the
+    # bytes written by the space HDF5 sets aside in blocks (2 KiB by default)
+    slack = (1 << 16) if head[8] == 3 and head[11] != 0 else 0
+    if eof is not None and eof != 0xFFFFFFFFFFFFFFFF and size + slack < eof:
+        raise ConfigError(f"{path} is not a readable HDF5 file: truncated file ({size} bytes on disk, "
+                          f"its superblock records {eof}: copied or downloaded only in part?)")
+
+
+def _write_lock_path(path: Path) -> Path:
+    return path.with_name("." + path.name + _WRITE_LOCK_SUFFIX)
+
+
+def writer_alive(path) -> bool:
+    """True while a ResultsWriter (in any process) writes ``path``: it holds an flock on
+    ``.<name>.writing`` beside it, which the kernel releases when the writer dies."""
+    lock = _write_lock_path(Path(path))
+    try:
+        fd = os.open(lock, os.O_RDONLY | os.O_CLOEXEC)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except OSError:
+        return True
+    else:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    finally:
+        os.close(fd)
+
+
+def _fault_point(phase: str, count: int | None = None) -> None:
+    """Test hook: WARPDEM_KILL_AT=<phase>[:<count>] makes the process SIGKILL itself here
+    (phases: frame (after frame <count> was written), resume_copy (after copying frame
+    <count>), final (inside the final write, once every frame is in and before close))."""
+    spec = os.environ.get("WARPDEM_KILL_AT")
+    if not spec:
+        return
+    name, _, n = spec.partition(":")
+    if name == phase and (not n or count is None or int(n) == count):
+        os.kill(os.getpid(), signal.SIGKILL)
 
 
 # ----------------------------------------------------------------------------- static model
@@ -220,6 +363,24 @@ def _frame_specs(static: StaticData) -> dict:
 
 REQUIRED_FRAME_KEYS = ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity")
 OPTIONAL_FRAME_KEYS = ("sphere_position", "active", "wall_pose", "clump_contacts")
+_BOOKKEEPING = {"time", "step", "checksum"}
+
+
+def frame_checksum(arrays: Mapping[str, np.ndarray], observables: Mapping[str, float], step: int,
+                   time: float) -> int:
+    """CRC-32 of one frame as stored: its arrays (by name, in their stored dtypes), its
+    observables (by name, float64, NaN where not reported), step and time."""
+    crc = zlib.crc32(np.array([step], np.int64).tobytes() + np.array([time], np.float64).tobytes())
+    for name in sorted(arrays):
+        crc = zlib.crc32(name.encode() + np.ascontiguousarray(arrays[name]).tobytes(), crc)
+    for name in sorted(observables):
+        crc = zlib.crc32(name.encode() + np.array([observables[name]], np.float64).tobytes(), crc)
+    return crc & 0xFFFFFFFF
+
+
+def frames_digest(checksums: Sequence[int]) -> int:
+    """CRC-32 over a run of frame checksums (what a checkpoint records of its frames)."""
+    return zlib.crc32(np.asarray(list(checksums), np.uint32).tobytes()) & 0xFFFFFFFF
 
 
 def _first_nonfinite(name: str, a: np.ndarray, what: str):
@@ -260,6 +421,7 @@ class ResultsWriter:
         self.xdmf_path = self.path.with_suffix(".xmf") if xdmf else None
         self._xdmf_interval_s = float(xdmf_interval_s)
         self._last_xdmf = 0.0
+        self._xdmf_cache: dict = {}
         self._compression = compression
         self._observable_names = list(dict.fromkeys(str(n) for n in observable_names))
         self._specs = _frame_specs(static)
@@ -269,8 +431,44 @@ class ResultsWriter:
         self._obs_datasets: dict[str, h5py.Dataset] = {}
         self._closed = False
         self._failed = False
+        self._checksums: list[int] = []
 
-        self._file = h5py.File(self.path, "w", libver="latest")
+        # While it writes, the writer holds an flock on .<name>.writing (readers open a file
+        # nobody writes without SWMR, see ResultsReader) and the file is created under a new
+        # name and renamed over `path` once its header is on disk: an existing file is
+        # replaced whole, never truncated, and a writer that fails before that leaves it as it was.
+        self._lock_path = _write_lock_path(self.path)
+        self._lock_fd = _take_write_lock(self._lock_path, self.path)
+        _writers_here[os.path.realpath(self._lock_path)] = weakref.ref(self)
+        new_path = self.path.with_name(f".{self.path.name}.{os.getpid()}.new")
+        try:
+            self._file = h5py.File(new_path, "w", libver="latest", locking=False)
+            self._write_header(config_yaml, metadata, static)
+            self._file.flush()
+            self._superblock = open(new_path, "rb+", buffering=0)   # for _clear_open_flags
+            _clear_open_flags(self._superblock.fileno())
+            publish(new_path, self.path)
+        except BaseException:
+            if getattr(self, "_file", None) is not None and self._file.id.valid:
+                self._file.close()
+            if getattr(self, "_superblock", None) is not None:
+                self._superblock.close()
+            if new_path.exists():
+                new_path.unlink()
+            self._release_lock()
+            raise
+
+    def _release_lock(self):
+        _writers_here.pop(os.path.realpath(self._lock_path), None)
+        if self._lock_fd is not None:
+            try:
+                os.unlink(self._lock_path)
+            except FileNotFoundError:
+                pass
+            self._lock_fd.close()
+            self._lock_fd = None
+
+    def _write_header(self, config_yaml: str, metadata: Mapping, static: StaticData):
         f = self._file
         f.attrs["format"] = FORMAT_NAME
         f.attrs["format_version"] = FORMAT_VERSION
@@ -290,6 +488,11 @@ class ResultsWriter:
         f.attrs["n_frames"] = np.int64(0)
         _write_model(f.create_group("model"), static)
         f.create_group("frames")
+        # created empty now (SWMR allows no new objects), filled by set_pile_lines before close
+        pl = f.create_group("analysis").create_dataset("pile_lines", shape=(0, 2, 3), maxshape=(None, 2, 3),
+                                                        chunks=(64, 2, 3), dtype=np.float64)
+        pl.attrs["frame"] = np.int64(-1)
+        pl.attrs["time"] = np.nan
 
     # -- context manager
     def __enter__(self):
@@ -312,8 +515,8 @@ class ResultsWriter:
         written in either case. ``frame`` holds the /frames arrays by name (REQUIRED_FRAME_KEYS,
         optionally OPTIONAL_FRAME_KEYS: ``sphere_position`` is computed from the clump pose when
         missing, ``active`` defaults to all 1, ``wall_pose`` to the identity)."""
-        if self._closed:
-            raise ValueError(f"{self.path}: write_frame after close")
+        if self._closed or self._lock_fd is None:
+            raise ValueError(f"{self.path}: write_frame after close (or after another writer took the file over)")
         step = int(step)
         time_f = float(time)
         if not np.isfinite(time_f):
@@ -328,9 +531,13 @@ class ResultsWriter:
 
         if not self._datasets:
             self._create_datasets(arrays, obs)
+            # SWMR from before the first frame: the file on disk is consistent at every moment
+            self._file.flush()
+            self._file.swmr_mode = True
+            _clear_open_flags(self._superblock.fileno())
         else:
-            if set(arrays) != set(self._datasets) - {"time", "step"}:
-                missing = sorted(set(self._datasets) - {"time", "step"} - set(arrays))
+            if set(arrays) != set(self._datasets) - _BOOKKEEPING:
+                missing = sorted(set(self._datasets) - _BOOKKEEPING - set(arrays))
                 extra = sorted(set(arrays) - set(self._datasets))
                 raise ValueError(f"frame {self.n_frames} has different arrays than frame 0: "
                                  f"missing {missing}, unexpected {extra}")
@@ -341,6 +548,8 @@ class ResultsWriter:
                                  f"(declared: {sorted(self._obs_datasets)})")
 
         i = self.n_frames
+        obs_row = {name: obs.get(name, np.nan) for name in self._obs_datasets}
+        checksum = frame_checksum(arrays, obs_row, step, time_f)
         # Order matters for crash safety: payload first, /frames/time (the commit marker) last.
         for name, a in arrays.items():
             ds = self._datasets[name]
@@ -349,17 +558,18 @@ class ResultsWriter:
             ds.flush()
         for name, ds in self._obs_datasets.items():
             ds.resize(i + 1, axis=0)
-            ds[i] = obs.get(name, np.nan)
+            ds[i] = obs_row[name]
             ds.flush()
-        for name, value in (("step", step), ("time", time_f)):
+        for name, value in (("checksum", checksum), ("step", step), ("time", time_f)):
             ds = self._datasets[name]
             ds.resize(i + 1, axis=0)
             ds[i] = value
             ds.flush()
-        if i == 0:
-            self._file.swmr_mode = True
+        _clear_open_flags(self._superblock.fileno())
         self._times.append(time_f)
+        self._checksums.append(checksum)
         self._last_step = step
+        _fault_point("frame", i)
         if self.xdmf_path is not None and (
                 _time.monotonic() - self._last_xdmf >= self._xdmf_interval_s or i == 0):
             self._write_xdmf()
@@ -400,6 +610,7 @@ class ResultsWriter:
         g = self._file["frames"]
         for name, a in arrays.items():
             self._datasets[name] = _growing(g, name, a.shape, a.dtype, self._compression)
+        self._datasets["checksum"] = _growing(g, "checksum", (), np.uint32, None)
         self._datasets["step"] = _growing(g, "step", (), np.int64, None)
         self._datasets["time"] = _growing(g, "time", (), np.float64, None)
         names = list(dict.fromkeys(list(obs) + self._observable_names))
@@ -409,21 +620,81 @@ class ResultsWriter:
                 self._obs_datasets[name] = _growing(og, name, (), np.float64, None)
 
     def _write_xdmf(self):
-        atomic_write_text(self.xdmf_path, xdmf_text(self.path.name, np.asarray(self._times), self.static.ns))
+        from warpdem.io.xdmf import write_xdmf as _write_xdmf
+
+        if self._closed:
+            _write_xdmf(self.path, self.xdmf_path)
+        else:
+            _write_xdmf(self.path, self.xdmf_path, h5_file=self._file, static=self.static, n_frames=self.n_frames,
+                        cache=self._xdmf_cache)
         self._last_xdmf = _time.monotonic()
 
+    def frames_record(self) -> dict:
+        """What a checkpoint records of the frames written so far, to verify them on resume:
+        their count, the last one's time and a digest of their checksums."""
+        return {"n_frames": self.n_frames, "last_time": self._times[-1] if self._times else None,
+                "digest": frames_digest(self._checksums)}
+
+    def set_pile_lines(self, lines: np.ndarray, *, frame: int = -1) -> None:
+        """Store fitted pile-surface lines (L, 2, 3) [m] with the file (before close), for
+        ``frame`` (negative counts from the end); see write_pile_lines."""
+        lines = _check_pile_lines(lines)
+        n = self.n_frames
+        j = frame + n if frame < 0 else frame
+        if n and not 0 <= j < n:
+            raise IndexError(f"frame index {frame} is outside [0, {n - 1}] of {self.path}")
+        ds = self._file["analysis/pile_lines"]
+        ds.resize(len(lines), axis=0)
+        ds[...] = lines
+        ds.attrs.modify("frame", np.int64(j if n else 0))
+        ds.attrs.modify("time", float(self._times[j]) if n else float("nan"))
+        ds.flush()
+
     def close(self):
-        """Close the file; mark it complete (unless leaving with an exception) and write the XDMF."""
+        """Close the file; mark it complete (unless leaving with an exception, or frames are
+        missing on disk) and write the XDMF."""
         if self._closed:
             return
         self._closed = True
-        self._file.close()
-        # SWMR forbids attribute writes while open: reopen briefly to commit count and status.
-        with h5py.File(self.path, "r+", libver="latest") as f:
-            f.attrs["n_frames"] = np.int64(self.n_frames)
-            f.attrs["complete"] = not self._failed
+        f = self._file
+        try:
+            on_disk = [d.shape[0] for d in list(self._datasets.values()) + list(self._obs_datasets.values())]
+            whole = all(k == self.n_frames for k in on_disk)
+            # existing attributes may change in SWMR mode: the count and status are committed
+            # with the file still consistent on disk at every moment
+            f.attrs.modify("n_frames", np.int64(self.n_frames))
+            f.flush()
+            _fault_point("final")
+            f.attrs.modify("complete", bool(whole and not self._failed))
+            f.flush()
+        finally:
+            f.close()
+            self._superblock.close()
+            self._release_lock()
         if self.xdmf_path is not None and self._times:
             self._write_xdmf()
+
+
+#: the writers of this process by lock file: a writer left open by an exception (a run that
+#: raised, in a process that goes on) is no writer any more once another one opens its path
+_writers_here: dict[str, "weakref.ref[ResultsWriter]"] = {}
+
+
+def _take_write_lock(lock_path: Path, path: Path):
+    """The flocked lock file (a file object: a writer dropped without close releases it)."""
+    for _ in range(2):
+        fh = open(os.open(lock_path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644), "rb+", buffering=0)
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return fh
+        except OSError:
+            fh.close()
+        ref = _writers_here.get(os.path.realpath(lock_path))
+        old = ref() if ref is not None else None
+        if old is None:
+            break
+        old._release_lock()   # abandoned in this process: as if its process had been killed
+    raise ConfigError(f"results file {path} is being written by another process; one run per output folder")
 
 
 def _growing(group: h5py.Group, name: str, frame_shape: tuple, dtype, compression) -> h5py.Dataset:
@@ -484,52 +755,12 @@ def _read_model(g: h5py.Group) -> StaticData:
 
 # ------------------------------------------------------------------------------------ XDMF
 
-def xdmf_text(h5_name: str, times: np.ndarray, ns: int, stored_rows: int | None = None) -> str:
-    """XDMF 3 text for frames 0..len(times)-1 of a results file named ``h5_name`` (relative to
-    the sidecar): one Polyvertex grid of the ns spheres per frame in a temporal collection.
-    ``stored_rows`` is the row count of /frames/sphere_position on disk (default len(times); it
-    is one more after a writer was killed between a frame's payload and its commit)."""
-    T = len(times) if stored_rows is None else int(stored_rows)
-    h5 = lambda p: f"{h5_name}:{p}"  # noqa: E731
-    lines = ['<?xml version="1.0" ?>', '<Xdmf Version="3.0">', "  <Domain>",
-             '    <Grid Name="spheres" GridType="Collection" CollectionType="Temporal">']
-    for i, t in enumerate(times):
-        lines += [
-            f'      <Grid Name="frame_{i}" GridType="Uniform">',
-            f'        <Time Value="{float(t)!r}"/>',
-            f'        <Topology TopologyType="Polyvertex" NumberOfElements="{ns}" NodesPerElement="1"/>',
-            '        <Geometry GeometryType="XYZ">',
-            f'          <DataItem ItemType="HyperSlab" Dimensions="{ns} 3" Type="HyperSlab">',
-            f'            <DataItem Dimensions="3 3" Format="XML" NumberType="Int">{i} 0 0 1 1 1 1 {ns} 3</DataItem>',
-            f'            <DataItem Dimensions="{T} {ns} 3" NumberType="Float" Precision="4" Format="HDF">'
-            f'{_xml_text(h5("/frames/sphere_position"))}</DataItem>',
-            "          </DataItem>",
-            "        </Geometry>",
-        ]
-        for att, path, ntype in (("radius", "/model/sphere_radius", 'NumberType="Float" Precision="4"'),
-                                 ("clump_id", "/model/sphere_clump", 'NumberType="Int" Precision="4"'),
-                                 ("type", "/model/sphere_type", 'NumberType="Int" Precision="4"')):
-            lines += [f'        <Attribute Name={quoteattr(att)} AttributeType="Scalar" Center="Node">',
-                      f'          <DataItem Dimensions="{ns}" {ntype} Format="HDF">{_xml_text(h5(path))}</DataItem>',
-                      "        </Attribute>"]
-        lines.append("      </Grid>")
-    lines += ["    </Grid>", "  </Domain>", "</Xdmf>", ""]
-    return "\n".join(lines)
-
-
-def _xml_text(s: str) -> str:
-    return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-
-
 def write_xdmf(h5_path, xmf_path=None) -> Path:
-    """(Re)write the XDMF sidecar of a results file from its contents, e.g. after a crash."""
-    h5_path = Path(h5_path)
-    xmf_path = Path(xmf_path) if xmf_path else h5_path.with_suffix(".xmf")
-    with ResultsReader(h5_path) as r:
-        text = xdmf_text(os.path.relpath(h5_path, xmf_path.parent), r.times, r.static.ns,
-                         r.stored_rows("sphere_position"))
-    atomic_write_text(xmf_path, text)
-    return xmf_path
+    """(Re)write the XDMF sidecar of a results file from its contents, e.g. after a crash
+    (warpdem.io.xdmf.write_xdmf)."""
+    from warpdem.io.xdmf import write_xdmf as _write_xdmf
+
+    return _write_xdmf(h5_path, xmf_path)
 
 
 # ---------------------------------------------------------------------------------- reader
@@ -546,13 +777,30 @@ class ResultsReader:
         self.path = Path(path)
         if not self.path.exists():
             raise FileNotFoundError(f"results file {self.path} does not exist")
-        # swmr=True also opens files whose SWMR writer died (their "open for write" flag stays set).
-        self._file = h5py.File(self.path, "r", libver="latest", swmr=True)
+        self._file, self._view = _open_for_reading(self.path)
+        try:
+            self._read_contents()
+        except ConfigError:
+            self.close()
+            raise
+        except (OSError, KeyError, ValueError, TypeError, RuntimeError) as e:
+            self.close()
+            raise ConfigError(f"{self.path} is not a readable HDF5 file: damaged ({type(e).__name__}: {' '.join(str(e).split())})") from None
+
+    def _read_contents(self):
         f = self._file
-        if f.attrs.get("format") != FORMAT_NAME:
-            self._file.close()
-            raise ValueError(f"{self.path} is not a warpdem results file (format attribute "
-                             f"{f.attrs.get('format')!r}, expected {FORMAT_NAME!r})")
+        fmt = f.attrs.get("format")
+        if isinstance(fmt, bytes):
+            fmt = fmt.decode("utf-8", "replace")
+        if fmt != FORMAT_NAME:
+            raise ConfigError(f"{self.path} is not a warpdem results file (an HDF5 file with format "
+                              f"attribute {fmt!r}, expected {FORMAT_NAME!r})")
+        for key in ("config", "complete"):
+            if key not in f.attrs:
+                raise ConfigError(f"{self.path} is not a readable HDF5 file: damaged (attribute {key!r} is missing)")
+        for group in ("model", "frames"):
+            if not isinstance(f.get(group), h5py.Group):
+                raise ConfigError(f"{self.path} is not a readable HDF5 file: damaged (group /{group} is missing)")
         self.static = _read_model(f["model"])
         self.config_yaml = str(f.attrs["config"])
         self.complete = bool(f.attrs["complete"])
@@ -574,12 +822,16 @@ class ResultsReader:
         else:
             n = 0
         if self.complete:
-            n = min(n, int(f.attrs["n_frames"]))
+            claimed = int(f.attrs["n_frames"])
+            # "complete" is only believed with every frame it counts on disk
+            self.complete = n >= claimed
+            n = min(n, claimed)
         self.n_frames = int(n)
         self.times = self._arrays["time"][:n] if n else np.zeros(0)
         self.steps = self._arrays["step"][:n] if n else np.zeros(0, np.int64)
-        self.frame_keys = [k for k in self._arrays if k not in ("time", "step")]
+        self.frame_keys = [k for k in self._arrays if k not in _BOOKKEEPING]
         self.observable_names = list(self._obs)
+        self.has_checksums = "checksum" in self._arrays
 
     def __enter__(self):
         return self
@@ -590,6 +842,8 @@ class ResultsReader:
 
     def close(self):
         self._file.close()
+        if self._view is not None:
+            self._view.close()
 
     def __len__(self):
         return self.n_frames
@@ -613,6 +867,25 @@ class ResultsReader:
             raise KeyError(f"{self.path} has no /frames/{name}; present: {sorted(self._arrays)}")
         return self._arrays[name][: self.n_frames]
 
+    def stored_checksums(self) -> np.ndarray:
+        """(T,) u4 checksum each frame was written with (empty for files without them)."""
+        if not self.has_checksums:
+            return np.zeros(0, np.uint32)
+        return self._arrays["checksum"][: self.n_frames]
+
+    def frame_checksum(self, i: int) -> int:
+        """The checksum of frame i as read back now (frame_checksum of its arrays)."""
+        j = self._index(i)
+        arrays = {k: self._arrays[k][j] for k in self.frame_keys}
+        obs = {k: float(d[j]) for k, d in self._obs.items()}
+        return frame_checksum(arrays, obs, int(self.steps[j]), float(self.times[j]))
+
+    def frame_intact(self, i: int) -> bool:
+        """True if frame i reads back as it was written (its stored checksum matches)."""
+        if not self.has_checksums:
+            return True
+        return self.frame_checksum(i) == int(self._arrays["checksum"][self._index(i)])
+
     def stored_rows(self, name: str) -> int:
         """Rows of /frames/<name> on disk (may exceed n_frames by one after a crash)."""
         return int(self._arrays[name].shape[0]) if name in self._arrays else 0
@@ -632,34 +905,122 @@ class ResultsReader:
     def pile_lines(self) -> np.ndarray | None:
         """(L, 2, 3) f8 fitted pile-surface segments [m], or None if the file has none."""
         g = self._file.get("analysis")
-        if g is None or "pile_lines" not in g:
+        if g is None or "pile_lines" not in g or g["pile_lines"].shape[0] == 0:
             return None
         return g["pile_lines"][()]
 
     def pile_lines_frame(self) -> int | None:
         g = self._file.get("analysis")
-        if g is None or "pile_lines" not in g:
+        if g is None or "pile_lines" not in g or g["pile_lines"].shape[0] == 0:
             return None
         return int(g["pile_lines"].attrs.get("frame", self.n_frames - 1))
+
+
+class _ClearedView(io.RawIOBase):
+    """A results file read through a superblock with the "open for write" flags cleared and the
+    file's length as its end, as ``h5clear -s --increment`` would write it, without changing
+    the file: what a SWMR writer killed inside a flush left on disk opens without SWMR (SWMR
+    read mode retries a damaged file's metadata for minutes)."""
+
+    def __init__(self, path: Path):
+        self._fh = open(path, "rb", buffering=0)
+        fd = self._fh.fileno()
+        head = os.pread(fd, _SUPERBLOCK_V3_LEN, 0)
+        size = os.fstat(fd).st_size
+        body = head[:11] + b"\x00" + head[12:28] + size.to_bytes(8, "little") + head[36:44]
+        self._head = body + _lookup3(body).to_bytes(4, "little")
+        self._pos = 0
+
+    def readable(self):
+        return True
+
+    def seekable(self):
+        return True
+
+    def seek(self, offset, whence=io.SEEK_SET):
+        self._pos = self._fh.seek(offset, whence)
+        return self._pos
+
+    def tell(self):
+        return self._pos
+
+    def readinto(self, b):
+        data = os.pread(self._fh.fileno(), len(b), self._pos)
+        if self._pos < len(self._head):
+            k = min(len(data), len(self._head) - self._pos)
+            data = self._head[self._pos:self._pos + k] + data[k:]
+        b[:len(data)] = data
+        self._pos += len(data)
+        return len(data)
+
+    def close(self):
+        self._fh.close()
+        super().close()
+
+
+def _needs_cleared_view(path: Path) -> bool:
+    """True for a version 3 superblock still flagged open for write, or whose recorded end of
+    file is not the file's length (a SWMR writer killed inside a flush)."""
+    with open(path, "rb") as fh:
+        head = fh.read(_SUPERBLOCK_V3_LEN)
+    if len(head) < _SUPERBLOCK_V3_LEN or head[8] != 3 or head[9] != 8:
+        return False
+    return head[11] != 0 or _superblock_eof(head) != path.stat().st_size
+
+
+def _open_for_reading(path: Path) -> tuple[h5py.File, "_ClearedView | None"]:
+    """Open a results file read-only without waiting on anything: the superblock and the file
+    length are checked first; a file a live writer is writing is opened in SWMR mode (what it
+    shows is consistent at every moment), any other without SWMR, so HDF5 checks it whole and
+    fails at once on damage. Returns the file and the view it reads through (or None)."""
+    _check_hdf5_file(path)
+    view = None
+    try:
+        if writer_alive(path):
+            return h5py.File(path, "r", libver="latest", swmr=True, locking=False), None
+        if _needs_cleared_view(path):
+            view = _ClearedView(path)
+            return h5py.File(view, "r", locking=False), view
+        return h5py.File(path, "r", locking=False), None
+    except OSError as e:
+        if view is not None:
+            view.close()
+        raise ConfigError(f"{path} is not a readable HDF5 file: damaged ({' '.join(str(e).split())})") from None
+
+
+def _check_pile_lines(lines) -> np.ndarray:
+    lines = np.asarray(lines, dtype=np.float64)
+    if lines.ndim != 3 or lines.shape[1:] != (2, 3):
+        raise ValueError(f"pile lines have shape {lines.shape}, expected (L, 2, 3)")
+    _first_nonfinite("pile_lines", lines, "pile lines")
+    return lines
 
 
 def write_pile_lines(path, lines: np.ndarray, *, frame: int = -1) -> None:
     """Store fitted pile-surface lines (L, 2, 3) [m] (segments as end-point pairs, world frame)
     in ``/analysis/pile_lines`` of a closed results file, replacing earlier ones. ``frame`` is the
-    frame index the fit belongs to (negative counts from the end). Written in place (the file is
-    the run's record; HDF5 cannot be replaced atomically without copying every frame)."""
-    lines = np.asarray(lines, dtype=np.float64)
-    if lines.ndim != 3 or lines.shape[1:] != (2, 3):
-        raise ValueError(f"pile lines have shape {lines.shape}, expected (L, 2, 3)")
-    _first_nonfinite("pile_lines", lines, "pile lines")
+    frame index the fit belongs to (negative counts from the end). The file is copied, the copy
+    changed and renamed over the original: a crash leaves the old file or the new one, whole
+    (a run in progress stores its lines with ResultsWriter.set_pile_lines instead)."""
+    path = Path(path)
+    lines = _check_pile_lines(lines)
+    if writer_alive(path):
+        raise ConfigError(f"results file {path} is being written; pile lines are stored by its writer")
     with ResultsReader(path) as r:
         n = r.n_frames
         j = r._index(frame) if n else 0
         t = float(r.times[j]) if n else float("nan")
-    with h5py.File(path, "r+", libver="latest") as f:
-        g = f.require_group("analysis")
-        if "pile_lines" in g:
-            del g["pile_lines"]
-        ds = g.create_dataset("pile_lines", data=lines)
-        ds.attrs["frame"] = np.int64(j)
-        ds.attrs["time"] = t
+    new_path = path.with_name(f".{path.name}.{os.getpid()}.new")
+    try:
+        shutil.copyfile(path, new_path)
+        with h5py.File(new_path, "r+", locking=False) as f:
+            g = f.require_group("analysis")
+            if "pile_lines" in g:
+                del g["pile_lines"]
+            ds = g.create_dataset("pile_lines", data=lines)
+            ds.attrs["frame"] = np.int64(j)
+            ds.attrs["time"] = t
+        publish(new_path, path)
+    finally:
+        if new_path.exists():
+            new_path.unlink()

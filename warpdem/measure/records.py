@@ -45,7 +45,9 @@ import numpy as np
 import yaml
 
 from warpdem.errors import ConfigError
-from warpdem.fileio import atomic_open
+from warpdem.experiments.conditions import check_condition
+from warpdem.fileio import atomic_open, check_path_name
+from warpdem.yamlfile import load_yaml_file, with_item_line
 
 FORMAT = "warpdem-measurements"
 VERSION = 1
@@ -182,11 +184,14 @@ def validate_record(raw: dict, i: int = 0) -> Record:
     cond = raw.get("condition", {}) or {}
     if not isinstance(cond, dict):
         raise ConfigError(f"{where}.condition = {cond!r} is not a mapping")
-    for k, v in cond.items():
-        if not isinstance(k, str):
-            raise ConfigError(f"{where}.condition key {k!r} is not a string")
-        if not isinstance(v, (str, bool, int, float)) or (isinstance(v, float) and not math.isfinite(v)):
-            raise ConfigError(f"{where}.condition.{k} = {v!r}: allowed are a finite number, a string or a bool")
+    # data, never code: each value a finite number or a plain name, checked against the
+    # experiment's condition schema (warpdem.experiments.conditions)
+    checked = check_condition(exp, cond, where=f"{where}.condition")
+    cond = {k: (checked[k] if isinstance(v, str) else v) for k, v in cond.items()}
+    if rid is not None:
+        if isinstance(rid, bool) or not isinstance(rid, (str, int)):
+            raise ConfigError(f"{where}.id = {rid!r}: allowed is a name (letters, digits, '_', '.', '-')")
+        check_path_name(f"{where}.id", str(rid))
     kind = raw.get("kind", "measured")
     if kind not in KINDS:
         raise ConfigError(f"{where}.kind = {kind!r} is not one of {list(KINDS)}")
@@ -281,20 +286,16 @@ def records_from_data(data, source_name: str = "<data>") -> list[Record]:
 def load_records(path: str | os.PathLike) -> list[Record]:
     """Read and validate a measurements file; ConfigError names the file, record, field and value."""
     path = Path(path)
+    data = load_yaml_file(path, what="measurements file")
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"measurements file {str(path)!r} cannot be read: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"measurements file {str(path)!r} is not valid YAML: {exc}") from None
-    return records_from_data(data, str(path))
+        return records_from_data(data, str(path))
+    except ConfigError as exc:
+        raise with_item_line(exc, str(path), path) from None
 
 
 def save_records(path: str | os.PathLike, records: list[Record], description: str | None = None,
                  provenance: dict | None = None) -> Path:
-    """Write records atomically (temp file in the same folder, then os.replace). Each record is
+    """Write records atomically (warpdem.fileio.atomic_open). Each record is
     validated first. provenance defaults to warpdem.run_info.run_metadata()."""
     from warpdem.run_info import run_metadata
 
