@@ -51,3 +51,27 @@ def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads)
     for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity"):
         assert np.array_equal(a[name], b[name]), f"{name} differs after resuming"
     assert np.array_equal(whole.contacts.shear.numpy(), resumed.contacts.shear.numpy())
+
+
+def test_checkpoint_with_a_rotation_as_rolling_history_is_refused(tmp_path):
+    """Type C keeps its spring torque as history; a checkpoint that holds a rolling history
+    without saying it is one (an accumulated rotation, as earlier warpdem kept) is refused
+    before any of it is restored."""
+    from warpdem.engine.contact.models import RollingTypeC
+    from warpdem.errors import ConfigError
+
+    sim = Simulation(granular_box(rolling_friction=0.2), ContactLaw(rolling=RollingTypeC()), dt=DT)
+    sim.step(150)
+    path = sim.save_checkpoint(tmp_path / "checkpoint.npz")
+    z = dict(np.load(path))
+    assert np.any(z["roll"]) or np.any(z["wall_roll"])   # type C wrote a history
+    fresh = Simulation(granular_box(rolling_friction=0.2), ContactLaw(rolling=RollingTypeC()), dt=DT)
+    fresh.load_checkpoint(path)   # its own format loads
+    assert np.array_equal(fresh.contacts.roll.numpy(), z["roll"])
+    del z["roll_history"]
+    old = tmp_path / "old.npz"
+    np.savez(old, **z)
+    before = fresh.state.clump_position.numpy().copy()
+    with pytest.raises(ConfigError, match="accumulated rotation"):
+        fresh.load_checkpoint(old)
+    assert np.array_equal(fresh.state.clump_position.numpy(), before)

@@ -1,8 +1,8 @@
 """The GPU path compiles for CUDA (NVRTC, ahead of time: no GPU or driver needed): the solver's
 modules and the contact kernels composed for the study's laws, for sm_90. The CPU-only native
 code (the host-thread team's atomics, the vector law, the native integration and listing) is
-guarded out of CUDA builds; before session 19 the team's atomics broke every one of these
-modules on a GPU, unseen because no test compiled them."""
+guarded out of CUDA builds: left in, the team's atomics break every one of these modules on a
+GPU, which only a compile test shows on a machine without one."""
 
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from warpdem.diskcache import cache_path
+from warpdem.diskcache import cache_path, seal
 from warpdem.engine import damping
 
 E = 0.4375   # a restitution no other test asks for
@@ -31,7 +31,7 @@ def test_the_cached_beta_is_the_computed_one_bit_for_bit(cache, monkeypatch):
     first = damping.exact_beta(E)
     assert first == fresh   # computed here, stored
     (path,) = _files(cache)
-    assert json.loads(path.read_text()) == {"e": E, "beta": fresh}
+    assert json.loads(path.read_text()) == seal({"e": E, "beta": fresh})   # with its checksum
 
     # a new process (the in-memory cache cleared) reads the file and solves nothing
     damping.exact_beta.cache_clear()

@@ -33,7 +33,7 @@ def model():
 
 
 def run(fast: bool):
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1)
+    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1, cpu_native=True)
     sim.solver._fast_ok = fast and sim.solver._fast_ok
     sim.run(2e-5, 1500)
     sim.solver.request_rebuild()

@@ -33,7 +33,7 @@ def advance(sim: Sim, dt: float, n: int, fused: bool, chunk: int = 37) -> list[i
 
 
 def run(fused: bool, threads: int = 1):
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=threads)
+    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True)
     calls = advance(sim, 2e-5, 1500, fused)
     sim.solver.request_rebuild()
     calls += advance(sim, 1.5e-5, 1500, fused)
@@ -69,7 +69,7 @@ def test_two_threads_step_many_in_a_packed_box_is_step_bit_for_bit():
     """The same in a box of 64 spheres colliding, where the first thread's spheres have
     partners in the second's range (so its buffer's part reaches past its range)."""
     def box_run(fused: bool):
-        sim = Sim(granular_box(), threads=2)
+        sim = Sim(granular_box(), threads=2, cpu_native=True)
         calls = advance(sim, 1e-4, 400, fused)
         bounds = sim.solver._load_bounds.numpy().copy()
         out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
@@ -87,7 +87,7 @@ def test_two_threads_step_many_in_a_packed_box_is_step_bit_for_bit():
 
 
 def test_step_many_without_the_fused_path_is_one_step():
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1)
+    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1, cpu_native=True)
     sim.solver.fused = False
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 10) == 1
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 0) == 0
@@ -109,7 +109,7 @@ def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes(th
     for rolling, make in ((RollingTypeA(), rod_box), (RollingTypeA(), rolling_box), (RollingTypeC(), rolling_box)):
         runs = {}
         for packed in (True, False):
-            sim = Sim(make(), ContactLaw(rolling=rolling), threads=threads)
+            sim = Sim(make(), ContactLaw(rolling=rolling), threads=threads, cpu_native=True)
             sim.solver.pack_partners = packed
             advance(sim, 1e-4, 300, True)
             v = sim.state.clump_velocity.numpy()

@@ -20,7 +20,7 @@ FAST_SPIN = 800.0
 
 
 def run(native: bool, threads: int, fused: bool, orientation: bool):
-    sim = Sim(two_material_box(), ContactLaw(rolling=RollingTypeA()), threads=threads,
+    sim = Sim(two_material_box(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True,
               sphere_orientation=orientation)
     sim.solver.native_lone_spheres = native
     spin = sim.state.clump_angular_velocity.numpy()
@@ -57,5 +57,5 @@ def test_native_lone_spheres_give_the_warp_integrations_bits(threads, fused, ori
 
 
 def test_native_lone_spheres_only_for_lone_spheres():
-    assert Sim(two_material_box(n_side=2), ContactLaw()).solver._lone_spheres == 1
+    assert Sim(two_material_box(n_side=2), ContactLaw(), cpu_native=True).solver._lone_spheres == 1
     assert Sim(rod_box(), ContactLaw()).solver._lone_spheres == 0   # rods: spheres off the centre

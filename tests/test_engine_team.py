@@ -17,7 +17,7 @@ from warpdem.engine.solver.solver_dem import _Replay
 
 
 def run(team: bool, steps=400, pause_at=None):
-    sim = Sim(granular_box(), threads=2, team=team)
+    sim = Sim(granular_box(), threads=2, team=team, cpu_native=True)
     for k in range(steps // 50):
         sim.run(1e-4, 50)
         if pause_at is not None and k == pause_at:
@@ -91,7 +91,7 @@ def test_two_threads_read_only_the_written_part_of_each_load_buffer():
     the integration or the reduction reads a buffer outside its part, or if the zeroing before
     the scatter misses part of what is read."""
     def run(poison_at=None, steps=300):
-        sim = Sim(granular_box(), threads=2)
+        sim = Sim(granular_box(), threads=2, cpu_native=True)
         solver, ns = sim.solver, sim.model.sphere_count
         parts = []
         for k in range(steps // 50):

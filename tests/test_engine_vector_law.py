@@ -48,7 +48,7 @@ def two_material_box(seed=11, n_side=5):
 
 
 def run(make, law, vector: bool, switch_off=(), threads=1):
-    sim = Sim(make(), law, threads=threads)
+    sim = Sim(make(), law, threads=threads, cpu_native=True)
     sim.solver.vector_law = vector
     advance(sim, 1e-4, 250, True)
     if switch_off:   # clumps leave mid-run (their partners then skip them)

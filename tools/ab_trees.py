@@ -4,7 +4,7 @@
 
 Runs each tree's own `tools/profile_contact.py` (by default `--paths scatter --rounds 1`) with
 that tree first on the import path, A, B, A, B, ... for `--cycles` pairs, so that drifting load on
-the machine hits both alike (this VM's speed wanders up to 2x over minutes). Prints each run's
+the machine hits both alike (a shared virtual machine's speed can wander up to 2x over minutes). Prints each run's
 rate (million particle-steps per second, CPU time) and, per tree, the median, and the median of
 the per-cycle ratios B / A, which is less sensitive to drift than the ratio of medians. Compare
 the physics separately: a variant meant to be bit-identical must pass the engine tests.

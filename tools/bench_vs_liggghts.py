@@ -53,6 +53,7 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import numpy as np  # noqa: E402
+from warpdem.fileio import atomic_write_text  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 TEMPLATE = HERE / "liggghts" / "box_pour.in"
@@ -103,17 +104,11 @@ def liggghts_binary(install: bool = True) -> str | None:
 
 
 def write_data_file(path: Path, positions: np.ndarray, radius: float, density: float, box) -> None:
-    """A LIGGGHTS `read_data` file (atom_style granular: id type diameter density x y z),
-    written atomically."""
-    lx, ly, lz = box
-    lines = [f"warpdem cross-check lattice\n\n{len(positions)} atoms\n2 atom types\n\n",
-             f"0 {lx!r} xlo xhi\n0 {ly!r} ylo yhi\n0 {lz!r} zlo zhi\n\nAtoms\n\n"]
-    lines += [f"{k + 1} 1 {2 * radius!r} {density!r} {p[0]!r} {p[1]!r} {p[2]!r}\n"
-              for k, p in enumerate(positions.tolist())]
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.writelines(lines)
-    os.replace(tmp, path)
+    """A LIGGGHTS `read_data` file (atom_style granular: id type diameter density x y z, two atom
+    types declared as the input templates use), by warpdem.io.liggghts.write_data."""
+    from warpdem.io.liggghts import write_data
+
+    write_data(path, positions, 2 * radius, density, box=box, n_types=2, title="warpdem cross-check lattice")
 
 
 _LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -136,15 +131,13 @@ def parse_log(text: str) -> dict:
 
 
 def read_dump(path: Path) -> dict[str, np.ndarray]:
-    """A `write_dump ... custom id x y z vx vy vz omegax omegay omegaz` file, sorted by id."""
-    text = path.read_text().splitlines()
-    k = next(i for i, line in enumerate(text) if line.startswith("ITEM: ATOMS"))
-    cols = text[k].split()[2:]
-    a = np.loadtxt(text[k + 1:], ndmin=2)
-    a = a[np.argsort(a[:, cols.index("id")])]
-    get = lambda *names: a[:, [cols.index(n) for n in names]]  # noqa: E731
-    return {"position": get("x", "y", "z"), "velocity": get("vx", "vy", "vz"),
-            "angular_velocity": get("omegax", "omegay", "omegaz")}
+    """The last snapshot of a `write_dump ... custom id x y z vx vy vz omegax omegay omegaz`
+    file, sorted by id (warpdem.io.liggghts.read_dump)."""
+    from warpdem.io.liggghts import read_dump as read_dump_file
+
+    snap = read_dump_file(path)[-1]
+    return {"position": snap.vector("x", "y", "z"), "velocity": snap.vector("vx", "vy", "vz"),
+            "angular_velocity": snap.vector("omegax", "omegay", "omegaz")}
 
 
 def run_liggghts(exe: str, template: Path, variables: dict, procs: int, workdir: Path,
@@ -350,10 +343,7 @@ def write_cylinder_stl(path: Path, radius: float, height: float, segments: int,
             lines += [f"  vertex {p[0]!r} {p[1]!r} {z!r}\n" for p, z in tri]
             lines.append(" endloop\nendfacet\n")
     lines.append("endsolid cylinder\n")
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        fh.writelines(lines)
-    os.replace(tmp, path)
+    atomic_write_text(path, "".join(lines))
 
 
 def _cyl_steps():

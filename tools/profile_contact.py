@@ -63,9 +63,8 @@ def make_sim(positions, box, solver_options):
 def timed(positions, box, checkpoint, options, steps, threads):
     sim = make_sim(positions, box, {**options, "threads": threads})
     sim.load_checkpoint(checkpoint)
-    # (before 2026-12-18 a restored list evaluated every wall until its next rebuild, PERFORMANCE.md
-    # entries 40 and 42; since then the near-wall lists are remade on load; the rebuild keeps
-    # this tool's figures comparable with the earlier ones)
+    # a rebuild first, so that the timing starts from lists a run would have built (a restored
+    # list's near-wall lists are a superset for moving walls: tools/PERFORMANCE.md entries 40, 42)
     sim.solver.request_rebuild()
     sim.step(20)  # compile / load the kernels, record the launches
     clock = time.process_time if threads == 1 else time.perf_counter

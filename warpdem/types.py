@@ -235,7 +235,8 @@ class Contacts:
             that scatters (one CPU thread) lists only partners j > i (a half list); one that
             gathers lists both sides. The history of a pair is kept by its lower sphere.
         shear: (ns*K,) vec3 [m] accumulated tangential displacement of each pair contact.
-        roll: (ns*K,) vec3 [rad] accumulated relative rolling rotation (type C).
+        roll: (ns*K,) vec3 the rolling model's history of each pair contact (type C: the spring
+            torque on sphere i [N m]; type A and none keep none).
         wall_shear, wall_roll: (ns*nw,) vec3 the same for sphere-wall contacts.
         reference_position: (ns,) vec3 sphere positions at the last rebuild.
         rebuild_flag: (1,) int32 set when a sphere moved more than skin/2.

@@ -1,4 +1,4 @@
-# Hertz-Mindlin with rolling resistance type C (elastic-plastic spring-dashpot, LIGGGHTS epsd2)
+# Hertz-Mindlin with rolling resistance type C (elastic-plastic spring-dashpot, LIGGGHTS epsd)
 _target_: warpdem.config.ContactConfig
 name: hertz_mindlin_rolling_c
 damping: restitution_exact

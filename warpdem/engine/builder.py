@@ -114,8 +114,12 @@ class ModelBuilder:
         self._active: list = []
 
     # ----------------------------------------------------------------- templates
-    def add_template(self, name: str, centers, radii, material: str, type_name: str | None = None) -> int:
-        """Register a clump shape; centres (n,3) and radii (n,) in metres, any frame."""
+    def add_template(self, name: str, centers, radii, material: str, type_name: str | None = None,
+                     solid_moments=None) -> int:
+        """Register a clump shape; centres (n,3) and radii (n,) in metres, any frame.
+        solid_moments: (volume [m^3], centroid (3,) [m], second moment about the centroid (3,3)
+        [m^5]) of the solid the spheres stand for (a mesh: shapes.mass.mesh_moments), whose
+        mass properties the clump then takes instead of the sphere union's."""
         c = np.asarray(centers, np.float64).reshape(-1, 3)
         r = np.asarray(radii, np.float64).reshape(-1)
         if len(c) != len(r) or len(r) == 0:
@@ -123,7 +127,17 @@ class ModelBuilder:
         for k, rk in enumerate(r.tolist()):  # plain floats, so the message reads "= -0.01"
             check_range(f"shape.{name}.radius[{k}]", rk, 0.0, None, low_open=True)
         mat = self.materials.materials[self.materials.index(material)]
-        mass, com, inertia, axes = clump_mass_properties(c, r, mat.density)
+        if solid_moments is None:
+            mass, com, inertia, axes = clump_mass_properties(c, r, mat.density)
+        else:
+            from warpdem.shapes.mass import _principal
+
+            vol, com, second = solid_moments
+            check_range(f"shape.{name}.volume", float(vol), 0.0, None, low_open=True)
+            second = np.asarray(second, np.float64).reshape(3, 3)
+            mass = mat.density * float(vol)
+            com = np.asarray(com, np.float64).reshape(3)
+            inertia, axes = _principal(mat.density * (np.trace(second) * np.eye(3) - second))
         if np.linalg.det(axes) < 0:
             axes = axes.copy()
             axes[:, 2] *= -1

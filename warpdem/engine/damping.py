@@ -12,8 +12,8 @@ gamma = sqrt(5) |beta|:
 so `restitution_exact` inverts this once per pair (float64, SciPy) and the kernel is handed the
 beta that reproduces the requested e in a binary collision. `edem` keeps the published formula.
 
-Each inversion takes ~1 s (about ten float64 ODE solves), several per model: a fifth of a short
-bench run, paid again by every run of a sweep. So each result is also kept on disk, one small
+Each inversion is about ten float64 ODE solves, several per model, paid again by every run of
+a sweep (tools/PERFORMANCE.md). So each result is also kept on disk, one small
 file per e (warpdem.diskcache), keyed by the source of the computation and SciPy's version: a cached beta is
 the bit-identical value this code would compute, so caching changes no result.
 """

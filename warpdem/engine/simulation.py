@@ -25,6 +25,9 @@ from warpdem.fileio import atomic_open
 from warpdem.run_info import run_metadata
 from warpdem.types import Model, WallData
 
+#: what Contacts.roll / wall_roll hold, recorded in checkpoints (type C's spring torque)
+ROLL_HISTORY = "rolling spring torque [N m]"
+
 
 def wall_records(model: Model) -> list[dict]:
     """Walls as the results file describes them (warpdem.io.hdf5 layout)."""
@@ -58,6 +61,10 @@ def _json_safe(o):
     if is_dataclass(o):
         return asdict(o)
     return o
+
+
+class CheckpointFramesMismatch(ConfigError):
+    """The frames a checkpoint's run had written are not intact in any results file beside it."""
 
 
 #: steps between storage sorts (LIGGGHTS' atom_modify sort default) and the smallest model sorted
@@ -135,7 +142,7 @@ class Simulation:
         #: JSON-able dict saved with each checkpoint (what an experiment needs to resume: its
         #: phase, the results of earlier phases); load_checkpoint returns it
         self.checkpoint_meta: dict = {}
-        self._frames_before: tuple[Path, int] | None = None
+        self._frames_before: tuple[Path, int, dict | None] | None = None
 
     # ------------------------------------------------------------------ output
     def static_data(self):
@@ -190,7 +197,7 @@ class Simulation:
         self.output_dir.mkdir(parents=True, exist_ok=True)
         old = None
         if self._frames_before is not None:
-            old, upto = self._frames_before
+            old, upto, record = self._frames_before
             self._frames_before = None
             from warpdem.io.hdf5 import ResultsReader
 
@@ -200,14 +207,29 @@ class Simulation:
                                      metadata=run_metadata(self._seed), static=self.static_data(),
                                      observable_names=observable_names)
         if old is not None:
-            # the frames the interrupted run wrote up to its checkpoint, then the resumed ones
+            from warpdem.io.hdf5 import _fault_point
+
+            # the frames the interrupted run wrote up to its checkpoint (each checked against
+            # the checksum it was written with), then the resumed ones
             with old_reader:
                 for i in range(len(old_reader)):
                     if int(old_reader.steps[i]) > upto:
                         break
+                    if not old_reader.frame_intact(i):
+                        raise CheckpointFramesMismatch(
+                            f"{old}: frame {i} does not read back as written (checksum); the run "
+                            f"cannot be resumed from it: remove {self.output_dir / 'checkpoint.npz'} "
+                            f"to start it afresh")
                     self._writer.write_frame(old_reader.frame(i), time=float(old_reader.times[i]),
                                              step=int(old_reader.steps[i]),
                                              observables=old_reader.observables_at(i) or None)
+                    _fault_point("resume_copy", i)
+            got = self._writer.frames_record()
+            if record is not None and (got["n_frames"], got["last_time"]) != (record["n_frames"], record["last_time"]):
+                raise CheckpointFramesMismatch(
+                    f"{old}: copied {got['n_frames']} frames up to t = {got['last_time']} s, the "
+                    f"checkpoint's run had written {record['n_frames']} up to t = {record['last_time']} s")
+            # only now: a kill during the copy leaves this file for the next run to copy from
             old.unlink()
 
     def frame(self) -> dict[str, np.ndarray]:
@@ -236,9 +258,20 @@ class Simulation:
         self._writer.write_frame(self.frame(), time=self.state.time, step=self.step_count,
                                  observables=observables)
 
+    def set_pile_lines(self, lines, frame: int = -1):
+        """Store fitted pile-surface lines (L, 2, 3) [m] in the results file (before close)."""
+        if self._frames_before is not None:
+            self.open_output()   # resumed with nothing left to step: the earlier frames first
+        if self._writer is not None:
+            self._writer.set_pile_lines(lines, frame=frame)
+
     def close(self):
         """Finish the results file and stop the solver's host threads (stepping again restarts
         them)."""
+        if self._frames_before is not None:
+            # resumed with nothing left to step (killed while closing): the earlier run's
+            # frames are still set aside and make the whole file
+            self.open_output()
         if self._writer is not None:
             self._writer.close()
             self._writer = None
@@ -317,17 +350,85 @@ class Simulation:
                       wall_roll=c.wall_roll.numpy(), ref=c.reference_position.numpy(),
                       clump_contacts=c.clump_contact_count.numpy(), clump_order=self.clump_order,
                       sorted_at=np.array(-1 if self._sorted_at is None else self._sorted_at),
-                      meta=np.array(json.dumps({**self.checkpoint_meta, "wall_time_s": self.wall_time})))
+                      roll_history=np.array(ROLL_HISTORY),
+                      meta=np.array(json.dumps({**self.checkpoint_meta, "wall_time_s": self.wall_time})),
+                      frames=np.array(json.dumps(self._frames_record())))
         with atomic_open(path, "wb") as fh:
             np.savez(fh, **arrays)
         return path
+
+    def _frames_record(self) -> dict:
+        if self._writer is not None:
+            return self._writer.frames_record()
+        if self._frames_before is not None and self._frames_before[2] is not None:
+            return dict(self._frames_before[2])   # resumed, not yet copied: the same frames
+        return {"n_frames": 0, "last_time": None, "digest": 0}
+
+    def _frames_source(self, results: Path, upto: int, record: dict | None) -> Path | None:
+        """The results file holding the checkpoint's frames (count, last time and checksum
+        digest as recorded), set aside as results.interrupted.h5; None when there are none to
+        keep. Raises CheckpointFramesMismatch if no file beside the checkpoint holds them."""
+        from warpdem.io.hdf5 import ResultsReader, frames_digest
+
+        aside = results.with_name("results.interrupted.h5")
+        # an earlier resume killed while copying left its source aside: that one first
+        candidates = [p for p in (aside, results) if p.exists()]
+        if record is not None and record["n_frames"] == 0:
+            return None
+        reasons = []
+        for cand in candidates:
+            try:
+                with ResultsReader(cand) as r:
+                    k = int(np.searchsorted(r.steps, upto, side="right"))
+                    if k and not np.all(np.diff(r.steps[:k]) > 0):
+                        reasons.append(f"{cand.name}: steps not increasing")
+                        continue
+                    if record is not None:
+                        last = float(r.times[k - 1]) if k else None
+                        digest = frames_digest(r.stored_checksums()[:k]) if r.has_checksums else None
+                        if k != record["n_frames"] or last != record["last_time"] or (
+                                digest is not None and digest != record["digest"]):
+                            reasons.append(f"{cand.name}: {k} frames up to step {upto} ending at t = {last} s, "
+                                           f"checksum digest {digest}; the checkpoint records "
+                                           f"{record['n_frames']} ending at t = {record['last_time']} s, "
+                                           f"digest {record['digest']}")
+                            continue
+            except (ConfigError, OSError) as e:
+                reasons.append(f"{cand.name}: {e}")
+                continue
+            if cand != aside:
+                os.replace(cand, aside)
+            return aside
+        if record is None and not candidates:
+            return None
+        raise CheckpointFramesMismatch(
+            f"the checkpoint's run had written {record['n_frames'] if record else 'some'} frames up to "
+            f"step {upto}; no results file beside it holds them intact ("
+            + ("; ".join(reasons) or "none there") + ")")
 
     def load_checkpoint(self, path: str | os.PathLike, keep_frames: bool = True) -> dict:
         """Restore state and contact history saved by save_checkpoint; returns its
         checkpoint_meta. With keep_frames (and output on), the frames an earlier run left in
         results.h5 up to the checkpoint's step are carried into the new results file (the file
-        is set aside as results.interrupted.h5 until then); the later ones are recomputed."""
+        is set aside as results.interrupted.h5 until then, and verified against what the
+        checkpoint recorded of them first: count, last time, checksums; if no file holds them
+        intact, CheckpointFramesMismatch is raised before anything is restored); the later ones
+        are recomputed."""
         z = np.load(path)
+        saved_roll = str(z["roll_history"]) if "roll_history" in z else None
+        if saved_roll != ROLL_HISTORY and (np.any(z["roll"]) or np.any(z["wall_roll"])):
+            # a type C history saved as an accumulated rotation (earlier warpdem) read as a torque
+            # would set every rolling spring to a wrong torque
+            raise ConfigError(f"checkpoint {path}: its rolling contact history is "
+                              f"{saved_roll or 'an accumulated rotation [rad]'}, this warpdem keeps "
+                              f"{ROLL_HISTORY}: it cannot resume this run (start it again)")
+        results = self.output_dir / "results.h5" if self.output_dir is not None else None
+        source = None
+        if keep_frames and results is not None and self._writer is None:
+            record = json.loads(str(z["frames"])) if "frames" in z else None
+            source = self._frames_source(results, int(z["step"]), record)
+            if source is not None:
+                self._frames_before = (source, int(z["step"]), record)
         s = self.state
         if "clump_order" in z:   # bring the storage to the saved order first (then the arrays fit)
             saved = z["clump_order"].astype(np.int64)
@@ -355,11 +456,6 @@ class Simulation:
         meta = json.loads(str(z["meta"])) if "meta" in z else {}
         self.wall_time = float(meta.pop("wall_time_s", 0.0))
         self.checkpoint_meta = dict(meta)
-        results = self.output_dir / "results.h5" if self.output_dir is not None else None
-        if keep_frames and results is not None and results.exists() and self._writer is None:
-            aside = results.with_name("results.interrupted.h5")
-            os.replace(results, aside)
-            self._frames_before = (aside, self.step_count)
         return dict(meta)
 
     # --------------------------------------------------------------------- run

@@ -3,8 +3,8 @@
 Neighbours in space are then neighbours in memory, so the contact kernel's reads of a sphere's
 partners hit cache lines it has just used. LIGGGHTS does the same (``atom_modify sort``, every
 1,000 steps by default). A model filled in random order (random sequential insertion, as the
-cylinder lift's fill) runs its settled 50,000-sphere bed at 0.66-0.81 of the speed of the same
-bed in cell order (tools/PERFORMANCE.md, entries 47 and 51).
+cylinder lift's fill) runs its settled bed markedly slower than the same bed in cell order
+(tools/PERFORMANCE.md).
 
 Pure NumPy: the solver applies the permutations (SolverDEM.reorder), the Simulation keeps the
 map back to the order the model was built in, which is what every output uses.
@@ -62,8 +62,8 @@ def remap_pair_lists(count: np.ndarray, index: np.ndarray, shear: np.ndarray, ro
     A slot's history is its row sphere's view of the pair (the relative velocity i - j), so a
     full list (both sides listed) keeps each view with its sphere; a half list (only partners
     j > i, the pair's history kept by its lower sphere) moves a pair whose order flips to the
-    new lower sphere with its history negated (exact in floating point: shear and relative
-    rolling rotation are odd in the pair's roles)."""
+    new lower sphere with its history negated (exact in floating point: shear and the rolling
+    history (type C: a spring torque) are odd in the pair's roles)."""
     ns = len(count)
     count = np.asarray(count, np.int64)
     inv = inverse(np.asarray(perm, np.int64))

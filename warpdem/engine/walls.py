@@ -103,8 +103,10 @@ class DiscWall:
 
 @dataclass
 class MeshWall:
-    """Triangle mesh (two-sided), vertices (n,3) [m] and triangles (m,3) int, or an STL path.
-    A sphere touches a mesh at its closest point (one contact per sphere and mesh)."""
+    """Triangle mesh (two-sided), vertices (n,3) [m] and triangles (m,3) int, or an STL path
+    (ASCII or binary; need not be closed). The vertices are scaled by `scale` (file units to
+    metres), then shifted by `offset` [m]. A sphere touches a mesh at its closest point (one
+    contact per sphere and mesh)."""
 
     material: str
     vertices: np.ndarray | None = None
@@ -113,17 +115,28 @@ class MeshWall:
     scale: float = 1.0
     motion: object = field(default_factory=Static)
     name: str = "mesh"
+    offset: tuple = (0.0, 0.0, 0.0)
     kind = 4
 
     def load(self) -> tuple[np.ndarray, np.ndarray]:
+        check_range(f"wall.{self.name}.scale", self.scale, 0.0, None, low_open=True)
+        off = np.asarray(self.offset, np.float64).reshape(3)
         if self.stl_path is not None:
             from stl import mesh as stl_mesh
 
-            m = stl_mesh.Mesh.from_file(self.stl_path)
+            from warpdem.fileio import check_input_file
+
+            path = check_input_file("path", self.stl_path, suffixes=(".stl",))
+            try:
+                m = stl_mesh.Mesh.from_file(str(path))
+            except (OSError, ValueError, AssertionError, RuntimeError, IndexError) as exc:
+                raise ConfigError(f"path = {str(self.stl_path)!r} is not a readable STL file: {exc}") from None
             tri_pts = m.vectors.reshape(-1, 3).astype(np.float64) * self.scale
+            if len(tri_pts) == 0 or not np.isfinite(tri_pts).all():
+                raise ConfigError(f"path = {str(self.stl_path)!r} has no triangles or non-finite vertices")
             verts, inverse = np.unique(np.round(tri_pts, 12), axis=0, return_inverse=True)
             tris = inverse.reshape(-1, 3)
-            return verts, tris.astype(np.int32)
+            return verts + off, tris.astype(np.int32)
         if self.vertices is None or self.triangles is None:
             raise ConfigError(f"wall.{self.name}: give stl_path or vertices and triangles")
         v = np.asarray(self.vertices, np.float64) * self.scale
@@ -133,7 +146,7 @@ class MeshWall:
                               f"got {v.shape} and {t.shape}")
         if t.min() < 0 or t.max() >= len(v):
             raise ConfigError(f"wall.{self.name}.triangles index out of range [0, {len(v) - 1}]")
-        return v, t
+        return v + off, t
 
     def geometry(self) -> dict:
         return dict(origin=(0, 0, 0), normal=(0, 0, 1), axis_u=(1, 0, 0), half_extent=(0, 0),

@@ -7,9 +7,13 @@ signature, so the kernel factory composes any combination with `wp.static`:
     normal(delta, vn, r_star, m_star, e_star, beta) -> (f_repulsive >= 0, k_secant)
     tangential(vt, n, delta, r_star, m_star, g_star, beta, mu_s, f_rep, shear, dt) -> (ft, shear)
     rolling(n, w_rel, f_rep, k_secant, lever, r_star, i_roll, mu_r, roll, dt, i_guard)
-        -> (torque, roll); i_roll is Ai et al.'s equivalent rolling inertia, i_guard the
-        inertia one contact may use to stop the relative rotation in a step
+        -> (torque, roll); roll is the model's history (type C: its spring torque [N m]),
+        i_roll Ai et al.'s equivalent rolling inertia, i_guard the inertia one contact may use
+        to stop the relative rotation in a step
     cohesion(k, area) -> attractive force magnitude
+
+`ContactLaw.make()` composes the four into the one definition of the contact law that every
+contact path evaluates (particle pairs from one side or once per pair, particle-wall).
 
 Conventions: n is the unit normal from body i to body j, vn = (v_i - v_j) . n > 0 approaching,
 vt the tangential relative velocity of i's contact point, w_rel = w_i - w_j. Returned force
@@ -18,13 +22,16 @@ and torque act on body i. Units SI.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import warp as wp
 
-# 2 sqrt(5/6), the EDEM / LIGGGHTS Hertz-Mindlin damping prefactor.
-_DAMP = wp.constant(2.0 * math.sqrt(5.0 / 6.0))
+#: 2 sqrt(5/6), the EDEM / LIGGGHTS Hertz-Mindlin damping prefactor (every law and the
+#: vectorised CPU law take it from here)
+DAMPING_PREFACTOR = 2.0 * math.sqrt(5.0 / 6.0)
+_DAMP = wp.constant(DAMPING_PREFACTOR)
 
 
 # ---------------------------------------------------------------------------------------- normal
@@ -147,10 +154,20 @@ class RollingTypeA:
 
 @dataclass(frozen=True)
 class RollingTypeC:
-    """Type C, elastic-plastic spring-dashpot (Ai et al. 2011, LIGGGHTS `epsd2`):
-    kr = 2.25 kn mu_r^2 R*^2 (kn the secant Hertz stiffness, as LIGGGHTS uses), spring torque on
-    the accumulated tangential relative rotation capped at mu_r R* |Fn|, viscous damping
-    eta_r 2 sqrt(I_r kr) applied while the spring is below its limit (Ai et al., f = 0)."""
+    """Type C, elastic-plastic spring-dashpot (Ai et al. 2011, Powder Technol. 206:269; EDEM
+    "Type C"; LIGGGHTS `rolling_friction epsd`).
+
+    The stored history is the spring torque on body i, built up by increments as Ai et al. and
+    LIGGGHTS do: each step M <- M - k_r w_r dt (w_r the tangential relative angular velocity),
+    with k_r = 2.25 k_n mu_r^2 R*^2 and k_n the secant Hertz stiffness F_elastic / delta (as
+    LIGGGHTS' cdata.kn). The elastic torque is capped at |M| <= mu_r R* F_n, F_n the repulsive
+    normal force (Hertz + normal damping, clamped at zero; cohesion not subtracted); at the cap
+    the stored torque is the capped one and no damping acts. Below the cap a viscous torque
+    -C_r w_r is added to what acts (not to the history), C_r = eta_r 2 sqrt(I_r k_r), I_r the
+    pair's inertias about the contact point in series (LIGGGHTS' 1.4 m R^2 for spheres).
+    Because the history is a torque, a change of overlap alone does not change it (only the
+    increments and the cap see the new k_r and F_n). The history is turned with the contact
+    like the tangential one (rotate_into_tangent_plane). eta_r = `damping_ratio`."""
 
     damping_ratio: float = 0.3
     uses_roll_inertia = True
@@ -162,24 +179,20 @@ class RollingTypeC:
         @wp.func
         def _rolling_type_c(n: wp.vec3, w_rel: wp.vec3, f_rep: float, k_secant: float, lever: float,
                             r_star: float, i_roll: float, mu_r: float, roll: wp.vec3, dt: float,
-                  i_guard: float):
+                            i_guard: float):
             w_r = w_rel - wp.dot(w_rel, n) * n
-            th = rotate_into_tangent_plane(roll, n) + w_r * dt
             k_r = 2.25 * k_secant * mu_r * mu_r * r_star * r_star
-            t_spring = -k_r * th
+            spring = rotate_into_tangent_plane(roll, n) - (k_r * dt) * w_r
             t_max = mu_r * r_star * f_rep
-            t_mag = wp.length(t_spring)
-            torque = t_spring
+            t_mag = wp.length(spring)
+            torque = spring
             if t_mag > t_max:
-                if t_mag > 0.0:
-                    torque = t_spring * (t_max / t_mag)
-                if k_r > 0.0:
-                    th = -torque / k_r
-                else:
-                    th = wp.vec3(0.0)
+                # fully mobilised: the spring slips to its limit, no dashpot (Ai et al.'s f = 0)
+                spring = spring * (t_max / t_mag)
+                torque = spring
             else:
-                torque = torque - wp.static(eta) * 2.0 * wp.sqrt(i_roll * k_r) * w_r
-            return torque, th
+                torque = spring - wp.static(eta) * 2.0 * wp.sqrt(i_roll * k_r) * w_r
+            return torque, spring
 
         return _rolling_type_c
 
@@ -234,3 +247,46 @@ class ContactLaw:
 
     def describe(self) -> dict:
         return {k: type(getattr(self, k)).__name__ for k in ("normal", "tangential", "rolling", "cohesion")}
+
+    def make(self, reaction: bool = False):
+        """The composed law as one wp.func (made once per law and `reaction`):
+
+            law(delta, n, v_rel, w_rel, r_star, m_star, lever_i, lever_j, i_roll, e_star, g_star,
+                beta, mu_s, mu_r, k_coh, area, shear, roll, dt, i_guard)
+                -> (force on i, rolling torque on i, rolling torque on j, shear, roll)
+
+        shear and roll are body i's histories (as stored in its slot), returned updated.
+        reaction=True also evaluates the rolling model from j's side (normal, relative rotation
+        and history negated, j's lever): the pair-once kernels' reaction; False (one side: the
+        gather-only kernel, walls) returns a zero torque on j and ignores lever_j."""
+        return _compose(self, bool(reaction))
+
+
+@functools.cache
+def _compose(law: ContactLaw, reaction: bool):
+    normal_f = law.normal.make()
+    tangential_f = law.tangential.make()
+    rolling_f = law.rolling.make()
+    cohesion_f = law.cohesion.make()
+
+    @wp.func
+    def contact_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
+                    m_star: float, lever_i: float, lever_j: float, i_roll: float, e_star: float,
+                    g_star: float, beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
+                    shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
+        vn = wp.dot(v_rel, n)
+        vt = v_rel - vn * n
+        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
+        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
+                                                f_rep, shear, dt)
+        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
+                                                  i_roll, mu_r, roll, dt, i_guard)
+        torque_j = wp.vec3(0.0)
+        if wp.static(reaction):
+            torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
+                                                    i_roll, mu_r, -roll, dt, i_guard)
+        f_coh = wp.static(cohesion_f)(k_coh, area)
+        force = -(f_rep - f_coh) * n + ft
+        return force, torque_i, torque_j, shear_new, roll_new
+
+    return contact_law

@@ -7,14 +7,12 @@ which is what makes "strength 0 == base model" exact, bit for bit.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import warp as wp
 
+from warpdem.engine.contact.models import DAMPING_PREFACTOR as _DAMP
 from warpdem.engine.contact.models import RollingTypeA, RollingTypeC
-
-_DAMP = 2.0 * math.sqrt(5.0 / 6.0)
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,8 @@
 
 import warp as wp
 
+from warpdem.engine.solver.native import cpu_only
+
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import MOTION_STATIC, WALL_LIST_STRIDE, WallData
@@ -143,8 +145,7 @@ def bin_spheres(
             cell_fill[c] = cell_fill[c] + 1
 
 
-_HALF_LISTS_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
+_HALF_LISTS_SNIPPET = cpu_only(r"""
 typedef wp::vec_t<3, wp::float32> wd_V3;
 const wd_V3* P = (const wd_V3*)sphere_position.data;
 const float* RAD = (const float*)sphere_radius.data;
@@ -227,8 +228,7 @@ for (int i = first; i < last; ++i) {
         }
     }
 }
-#endif
-"""
+""")
 
 
 @wp.func_native(_HALF_LISTS_SNIPPET)
@@ -272,6 +272,7 @@ def build_neighbours(
     skin: float,
     slots: int,
     half_list: int,
+    native_lists: int,
     offset: int,
     end: int,
     block: int,
@@ -296,13 +297,15 @@ def build_neighbours(
     sync_workers: int,
 ):
     """Verlet lists, sorted, with history carried over. The cell list reads the 3 x 3 contiguous
-    x-runs of cells around a sphere's own (the CPU path: a hash-grid query cost ~15 ns per
-    candidate here); the hash grid is the GPU's (and a sparse box's) path."""
+    x-runs of cells around a sphere's own (the CPU path: cheaper per candidate than a hash-grid
+    query); the hash grid is the GPU's (and a sparse box's) path. A half list from the cell list
+    is built by native code where native_lists != 0 (build_half_lists_in_cells), else by the
+    Warp loop below, its plain-Warp twin (the same lists)."""
     # a block of spheres of [offset, end) per launch thread (a whole range on the CPU: see
     # SolverDEM._block); each sphere writes only its own slots, so ranges can run at once
     team_begin(sync, sync_epoch, sync_role)
     first_i = offset + wp.tid() * block
-    if use_cells != 0 and half_list != 0:   # (the cell list is the CPU's)
+    if use_cells != 0 and half_list != 0 and native_lists != 0:   # (the cell list is the CPU's)
         build_half_lists_in_cells(origin, inv_cell, nx, ny, nz, cell_start, sorted_sphere, sphere_radius,
                                   sphere_clump, clump_sphere_start, clump_sphere_count, skin, slots, first_i,
                                   wp.min(first_i + block, end), sphere_position, clump_active, prev_count,
@@ -480,11 +483,10 @@ def count_lower_partners(
     team_end(sync, sync_epoch, sync_role, sync_workers)
 
 
-# the contact kernel's cost of a sphere, in units: each listed partner j > i (59 ns) and each
-# such partner it overlapped at the build (131 ns: the contact law, its history, the reaction),
-# a non-negative least-squares fit of the two threads' kernel times on the settled 10,000 bed
-# under five cuts (within +-7 %; timed after a checkpoint load, so with every wall evaluated
-# for every sphere: tools/PERFORMANCE.md entry 40); the sphere's own small unit splits a
+# the contact kernel's cost of a sphere, in units: each listed partner j > i and each such
+# partner it overlapped at the build (the contact law, its history, the reaction), in the
+# ratio of a non-negative least-squares fit of the two threads' kernel times on a settled bed
+# under several cuts (tools/PERFORMANCE.md); the sphere's own small unit splits a
 # free-flying packing (no partners) evenly
 WORK_SPHERE = 2
 WORK_LISTED = 5

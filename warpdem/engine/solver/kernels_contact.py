@@ -41,39 +41,10 @@ def guard_inertia(imin_i: float, inert_j: wp.vec3, n_i: float, count_j: int):
 
 
 @functools.cache
-def composed_law_func(law: ContactLaw):
-    """The composed contact law as one wp.func, cached per law (the same for particle pairs and
-    particle-wall): sub-models called through wp.static. Returns (force on i, rolling torque
-    on i, new shear history, new rolling history)."""
-    normal_f = law.normal.make()
-    tangential_f = law.tangential.make()
-    rolling_f = law.rolling.make()
-    cohesion_f = law.cohesion.make()
-
-    @wp.func
-    def composed_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
-                     m_star: float, lever: float, i_roll: float, e_star: float, g_star: float,
-                     beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                     shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
-        vn = wp.dot(v_rel, n)
-        vt = v_rel - vn * n
-        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
-        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
-                                                f_rep, shear, dt)
-        torque, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever, r_star, i_roll,
-                                                mu_r, roll, dt, i_guard)
-        f_coh = wp.static(cohesion_f)(k_coh, area)
-        force = -(f_rep - f_coh) * n + ft
-        return force, torque, shear_new, roll_new
-
-    return composed_law
-
-
-@functools.cache
 def wall_loads_func(law: ContactLaw):
     """Sphere i's wall contacts as one wp.func (cached per law), for both contact kernels:
     (force, torque, contacts) in, the same with each near wall added, wall after wall."""
-    wall_law = composed_law_func(law)
+    wall_law = law.make()
 
     @wp.func
     def add_walls(
@@ -125,8 +96,8 @@ def wall_loads_func(law: ContactLaw):
             pair = mat_i * material_count + w.material
             d_centre = ri - delta
             area = wp.pi * wp.max(ri * ri - d_centre * d_centre, 0.0)
-            f, t, sh, ro = wall_law(
-                delta, n, v_rel, wi - w_wall, ri, mi, lever_i, ii + mi * lever_i * lever_i,
+            f, t, _, sh, ro = wall_law(
+                delta, n, v_rel, wi - w_wall, ri, mi, lever_i, 0.0, ii + mi * lever_i * lever_i,
                 pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                 pair_mu_r[pair], pair_cohesion[pair], area, wall_shear[s], wall_roll[s], dt,
                 imin_i / n_i)
@@ -143,7 +114,7 @@ def wall_loads_func(law: ContactLaw):
 @functools.cache
 def contact_kernel(law: ContactLaw):
     """Compile (once per law) the gather-only contact kernel (pair_once=False)."""
-    composed_law = composed_law_func(law)
+    composed_law = law.make()
     add_walls = wall_loads_func(law)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -233,9 +204,9 @@ def contact_kernel(law: ContactLaw):
                     lever_j = wp.length(c - xj)
                     i_roll = 1.0 / (1.0 / (ii + mi * lever_i * lever_i) + 1.0 / (ij + mj * lever_j * lever_j))
                     pair = mat_i * material_count + sphere_material[j]
-                    f, t, sh, ro = composed_law(
+                    f, t, _, sh, ro = composed_law(
                         delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i,
-                        i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
+                        lever_j, i_roll, pair_e_star[pair], pair_g_star[pair], pair_beta[pair], pair_mu_s[pair],
                         pair_mu_r[pair], pair_cohesion[pair], pair_contact_area(ri, rj, dist),
                         shear[s], roll[s], dt,
                         guard_inertia(imin_i, inert_j, n_i, clump_contact_count[cj]))
@@ -339,10 +310,6 @@ def pair_once_kernels(law: ContactLaw):
     scatters into its own buffers and sum_thread_loads adds them (deterministic, but the sums
     are then grouped by thread, so not bit-identical to one thread).
     """
-    normal_f = law.normal.make()
-    tangential_f = law.tangential.make()
-    rolling_f = law.rolling.make()
-    cohesion_f = law.cohesion.make()
     # type A and no rolling resistance keep no rolling history (they return zero): the roll
     # slots then stay zero and are neither read nor written (24 bytes less per contact)
     roll_history = type(law.rolling) not in (RollingTypeA, NullRolling)
@@ -353,24 +320,7 @@ def pair_once_kernels(law: ContactLaw):
     vector_law = kv.supports(law)
     vector_rolling = int(type(law.rolling) is RollingTypeA)
 
-    @wp.func
-    def pair_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
-                 m_star: float, lever_i: float, lever_j: float, i_roll: float, e_star: float,
-                 g_star: float, beta: float, mu_s: float, mu_r: float, k_coh: float, area: float,
-                 shear: wp.vec3, roll: wp.vec3, dt: float, i_guard: float):
-        vn = wp.dot(v_rel, n)
-        vt = v_rel - vn * n
-        f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
-        ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
-                                                f_rep, shear, dt)
-        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
-                                                  i_roll, mu_r, roll, dt, i_guard)
-        # j's view: normal, relative rotation and history negated (as j's own slot held them)
-        torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
-                                                i_roll, mu_r, -roll, dt, i_guard)
-        f_coh = wp.static(cohesion_f)(k_coh, area)
-        force = -(f_rep - f_coh) * n + ft
-        return force, torque_i, torque_j, shear_new, roll_new
+    pair_law = law.make(reaction=True)
 
     add_walls = wall_loads_func(law)  # the same law as for particle pairs
 
@@ -502,7 +452,7 @@ def pair_once_kernels(law: ContactLaw):
     ):
         """evaluate_pair with the partner read from packed records (SphereRecord, ClumpRecord):
         the same arithmetic on the same values, so the same bits, from two cache lines instead
-        of up to eleven arrays (tools/PERFORMANCE.md entry 55)."""
+        of up to eleven arrays."""
         sj = sphere_rec[j]
         rj = sj.radius
         dvec = sj.position - pi

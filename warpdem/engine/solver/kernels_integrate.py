@@ -11,6 +11,8 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
+from warpdem.engine.solver.native import cpu_only
+
 from warpdem.engine.solver.kernels_vector_law import with_record_offsets
 from warpdem.engine.solver.team import team_begin, team_end
 from warpdem.types import ClumpRecord, SphereRecord
@@ -93,8 +95,7 @@ def summed_loads(s: int, copies: int, stride: int, bounds: wp.array(dtype=wp.int
     return f, t, n
 
 
-_LONE_SPHERES_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
+_LONE_SPHERES_SNIPPET = cpu_only(r"""
 typedef wp::vec_t<3, wp::float32> wd_V3;
 typedef wp::quat_t<wp::float32> wd_Q;
 const float* MASS = (const float*)clump_mass.data;
@@ -245,8 +246,7 @@ for (int c0 = first; c0 < last; c0 += 8) {
             QO[c0 + l] = wd_Q(ox[l], oy[l], oz[l], ow[l]);
     }
 }
-#endif
-"""
+""")
 _LONE_SPHERES_SNIPPET = with_record_offsets(_LONE_SPHERES_SNIPPET)
 
 
@@ -335,8 +335,7 @@ def integrate_range(
     Two passes over the range: the first moves every clump and turns the anisotropic ones; the
     second turns the isotropic ones (spheres) and places the spheres. The isotropic turn is one
     long chain of dependent float operations; in a pass of its own the CPU overlaps it across
-    clumps: the pass alone on 10,000 spheres 0.45 -> 0.385 ms, the benchmark's pour 1.04-1.09x
-    faster, the settled bed unchanged (tools/PERFORMANCE.md entry 44); the same bits."""
+    clumps (tools/PERFORMANCE.md); the same bits."""
     if lone_spheres != 0:
         integrate_lone_spheres(clump_mass, clump_inertia, clump_sphere_start, gravity, position_in, orientation_in,
                                velocity_in, angular_velocity_in, clump_active, load_force, load_torque, load_count,

@@ -2,8 +2,7 @@
 
 Warp's CPU backend compiles each thread's work as scalar code: the contact law of one pair is
 a long chain of dependent float operations with eleven square roots and twenty-one
-divisions, ~75 ns per touching pair on the development VM with every input in L1
-(tools/PERFORMANCE.md entry 58). Here the law is evaluated for eight pairs per instruction
+divisions, which no pair overlaps with the next (tools/PERFORMANCE.md). Here the law is evaluated for eight pairs per instruction
 (clang's vector extensions, through ``wp.func_native``): the scatter loop first lists its
 touching pairs (kernels_contact), this gathers their inputs into rows, runs the law on eight
 lanes at once and writes each pair's force, torques and new history.
@@ -16,22 +15,23 @@ the results are the scalar law's bits (tests/test_engine_vector_law.py).
 Only the law `HertzNormal` + `MindlinTangential` + (`RollingTypeA` or `NullRolling`) +
 `NullCohesion` has this form (`supports(law)`); every other law keeps the scalar path.
 
-The scatter loop's other two passes on that path are native code here too, over raw pointers
-(tools/PERFORMANCE.md entries 66-67): listing a sphere's touching pairs (`list_sphere_pairs`)
+The scatter loop's other two passes on that path are native code here too, over raw pointers:
+listing a sphere's touching pairs (`list_sphere_pairs`)
 and adding each sphere's pairs and scattering the reactions (`sum_pair_loads`), with the same
 operations in the same order.
 """
 
 from __future__ import annotations
 
-import math
 import re
 
 import numpy as np
 import warp as wp
 
-from warpdem.engine.contact.models import (ContactLaw, HertzNormal, MindlinTangential, NullCohesion,
-                                           NullRolling, RollingTypeA)
+from warpdem.engine.solver.native import cpu_only
+
+from warpdem.engine.contact.models import (DAMPING_PREFACTOR as _DAMPING_PREFACTOR, ContactLaw, HertzNormal,
+                                           MindlinTangential, NullCohesion, NullRolling, RollingTypeA)
 from warpdem.types import ClumpRecord, SphereRecord
 
 #: pairs per vector (lanes of 32-bit floats in a 256-bit register)
@@ -40,8 +40,8 @@ LANES = 8
 GATHERED_ROWS = 41
 #: rows of results per pair: force on i, torque on i, torque on j
 RESULT_ROWS = 9
-#: the Hertz-Mindlin damping prefactor 2 sqrt(5/6) as the Warp law's float32 constant
-DAMPING_PREFACTOR = float(np.float32(2.0 * math.sqrt(5.0 / 6.0)))
+#: the Hertz-Mindlin damping prefactor (contact.models) as the Warp law's float32 constant
+DAMPING_PREFACTOR = float(np.float32(_DAMPING_PREFACTOR))
 
 
 def supports(law: ContactLaw) -> bool:
@@ -128,8 +128,7 @@ def result_index(e: int, row: int) -> int:
     return (e // 8) * (8 * 9) + 8 * row + e % 8
 
 
-_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
+_SNIPPET = cpu_only(r"""
 typedef float wd_v8 __attribute__((ext_vector_type(8)));
 typedef float wd_v8u __attribute__((ext_vector_type(8), aligned(4)));
 typedef int wd_v8i __attribute__((ext_vector_type(8)));
@@ -344,8 +343,7 @@ for (int e = 0; e < padded; e += 8) {
 #undef WD_DOT
 #undef WD_CROSS
 #undef WD_SEL
-#endif
-"""
+""")
 
 
 @wp.func_native(_SNIPPET)
@@ -364,8 +362,7 @@ def vector_pair_law(
     ...
 
 
-_SUM_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
+_SUM_SNIPPET = cpu_only(r"""
 typedef wp::vec_t<3, wp::float32> wd_V3;
 const int* CLUMP = (const int*)sphere_clump.data;
 const int* ACTIVE = (const int*)clump_active.data;
@@ -403,8 +400,7 @@ for (int k = chunk_start; k < chunk_end; ++k) {
     ST[k] = torque;
     SN[k] = contacts;
 }
-#endif
-"""
+""")
 
 
 @wp.func_native(_SUM_SNIPPET)
@@ -423,8 +419,7 @@ def sum_pair_loads(
     ...
 
 
-_LIST_SNIPPET = r"""
-#if !defined(__CUDA_ARCH__)
+_LIST_SNIPPET = cpu_only(r"""
 typedef wp::vec_t<3, wp::float32> wd_V3;
 const int* NI = (const int*)neighbour_index.data;
 const char* S = (const char*)sphere_rec.data;
@@ -464,10 +459,7 @@ for (int s = first_slot; s < end_slot; ++s) {
     }
 }
 return c;
-#else
-return count;
-#endif
-"""
+""") + "return count;\n"   # (unreached on CUDA: the trap comes first)
 _LIST_SNIPPET = with_record_offsets(_LIST_SNIPPET)
 
 

@@ -39,11 +39,19 @@ def _all_lone_spheres(model: Model) -> bool:
                 and (inertia[:, 0] == inertia[:, 1]).all() and (inertia[:, 1] == inertia[:, 2]).all())
 
 
+def _cpu_native_default() -> bool:
+    """SolverDEM's cpu_native where it is not given: WARPDEM_CPU_NATIVE (auto or off)."""
+    value = os.environ.get("WARPDEM_CPU_NATIVE", "auto")
+    if value not in ("auto", "off"):
+        raise ConfigError(f"WARPDEM_CPU_NATIVE = {value!r}: the CPU's native routines; allowed: auto or off")
+    return value == "auto"
+
+
 class _Replay:
     """Replays a recorded CPU launch with its argument struct packed once.
 
-    wp.Launch.launch() rebuilds the ctypes argument struct on every call (~30 us for our
-    kernels, as much as a small system's whole step); here it is built once and only the
+    wp.Launch.launch() rebuilds the ctypes argument struct on every call (as much as a small
+    system's whole step); here it is built once and only the
     scalar fields that change (time, dt) are rewritten. Falls back to Launch.launch() when
     Warp's internals differ from what this expects."""
 
@@ -99,20 +107,41 @@ class SolverDEM:
             into its own buffers that are then summed (deterministic for a thread count, equal
             to one thread's result to float32 rounding). None: on the CPU.
         team: with several threads on the scatter path, hand each phase's ranges to a team of
-            spinning host threads (solver/team.py, ~3 us a hand-off) instead of a thread pool
-            (~100 us on a VM); the same ranges and sums, so the same bits. The team's threads
+            spinning host threads (solver/team.py) instead of a thread pool, whose hand-offs
+            sleep and wake; the same ranges and sums, so the same bits. The team's threads
             spin while a run steps (each holds a core) and sleep when it pauses.
         sphere_orientation: integrate the orientation of lone spheres (clumps of one sphere at
             their centre). Nothing in the dynamics reads it (their contacts, inertia and
             placement do not depend on it) and LIGGGHTS' `atom_style sphere` has none; False
-            keeps it as created, which saves the quaternion update (0.2 ms of the integration
-            pass alone on 10,000 spheres; in the benchmark the one-thread pour 1.11x faster, the
-            settled bed 1.01x: tools/PERFORMANCE.md entry 50). Every other output is the same bits.
+            keeps it as created, which saves the quaternion update (tools/PERFORMANCE.md).
+            Every other output is the same bits.
+        cpu_native: None: from the environment variable WARPDEM_CPU_NATIVE (auto, the default,
+            or off: e.g. to run a test suite on the plain-Warp path). True: on the CPU, run the native routines that each have a plain-Warp twin
+            giving the same bits (packed partner records, the Hertz-Mindlin law eight pairs at a
+            time, the integration of lone spheres, the half neighbour lists); False runs every
+            plain-Warp twin instead (slower; the code CUDA runs), and also hands threads' phases
+            to the pool instead of the team (whose hand-offs are native), launches through Warp's
+            public Launch.launch() and zeroes through array.zero_(). Sets the attributes
+            pack_partners, vector_law, native_lone_spheres, native_lists and fast_replay below.
+
+    Attributes a user may change between steps:
+        profile: time the broadphase, contact and integration phases into `timings` [s]
+            (synchronising after each; steps then take the one-step path).
+        fused: step_many runs several steps in one launch where it can (False: one step() per
+            call, the same bits).
+        pack_partners, vector_law, native_lone_spheres, native_lists: the routines cpu_native switches, each
+            alone (the same bits either way).
+        mask_moving_walls: list moving walls per sphere like static ones, rebuilding before any
+            can have moved half the skin (False: every sphere evaluates every moving wall; the
+            same bits).
     """
 
     def __init__(self, model: Model, law: ContactLaw | None = None, *, skin: float | None = None,
                  slots: int = 24, threads: int = 1, pair_once: bool = True,
-                 scatter: bool | None = None, team: bool = True, sphere_orientation: bool = True):
+                 scatter: bool | None = None, team: bool = True, sphere_orientation: bool = True,
+                 cpu_native: bool | None = None):
+        if cpu_native is None:
+            cpu_native = _cpu_native_default()
         self.model = model
         self.law = law or ContactLaw()
         self.skin = float(0.4 * model.min_radius if skin is None else skin)
@@ -165,15 +194,17 @@ class SolverDEM:
         self._work = wp.zeros(model.sphere_count if self._thread_loads is not None else 1, dtype=wp.int64,
                               device=model.device)
         self._contact_split = None  # per thread: the spheres [lo, hi) whose contacts it evaluates
-        self._integration_cuts = None  # the clump ranges of the integration: equal clump counts (entry 49)
+        self._integration_cuts = None  # the clump ranges of the integration: equal clump counts
         self._pool = None
         # the scatter path's phases (lists, contacts, integration) all run on the host-thread
-        # team (solver/team.py): hand-offs of ~3 us instead of a pool's ~100 us. Its kernels
+        # team (solver/team.py): hand-offs without a pool's sleep and wake-up. Its kernels
         # take the sync array always (role 0 when one thread runs them)
         self._team = None
         # spinning threads on shared cores wait for each other for whole time slices: more
         # threads than CPUs use the pool
-        self._team_wanted = (bool(team) and self.scatter and 1 < self.threads <= (os.cpu_count() or 1))
+        # (the team's hand-offs are native code: cpu_native=False uses the pool)
+        self._team_wanted = (bool(team) and bool(cpu_native) and self.scatter
+                             and 1 < self.threads <= (os.cpu_count() or 1))
         self._sync = wp.zeros(kt.sync_size(self.threads - 1), dtype=wp.int32, device=model.device)
         cell = 2.0 * model.max_radius + self.skin
         # the CPU's dense cell list (_bin), grown as needed, and the GPU's hash grid (_hash_grid)
@@ -200,7 +231,10 @@ class SolverDEM:
         self._launches: dict = {}
         self._memsets: dict = {}
         self._flag_views: dict = {}
-        self.fast_replay = True  # switch: False uses Warp's public Launch.launch()
+        # replay launches with their argument structs packed once, and zero buffers by libc
+        # memsets on raw pointers (False: Warp's public Launch.launch() and array.zero_())
+        self.fast_replay = bool(cpu_native)
+        self._raw_zero = bool(cpu_native)
         # step()'s fast path (_fast_step): one CPU thread on the scatter kernel
         self._fast_ok = self._cpu and self.scatter and self.threads == 1
         self._plans: dict = {}
@@ -209,18 +243,21 @@ class SolverDEM:
         self.fused = True
         # those fused steps (one thread and the team) read each contact partner from packed
         # records, packed at a launch's first step and kept current by the integration
-        # (kernels_contact.pack_partner_records; the same bits; tools/PERFORMANCE.md entries 55-57); a switch
-        self.pack_partners = True
+        # (kernels_contact.pack_partner_records; the same bits); a switch
+        self.pack_partners = bool(cpu_native)
         self._partner_records = None
         self._no_records = (wp.zeros(1, dtype=SphereRecord, device=model.device),
                             wp.zeros(1, dtype=ClumpRecord, device=model.device))
         # where they read records, those steps evaluate a law kernels_vector_law supports eight pairs
-        # at a time (the same bits; tools/PERFORMANCE.md entry 59); a switch
-        self.vector_law = True
+        # at a time (the same bits); a switch
+        self.vector_law = bool(cpu_native)
         # a model of lone spheres only (each clump one sphere at its centre, isotropic inertia,
         # as the builder makes them) is integrated by native code over raw pointers
-        # (kernels_integrate.integrate_lone_spheres; the same bits; tools/PERFORMANCE.md entry 64); a switch
-        self.native_lone_spheres = True
+        # (kernels_integrate.integrate_lone_spheres; the same bits); a switch
+        self.native_lone_spheres = bool(cpu_native)
+        # the half lists from the cell list are built by native code
+        # (kernels_broadphase.build_half_lists_in_cells; the same lists); a switch
+        self.native_lists = bool(cpu_native)
         self._all_lone = self._cpu and _all_lone_spheres(model)
         self._pair_scratch = None
         self._no_scratch = kv.make_scratch(0, model.device)
@@ -262,8 +299,8 @@ class SolverDEM:
     # ------------------------------------------------------------ host-side helpers
     def _zero(self, arrays):
         """Zero contiguous arrays: on the CPU by one libc memset each (wp.array.zero_() costs
-        ~3 us of Python a call, as much as a small system's contact kernel)."""
-        if not self._cpu:
+        as much Python a call as a small system's contact kernel)."""
+        if not (self._cpu and self._raw_zero):
             for a in arrays:
                 a.zero_()
             return
@@ -276,7 +313,8 @@ class SolverDEM:
                 ctypes.memset(hit[1], 0, hit[2])
 
     def _host_view(self, a: wp.array) -> np.ndarray:
-        """a as NumPy without a copy (CPU): one view kept per array (.numpy() costs ~2 us a call)."""
+        """a as NumPy without a copy (CPU): one view kept per array (.numpy() makes a new view
+        object per call)."""
         hit = self._flag_views.get(id(a))
         if hit is None or hit[0] is not a:
             hit = (a, a.numpy())
@@ -285,7 +323,7 @@ class SolverDEM:
 
     def _flag(self, flag: wp.array) -> int:
         """flag[0] read on the host (on the CPU through a kept NumPy view: .numpy() makes a new
-        view object per call, ~2 us)."""
+        view object per call)."""
         if not self._cpu:
             return int(flag.numpy()[0])
         return int(self._host_view(flag)[0])
@@ -384,8 +422,8 @@ class SolverDEM:
 
         The ranges are cut by work, not by count (kernels_broadphase.scatter_work: spheres,
         listed partners and the pairs that overlapped at the build): in the settled 10,000 bed
-        the bottom half holds 1.9x the contacts of the top half, and equal counts left one
-        thread idle 40 % of the contact phase. The cut sets how the sums are grouped, so it
+        the bottom half holds far more contacts than the top half, and equal counts left one
+        thread idle much of the contact phase (tools/PERFORMANCE.md). The cut sets how the sums are grouped, so it
         depends only on what a checkpoint restores.
 
         A buffer receives its range [lo, hi) and the partners beyond hi, up to its spheres'
@@ -405,7 +443,7 @@ class SolverDEM:
         cut = np.concatenate(([0], np.clip(cut, np.arange(1, threads), ns - np.arange(threads - 1, 0, -1)),
                               [ns])).astype(int)
         bounds = self._host_view(self._load_bounds)
-        split, tails = [], []
+        split, tails, zero = [], [], []
         for t in range(threads):
             lo, hi = int(cut[t]), int(cut[t + 1])
             end = hi
@@ -417,15 +455,16 @@ class SolverDEM:
                     end = max(hi, int(index[last].max()) + 1)
             bounds[2 * t], bounds[2 * t + 1] = lo, end
             split.append((lo, hi))
+            zero.append((t * ns + lo, t * ns + end))
             tails.append(tuple((a.ptr + (t * ns + lo) * wp.types.type_size_in_bytes(a.dtype),
                                 (end - lo) * wp.types.type_size_in_bytes(a.dtype)) for a in self._thread_loads))
         self._contact_split = split
         self._thread_tails = tails
+        self._thread_zero = zero   # the same parts as element ranges
         # the integration is cut into equal clump counts (any cut gives the same bits): cut like
-        # the contacts (by contact work, so 40 / 60 % of the settled bed's spheres), it left the
-        # thread with the loose top half integrating 1.5x the other's clumps while that one
-        # waited at the barrier; even cuts ran the bed's steps 1.02-1.09x faster on two threads
-        # (10,000 and 50,000 spheres, PERFORMANCE.md entry 49) despite the slab of loads and
+        # the contacts (by contact work), it left the thread with the loose top half integrating
+        # more clumps than the other while that one waited at the barrier; even cuts ran the
+        # bed's steps faster on two threads (tools/PERFORMANCE.md) despite the slab of loads and
         # positions that then crosses between the cores
         cuts = [int(v) for v in np.linspace(0, m.clump_capacity, threads + 1)]
         self._integration_cuts = cuts if all(a < b for a, b in zip(cuts, cuts[1:])) else None
@@ -544,11 +583,12 @@ class SolverDEM:
         # rebuild's cell box: packing its ~40 arguments anew was most of a small model's rebuild
         def build(lo, hi):
             cmd = self._recorded(
-                ("neighbours", lo, hi, id(cells[6]), id(cells[7]), *map(id, list_args), *map(id, list_out)),
+                ("neighbours", lo, hi, id(cells[6]), id(cells[7]), *map(id, list_args), *map(id, list_out),
+                 bool(self.native_lists)),
                 kb.build_neighbours, self._tasks(hi - lo),
                 [*cells, grid_id, m.sphere_radius, m.sphere_clump, m.clump_sphere_start,
                  m.clump_sphere_count, m.max_radius, self.skin, self.slots,
-                 int(self.scatter), lo, hi, self._block(hi - lo), *list_args],
+                 int(self.scatter), int(self.native_lists), lo, hi, self._block(hi - lo), *list_args],
                 list_out + self._team_args())
             for name, value in zip(("use_cells", "origin", "inv_cell", "nx", "ny", "nz"), cells[:6]):
                 cmd.set(name, value)
@@ -600,7 +640,7 @@ class SolverDEM:
         if self._moving_walls[0] is not m.walls:
             # a motion changes only with the wall array (set_wall_motion replaces it): read the
             # fields once, not at every rebuild (they validate on each call: on a tilting
-            # incline, rebuilt every ~15 steps, that was a quarter of the run)
+            # incline, rebuilt every ~15 steps, that was a large share of the run: tools/PERFORMANCE.md)
             fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
             self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
         moving = self._moving_walls[1]
@@ -642,7 +682,7 @@ class SolverDEM:
     #: the dense cell list costs O(cells) per rebuild (clearing and scanning the table): a box
     #: with more cells than DENSE_CELLS_PER_SPHERE per active sphere (plus DENSE_CELLS_MIN), or
     #: more than MAX_DENSE_CELLS, uses the hash grid instead (a few particles spread over a long
-    #: incline rebuilt every 15 steps, 2.3 ms each, with a dense table of ~10^5 mostly empty cells)
+    #: incline rebuilt every 15 steps, with a dense table of ~10^5 mostly empty cells)
     MAX_DENSE_CELLS = 1 << 24
     DENSE_CELLS_PER_SPHERE = 8
     DENSE_CELLS_MIN = 4096
@@ -658,7 +698,7 @@ class SolverDEM:
         p = self._host_view(state.sphere_position)
         if not active.all():
             p = p[active]
-        # (per column: numpy's axis-0 reduction of an (n, 3) array took 0.35 ms per 10,000 spheres)
+        # (per column: numpy's axis-0 reduction of an (n, 3) array is several times slower)
         lo = np.array([p[:, k].min() for k in range(3)])
         hi = np.array([p[:, k].max() for k in range(3)])
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
@@ -685,7 +725,7 @@ class SolverDEM:
     def _hash_grid(self) -> wp.HashGrid:
         """The hash grid of the GPU path (128^3) and of the CPU's sparse domains, where its table
         is sized to the sphere count (about 8 cells per sphere, 8-128 per axis: it is cleared at
-        every build, 1.6 ms at 128^3 here). Made on first use."""
+        every build). Made on first use."""
         if self._grid is None:
             n = 128
             if self._cpu:
@@ -845,8 +885,13 @@ class SolverDEM:
 
         def run(task):
             cmd, tails = task
-            for ptr, size in tails:
-                ctypes.memset(ptr, 0, size)
+            if self._raw_zero:
+                for ptr, size in tails:
+                    ctypes.memset(ptr, 0, size)
+            else:
+                first, end = self._thread_zero[tasks.index(task)]
+                for a in self._thread_loads:
+                    a[first:end].zero_()
             cmd.launch()
 
         if self._team_wanted:
@@ -970,7 +1015,7 @@ class SolverDEM:
                                            self._wall_near, c.reference_position, 0.5 * self.skin,
                                            c.rebuild_flag, 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0,
                                            int(self.sphere_orientation), *records, int(packed), self._lone_spheres, scratch],
-                     [self._steps_done]))
+                     [self._steps_done, self._sync]))
         budget = self._wall_budget
         for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
                             ("dt64", float(dt)), ("has_budget", int(budget is not None)),
@@ -1109,9 +1154,9 @@ class SolverDEM:
         """The common CPU step (one thread, the scatter kernel, no profiling) from a plan kept
         per set of arrays: the same two recorded launches step() makes, with the same
         arguments, so the same bits, but without rebuilding keys and closures at every step
-        (~35 us of Python a step on the development VM, more than a 100-sphere model's
-        kernels). False (nothing done) where step() takes its general path."""
-        if not self._fast_ok or self.profile or state_out.clump_active is not state_in.clump_active:
+        (more Python a step than a 100-sphere model's kernels take). False (nothing done) where step() takes its general path."""
+        if (not self._fast_ok or not self._raw_zero or self.profile
+                or state_out.clump_active is not state_in.clump_active):
             return False
         m = self.model
         self._maybe_rebuild(state_in, contacts)   # (may swap the contact arrays: keyed after it)

@@ -1,9 +1,9 @@
-"""Host-thread team for the CPU: hands a step's phases to worker threads in ~3 us, not ~100 us.
+"""Host-thread team for the CPU: hands a step's phases to worker threads without sleeping.
 
 Warp's CPU launch runs on the calling thread and releases the GIL, so several Python threads
 can each run a kernel over their own range at once. Handing the ranges to a thread pool and
-waiting for them costs a futex sleep and wake-up on each side, 92-145 us per hand-off on the
-development VM (tools/PERFORMANCE.md, entry 13): a fifth of a 10,000-sphere step per phase.
+waiting for them costs a futex sleep and wake-up on each side per hand-off, a large share of
+a step per phase (tools/PERFORMANCE.md).
 
 Here the threads never sleep between phases; they spin in native code (``wp.func_native`` with
 C++ atomics: Warp's own CPU atomics are plain loads and stores), and they take turns at the GIL
@@ -18,7 +18,7 @@ so that no thread ever waits for it:
 
 At any moment at most one thread runs Python. A worker that spins longer than IDLE_SPINS (the
 simulation paused for output, analysis, another run) goes to sleep on a condition variable and
-is woken by the next phase (the slow path, ~100 us, once). The sums each thread computes are
+is woken by the next phase (the slow path, once). The sums each thread computes are
 those of the pool path, so results are bit-identical to it.
 """
 
@@ -27,6 +27,8 @@ from __future__ import annotations
 import threading
 
 import warp as wp
+
+from warpdem.engine.solver.native import cpu_only
 
 # slots of the sync array, each on its own 64-byte cache line (16 int32) to avoid false sharing
 LINE = 16
@@ -53,7 +55,7 @@ def sync_size(workers: int) -> int:
     return barrier_slot(workers, max(workers, 1) + 1)
 
 
-#: spins (each a pause instruction, ~10-40 ns) a worker waits for the next phase before it
+#: spins (each a pause instruction) a worker waits for the next phase before it
 #: sleeps, and the main thread waits for the workers before it reports them lost
 IDLE_SPINS = 2_000_000
 LOST_SPINS = 2_000_000_000
@@ -65,9 +67,8 @@ ROLE_MAIN = 1   # publishes GO first, then waits for every worker after its own 
 
 
 # (host threads only: on a GPU no kernel runs with a team role, and CUDA has no __atomic_*
-# builtins, so there the functions compile to nothing)
-@wp.func_native("""
-#if !defined(__CUDA_ARCH__)
+# builtins, so there the functions trap: warpdem.engine.solver.native)
+@wp.func_native(cpu_only("""
 int* p = (int*)flag.data;
 long long n = 0;
 while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
@@ -76,18 +77,14 @@ while (__atomic_load_n(p + slot, __ATOMIC_ACQUIRE) < target) {
 #endif
     if (++n > max_spins) return 0;
 }
-#endif
-return 1;
-""")
+""") + "return 1;\n")
 def spin_until(flag: wp.array(dtype=wp.int32), slot: int, target: int, max_spins: wp.int64) -> int:
     ...
 
 
-@wp.func_native("""
-#if !defined(__CUDA_ARCH__)
+@wp.func_native(cpu_only("""
 __atomic_store_n(((int*)flag.data) + slot, value, __ATOMIC_RELEASE);
-#endif
-""")
+"""))
 def publish(flag: wp.array(dtype=wp.int32), slot: int, value: int):
     ...
 
@@ -117,7 +114,10 @@ def team_end(sync: wp.array(dtype=wp.int32), epoch: int, role: int, workers: int
 def team_barrier(sync: wp.array(dtype=wp.int32), workers: int, member: int, count: int) -> int:
     """Every team member waits here until all have arrived `count` times (counts start at 0
     with each phase: the host zeroes them). Between the phases of one team kernel (a step's
-    contacts and its integration): no hand-off through Python. 1, or 0 if a member is lost."""
+    contacts and its integration): no hand-off through Python. 1, or 0 if a member is lost.
+    A team of one (no workers: kernels_fused's one-thread steps) passes at once, in plain Warp."""
+    if workers == 0:
+        return 1
     base = (2 + 2 * wp.max(workers, 1)) * LINE
     publish(sync, base + member * LINE, count)
     ok = int(1)
