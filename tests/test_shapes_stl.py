@@ -63,5 +63,8 @@ def test_open_mesh_and_misfits_are_refused(tmp_path):
         from_stl(q, 6e-3)
     with pytest.raises(ConfigError, match="spacing"):
         from_stl(q, 1e-3, spacing=3e-3)
-    with pytest.raises(ConfigError, match="not a readable STL"):
+    with pytest.raises(ConfigError, match="missing.stl'?: no such file"):
         from_stl(tmp_path / "missing.stl", 1e-3)
+    (tmp_path / "junk.stl").write_text("solid x\n  facet normal a b c\n")
+    with pytest.raises(ConfigError, match="not a readable STL"):
+        from_stl(tmp_path / "junk.stl", 1e-3)

@@ -319,6 +319,59 @@ def measure_pile(centres, radii, masses=None, types=None, *, z0: float = 0.0, ax
                 "core_fraction": float(core_fraction)})
 
 
+#: observables a pile measurement gives, under the cylinder-lift experiment's names
+PILE_OBSERVABLES = ("angle_of_repose", "angle_of_repose_sd", "pile_height", "base_radius")
+
+
+def measure_pile_robust(centres, radii, masses=None, types=None, *, z0: float = 0.0,
+                        measure: dict | None = None) -> tuple[PileMeasurement, dict | None]:
+    """`measure_pile` with the cylinder-lift experiment's fallback for flat piles.
+
+    measure: keyword arguments of measure_pile. A flat pile (a few particle diameters high) has
+    too few surface points per sector at the default bin width: then the bins and the sectors
+    (down to 4) are halved, up to three times. Returns (measurement, fallback), fallback None or
+    {"reason": the first error, "params": the parameters that measured}.
+    """
+    params = dict(measure or {})
+    try:
+        return measure_pile(centres, radii, masses, types, z0=z0, **params), None
+    except ConfigError as err:
+        if "pile too small" not in str(err):
+            raise
+        first_error = str(err)
+    d_med = float(np.median(2 * np.broadcast_to(np.asarray(radii, np.float64), (len(centres),))))
+    for level in (1, 2, 3):
+        params["n_sectors"] = max(4, int((measure or {}).get("n_sectors", 16)) >> level)
+        params["bin_width"] = d_med / 2 ** level
+        fallback = {"reason": first_error, "params": dict(params)}
+        try:
+            return measure_pile(centres, radii, masses, types, z0=z0, **params), fallback
+        except ConfigError as err:
+            if "pile too small" not in str(err) or level == 3:
+                raise
+
+
+def pile_observables(pile: PileMeasurement, type_names=()) -> dict:
+    """The cylinder-lift experiment's pile observables: angle_of_repose [deg],
+    angle_of_repose_sd [deg], pile_height [m], base_radius [m], and toe_fraction_<type> /
+    core_fraction_<type> for each of type_names (in that order) the pile has."""
+    obs = {"angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
+           "pile_height": pile.height, "base_radius": pile.base_radius}
+    for tname in type_names:
+        if tname in pile.toe_type_fraction:
+            obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]
+            obs[f"core_fraction_{tname}"] = pile.core_type_fraction.get(tname, float("nan"))
+    return obs
+
+
+def carried_clumps(clump_position, active, radius: float, rim_z: float, axis_xy=(0.0, 0.0)) -> np.ndarray:
+    """(nc,) bool: active clumps whose centre is inside a raised cylinder of `radius` about the
+    vertical axis through axis_xy, above its rim at rim_z: in the lab those leave with the tube."""
+    x = np.asarray(clump_position, dtype=np.float64)
+    inside = (np.hypot(x[:, 0] - axis_xy[0], x[:, 1] - axis_xy[1]) < radius) & (x[:, 2] > rim_z)
+    return (np.asarray(active) == 1) & inside
+
+
 def synthetic_cone_pile(angle_deg: float, height: float, radius: float, *, radius_cv: float = 0.1,
                         angle2_deg: float | None = None, top_height: float | None = None,
                         roughness: float = 0.3, packing: float = 0.55, seed: int = 0):

@@ -37,6 +37,7 @@ DEFAULT_LEAF_SPACING_RATIO = 0.8     # in-plane centre spacing / sphere diameter
 # A hexagonal grid of discs of diameter d leaves holes in the planform when spacing > sqrt(3)/2 d.
 HOLE_FREE_SPACING_RATIO = math.sqrt(3.0) / 2.0
 PLANFORM_PIXELS_PER_RADIUS = 16      # raster resolution of the covered-area computation
+STL_SPACING_RATIOS = (0.8, 1.0, 1.2)  # grid spacing / radius tried when an STL fill aims at a count
 
 
 @dataclass(frozen=True, eq=False)
@@ -351,31 +352,24 @@ def _surface_distance(points: np.ndarray, tri: np.ndarray) -> np.ndarray:
     return np.where(inside, np.abs(h), edge).min(axis=1)
 
 
-def from_stl(path, sphere_radius: float, *, spacing: float | None = None, scale: float = 1.0,
-             name: str | None = None, max_points: int = 200_000) -> ClumpShape:
-    """Fill a closed STL surface with equal spheres of ``sphere_radius`` [m].
-
-    Candidate centres lie on a cubic grid of ``spacing`` [m] (default: the radius, so neighbours
-    overlap by half a diameter) centred on the mesh's bounding box; a centre is kept when it is
-    inside the mesh (winding number > 1/2) and at least one radius from the surface, so every
-    sphere lies inside the mesh and the envelope touches its faces. ``scale`` converts the file's
-    units to metres (1e-3 for a file in mm). The template frame is the file's frame (times
-    scale). geometry records the mesh volume and bounding box. Cost ~ candidates x triangles:
-    meant for coarse particle meshes (hundreds of triangles).
-    """
+def load_closed_stl(path, scale: float = 1.0, *, field: str = "path") -> np.ndarray:
+    """Triangles (t, 3, 3) [m] of a closed STL surface (ASCII or binary), times ``scale``.
+    Closed: every edge (vertices merged at 1e-9 of the mesh size) belongs to exactly two
+    triangles. ``field`` names the config field in error messages."""
     from stl import mesh as stl_mesh
 
-    r = check_range("sphere_radius", sphere_radius, 0.0, None, low_open=True)
-    step = r if spacing is None else check_range("spacing", spacing, 0.0, 2.0 * r, low_open=True)
+    from warpdem.fileio import check_input_file
+
+    path = check_input_file(field, path, suffixes=(".stl",))
     scale = check_range("scale", scale, 0.0, None, low_open=True)
     try:
         m = stl_mesh.Mesh.from_file(str(path))
-    except (OSError, ValueError, AssertionError) as exc:
-        raise ConfigError(f"path = {str(path)!r} is not a readable STL file: {exc}") from None
+    except (OSError, ValueError, AssertionError, RuntimeError, IndexError) as exc:
+        raise ConfigError(f"{field} = {str(path)!r} is not a readable STL file: {exc}") from None
     tri = np.asarray(m.vectors, dtype=np.float64) * scale
-    if len(tri) < 4:
-        raise ConfigError(f"path = {str(path)!r} has {len(tri)} triangles; allowed: a closed mesh (>= 4)")
-    # Closed: every edge (vertices merged at 1e-9 of the mesh size) belongs to exactly two triangles.
+    if len(tri) < 4 or not np.isfinite(tri).all():
+        raise ConfigError(f"{field} = {str(path)!r} has {len(tri)} triangles (or non-finite vertices); "
+                          f"allowed: a closed mesh (>= 4 finite triangles)")
     size = float(np.ptp(tri.reshape(-1, 3), axis=0).max())
     keys = np.round(tri.reshape(-1, 3) / (1e-9 * size)).astype(np.int64)
     _, vid = np.unique(keys, axis=0, return_inverse=True)
@@ -383,8 +377,12 @@ def from_stl(path, sphere_radius: float, *, spacing: float | None = None, scale:
     edges = np.sort(np.concatenate([vid[:, [0, 1]], vid[:, [1, 2]], vid[:, [2, 0]]]), axis=1)
     _, edge_count = np.unique(edges, axis=0, return_counts=True)
     if np.any(edge_count != 2):
-        raise ConfigError(f"path = {str(path)!r} is not a closed surface: {int(np.sum(edge_count != 2))} edges "
+        raise ConfigError(f"{field} = {str(path)!r} is not a closed surface: {int(np.sum(edge_count != 2))} edges "
                           f"do not belong to exactly two triangles")
+    return tri
+
+
+def _grid_axes(tri: np.ndarray, r: float, step: float) -> list[np.ndarray]:
     lo = tri.reshape(-1, 3).min(axis=0)
     hi = tri.reshape(-1, 3).max(axis=0)
     mid = 0.5 * (lo + hi)
@@ -392,13 +390,20 @@ def from_stl(path, sphere_radius: float, *, spacing: float | None = None, scale:
     for k in range(3):
         half = int(math.floor((0.5 * (hi[k] - lo[k]) - r) / step + 1e-9))
         axes.append(mid[k] + np.arange(-half, half + 1) * step if half >= 0 else np.array([]))
-    if any(len(ax) == 0 for ax in axes):
-        raise ConfigError(f"sphere_radius = {r!r} m does not fit inside {str(path)!r} (bounding box "
-                          f"{(hi - lo).tolist()} m)")
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    if len(grid) > max_points:
-        raise ConfigError(f"spacing = {step!r} m gives {len(grid)} candidate centres; allowed: at most "
+    return axes
+
+
+def _fill_mesh(tri: np.ndarray, r: float, step: float, max_points: int, what: str) -> np.ndarray:
+    """Centres (n, 3) on a cubic grid of ``step`` centred on the bounding box, inside the mesh
+    and at least ``r`` from its surface (n may be 0)."""
+    axes = _grid_axes(tri, r, step)
+    n_grid = int(np.prod([len(ax) for ax in axes]))
+    if n_grid == 0:
+        return np.zeros((0, 3))
+    if n_grid > max_points:
+        raise ConfigError(f"spacing = {step!r} m gives {n_grid} candidate centres in {what}; allowed: at most "
                           f"{max_points} (increase spacing or sphere_radius)")
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     keep = np.zeros(len(grid), dtype=bool)
     chunk = max(1, 2_000_000 // len(tri))
     for i in range(0, len(grid), chunk):
@@ -408,11 +413,81 @@ def from_stl(path, sphere_radius: float, *, spacing: float | None = None, scale:
             ok = _surface_distance(pts[inside], tri) >= r * (1 - 1e-9)
             idx = np.flatnonzero(inside)[ok]
             keep[i + idx] = True
-    centers = grid[keep]
+    return grid[keep]
+
+
+def _stl_shape(path, tri, centers, r, step, scale, name, target=None) -> ClumpShape:
+    from warpdem.shapes.mass import mesh_moments
+
+    vol, centroid, second = mesh_moments(tri)
+    lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
+    geometry = {"mesh_volume": vol, "mesh_centroid": centroid, "mesh_second_moment": second,
+                "bounding_box": (lo, hi), "spacing": step, "source": str(path), "triangles": len(tri)}
+    build = {"path": str(path), "sphere_radius": r, "spacing": step, "scale": scale}
+    if target is not None:
+        build["spheres"] = int(target)
+    return ClumpShape(name=name or str(path), kind="stl", centers=centers, radii=np.full(len(centers), r),
+                      geometry=geometry, build=build)
+
+
+def from_stl(path, sphere_radius: float | None = None, *, spacing: float | None = None, scale: float = 1.0,
+             name: str | None = None, max_points: int = 200_000, spheres: int | None = None) -> ClumpShape:
+    """Fill a closed STL surface with equal spheres of ``sphere_radius`` [m], or of the radius
+    whose fill comes closest to ``spheres`` spheres (give one of the two).
+
+    Candidate centres lie on a cubic grid of ``spacing`` [m] (default: the radius, so neighbours
+    overlap by half a diameter) centred on the mesh's bounding box; a centre is kept when it is
+    inside the mesh (winding number > 1/2) and at least one radius from the surface, so every
+    sphere lies inside the mesh and the envelope touches its faces. ``scale`` converts the file's
+    units to metres (1e-3 for a file in mm). The template frame is the file's frame (times
+    scale). geometry records the mesh's volume, centroid and second moment about the centroid
+    (``mass.mesh_moments``), from which a model takes the clump's mass properties, and its
+    bounding box. With ``spheres`` the radius (and spacing / radius among STL_SPACING_RATIOS) is
+    searched; the count is not monotone in the radius, so the closest count found is kept
+    (``shape.n_spheres``). Cost ~
+    candidates x triangles: meant for coarse particle meshes (hundreds of triangles).
+    """
+    if (sphere_radius is None) == (spheres is None):
+        raise ConfigError(f"from_stl({str(path)!r}): give exactly one of sphere_radius and spheres")
+    tri = load_closed_stl(path, scale)
+    if spheres is not None:
+        target = _positive_int("spheres", spheres)
+        if spacing is not None:
+            raise ConfigError("spacing applies only with sphere_radius (with spheres it is searched)")
+        return _stl_for_count(path, tri, target, scale, name, max_points)
+    r = check_range("sphere_radius", sphere_radius, 0.0, None, low_open=True)
+    step = r if spacing is None else check_range("spacing", spacing, 0.0, 2.0 * r, low_open=True)
+    if any(len(ax) == 0 for ax in _grid_axes(tri, r, step)):
+        lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
+        raise ConfigError(f"sphere_radius = {r!r} m does not fit inside {str(path)!r} (bounding box "
+                          f"{(hi - lo).tolist()} m)")
+    centers = _fill_mesh(tri, r, step, max_points, str(path))
     if len(centers) == 0:
         raise ConfigError(f"sphere_radius = {r!r} m: no sphere fits inside {str(path)!r}; allowed: a smaller radius")
-    volume = float(np.einsum("tk,tk->t", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6.0)
-    geometry = {"mesh_volume": abs(volume), "bounding_box": (lo, hi), "spacing": step, "source": str(path)}
-    return ClumpShape(name=name or str(path), kind="stl", centers=centers, radii=np.full(len(centers), r),
-                      geometry=geometry, build={"path": str(path), "sphere_radius": r, "spacing": step,
-                                                "scale": scale})
+    return _stl_shape(path, tri, centers, r, step, scale, name)
+
+
+def _stl_for_count(path, tri, target: int, scale: float, name, max_points: int) -> ClumpShape:
+    from warpdem.shapes.mass import mesh_moments
+
+    vol = mesh_moments(tri)[0]
+    lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
+    r_max = 0.5 * float((hi - lo).min())
+    # the fill's spheres sit on a grid of step ~r inside the mesh: about vol / r^3 of them
+    r0 = min((vol / target) ** (1.0 / 3.0), r_max)
+    r_lo = r0 / 3.0
+    while int(np.prod([len(ax) for ax in _grid_axes(tri, r_lo, STL_SPACING_RATIOS[0] * r_lo)])) > max_points:
+        r_lo *= 1.1
+    best = None
+    # the count jumps as the grid's planes cross the mesh's faces: three spacings fill the gaps
+    for ratio in STL_SPACING_RATIOS:
+        for r in np.geomspace(r_lo, r_max, 32):
+            step = ratio * float(r)
+            c = _fill_mesh(tri, float(r), step, max_points, str(path))
+            key = (abs(len(c) - target), -float(r), abs(ratio - 1.0))
+            if len(c) > 0 and (best is None or key < best[0]):
+                best = (key, float(r), step, c)
+    if best is None:
+        raise ConfigError(f"spheres = {target}: no sphere fits inside {str(path)!r}")
+    _, r, step, centers = best
+    return _stl_shape(path, tri, centers, r, step, scale, name, target=target)

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from warpdem.diskcache import load_json, source_fingerprint, store_json
+from warpdem.diskcache import cache_path, ignore_entry, load_json, source_fingerprint, store_json
 from warpdem.errors import ConfigError, check_range
 
 # Largest voxel grid (all slabs together) that mass_properties will integrate. Beyond this the
@@ -52,7 +52,7 @@ class MassProperties:
     axes; principal_moments (3,) [kg m^2] ascending; principal_axes (3, 3): its COLUMNS are the
     principal axes expressed in the template frame, right-handed (det = +1), so that
     ``inertia_tensor == principal_axes @ diag(principal_moments) @ principal_axes.T``.
-    method: "analytic-sphere", "analytic-disjoint" or "voxel"; voxel_size [m] (nan if analytic);
+    method: "analytic-sphere", "analytic-disjoint", "voxel" or "mesh"; voxel_size [m] (nan if analytic);
     n_spheres: spheres given (before dropping contained ones).
     """
 
@@ -274,10 +274,13 @@ def cached_voxel_moments(c: np.ndarray, r: np.ndarray, voxels_per_min_radius: in
             vol, first, second, origin, size = (float(doc["volume"]), np.array(doc["first"], dtype=np.float64),
                                                 np.array(doc["second"], dtype=np.float64),
                                                 np.array(doc["origin"], dtype=np.float64), float(doc["h"]))
-            if first.shape == (3,) and second.shape == (3, 3) and origin.shape == (3,):
+            if (first.shape == (3,) and second.shape == (3, 3) and origin.shape == (3,)
+                    and all(np.all(np.isfinite(a)) for a in (first, second, origin))
+                    and math.isfinite(vol) and vol > 0.0 and math.isfinite(size) and size > 0.0):
                 return vol, first, second, origin, size
+            ignore_entry(cache_path(section, name), "not the shape or values of voxel moments")
     except (KeyError, TypeError, ValueError):
-        pass
+        ignore_entry(cache_path(section, name), "not the fields of voxel moments")
     vol, first, second, origin, size = _voxel_moments(c, r, voxels_per_min_radius, supersample, max_chunk_voxels)
     store_json(section, name, {"volume": float(vol), "first": np.asarray(first).tolist(),
                                "second": np.asarray(second).tolist(), "origin": np.asarray(origin).tolist(),
@@ -359,3 +362,41 @@ def to_principal_frame(centers, mp: MassProperties) -> np.ndarray:
     if c.ndim != 2 or c.shape[1] != 3:
         raise ConfigError(f"centers has shape {np.shape(centers)}; allowed: (n, 3)")
     return (c - mp.com) @ mp.principal_axes
+
+
+def mesh_moments(triangles) -> tuple[float, np.ndarray, np.ndarray]:
+    """Volume [m^3], centroid (3,) [m] and second moment S = integral of (x - c)(x - c)^T dV
+    (3, 3) [m^5] about the centroid of the solid bounded by a closed, consistently oriented
+    triangle mesh (t, 3, 3), exactly: the signed tetrahedra (origin, a, b, c) summed (the
+    divergence theorem; inward-facing meshes give the same values). The inertia at density rho
+    is rho (tr(S) I - S)."""
+    tri = np.asarray(triangles, dtype=np.float64).reshape(-1, 3, 3)
+    # shift to a vertex first: the tetrahedra then stay small for a mesh far from the origin
+    ref = tri[0, 0].copy()
+    a, b, c = (tri[:, k] - ref for k in range(3))
+    det = np.einsum("tk,tk->t", a, np.cross(b, c))      # 6 x signed tetrahedron volume
+    vol = float(det.sum() / 6.0)
+    if not abs(vol) > 0:
+        raise ConfigError("mesh volume = 0; allowed: a closed mesh that encloses a solid")
+    first = (det[:, None] * (a + b + c)).sum(axis=0) / 24.0
+    # integral of x x^T over the tetrahedron (0, a, b, c): det/120 (sum_i v_i v_i^T + s s^T), s = a + b + c
+    s = a + b + c
+    second = np.einsum("t,tij->ij", det, np.einsum("ti,tj->tij", a, a) + np.einsum("ti,tj->tij", b, b)
+                       + np.einsum("ti,tj->tij", c, c) + np.einsum("ti,tj->tij", s, s)) / 120.0
+    sign = 1.0 if vol > 0 else -1.0
+    vol, first, second = sign * vol, sign * first, sign * second
+    c_rel = first / vol
+    s_com = second - vol * np.outer(c_rel, c_rel)
+    return vol, ref + c_rel, 0.5 * (s_com + s_com.T)
+
+
+def mesh_mass_properties(triangles, density: float) -> MassProperties:
+    """Mass properties of the solid a closed triangle mesh encloses at ``density`` [kg/m^3]
+    (see ``mesh_moments``)."""
+    density = check_range("density", density, 0.0, None, low_open=True)
+    vol, com, s_com = mesh_moments(triangles)
+    inertia = density * (np.trace(s_com) * np.eye(3) - s_com)
+    moments, axes = _principal(inertia)
+    return MassProperties(mass=density * vol, volume=vol, com=com, inertia_tensor=inertia,
+                          principal_moments=moments, principal_axes=axes, density=float(density),
+                          method="mesh", voxel_size=float("nan"), n_spheres=0)

@@ -1,6 +1,8 @@
-# Slurm via submitit (pip install 'warpdem[slurm]'). Adjust partition/account to your cluster.
+# Slurm through submitit (pip install 'warpdem[slurm]'): the jobs of each launch are one sbatch
+# job array. Run from a login node whose file system the compute nodes share; set partition
+# (and account) for your cluster, e.g. hydra.launcher.partition=gpu.
 defaults:
-  - submitit_slurm
+  - warpdem_submitit_slurm
   - _self_
 timeout_min: 120
 cpus_per_task: 4

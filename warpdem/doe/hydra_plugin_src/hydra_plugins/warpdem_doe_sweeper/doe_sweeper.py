@@ -88,6 +88,7 @@ class DoeSweeper(Sweeper):
         from warpdem.doe.sweep import StageSpec, load_spec_file, run_stage
         from warpdem.errors import ConfigError
         from warpdem.run_info import run_metadata
+        from warpdem.runlock import run_folder
 
         assert self.config is not None and self.launcher is not None
         cfg = dict(self.cfg)
@@ -106,7 +107,9 @@ class DoeSweeper(Sweeper):
         def launch(jobs: Sequence[Sequence[str]], initial_job_idx: int):
             return self._outcomes(self.launcher.launch([list(j) for j in jobs], initial_job_idx=initial_job_idx))
 
-        res = run_stage(spec, sweep_dir, launch, extra, metadata=run_metadata(spec.base_seed))
+        # one sweep per folder (run_stage holds the lock too; it is re-entrant in a process)
+        with run_folder(sweep_dir, what=f"DOE sweep {spec.stage!r}", finished_marker=None):
+            res = run_stage(spec, sweep_dir, launch, extra, metadata=run_metadata(spec.base_seed))
         log.info(f"DOE stage {spec.stage!r}: table {res.table_path} ({res.n_run_now} run now, "
                  f"{res.n_reused} reused, {len(res.failed)} failed)")
         if res.failed and spec.fail_on_error:

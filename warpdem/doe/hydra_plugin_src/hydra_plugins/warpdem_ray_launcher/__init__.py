@@ -1,0 +1,1 @@
+"""Hydra launcher plugin `hydra/launcher=warpdem_ray`: every job a Ray task on a running cluster."""
