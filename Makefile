@@ -6,16 +6,16 @@ STAMP := $(VENV)/.installed
 
 .PHONY: demo test setup clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml Makefile
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q -e '.[test]'
+	$(BIN)/pip install -q -e '.[test,cluster]'
 	touch $(STAMP)
 
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/warpdem-calibrate app=cylinder_lift_demo target=35 screening.runs=8 box_behnken.center=3 \
+	$(BIN)/warpdem calibrate app=cylinder_lift_demo target=35 screening.runs=8 box_behnken.center=3 \
 	    verification.replicates=3 alpha=0.1
 
 test: $(STAMP)

@@ -15,13 +15,23 @@ defaults:
   - _self_
 
 seed: 0
-progress: true
-# where the run writes results.h5, result.json; Hydra's run dir by default
+progress: true         # a bar per run, on a terminal only (never in a sweep or a log file)
+# a folder that holds a finished run (result.json) is only run into again with overwrite=true
+# (run it again from the start) or resume=true (keep it and report its result); an interrupted
+# run's folder is continued from its checkpoint (resume=true says so explicitly)
+overwrite: false
+resume: false
+# where the run writes results.h5, result.json; Hydra's run dir by default (microseconds and a
+# per-process suffix: two runs started at once never share a folder). One run per folder: the
+# run_lock callback holds a lock on the folder while the run (or sweep) writes into it.
 hydra:
   run:
-    dir: outputs/${hydra:runtime.choices.experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/${hydra:runtime.choices.experiment}/${now:%Y-%m-%d_%H-%M-%S-%f}_${warpdem_run_suffix:}
   sweep:
-    dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S-%f}_${warpdem_run_suffix:}
     subdir: ${hydra:job.num}
+  callbacks:
+    run_lock:
+      _target_: warpdem.runlock.HydraRunLock
   job:
     chdir: false

@@ -64,7 +64,20 @@ def test_chain_killed_and_resumed(tmp_path):
     assert sorted(new_runs) == sorted(expected)  # exactly the missing points, each once
     assert len(new_runs) == 61 - sum(len(v) for v in done_at_kill.values())
 
+    # the chain's last lines: where the report and the card are, how to see its runs; the
+    # progress line counts the resumed chain's simulations, the reused ones included
+    last = r.stdout.strip().splitlines()[-4:]
+    assert last[0] == f"[calibrate] report: {out / 'report.md'} (Markdown, figures in {out / 'figures'}; " \
+                      "open it in a Markdown viewer, e.g. an editor's preview)", last
+    assert last[1].startswith(f"[calibrate] material card: {out / 'material_card.yaml'}; LIGGGHTS input fragment: ")
+    assert "warpdem view" in last[3]
+    progress = [line for line in r.stderr.splitlines() if line.startswith("[calibrate] ")]
+    assert progress and progress[-1].startswith("[calibrate] done 61/61 simulations, 0 failed, ")
+    assert f"{61 - len(new_runs)} reused" in progress[-1]
+    assert len(progress) < 40, progress            # a log, not a line per simulation
+
     card = yaml.safe_load((out / "material_card.yaml").read_text())
+    assert card["model"]["simulated_moduli"]["stem"]["shear_modulus"] == 6.0e6   # the toy: no cap
     cal = card["calibration"]
     assert set(cal["calibrated"]) == {"interaction.stem_stem.static_friction", "interaction.stem_steel.static_friction",
                                       "interaction.stem_stem.rolling_friction", "interaction.stem_leaf.rolling_friction"}

@@ -40,8 +40,11 @@ def test_every_option_instantiates(group, option):
 
 @pytest.mark.parametrize("option", options("shape"))
 def test_every_shape_builds_a_clump(option):
+    # shape=stl has one required input, the file (tests/test_stl_config.py tests it fully)
+    need = {"stl": [f"shapes.probe.path={Path(__file__).parent / 'data' / 'tetra_30x20x12mm.stl'}",
+                    "shapes.probe.scale=1.0e-3"]}
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"+shape@shapes.probe={option}"])
+        cfg = compose(config_name="config", overrides=[f"+shape@shapes.probe={option}", *need.get(option, [])])
     spec = instantiate(cfg.shapes.probe)
     shape = spec.build()
     assert len(shape.radii) >= 1 and (shape.radii > 0).all()
@@ -67,7 +70,7 @@ def test_bad_material_value_names_field():
     from warpdem.config import MaterialSet
     from warpdem.errors import ConfigError
 
-    with pytest.raises(ConfigError, match=r"material\.stem\.poisson_ratio = 0\.5 .*\(-1\.0, 0\.5\)"):
+    with pytest.raises(ConfigError, match=r"material\.stem\.poisson_ratio = 0\.5: .*\(-1\.0, 0\.5\)"):
         MaterialSet(stem={"density": 1000, "shear_modulus": 1e6, "poisson_ratio": 0.5})
 
 

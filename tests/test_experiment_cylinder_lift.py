@@ -89,10 +89,10 @@ def test_pile_falls_when_friction_falls(tmp_path):
 
 
 @pytest.mark.parametrize("override,match", [
-    ("experiment.lift_speed=-0.05", r"experiment\.lift_speed = -0\.05 .*\(0\.0, inf\)"),
+    ("experiment.lift_speed=-0.05", r"experiment\.lift_speed = -0\.05: .*\(0\.0, inf\)"),
     ("scale.cylinder_lift.diameter=0", r"scale\.cylinder_lift\.diameter = 0"),
     ("+scale.cylinder_lift.diamter=0.1", r"unknown keys \['diamter'\]"),
-    ("experiment.particles=[stalk]", r"shape 'stalk'"),
+    ("experiment.particles=[stalk]", r"experiment\.particles = 'stalk': not a configured shape"),
 ])
 def test_bad_config_fails_before_simulating(tmp_path, override, match):
     from warpdem.errors import ConfigError

@@ -73,13 +73,13 @@ def test_leaf_raft_slides_at_atan_mu_s_with_rolling_type_a():
 
 
 def test_bad_config_fails_before_the_simulation():
-    with pytest.raises(BAD, match=r"experiment\.partner = 'wood' is not a material"):
+    with pytest.raises(BAD, match=r"experiment\.partner = 'wood': not a material"):
         _run(["experiment.partner=wood"])
-    with pytest.raises(BAD, match=r"experiment\.particle = 'twig' is not a configured shape"):
+    with pytest.raises(BAD, match=r"experiment\.particle = 'twig': not a configured shape"):
         _run(["experiment.particle=twig"])
-    with pytest.raises(BAD, match=r"experiment\.max_angle = 95\.0 is outside the allowed range"):
+    with pytest.raises(BAD, match=r"experiment\.max_angle = 95\.0: outside the allowed range"):
         _run(["experiment.max_angle=95.0"])
-    with pytest.raises(BAD, match=r"scale\.incline_sliding\.tilt_rate = 0\.0 is outside"):
+    with pytest.raises(BAD, match=r"scale\.incline_sliding\.tilt_rate = 0\.0: outside"):
         _run(["scale.incline_sliding.tilt_rate=0.0"])
     with pytest.raises(BAD, match=r"experiment\.detection has unknown keys \['slide'\]"):
         _run(["+experiment.detection.slide=1"])

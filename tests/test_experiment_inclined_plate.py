@@ -94,13 +94,13 @@ def test_study_pairing_on_a_leaf_plate_records_readings_and_band(tmp_path):
 
 
 def test_bad_config_fails_before_the_simulation():
-    with pytest.raises(BAD, match=r"experiment\.partner = 'wood' is not a material"):
+    with pytest.raises(BAD, match=r"experiment\.partner = 'wood': not a material"):
         _run(["experiment.partner=wood"])
     with pytest.raises(BAD, match=r"experiment\.pairing = 'pairs' is not one of"):
         _run(["experiment.pairing=pairs"])
     with pytest.raises(BAD, match=r"experiment\.depths = \[0\.1, 0\.1\]: h1 and h2 must differ"):
         _run(["experiment.depths=[0.1,0.1]"])
-    with pytest.raises(BAD, match=r"scale\.inclined_plate\.throws = 1 is outside"):
+    with pytest.raises(BAD, match=r"scale\.inclined_plate\.throws = 1: outside"):
         _run(["scale.inclined_plate.throws=1"])
 
 

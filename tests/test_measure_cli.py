@@ -87,7 +87,7 @@ def test_bad_input_exit_2_with_message(capsys, tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("partner,h0,h1,h2,s1,s2\nsteel,0.3,0.1,0.3,0.2,abc\n")
     assert main(["restitution", str(bad)]) == 2
-    assert "row 2, column 's2' = 'abc' is not a number" in capsys.readouterr().err
+    assert "line 2, column 's2' = 'abc' is not a number" in capsys.readouterr().err
     bad.write_text("h0,s\n0.3,0.2\n")
     assert main(["restitution", str(bad)]) == 2
     assert "column(s) ['height_level'] missing" in capsys.readouterr().err
@@ -99,4 +99,4 @@ def test_bad_input_exit_2_with_message(capsys, tmp_path):
     assert "throw 0" in capsys.readouterr().err
     bad.write_text("angle_deg\n95\n")
     assert main(["friction", str(bad)]) == 2
-    assert "= 95.0 is outside the allowed range (0.0, 90.0)" in capsys.readouterr().err
+    assert "= 95.0: outside the allowed range; allowed: (0.0, 90.0)" in capsys.readouterr().err

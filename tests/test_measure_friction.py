@@ -33,7 +33,7 @@ def test_friction_from_angles():
     assert res.mu_summary.mean == pytest.approx(mu.mean(), rel=1e-12)
     assert res.mu_summary.sd == pytest.approx(mu.std(ddof=1), rel=1e-12)
     assert res.to_dict()["range"] == pytest.approx([mu.min(), mu.max()])
-    with pytest.raises(ConfigError, match=r"tilt angle\[1\] \(deg\) = 95.0 is outside"):
+    with pytest.raises(ConfigError, match=r"tilt angle\[1\] \(deg\) = 95.0: outside"):
         friction_from_angles([20.0, 95.0])
 
 

@@ -15,7 +15,7 @@ import chain_wall_time  # noqa: E402
 LOG = """start 2026-12-16T17:45:04Z on a595dbf
 pause 2026-12-16T18:02:32Z (SIGSTOP: a benchmark)
 resume 2026-12-16T18:06:40Z
-stop 2026-12-16T20:00:00Z (end of session 9)
+stop 2026-12-16T20:00:00Z (end of the day)
 start 2026-12-17T09:00:00Z on a595dbf
 start 2026-12-17T10:00:00Z (the previous one was cut off)
 pause 2026-12-17T10:30:00Z

@@ -2,81 +2,27 @@
 
 from __future__ import annotations
 
-import base64
-import io
-import json
 import os
 import shutil
-import socket
 import subprocess
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from warpdem.viewer.headless import WINDOW, find_chromium as _find_chromium, free_port as _free_port
+from warpdem.viewer.headless import launch as _launch, new_tab as _new_tab, stop as _stop
+
 pytestmark = pytest.mark.browser
 
 ARTIFACTS = Path(__file__).resolve().parent.parent / "test-artifacts"
-WINDOW = (1280, 800)
 MIN_TYPE_PIXELS = 400  # each type's colour must cover at least this many pixels of the region
 HUE_TOL_DEG = 14.0     # shading changes brightness, not hue: match on hue and saturation
 MIN_SATURATION = 0.45
 MIN_LINE_PIXELS = 300  # the two pile lines, 2 mm thick, span a few hundred pixels
 MIN_CHANGED_FRACTION = 0.01  # after the slider move, >= 1 % of the region's pixels differ
-
-
-def _find_chromium() -> str | None:
-    for name in ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable"):
-        p = shutil.which(name)
-        if p:
-            return p
-    return None
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class DevTools:
-    """Minimal Chrome DevTools protocol client over one page's websocket."""
-
-    def __init__(self, ws_url: str):
-        import websocket
-
-        self.ws = websocket.create_connection(ws_url, timeout=30, suppress_origin=True)
-        self._id = 0
-
-    def call(self, method: str, **params):
-        self._id += 1
-        self.ws.send(json.dumps({"id": self._id, "method": method, "params": params}))
-        while True:
-            msg = json.loads(self.ws.recv())
-            if msg.get("id") == self._id:
-                if "error" in msg:
-                    raise RuntimeError(f"{method}: {msg['error']}")
-                return msg.get("result", {})
-
-    def screenshot(self) -> np.ndarray:
-        from PIL import Image
-
-        for attempt in range(10):
-            try:
-                data = base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
-                break
-            except RuntimeError as err:
-                # the page is still being (re)attached while it loads: wait real time and retry
-                if "Not attached" not in str(err) or attempt == 9:
-                    raise
-                time.sleep(0.5)
-        return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
-
-    def close(self):
-        self.ws.close()
 
 
 def _hsv(img: np.ndarray):
@@ -111,39 +57,7 @@ def chromium():
     return path
 
 
-def _new_tab(port: int, url: str) -> DevTools:
-    """A fresh tab at `url`. A new tab per origin: a cross-origin navigation (http -> file) moves
-    the page to another renderer and detaches the DevTools session."""
-    req = urllib.request.Request(f"http://127.0.0.1:{port}/json/new?{url}", method="PUT")
-    with urllib.request.urlopen(req, timeout=5) as r:
-        target = json.load(r)
-    dev = DevTools(target["webSocketDebuggerUrl"])
-    dev.call("Emulation.setDeviceMetricsOverride", width=WINDOW[0], height=WINDOW[1],
-             deviceScaleFactor=1, mobile=False)
-    return dev
-
-
-def _launch(chromium: str, profile: str):
-    """Start headless chromium; returns (process, DevTools port) once the endpoint answers."""
-    port = _free_port()
-    proc = subprocess.Popen(
-        [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-         "--use-angle=swiftshader", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}",
-         f"--remote-debugging-port={port}", f"--window-size={WINDOW[0]},{WINDOW[1]}", "about:blank"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 20
-    while time.monotonic() < deadline:
-        try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/version", timeout=1):
-                return proc, port
-        except OSError:
-            time.sleep(0.2)
-    proc.kill()
-    raise RuntimeError("chromium started but its DevTools endpoint never answered")
-
-
-def _wait_for_particles(dev: DevTools, region, colours, timeout_s: float):
+def _wait_for_particles(dev, region, colours, timeout_s: float):
     """Screenshot every 0.5 s (real time) until every type colour shows, or timeout."""
     deadline = time.monotonic() + timeout_s
     while True:
@@ -221,11 +135,7 @@ def test_replay_viewer_draws_particles_and_the_slider_changes_the_picture(tmp_pa
     finally:
         if dev is not None:
             dev.close()
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        _stop(proc)
         viewer.close()
         shutil.rmtree(profile, ignore_errors=True)
 

@@ -114,7 +114,7 @@ def test_update_hz_is_range_checked():
     from warpdem.errors import ConfigError
     from warpdem.viewer.live import LiveViewer
 
-    with pytest.raises(ConfigError, match=r"viewer.update_hz = 0 is outside the allowed range \(0.0, 1000.0\]"):
+    with pytest.raises(ConfigError, match=r"viewer.update_hz = 0: outside the allowed range; allowed: \(0.0, 1000.0\]"):
         LiveViewer(synthetic_static(3), port=0, update_hz=0, verbose=False)
 
 

@@ -7,8 +7,8 @@ STUDY_OUT_DIR is a `gap validate --out` folder (its simulations/ cache and CASE/
 CASE/measurements.yaml). Prints, for the fit and for the truth (base parameters, TRUE_STRENGTH),
 the calibration rows' chi2 with the all-seed means (sigma^2 = sigma_real^2 + sd^2 / seeds) and
 as the diagnosis read it (replicate-seed means with the control variate). The missing seeds are
-simulated (two worker processes). Session 15 (README, "Why velocity restitution's strength
-misses") used it on vr_double_a and vr_double_b.
+simulated (two worker processes). It explains the bench twin study's velocity-restitution
+strengths on vr_double_a and vr_double_b (docs/gap-validation.md).
 """
 import json, sys
 import numpy as np

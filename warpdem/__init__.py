@@ -1,3 +1,3 @@
 """warpdem: discrete element method on NVIDIA Warp for agricultural bulk materials."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"

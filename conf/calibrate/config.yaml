@@ -2,6 +2,7 @@
 # hydra/sweeper=doe with `launcher`. Rerun with the same out_dir to resume.
 defaults:
   - app: toy
+  - launcher: local    # local (joblib) | basic | slurm | ray | submitit_local | submitit_debug: conf/calibrate/launcher/
   - _self_
 
 target: 40.12          # [deg] measured angle of repose (study: 40.12, CV 2.36 %)
@@ -15,14 +16,16 @@ ascent:
   step: 0.5            # coded step of the largest effect (path: steepest only)
 box_behnken: {center: 5}
 verification: {replicates: 5}
-launcher:
-  name: local          # conf/hydra/launcher/local.yaml (joblib); also basic, slurm, ray_cluster
-  overrides: []        # e.g. [hydra.launcher.n_jobs=4]
 max_batch_size: null   # jobs per launcher call; the stage table is rewritten after each
 app_cwd: null          # working directory of the app's processes (null: this one)
 out_dir: ${hydra:runtime.output_dir}
 hydra:
   run:
-    dir: outputs/calibrate/${app.name}_${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/calibrate/${app.name}_${now:%Y-%m-%d_%H-%M-%S-%f}_${warpdem_run_suffix:}
+  callbacks:
+    run_lock:   # one chain per folder, taken before Hydra writes .hydra/ there
+      _target_: warpdem.runlock.HydraRunLock
+      what: calibration chain
+      finished_marker: null
   job:
     chdir: false

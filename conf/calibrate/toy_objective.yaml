@@ -20,8 +20,8 @@ interaction:
   leaf_steel: {restitution: 0.30, static_friction: 0.50, rolling_friction: 0.15}
 hydra:
   run:
-    dir: outputs/toy_objective/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/toy_objective/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweep:
-    dir: multirun/toy_objective/${now:%Y-%m-%d_%H-%M-%S}
+    dir: multirun/toy_objective/${now:%Y-%m-%d_%H-%M-%S-%f}
   job:
     chdir: false

@@ -7,3 +7,4 @@ wall_material: steel
 measure:
   n_sectors: 16
   fit_range: [0.2, 0.8]
+walls: []                 # extra walls: STL meshes or analytic, with prescribed motion (warpdem.experiments.walls)

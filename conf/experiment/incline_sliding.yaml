@@ -14,3 +14,4 @@ detection:                # warpdem.measure.friction.detect_slide_onset threshol
   slip_fraction: 0.5
   min_consecutive: 3
   backtrack_fraction: 0.02  # onset = where the slip was still 0.02 mm (creep is ~1e-3 mm)
+walls: []                 # extra walls: STL meshes or analytic, with prescribed motion (warpdem.experiments.walls)

@@ -10,3 +10,4 @@ depths: [0.1, 0.2]        # h1, h2 [m] below the impact point
 pairing: groups           # groups: the study's (half the throws per depth, mean of groups) | per_throw
 band_half_width: 0.02     # [m] readings landing farther off the flight line are discarded
 steps_per_contact: 50     # dt resolves the shortest plate impact (Hertz duration) with this many steps
+walls: []                 # extra walls: STL meshes or analytic, with prescribed motion (warpdem.experiments.walls)

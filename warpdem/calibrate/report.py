@@ -14,9 +14,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
+from warpdem.calibrate.model import SUB_MODELS, describe_model, shear_modulus_of  # noqa: E402
 from warpdem.doe import plots  # noqa: E402
-from warpdem.doe.table import write_text_atomic  # noqa: E402
+from warpdem.errors import ConfigError  # noqa: E402
+from warpdem.fileio import atomic_write_text  # noqa: E402
 from warpdem.run_info import run_metadata  # noqa: E402
+from warpdem.stiffness import CAP_EXEMPT  # noqa: E402
 
 
 def _f(v, fmt=".4g"):
@@ -68,46 +71,189 @@ def _ascent_figure(res, path):
     return plots.save_figure(fig, path)
 
 
-def liggghts_snippet(card: dict, calibrated_paths: list[str]) -> str:
-    """`fix property/global` lines from the card's material/interaction sections (atom types in
-    the order of `material`). Pairs missing from the config are flagged, never invented silently."""
-    # config groups carry `_target_` and `name` beside the materials / pairs: keep the mappings
+LIGGGHTS_SOFT_FLOOR = 5.0e6   # [Pa] LIGGGHTS refuses a youngsModulus below this in SI units ...
+LIGGGHTS_HARD_CEILING = 1.0e9  # [Pa] ... and above this, unless told soft_/hard_particles yes
+#: sub-models the fragment assumes when the app's config records none (a toy objective)
+DEFAULT_CONTACT = {"rolling": {"model": "RollingTypeA"}, "cohesion": {"model": "NullCohesion"},
+                   "tangential": {"model": "MindlinTangential"}, "normal": {"model": "HertzNormal"}}
+
+
+def liggghts_restitution(e: float, damping: str | None) -> float:
+    """The coefficientRestitution that gives LIGGGHTS (beta = ln e / sqrt(ln^2 e + pi^2)) the
+    damping ratio warpdem simulated for e: e itself for `edem`; for `restitution_exact` the e'
+    whose LIGGGHTS beta equals warpdem's exact beta, e' = exp(pi beta / sqrt(1 - beta^2))."""
+    if damping != "restitution_exact" or e >= 1.0:
+        return float(e)
+    from warpdem.engine.damping import exact_beta  # SciPy only (no Warp); disk-cached per e
+
+    beta = exact_beta(float(e))
+    return math.exp(math.pi * beta / math.sqrt(1.0 - beta * beta))
+
+
+def liggghts_fragment(card: dict) -> str:
+    """A LIGGGHTS 3.x input fragment (units si, atom_style granular) for the model the card
+    states: `fix property/global` lines for the simulated moduli (after the stiffness cap), the
+    pair table, `pair_style gran` with the sub-models, `pair_coeff * *` and `fix wall/gran`
+    templates. Atom types follow the order of `material`; pairs missing from the config are
+    flagged, never invented silently (a wall-wall pair, which LIGGGHTS never evaluates, gets
+    neutral placeholders and a comment)."""
+    cal, model = card.get("calibration", {}), card.get("model") or {}
     mats = [k for k, v in card.get("material", {}).items() if isinstance(v, dict)]
     inter = {k: v for k, v in card.get("interaction", {}).items() if isinstance(v, dict)}
-    lines = ["# LIGGGHTS material parameters from warpdem calibration",
-             "# atom types: " + ", ".join(f"{i + 1}={m}" for i, m in enumerate(mats)),
-             f"# calibrated: {', '.join(calibrated_paths)}"]
+    prov = cal.get("provenance", {})
+    lines = ["# LIGGGHTS input fragment: the contact model warpdem calibrated",
+             f"# {cal.get('response')} -> {cal.get('target')} with app {cal.get('app')}, "
+             + (f"scale={model['scale']}; " if model.get("scale") else "no scale recorded; ")
+             + f"warpdem {prov.get('warpdem_version')}, git {prov.get('git_revision')}, {prov.get('created_utc')}",
+             f"# calibrated: {', '.join(cal.get('calibrated', {}))}",
+             "# Use in a script with `units si`, `atom_style granular`, `newton off`, `communicate single vel yes`,",
+             "# after the box and atom types exist (create_box / read_data) and before `run`."]
     if not mats:
         return "\n".join(lines + ["# (the app config has no `material` section; nothing to write)"]) + "\n"
-
-    def e_mod(m):
-        d = card["material"][m]
-        if d.get("youngs_modulus") is not None:
-            return float(d["youngs_modulus"])
-        return 2.0 * float(d["shear_modulus"]) * (1.0 + float(d["poisson_ratio"]))
-
+    walls = [m for m in mats if m in CAP_EXEMPT]
+    lines.append("# atom types: " + ", ".join(f"{i + 1}={m}" for i, m in enumerate(mats))
+                 + (f"; wall material: {', '.join(walls)} (the type of fix wall/gran and mesh/surface)" if walls else ""))
+    moduli = model.get("simulated_moduli") or {}
+    if not moduli:
+        moduli = {m: {"youngs_modulus": 2 * shear_modulus_of(m, card["material"][m])
+                      * (1 + float(card["material"][m]["poisson_ratio"])),
+                      "poisson_ratio": float(card["material"][m]["poisson_ratio"]), "capped": False} for m in mats}
+    capped = [m for m in mats if moduli[m].get("capped")]
+    if capped:
+        cap = model.get("stiffness_cap")
+        lines.append(f"# MODULI CAPPED: at scale={model.get('scale')} particle shear moduli are capped at {cap:g} Pa "
+                     "(stiffness_cap). These are the moduli the calibration simulated, so the fitted frictions")
+        lines.append("# belong to them. Uncapped (measured) values, not simulated: "
+                     + "; ".join(f"{m} E = {moduli[m]['configured_youngs_modulus']:.6g} Pa "
+                                 f"(G = {moduli[m]['configured_shear_modulus']:.6g})" for m in capped)
+                     + ". Recalibrate at scale=paper before using them.")
+    elif model.get("scale") is not None:
+        lines.append(f"# moduli as simulated at scale={model.get('scale')}: no stiffness cap applied")
+    contact = model.get("contact")
+    sub = contact or DEFAULT_CONTACT
+    rolling, cohesion = sub["rolling"]["model"], sub["cohesion"]["model"]
+    damping = (model.get("damping") or {}).get("model")
+    if contact is None:
+        lines.append("# the app records no contact model: written for warpdem's default, Hertz-Mindlin with "
+                     "rolling type A (cdt), no cohesion")
+    else:
+        lines.append(f"# contact {contact.get('name')}: normal {sub['normal']['model']}, tangential "
+                     f"{sub['tangential']['model']}, rolling {rolling}, cohesion {cohesion}; damping {damping}")
+    if model.get("effects"):
+        lines.append(f"# WARNING: warpdem effects {model['effects']} were on; they have no LIGGGHTS counterpart here")
+    unsupported = [f"{part} {sub[part]['model']}" for part in ("normal", "tangential", "rolling", "cohesion")
+                   if sub[part]["model"] not in SUB_MODELS]
+    if unsupported:
+        lines.append(f"# WARNING: {', '.join(unsupported)} have no LIGGGHTS keyword here; the pair_style line "
+                     "leaves them out")
+    if any(moduli[m]["youngs_modulus"] < LIGGGHTS_SOFT_FLOOR for m in mats):
+        lines.append(f"soft_particles yes   # a youngsModulus below LIGGGHTS' SI floor of {LIGGGHTS_SOFT_FLOOR:g} Pa")
+    if any(moduli[m]["youngs_modulus"] > LIGGGHTS_HARD_CEILING for m in mats):
+        lines.append(f"hard_particles yes   # a youngsModulus above LIGGGHTS' SI ceiling of {LIGGGHTS_HARD_CEILING:g} Pa "
+                     "(the walls' steel)")
     n = len(mats)
-    lines.append("fix m1 all property/global youngsModulus peratomtype " + " ".join(f"{e_mod(m):.6g}" for m in mats))
-    lines.append("fix m2 all property/global poissonsRatio peratomtype " +
-                 " ".join(f"{float(card['material'][m]['poisson_ratio']):.6g}" for m in mats))
-    missing = set()
-    for fix_id, (prop, key) in enumerate([("coefficientRestitution", "restitution"),
-                                          ("coefficientFriction", "static_friction"),
-                                          ("coefficientRollingFriction", "rolling_friction")], start=3):
+    lines.append("fix m1 all property/global youngsModulus peratomtype "
+                 + " ".join(f"{moduli[m]['youngs_modulus']:.6g}" for m in mats))
+    lines.append("fix m2 all property/global poissonsRatio peratomtype "
+                 + " ".join(f"{moduli[m]['poisson_ratio']:.6g}" for m in mats))
+
+    missing, placeholders = set(), set()
+
+    def table(key, convert=float, placeholder=0.0):
         vals = []
         for a in mats:
             for b in mats:
                 d = inter.get(f"{a}_{b}") or inter.get(f"{b}_{a}")
                 if d is None or d.get(key) is None:
-                    missing.add(f"{min(a, b)}-{max(a, b)}")
-                    vals.append("NaN")
+                    if a in walls and b in walls:
+                        placeholders.add(f"{min(a, b)}-{max(a, b)}")
+                        vals.append(f"{placeholder:.6g}")
+                    else:
+                        missing.add(f"{min(a, b)}-{max(a, b)}")
+                        vals.append("NaN")
                 else:
-                    vals.append(f"{float(d[key]):.6g}")
-        lines.append(f"fix m{fix_id} all property/global {prop} peratomtypepair {n} " + " ".join(vals))
+                    vals.append(f"{convert(float(d[key]), a, b):.6g}")
+        return f"peratomtypepair {n} " + " ".join(vals)
+
+    if damping == "restitution_exact":
+        lines.append("# coefficientRestitution: warpdem's damping restitution_exact gives a binary Hertz collision "
+                     "exactly e; LIGGGHTS' beta(e) formula rebounds higher, so each value is the e' with LIGGGHTS' "
+                     "beta(e') = warpdem's beta(e). Configured e: "
+                     + ", ".join(f"{k} {float(v['restitution']):g}" for k, v in inter.items() if "restitution" in v))
+    lines.append("fix m3 all property/global coefficientRestitution "
+                 + table("restitution", lambda e, a, b: liggghts_restitution(e, damping), 0.5))
+    lines.append("fix m4 all property/global coefficientFriction " + table("static_friction", lambda v, a, b: v))
+    fix_id = 5
+    roll_kw = SUB_MODELS.get(rolling, ("", ""))[1]
+    if rolling == "RollingTypeA":
+        lines.append("# coefficientRollingFriction: cdt's lever is R_eff = R_i R_j / (R_i + R_j) between particles "
+                     "and R_i at a wall; warpdem's is the contact point's distance to the centre, ~R_i, so particle-"
+                     "particle values are doubled (exact for equal radii), particle-wall values kept")
+        lines.append(f"fix m{fix_id} all property/global coefficientRollingFriction "
+                     + table("rolling_friction", lambda v, a, b: v if (a in walls or b in walls) else 2.0 * v))
+        fix_id += 1
+    elif rolling == "RollingTypeC":
+        eta = (sub["rolling"].get("parameters") or {}).get("damping_ratio", 0.3)
+        lines.append("# epsd: k_r = 2.25 k_n mu_r^2 R*^2 and the limit mu_r R* F_n use R_eff in both codes: values kept")
+        lines.append(f"fix m{fix_id} all property/global coefficientRollingFriction "
+                     + table("rolling_friction", lambda v, a, b: v))
+        lines.append(f"fix m{fix_id + 1} all property/global coefficientRollingViscousDamping peratomtypepair {n} "
+                     + " ".join([f"{float(eta):.6g}"] * (n * n)) + "   # eta_r, warpdem contact.rolling.damping_ratio")
+        fix_id += 2
+    coh_kw = SUB_MODELS.get(cohesion, ("", ""))[1]
+    if cohesion == "SJKRCohesion":
+        lines.append(f"fix m{fix_id} all property/global cohesionEnergyDensity "
+                     + table("cohesion_energy_density", lambda v, a, b: v) + "   # [J/m^3], F = k A as warpdem")
+    # LIGGGHTS parses the sub-models in this order only (model, tangential, cohesion, rolling_friction)
+    models = " ".join(kw for kw in (SUB_MODELS.get(sub["normal"]["model"], ("", ""))[1],
+                                     SUB_MODELS.get(sub["tangential"]["model"], ("", ""))[1], coh_kw, roll_kw) if kw)
+    lines += ["# limitForce on: no tensile normal force from damping, as warpdem clamps it",
+              f"pair_style gran {models} limitForce on", "pair_coeff * *",
+              "# walls (templates; one fix per wall, the same model string, the wall material's type):"]
+    wall_type = mats.index(walls[0]) + 1 if walls else n
+    lines.append(f"# fix wall_floor all wall/gran {models} primitive type {wall_type} zplane 0.0 limitForce on")
+    lines.append(f"# fix cyl all mesh/surface file cylinder.stl type {wall_type}")
+    lines.append(f"# fix wall_mesh all wall/gran {models} mesh n_meshes 1 meshes cyl limitForce on")
+    at = next(i for i, line in enumerate(lines) if line.startswith("# atom types:")) + 1
+    if placeholders:
+        lines.insert(at, "# pairs " + ", ".join(sorted(placeholders)) + " are not in the config: wall-wall pairs, "
+                     "which LIGGGHTS never evaluates; written as neutral placeholders")
     if missing:
-        lines.insert(3, "# WARNING: pairs " + ", ".join(sorted(missing)) + " are not in the config "
-                     "(written as NaN): set them before use (e.g. wall-wall pairs that never touch)")
+        lines.insert(at, "# WARNING: pairs " + ", ".join(sorted(missing)) + " are not in the config (written as NaN): "
+                     "set them before use")
     return "\n".join(lines) + "\n"
+
+
+def model_paragraph(model: dict) -> str:
+    """The report's statement of the simulated model (the card's `model` section in words)."""
+    if model.get("scale") is None and not model.get("contact"):
+        text = "Model: the app's config records no scale or contact model."
+    else:
+        cap = model.get("stiffness_cap")
+        moduli = model.get("simulated_moduli") or {}
+        if cap is None:
+            stiff = "no stiffness cap"
+        else:
+            stiff = (f"particle shear moduli capped at {cap:g} Pa ("
+                     + ", ".join(f"{m} {d['configured_shear_modulus']:g} → {d['shear_modulus']:g} Pa"
+                                 for m, d in moduli.items() if d.get("capped")) + "); the calibrated values "
+                     "belong to the capped moduli")
+        c = model.get("contact") or {}
+        contact = (f"contact `{c.get('name')}` (normal {c['normal']['model']}, tangential {c['tangential']['model']}, "
+                   f"rolling {c['rolling']['model']}, cohesion {c['cohesion']['model']})" if c else "no contact model recorded")
+        damping = (model.get("damping") or {}).get("model")
+        text = f"Model simulated: scale `{model.get('scale')}`, {stiff}; {contact}; damping `{damping}`."
+    if model.get("omitted_factors"):
+        text += f" Not screened (app.omit_factors): {', '.join(model['omitted_factors'])}."
+    return text
+
+
+CARD_HEADER = """\
+# warpdem material card: the calibrated parameter set and the model it belongs to.
+# calibration: target, fit and provenance; model: the scale, the stiffness cap and the moduli
+# actually simulated (after the cap), the contact sub-models and the damping; material and
+# interaction: the app's configuration at the optimum (moduli as configured, before any cap).
+"""
 
 
 def write_outputs(res: dict, out_dir, app_cfg: dict, seed: int) -> dict:
@@ -141,11 +287,20 @@ def write_outputs(res: dict, out_dir, app_cfg: dict, seed: int) -> dict:
                             "relative_error_percent": ver["relative_error_percent"],
                             "calibrated": res["optimum_real"], "held_at_mid_level": res["held"],
                             "provenance": prov}}
+    # the model of the verification runs themselves; the chain's pre-run reading otherwise
+    sim_model = dict(res.get("simulated_model") or {})
+    if job_cfg.get("material"):
+        try:
+            sim_model = describe_model(job_cfg)
+        except ConfigError as exc:   # a finished chain still writes its card, with the pre-run reading
+            sim_model["note"] = f"the verification job's config could not be read ({exc}); model as read before the runs"
+    sim_model["omitted_factors"] = list(res.get("omitted_factors", []))
+    card["model"] = sim_model
     for section in ("material", "interaction"):
         if section in job_cfg:
             card[section] = job_cfg[section]
-    write_text_atomic(out / "material_card.yaml", yaml.safe_dump(card, sort_keys=False))
-    write_text_atomic(out / "liggghts_materials.in", liggghts_snippet(card, list(res["optimum_real"])))
+    atomic_write_text(out / "material_card.yaml", CARD_HEADER + yaml.safe_dump(card, sort_keys=False))
+    atomic_write_text(out / "liggghts_materials.in", liggghts_fragment(card))
 
     calib = {"target": res["target"], "response": resp, "significant": sig,
              "screening": scr.summary(), "ascent": {"path": res["ascent_path"].tolist(),
@@ -155,13 +310,14 @@ def write_outputs(res: dict, out_dir, app_cfg: dict, seed: int) -> dict:
              "box_behnken": {"factors": bb_space.as_list(), **model.summary(),
                              "coefficients_real": model.real_coefficients(bb_space.mid, bb_space.half_range)},
              "optimum": opt_summary, "verification": ver, "timings_s": res["timings"], "provenance": prov}
-    write_text_atomic(out / "calibration.json", json.dumps(calib, indent=2, default=float))
+    atomic_write_text(out / "calibration.json", json.dumps(calib, indent=2, default=float))
 
     rel = lambda p: p.relative_to(out).as_posix()  # noqa: E731
     sp = res["space"]
     md = [f"# Calibration report: {resp} → {res['target']:g}", "",
           f"App: `{app_cfg.get('name')}` ({app_cfg.get('module') or app_cfg.get('command')}); "
           f"warpdem {prov['warpdem_version']}, git {prov['git_revision']}, seed {seed}, {prov['created_utc']}.", "",
+          model_paragraph(sim_model), "",
           "| stage | runs | wall time of this invocation [s] | jobs launched now |", "|---|---|---|---|"]
     for key, name in [("screening", "Plackett-Burman screening"), ("ascent", "steepest ascent"),
                       ("box_behnken", "Box-Behnken"), ("verification", "verification")]:
@@ -209,8 +365,37 @@ def write_outputs(res: dict, out_dir, app_cfg: dict, seed: int) -> dict:
            "", f"Mean {_f(ver['mean'])}, sd {_f(ver['sd'])}, relative error of the mean "
            f"{_f(ver['relative_error_percent'])} % to the target {res['target']:g}.", "",
            "## Outputs", "", "- `material_card.yaml`: calibrated parameter set (full material/interaction config at the optimum)",
-           "- `liggghts_materials.in`: the same as LIGGGHTS `fix property/global` lines",
+           "- `liggghts_materials.in`: the same as a LIGGGHTS input fragment (properties, `pair_style gran`, wall templates)",
            "- `calibration.json`: every number in this report", "- `NN_stage/doe_table.csv`: each stage's jobs and results"]
-    write_text_atomic(out / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(out / "report.md", "\n".join(md) + "\n")
     return {"report": out / "report.md", "card": out / "material_card.yaml",
             "liggghts": out / "liggghts_materials.in", "json": out / "calibration.json"}
+
+
+def _model_in_brief(model: dict) -> str:
+    """' (scale ci, particle shear moduli at the 2e+06 Pa cap)': what the card's values belong to."""
+    if model.get("scale") is None:
+        return ""
+    capped = sorted(m for m, d in (model.get("simulated_moduli") or {}).items() if d.get("capped"))
+    cap = model.get("stiffness_cap")
+    return (f" (scale {model['scale']}; " + (f"{', '.join(capped)} shear moduli simulated at the {cap:g} Pa cap)"
+                                             if capped else "moduli as measured)"))
+
+
+def closing_lines(res: dict, paths: dict) -> list[str]:
+    """What a finished chain prints last: where the report, card and runs are, and the commands
+    that open them."""
+    out = Path(paths["report"]).parent
+    lines = [f"[calibrate] report: {paths['report']} (Markdown, figures in {out / 'figures'}; "
+             "open it in a Markdown viewer, e.g. an editor's preview)",
+             f"[calibrate] material card: {paths['card']}; LIGGGHTS input fragment: {paths['liggghts']}"
+             + _model_in_brief(res.get("simulated_model") or {}),
+             f"[calibrate] every run: {out}/NN_stage/doe_table.csv and {out}/NN_stage/point_NNN/"]
+    ver_rows = res["stages"]["verification"].rows
+    h5 = Path(ver_rows[0]["job_dir"]) / "results.h5" if ver_rows and ver_rows[0].get("job_dir") else None
+    if h5 is not None and h5.is_file():
+        lines.append(f"[calibrate] view the verification run: warpdem view {h5}")
+    else:
+        lines.append("[calibrate] the app writes no results.h5 (nothing to replay); a warpdem experiment's "
+                     "run is viewed with: warpdem view <run folder>/results.h5")
+    return lines

@@ -15,14 +15,13 @@ from __future__ import annotations
 import os
 import time
 
-from pathlib import Path
-
 import hydra
 import numpy as np
 from omegaconf import DictConfig
 
 from warpdem.calibrate.protocol import write_result
 from warpdem.errors import check_range
+from warpdem.paths import conf_dir
 
 SENSITIVITY = {  # d s / d parameter
     ("interaction", "stem_stem", "static_friction"): 1.16,
@@ -49,7 +48,7 @@ def evaluate(cfg) -> dict:
     return {"angle_of_repose": float(angle), "angle_noise_free": float(true_angle(cfg))}
 
 
-@hydra.main(version_base="1.3", config_path=str(Path(__file__).resolve().parents[2] / "conf"), config_name="calibrate/toy_objective")
+@hydra.main(version_base="1.3", config_path=str(conf_dir()), config_name="calibrate/toy_objective")
 def main(cfg: DictConfig) -> dict:
     if cfg.fail_if_exists and os.path.exists(cfg.fail_if_exists):
         raise RuntimeError(f"injected failure: {cfg.fail_if_exists} exists")

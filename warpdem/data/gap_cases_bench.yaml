@@ -13,7 +13,7 @@
 # recorded, e is left out: the study's e is a function of s1 and s2 (no information they lack)
 # and so ill-conditioned at low drops that its replicate means are heavy-tailed (a single-run sd
 # of 0.11 at 0.05 m against 0.0006 m for s1; the one null false alarm of the first study was that
-# e at 4.98 sigma). Results: README ("The bench twin study"); how they were reached: tools/GAP_STUDY.md.
+# e at 4.98 sigma). Results: docs/gap-validation.md ("Bench twin study").
 format: warpdem-gap-cases
 version: 1
 simulator:
@@ -41,7 +41,7 @@ seeds: [1, 2, 3]
 noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
 truth_replicates: 5
 gn_steps: 3
-# After the verdict (tools/GAP_STUDY.md, sessions 15-17): a second start of the added
+# After the verdict (docs/gap-validation.md, "Bench twin study"): a second start of the added
 # effect's fit from the base parameters, the fits read and re-fitted at all 15 seeds without
 # the control variate, the strength profiled there (2 points each side) and the interval's
 # limits refined by simulation. Each is 0/false on the command line to switch it off.

@@ -1,4 +1,4 @@
-# A second, declared set of bench twin cases (session 14), run after the pre-registered set of
+# A second, declared set of bench twin cases, run after the pre-registered set of
 # gap_cases_bench.yaml: that set's strong cases sit at the detection limit (vr_strong's
 # unmimicable signature 4.29 sigma against a limit of 4.22, coh_strong 5.26), where a strength is
 # known to ~23 % per standard error, so "within +-30 %" is a coin flip there. These cases put the
@@ -8,7 +8,7 @@
 # gap_cases_bench.yaml's, unchanged, so the base point's simulations are shared with it.
 # The other effects cannot get there inside their physical range on these experiments (rolling
 # type 1.36 sigma at its maximum 1.0; leaf curl 0; polydispersity 3.6 at 0.2 with stems too long
-# for the plate spacing past 0.25; clump resolution 3.1 at 1.0). Results: README ("The bench twin study"); tools/GAP_STUDY.md.
+# for the plate spacing past 0.25; clump resolution 3.1 at 1.0). Results: docs/gap-validation.md ("Bench twin study").
 format: warpdem-gap-cases
 version: 1
 simulator:
@@ -36,7 +36,7 @@ seeds: [1, 2, 3]
 noise_seeds: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
 truth_replicates: 5
 gn_steps: 3
-# After the verdict (tools/GAP_STUDY.md, sessions 15-17): a second start of the added
+# After the verdict (docs/gap-validation.md, "Bench twin study"): a second start of the added
 # effect's fit from the base parameters, the fits read and re-fitted at all 15 seeds without
 # the control variate, the strength profiled there (2 points each side) and the interval's
 # limits refined by simulation. Each is 0/false on the command line to switch it off.

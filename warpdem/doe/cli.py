@@ -56,7 +56,7 @@ def analyze_table(path, design: str, response: str, factors: list[str] | None = 
                   alpha: float = 0.05, target: float | None = None, plots: str | None = None) -> dict:
     rows = read_csv_rows(path)
     if not rows:
-        raise ConfigError(f"{path}: the table has no rows")
+        raise ConfigError(f"{path}: the table has a header but no rows")
     columns = list(rows[0])
     if response not in columns:
         raise ConfigError(f"--response = {response!r} is not a column of {path}; columns are {columns}")
@@ -64,14 +64,15 @@ def analyze_table(path, design: str, response: str, factors: list[str] | None = 
         factors = [c for c in columns if _FACTOR_RE.match(c) and c != response]
         if not factors:
             raise ConfigError(f"{path}: no factor columns named x<N>; pass --factors (columns: {columns})")
-    cols = numeric_columns(rows, factors + [response], path=str(path))
+    cols = numeric_columns(rows, factors + [response], path=str(path), finite=True)
     x = np.column_stack([cols[f] for f in factors])
     y = cols[response]
     if design in ("plackett-burman", "box-behnken"):
         bad = np.argwhere(~np.isin(x, (-1.0, 0.0, 1.0)))
         if bad.size:
             i, j = bad[0]
-            raise ConfigError(f"{path}: {factors[j]} in row {i + 1} = {float(x[i, j])!r}; coded levels of a "
+            raise ConfigError(f"{path}: line {rows[i].line}: {factors[j]} in row {i + 1} = {float(x[i, j])!r}; "
+                              f"coded levels of a "
                               f"{design} design are -1, 0, +1")
     if design == "plackett-burman":
         res = screening_analysis(x, y, factors, alpha=alpha)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Sequence
 
@@ -15,22 +14,15 @@ import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from warpdem.doe.analysis import ModelFit  # noqa: E402
+from warpdem.fileio import atomic_save_figure  # noqa: E402
 
 
 def save_figure(fig, path: str | os.PathLike) -> Path:
-    """Save as PNG via a temp file in the same folder + os.replace (no half-written figures)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    """Save as PNG atomically (warpdem.fileio: no half-written figures, the umask's mode)."""
     try:
-        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
-        os.replace(tmp, path)
+        return atomic_save_figure(fig, path, format="png", dpi=110, bbox_inches="tight")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
 
 
 def pareto_chart(fit: ModelFit, path, alpha: float = 0.05, title: str = "Pareto chart") -> Path:

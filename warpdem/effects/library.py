@@ -110,8 +110,13 @@ def _scaled(shape, factor: float, label: str):
     """The clump scaled isotropically about its template origin."""
     from warpdem.shapes.builders import ClumpShape
 
+    geometry = dict(shape.geometry)
+    if "mesh_volume" in geometry:  # an STL clump takes its mass from these: scale them too
+        geometry.update(mesh_volume=geometry["mesh_volume"] * factor ** 3,
+                        mesh_centroid=np.asarray(geometry["mesh_centroid"]) * factor,
+                        mesh_second_moment=np.asarray(geometry["mesh_second_moment"]) * factor ** 5)
     return ClumpShape(name=f"{shape.name}[{label}]", kind=shape.kind, centers=shape.centers * factor,
-                      radii=shape.radii * factor, geometry=dict(shape.geometry), build=dict(shape.build))
+                      radii=shape.radii * factor, geometry=geometry, build=dict(shape.build))
 
 
 @register

@@ -80,11 +80,74 @@ class Experiment:
 def check_particle_and_partner(ctx: RunContext, particle: str, partner: str):
     """A single-particle test's body and plate material must be configured (before any build)."""
     if particle not in ctx.shapes:
-        raise ConfigError(f"experiment.particle = {particle!r} is not a configured shape; "
-                          f"allowed: {sorted(ctx.shapes)}")
+        raise ConfigError(f"experiment.particle = {particle!r}: not a configured shape; "
+                          f"allowed: {', '.join(sorted(ctx.shapes))}")
     if partner not in ctx.materials.materials:
-        raise ConfigError(f"experiment.partner = {partner!r} is not a material; "
-                          f"allowed: {sorted(ctx.materials.materials)}")
+        raise ConfigError(f"experiment.partner = {partner!r}: not a material; "
+                          f"allowed: {', '.join(sorted(ctx.materials.materials))}")
+    check_shape_materials(ctx, [particle])
+
+
+def check_shape_materials(ctx: RunContext, names):
+    """Each named shape's material is a material of the set."""
+    for name in names:
+        material = ctx.shapes[name].material
+        if material not in ctx.materials.materials:
+            raise ConfigError(f"shape.{name}.material = {material!r}: not a material; "
+                              f"allowed: {', '.join(sorted(ctx.materials.materials))}")
+
+
+def check_shapes_and_material(ctx: RunContext, names, key: str, material: str, material_key: str):
+    """The named shapes are configured and `material` is a material of the set (before any build)."""
+    for name in names:
+        if name not in ctx.shapes:
+            raise ConfigError(f"{key} = {name!r}: not a configured shape; allowed: {', '.join(sorted(ctx.shapes))}")
+    if material not in ctx.materials.materials:
+        raise ConfigError(f"{material_key} = {material!r}: not a material; allowed: "
+                          f"{', '.join(sorted(ctx.materials.materials))}")
+    check_shape_materials(ctx, names)
+
+
+def clump_span(shape) -> float:
+    """[m] the largest distance across a clump (sphere surface to sphere surface)."""
+    c = np.asarray(shape.centers, np.float64).reshape(-1, 3)
+    r = np.asarray(shape.radii, np.float64).reshape(-1)
+    if len(r) == 1:
+        return float(2.0 * r[0])
+    d = np.linalg.norm(c[:, None, :] - c[None, :, :], axis=2) + r[:, None] + r[None, :]
+    return float(d.max())
+
+
+def check_step_budget(ctx: RunContext, experiment: str, names, sim_time: float, what: str) -> float:
+    """The least number of steps a run takes, refused above scale.max_steps before anything is
+    built: `sim_time` [s] (the least the experiment simulates; `what` says which) over the
+    largest step the config allows, scale.dt_fraction x the smallest Rayleigh time of the
+    particles' spheres (the chosen dt is never larger: the Hertz time and damping only lower
+    it). The message names the particle and material values that set the step."""
+    from warpdem.engine.timestep import rayleigh_time
+
+    mt, _ = material_table(ctx)
+    t_r, worst = math.inf, None
+    for name in names:
+        spec = ctx.shapes[name]
+        m = mt.materials[mt.index(spec.material)]
+        for shape, _p in size_classes(spec, ctx):
+            r_min = float(np.min(shape.radii))
+            t = rayleigh_time(r_min, m.density, m.shear_modulus, m.poisson_ratio)
+            if t < t_r:
+                t_r, worst = t, (name, spec.material, m, r_min)
+    dt_max = ctx.scale.dt_fraction * t_r
+    steps = sim_time / dt_max
+    if steps > ctx.scale.max_steps:
+        name, mat, m, r_min = worst
+        raise ConfigError(
+            f"estimated steps = {steps:.3g}: the {experiment} run would take at least {steps:.3g} steps "
+            f"({what}: {sim_time:.4g} s simulated, dt <= {dt_max:.3g} s = scale.dt_fraction "
+            f"{ctx.scale.dt_fraction:g} x the Rayleigh time of shape {name} (sphere radius {r_min:.3g} m, "
+            f"material.{mat}.density = {m.density:.4g}, shear modulus {m.shear_modulus:.4g} Pa)); "
+            f"allowed: at most scale.max_steps = {ctx.scale.max_steps} (raise it with "
+            f"scale.max_steps=N for a run meant to be this long)")
+    return steps
 
 
 def material_table(ctx: RunContext) -> tuple[MaterialTable, dict]:
@@ -107,8 +170,12 @@ def shape_templates(builder: ModelBuilder, ctx: RunContext, names: list[str]) ->
         classes = size_classes(spec, ctx)
         ids, probs, masses = [], [], []
         for k, (shape, p) in enumerate(classes):
+            solid = None
+            if shape.kind == "stl":  # the mesh's own mass properties, not the sphere union's
+                g = shape.geometry
+                solid = (g["mesh_volume"], g["mesh_centroid"], g["mesh_second_moment"])
             tid = builder.add_template(f"{name}_{k}", shape.centers, shape.radii, spec.material,
-                                       type_name=name)
+                                       type_name=name, solid_moments=solid)
             ids.append(tid)
             probs.append(p)
             masses.append(builder.templates[tid].mass)
@@ -122,7 +189,7 @@ def size_classes(spec: ShapeSpec, ctx: RunContext):
     base = spec.build(ctx.scale.resolution, ctx.scale.leaf_thickness if spec.kind == "leaf" else None)
     shapes = [(base, 1.0)]
     cvs = {"rod": {"length": spec.cv_length, "diameter": spec.cv_diameter},
-           "leaf": {"area": spec.cv_area}, "sphere": {"diameter": spec.cv_diameter}}[spec.kind]
+           "leaf": {"area": spec.cv_area}, "sphere": {"diameter": spec.cv_diameter}, "stl": {}}[spec.kind]
     cvs = {k: v for k, v in cvs.items() if v > 0}
     if spec.size_classes > 1 and cvs:
         from warpdem.shapes.distributions import size_class_templates, size_classes_for

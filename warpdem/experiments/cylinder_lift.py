@@ -31,13 +31,17 @@ import numpy as np
 from warpdem.engine.builder import ModelBuilder
 from warpdem.engine.factory import CylinderRegion, ParticleFactory
 from warpdem.engine.motion import Translation
-from warpdem.engine.simulation import Simulation
+from warpdem.engine.simulation import CheckpointFramesMismatch, Simulation
 from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import CylinderWall, PlaneWall
-from warpdem.errors import ConfigError, check_range
-from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext, clump_counts,
+from warpdem.errors import ConfigError, bad_value, check_int, check_range
+from warpdem.fileio import move_aside
+from warpdem.measure.pile import PILE_OBSERVABLES, pile_observables
+from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext,
+                                      check_shapes_and_material, check_step_budget, clump_counts, clump_span,
                                       finite_or_none, json_safe, material_table, run_fingerprint,
-                                      shape_templates)
+                                      shape_templates, size_classes)
+from warpdem.experiments.walls import check_wall_materials, walls_from_config
 
 log = logging.getLogger(__name__)
 
@@ -65,22 +69,84 @@ class CylinderLift(Experiment):
     main_observable = "angle_of_repose"
 
     def __init__(self, particles=("long_stem", "short_stem", "broken_leaf", "fine_leaf"),
-                 lift_speed: float = 0.05, wall_material: str = "steel", measure: dict | None = None):
+                 lift_speed: float = 0.05, wall_material: str = "steel", measure: dict | None = None,
+                 walls: list | None = None):
         self.particles = list(particles)
+        self.walls = walls_from_config(walls)
         self.lift_speed = check_range("experiment.lift_speed", lift_speed, 0.0, None, low_open=True)
         self.wall_material = wall_material
         self.measure = dict(measure or {})
 
-    def run(self, ctx: RunContext) -> ExperimentResult:
-        wall0 = time.perf_counter()
+    def check(self, ctx: RunContext) -> dict:
+        """The scale section, the geometry and the step budget, before anything is built;
+        returns the section with defaults filled in. ConfigError naming the key otherwise."""
         sec = {**DEFAULT_SECTION, **ctx.scale.section(self.name)}
         unknown = set(sec) - set(DEFAULT_SECTION)
         if unknown:
             raise ConfigError(f"scale.cylinder_lift has unknown keys {sorted(unknown)}; "
                               f"allowed: {sorted(DEFAULT_SECTION)}")
-        radius = 0.5 * check_range("scale.cylinder_lift.diameter", sec["diameter"], 0.0, None, low_open=True)
-        height = check_range("scale.cylinder_lift.height", sec["height"], 0.0, None, low_open=True)
-        fill_h = check_range("scale.cylinder_lift.fill_height", sec["fill_height"], 0.0, height, low_open=True)
+        f = "scale.cylinder_lift."
+        for key in ("diameter", "height", "batch_interval", "rest_velocity", "max_fill_time",
+                    "max_rest_time", "frame_interval", "fill_settle_velocity"):
+            sec[key] = check_range(f + key, sec[key], 0.0, None, low_open=True)
+        sec["fill_height"] = check_range(f + "fill_height", sec["fill_height"], 0.0, sec["height"], low_open=True)
+        sec["max_solid_fraction"] = check_range(f + "max_solid_fraction", sec["max_solid_fraction"], 0.0, 1.0,
+                                                low_open=True)
+        sec["insert_speed"] = check_range(f + "insert_speed", sec["insert_speed"], 0.0, None)
+        sec["batch_settle_time"] = check_range(f + "batch_settle_time", sec["batch_settle_time"], 0.0, None)
+        sec["max_particles"] = check_int(f + "max_particles", sec["max_particles"], 1, None)
+        if sec["mass_rate"] is not None:  # null: each batch fills the free space
+            sec["mass_rate"] = check_range(f + "mass_rate", sec["mass_rate"], 0.0, None, low_open=True)
+        if sec["checkpoint_interval"] is not None:  # wall seconds; 0: at every block, null: never
+            sec["checkpoint_interval"] = check_range(f + "checkpoint_interval", sec["checkpoint_interval"], 0.0, None)
+        if not self.particles:
+            raise ConfigError("experiment.particles = []: no particles; allowed: shape names, e.g. [long_stem]")
+        check_shapes_and_material(ctx, self.particles, "experiment.particles", self.wall_material,
+                                  "experiment.wall_material")
+        # the factory places each clump at a random orientation inside the tube: a clump wider
+        # than the tube (or taller than it) is never placed and the bed stays empty
+        span, widest = max((clump_span(shape), name) for name in self.particles
+                           for shape, _p in size_classes(ctx.shapes[name], ctx))
+        if span >= sec["diameter"] - 2e-4:
+            raise bad_value(f + "diameter", sec["diameter"], f"the tube is narrower than the particle {widest} "
+                            f"({span:.4g} m across): the factory cannot place it",
+                            f"a diameter > {span + 2e-4:.4g} m (or smaller particles)")
+        if span >= sec["height"]:
+            raise bad_value(f + "height", sec["height"], f"the tube is lower than the particle {widest} "
+                            f"({span:.4g} m across)", f"a height > {span:.4g} m")
+        self._check_measure()
+        # the lift alone is at least fill_height / lift_speed of simulated time
+        check_step_budget(ctx, self.name, self.particles, sec["fill_height"] / self.lift_speed,
+                          "the lift, fill_height / lift_speed")
+        check_wall_materials(ctx, self.walls)
+        return sec
+
+    def _check_measure(self):
+        """experiment.measure (read only once the pile has come to rest): its keys are parameters
+        of measure_pile and its values pass measure_pile's checks on a small cone of spheres."""
+        import inspect
+
+        from warpdem.measure.pile import measure_pile, synthetic_cone_pile
+
+        allowed = [n for n in inspect.signature(measure_pile).parameters
+                   if n not in ("centres", "radii", "masses", "types", "z0")]
+        for key in self.measure:
+            if key not in allowed:
+                raise ConfigError(f"experiment.measure.{key} = {self.measure[key]!r}: not a parameter of the pile "
+                                  f"measurement; allowed: {', '.join(allowed)}")
+        centres, radii = synthetic_cone_pile(40.0, 0.03, 0.002, seed=0)
+        try:
+            measure_pile(centres, radii, **self.measure)
+        except ConfigError as err:
+            text = str(err)
+            if text.split(" ", 1)[0].split("[", 1)[0] in allowed:  # a value check naming its parameter
+                raise ConfigError(f"experiment.measure.{text}") from None
+            # anything else is about this test cone (too few points for these bins), not the value
+
+    def run(self, ctx: RunContext) -> ExperimentResult:
+        wall0 = time.perf_counter()
+        sec = self.check(ctx)
+        radius, height, fill_h = 0.5 * sec["diameter"], sec["height"], sec["fill_height"]
         rng = np.random.default_rng(ctx.seed)
         mt, reduced = material_table(ctx)
         b = ModelBuilder(mt, device=ctx.device.resolve())
@@ -99,12 +165,14 @@ class CylinderLift(Experiment):
         b.add_wall(PlaneWall(self.wall_material, origin=(0, 0, 0), normal=(0, 0, 1), name="base_plate"))
         b.add_wall(CylinderWall(self.wall_material, origin=(0, 0, 0), axis=(0, 0, 1), radius=radius,
                                 height=height, name="cylinder"))
+        for w in self.walls:
+            b.add_wall(w)
         model = b.finalize(damping=ctx.contact.damping)
         v_max = max(2.0 * math.sqrt(2 * 9.81 * height), self.lift_speed)
         ts = choose_dt(model, v_max, fraction=ctx.scale.dt_fraction)
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
-                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
                          checkpoint_interval_s=None, sort_interval=ctx.device.sort_interval,
                          max_speed=DIVERGED_SPEED_FACTOR * v_max)
         masses = model.host["clump_mass"]
@@ -124,8 +192,6 @@ class CylinderLift(Experiment):
 
         frame_dt = float(sec["frame_interval"])
         interval = sec["checkpoint_interval"]
-        if interval is not None:
-            interval = check_range("scale.cylinder_lift.checkpoint_interval", interval, 0.0, None)
         ckpt = None if (ctx.output_dir is None or interval is None) else Path(ctx.output_dir) / "checkpoint.npz"
         fingerprint = run_fingerprint(ctx)
         resumed = None
@@ -171,22 +237,19 @@ class CylinderLift(Experiment):
         carried = self._carried(sim, radius, lift_h)
         pile = self._measure(sim, exclude=carried)
         carried_fraction = float(masses[carried].sum() / masses[act].sum()) if act.any() else 0.0
-        sim.close()
         if sim.output_dir is not None:
-            self._write_pile_lines(sim, pile)
+            self._write_pile_lines(sim, pile)   # into the results file before it is closed
+        sim.close()
         if ckpt is not None and ckpt.exists():
             ckpt.unlink()  # the run is complete: results.h5 and the result hold everything
         n_spheres = int(model.host["clump_sphere_count"][act].sum())
+        pile_obs = pile_observables(pile, self.particles)
         obs = {
-            "angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
-            "pile_height": pile.height, "base_radius": pile.base_radius,
+            **{k: pile_obs[k] for k in PILE_OBSERVABLES},
             "bulk_density": bulk["bulk_density"], "time_to_rest": t_rest,
             "carried_fraction": carried_fraction,
+            **{k: v for k, v in pile_obs.items() if k not in PILE_OBSERVABLES},
         }
-        for tname in self.particles:
-            if tname in pile.toe_type_fraction:
-                obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]
-                obs[f"core_fraction_{tname}"] = pile.core_type_fraction.get(tname, float("nan"))
         details = {"pile": pile.to_dict(arrays=True), "bulk_density": bulk,
                    "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
         info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
@@ -250,7 +313,17 @@ class CylinderLift(Experiment):
                         "as checkpoint.stale.npz, starting afresh", ckpt)
             os.replace(ckpt, ckpt.with_name("checkpoint.stale.npz"))
             return None
-        meta = sim.load_checkpoint(ckpt)
+        try:
+            meta = sim.load_checkpoint(ckpt)
+        except CheckpointFramesMismatch as err:
+            # the frames up to the checkpoint are gone or damaged: the run is replaced, whole
+            log.warning("cylinder_lift: %s cannot be resumed (%s); set aside as checkpoint.stale.npz, "
+                        "starting afresh", ckpt, err)
+            move_aside(ckpt, ckpt.with_name("checkpoint.stale.npz"))
+            aside = ckpt.with_name("results.interrupted.h5")
+            if aside.exists():
+                move_aside(aside, ckpt.with_name("results.stale.h5"))
+            return None
         wall_before = sim.wall_time  # the simulation loops of the earlier runs, up to the checkpoint
         log.info("cylinder_lift: resumed from %s in phase %s at t = %.4f s (step %d)", ckpt,
                  meta["phase"], sim.state.time, sim.step_count)
@@ -271,13 +344,13 @@ class CylinderLift(Experiment):
     @staticmethod
     def _carried(sim: Simulation, radius: float, rim_z: float) -> np.ndarray:
         """(nc,) bool: active clumps whose centre is inside the raised cylinder, above its rim."""
+        from warpdem.measure.pile import carried_clumps
+
         s = sim.state
-        x = s.clump_position.numpy()
-        inside = (np.hypot(x[:, 0], x[:, 1]) < radius) & (x[:, 2] > rim_z)
-        return (s.clump_active.numpy() == 1) & inside
+        return carried_clumps(s.clump_position.numpy(), s.clump_active.numpy(), radius, rim_z)
 
     def _measure(self, sim: Simulation, exclude: np.ndarray | None = None):
-        from warpdem.measure.pile import measure_pile
+        from warpdem.measure.pile import measure_pile_robust
 
         h = sim.model.host
         s = sim.state
@@ -290,31 +363,12 @@ class CylinderLift(Experiment):
         counts = h["clump_sphere_count"][h["sphere_clump"]][sph_act]
         masses = h["clump_mass"][h["sphere_clump"]][sph_act] / counts
         types = np.array(sim.model.type_names)[h["clump_type"][h["sphere_clump"]][sph_act]]
-        try:
-            return measure_pile(centres, radii, masses, types, z0=0.0, **self.measure)
-        except ConfigError as err:
-            if "pile too small" not in str(err):
-                raise
-            first_error = str(err)
-        # a flat pile (a few particle diameters high) has too few surface points per sector at
-        # the default bin width: halve the bins and the sectors (down to 4), up to three times,
-        # and say so in info.measure_fallback
-        params = dict(self.measure)
-        d_med = float(np.median(2 * radii))
-        for level in (1, 2, 3):
-            params["n_sectors"] = max(4, int(self.measure.get("n_sectors", 16)) >> level)
-            params["bin_width"] = d_med / 2 ** level
-            self.measure_fallback = {"reason": first_error, "params": dict(params)}
-            try:
-                return measure_pile(centres, radii, masses, types, z0=0.0, **params)
-            except ConfigError as err:
-                if "pile too small" not in str(err) or level == 3:
-                    raise
+        pile, self.measure_fallback = measure_pile_robust(centres, radii, masses, types, z0=0.0,
+                                                          measure=self.measure)
+        return pile
 
     @staticmethod
     def _write_pile_lines(sim: Simulation, pile):
-        from warpdem.io.hdf5 import write_pile_lines
-
         lines = pile.sector_lines[np.isfinite(pile.sector_lines).all(axis=(1, 2))]
         if len(lines):
-            write_pile_lines(sim.output_dir / "results.h5", lines, frame=-1)
+            sim.set_pile_lines(lines, frame=-1)

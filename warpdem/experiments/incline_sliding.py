@@ -43,8 +43,9 @@ from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import RectangleWall
 from warpdem.errors import ConfigError, check_range
 from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext,
-                                      check_particle_and_partner, finite_or_none, material_table,
+                                      check_particle_and_partner, check_step_budget, finite_or_none, material_table,
                                       shape_templates)
+from warpdem.experiments.walls import check_wall_materials, walls_from_config
 from warpdem.measure.friction import (along_plate_coordinate, cumulative_rotation, detect_slide_onset,
                                       friction_from_angles)
 
@@ -76,8 +77,9 @@ class InclineSliding(Experiment):
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", max_angle: float = 60.0,
                  settle_time: float = 0.1, stop_distance: float = 5.0e-3, detection: dict | None = None,
-                 retire_finished: bool = True):
+                 retire_finished: bool = True, walls: list | None = None):
         self.particle = str(particle)
+        self.walls = walls_from_config(walls)
         if not isinstance(retire_finished, bool):
             raise ConfigError(f"experiment.retire_finished = {retire_finished!r}; allowed: true or false")
         self.retire_finished = retire_finished
@@ -116,6 +118,16 @@ class InclineSliding(Experiment):
             sec[key] = check_range(f"scale.incline_sliding.{key}", sec[key], 0.0, None, low_open=True)
         return sec
 
+    def check(self, ctx: RunContext) -> dict:
+        """The scale section, the particle and partner, and the step budget, before anything
+        is built; returns the section. ConfigError naming the key otherwise."""
+        sec = self._section(ctx)
+        check_particle_and_partner(ctx, self.particle, self.partner)
+        check_step_budget(ctx, self.name, [self.particle], self.settle_time + self.max_angle / sec["tilt_rate"],
+                          "settle_time + max_angle / tilt_rate")
+        check_wall_materials(ctx, self.walls)
+        return sec
+
     def run(self, ctx: RunContext) -> ExperimentResult:
         wall0 = time.perf_counter()
         sec = self._section(ctx)
@@ -147,12 +159,14 @@ class InclineSliding(Experiment):
                                      half_extent=(half, half), name=f"plate_{k}",
                                      motion=TiltRamp(axis=TILT_AXIS, pivot=tuple(pivots[k]), rate=rate,
                                                      max_angle=max_angle, t_start=self.settle_time)))
+        for w in self.walls:
+            b.add_wall(w)
         model = b.finalize(damping=ctx.contact.damping)
         # quasi-static: the settling drop and the plate's speed stay far below 0.5 m/s
         ts = choose_dt(model, 0.5, fraction=ctx.scale.dt_fraction)
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
-                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
                          sort_interval=0)  # it follows its clumps by index through the state
         sim.run(self.settle_time, frame_interval=sec["frame_interval"], desc="settle")
         margin = int(self.detection.get("min_consecutive", 3))

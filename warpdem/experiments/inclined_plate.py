@@ -52,8 +52,9 @@ from warpdem.engine.timestep import choose_dt
 from warpdem.engine.walls import RectangleWall
 from warpdem.errors import ConfigError, check_range
 from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, ExperimentResult, RunContext,
-                                      check_particle_and_partner, finite_or_none, material_table,
-                                      shape_templates)
+                                      check_particle_and_partner, check_step_budget, finite_or_none,
+                                      material_table, shape_templates)
+from warpdem.experiments.walls import check_wall_materials, walls_from_config
 from warpdem.measure.restitution import (G, band_mask, restitution_from_distances,
                                          restitution_mean_of_groups, restitution_pairs)
 
@@ -87,8 +88,9 @@ class InclinedPlate(Experiment):
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", drop_height: float = 0.2,
                  depths=(0.1, 0.2), pairing: str = "groups", band_half_width: float = 0.02,
-                 steps_per_contact: float = 50.0):
+                 steps_per_contact: float = 50.0, walls: list | None = None):
         self.particle = str(particle)
+        self.walls = walls_from_config(walls)
         self.partner = str(partner)
         self.drop_height = check_range("experiment.drop_height", drop_height, 2 * START_GAP, None)
         depths = list(depths)
@@ -118,6 +120,18 @@ class InclinedPlate(Experiment):
         if sec["max_flight_time"] is not None:
             sec["max_flight_time"] = check_range("scale.inclined_plate.max_flight_time",
                                                  sec["max_flight_time"], 0.0, None, low_open=True)
+        return sec
+
+    def _flight_time(self, sec: dict) -> float:
+        return sec["max_flight_time"] or (2.0 * math.sqrt(2.0 * max(self.depths) / G) + 0.1)
+
+    def check(self, ctx: RunContext) -> dict:
+        """The scale section, the particle and partner, and the step budget, before anything
+        is built; returns the section. ConfigError naming the key otherwise."""
+        sec = self._section(ctx)
+        check_particle_and_partner(ctx, self.particle, self.partner)
+        check_step_budget(ctx, self.name, [self.particle], self._flight_time(sec), "the throws' flight time")
+        check_wall_materials(ctx, self.walls)
         return sec
 
     def run(self, ctx: RunContext) -> ExperimentResult:
@@ -163,6 +177,8 @@ class InclinedPlate(Experiment):
             b.add_wall(RectangleWall(self.partner, origin=tuple(plate_centre), normal=tuple(PLATE_NORMAL),
                                      axis_u=tuple(PLATE_DOWNHILL), half_extent=(half_a, half_b),
                                      name=f"plate_{k}"))
+        for w in self.walls:
+            b.add_wall(w)
         model = b.finalize(damping=ctx.contact.damping)
         ts = choose_dt(model, 1.5 * v0, fraction=ctx.scale.dt_fraction)
         t_contact = min(_impact_duration(b.templates[k], mt, mat, self.partner, v0 * _C45)
@@ -171,11 +187,10 @@ class InclinedPlate(Experiment):
             ts = choose_dt(model, 1.5 * v0, dt=t_contact / self.steps_per_contact)
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
-                         solver_options={"threads": ctx.device.threads}, viewer=ctx.viewer,
+                         solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
                          max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0),
                          sort_interval=0)  # it follows its clumps by index through the state
-        h_max = max(self.depths)
-        t_max = sec["max_flight_time"] or (2.0 * math.sqrt(2.0 * h_max / G) + 0.1)
+        t_max = self._flight_time(sec)
         rec = _FlightRecorder(model, impact, self.depths)
         rec.sample(sim)
         sim.run(t_max, frame_interval=sec["frame_interval"], check_every=sec["sample_interval"],

@@ -26,7 +26,6 @@ adds to an existing file, replacing records with the same id. Exit status 0, or 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import sys
@@ -36,7 +35,9 @@ from pathlib import Path
 import numpy as np
 from scipy import stats as _st
 
+from warpdem.csvtable import read_csv
 from warpdem.errors import ConfigError
+from warpdem.experiments.conditions import check_identifier
 from warpdem.measure.density import density_from_displacement
 from warpdem.measure.friction import friction_from_angles
 from warpdem.measure.records import Record, load_records, save_records
@@ -48,18 +49,12 @@ VOLUME = {"m3": 1.0, "cm3": 1e-6, "ml": 1e-6}
 
 
 def read_table(path: Path) -> list[dict]:
-    """Rows of a CSV as dicts with lower-case, stripped keys; # lines skipped."""
-    try:
-        lines = [ln for ln in path.read_text(encoding="utf-8-sig").splitlines()
-                 if ln.strip() and not ln.lstrip().startswith("#")]
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot be read: {exc.strerror}") from None
-    if not lines:
-        raise ConfigError(f"{path}: no header row")
-    reader = csv.DictReader(lines)
-    rows = [{(k or "").strip().lower(): (v or "").strip() for k, v in r.items()} for r in reader]
+    """Rows of a CSV as dicts with lower-case, stripped keys; # lines skipped; each row's `.line`
+    is its line in the file (warpdem.csvtable: duplicated columns, missing or extra cells and
+    binary content are errors naming the file and line)."""
+    header, rows = read_csv(path, what="readings file", comments=True, normalise=str.lower)
     if not rows:
-        raise ConfigError(f"{path}: header but no readings")
+        raise ConfigError(f"{path}: header {header} but no readings")
     return rows
 
 
@@ -72,18 +67,27 @@ def _need(path, rows, names):
 def _col(path, rows, name, scale=1.0) -> np.ndarray:
     out = np.empty(len(rows))
     for i, r in enumerate(rows):
+        line = getattr(r, "line", i + 2)
         try:
             out[i] = float(r[name]) * scale
         except (ValueError, TypeError):
-            raise ConfigError(f"{path}: row {i + 2}, column {name!r} = {r.get(name)!r} is not a number") from None
+            raise ConfigError(f"{path}: line {line}, column {name!r} = {r.get(name)!r} is not a number") from None
         if not math.isfinite(out[i]):
-            raise ConfigError(f"{path}: row {i + 2}, column {name!r} = {r.get(name)!r} is not finite")
+            raise ConfigError(f"{path}: line {line}, column {name!r} = {r.get(name)!r} is not finite")
     return out
 
 
-def _groups(rows, keys):
+def _groups(path, rows, keys):
+    """Row indices per group of the label columns `keys` (body, partner, material). A label
+    becomes a record condition and part of a record id: a plain name, or empty."""
     g = OrderedDict()
     for i, r in enumerate(rows):
+        for k in keys:
+            if r.get(k, "") != "":
+                try:
+                    check_identifier(f"{path}: line {getattr(r, 'line', i + 2)}, column {k!r}", r[k])
+                except ConfigError as exc:
+                    raise ConfigError(f"{exc} (a label becomes a record condition)") from None
         g.setdefault(tuple(r.get(k, "") for k in keys), []).append(i)
     return g
 
@@ -105,7 +109,7 @@ def _restitution(path, rows, args):
     else:
         _need(path, rows, ["h0"])
     results, records = [], []
-    for kv, idx in _groups(rows, keys).items():
+    for kv, idx in _groups(path, rows, keys).items():
         sub = [rows[i] for i in idx]
         cond = _condition(keys, kv)
         label = _slug(*kv) or "all"
@@ -195,7 +199,7 @@ def _friction(path, rows, args):
         raise ConfigError(f"{path}: column 'angle_deg' (tilt angle at slide onset, deg) missing; found {list(rows[0])}")
     keys = [k for k in ("body", "partner") if k in rows[0]]
     results, records = [], []
-    for kv, idx in _groups(rows, keys).items():
+    for kv, idx in _groups(path, rows, keys).items():
         sub = [rows[i] for i in idx]
         label = _slug(*kv) or "all"
         res = friction_from_angles(_col(path, sub, col), field=f"{path.name} [{label}] {col}")
@@ -227,7 +231,7 @@ def _density(path, rows, args):
     _need(path, rows, ["mass", "volume"])
     keys = [k for k in ("material",) if k in rows[0]]
     results, records = [], []
-    for kv, idx in _groups(rows, keys).items():
+    for kv, idx in _groups(path, rows, keys).items():
         sub = [rows[i] for i in idx]
         label = _slug(*kv) or "all"
         res = density_from_displacement(_col(path, sub, "mass", MASS[args.mass_unit]),

@@ -19,6 +19,7 @@ import viser
 from warpdem.errors import check_range
 from warpdem.io.hdf5 import StaticData
 from warpdem.viewer import scene as sc
+from warpdem.viewer.exposure import warn_if_exposed
 from warpdem.viewer.viser_scene import ViserScene
 
 
@@ -44,6 +45,7 @@ class LiveViewer:
         if color_by not in sc.COLOR_MODES:
             raise ValueError(f"viewer.color_by = {color_by!r} is not one of {list(sc.COLOR_MODES)}")
         self.static = static
+        warn_if_exposed(host, "warpdem viewer")
         self.server = viser.ViserServer(host=host, port=int(port), verbose=False)
         self.url = f"http://{host}:{self.server.get_port()}"
         if verbose:

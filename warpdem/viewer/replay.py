@@ -15,6 +15,7 @@ from warpdem.fileio import atomic_write_bytes
 from warpdem.io.hdf5 import ResultsReader
 from warpdem.viewer import scene as sc
 from warpdem.viewer.live import format_observables
+from warpdem.viewer.exposure import warn_if_exposed
 from warpdem.viewer.viser_scene import ViserScene
 
 
@@ -34,6 +35,7 @@ class ReplayViewer:
         if color_by not in sc.COLOR_MODES:
             raise ValueError(f"color_by = {color_by!r} is not one of {list(sc.COLOR_MODES)}")
         self.static = self.reader.static
+        warn_if_exposed(host, "warpdem view")
         self.server = viser.ViserServer(host=host, port=int(port), verbose=False)
         self.url = f"http://{host}:{self.server.get_port()}"
         self.scene = ViserScene(self.server, self.static)

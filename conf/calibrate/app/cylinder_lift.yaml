@@ -3,7 +3,13 @@
 name: cylinder_lift
 module: warpdem
 command: null
-overrides: [experiment=cylinder_lift, scale=ci]
+overrides: [experiment=cylinder_lift, scale=ci, progress=false]
 response: angle_of_repose
 seed_path: seed
 factors_file: doe/sweet_potato_14.yaml
+# x2, the leaf shear modulus (6 MPa ... 500 MPa), cannot act at scale=ci: its 2 MPa stiffness cap
+# simulates both levels at 2 MPa, so the screening leaves it out (the chain prints a note) and the
+# leaf keeps material.leaf.shear_modulus of the app config. At scale=paper (no cap) screen all 14:
+# app.omit_factors=[]. A factor a cap makes inert and that is not listed here stops the chain
+# before its first run.
+omit_factors: [x2]

@@ -6,3 +6,4 @@ overrides: []          # fixed overrides for every job, e.g. [noise_sd=0.4]
 response: angle_of_repose
 seed_path: seed
 factors_file: doe/sweet_potato_14.yaml   # relative to conf/
+omit_factors: []       # factors of factors_file this app does not vary (e.g. one a stiffness cap makes inert)
