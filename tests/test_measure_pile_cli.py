@@ -176,7 +176,7 @@ def test_bad_files_exit_2_with_one_line(tmp_path, capsys, name, message):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--records", "{out}", "--condition", "diameter=abc"], r"--condition diameter='abc': 'abc' is not a number"),
+    (["--records", "{out}", "--condition", "diameter=abc"], r"--condition.diameter = 'abc' is not a number; allowed: a finite number in \(0.0, 2.0\] m"),
     (["--records", "{out}", "--condition", "colour=3"], r"'colour' is not one of \['lift_speed', 'diameter'"),
     (["--records", "{out}"], r"--records needs the test condition"),
     (["--condition", "diameter=0.1"], r"--condition needs --records"),

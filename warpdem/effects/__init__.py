@@ -9,6 +9,6 @@ its `_target_` and `strength`. A run adds one with the Hydra override
 At strength 0 every hook returns its input untouched, so the run is bit-identical to the base.
 """
 
-from warpdem.effects.base import EFFECTS, Effect, effect_names  # noqa: F401
+from warpdem.effects.base import EFFECTS, Effect, effect_names, strength_meaning  # noqa: F401
 from warpdem.effects.library import (ClumpResolution, Cohesion, LeafCurl, RollingTypeBlend,  # noqa: F401
                                      SizePolydispersity, VelocityDependentRestitution)

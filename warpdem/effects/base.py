@@ -65,3 +65,13 @@ def check_pairs(name: str, pairs) -> list[str]:
             raise ConfigError(f"effect.{name}.pairs entry {p!r} is not of the form <material>_<material>")
         out.append(p)
     return out
+
+
+def strength_meaning(name: str, strength, settings: dict | None = None) -> dict | None:
+    """What effect `name` at `strength` (with its settings {key: value}) is in a lab's terms
+    (e.g. polydispersity's CV by number and by mass), or None where the strength is all there
+    is to say."""
+    cls = EFFECTS.get(name)
+    if cls is None or strength is None or not hasattr(cls, "strength_meaning"):
+        return None
+    return cls(strength, **dict(settings or {})).strength_meaning()

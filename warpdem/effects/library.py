@@ -121,28 +121,68 @@ def _scaled(shape, factor: float, label: str):
 
 @register
 class SizePolydispersity(Effect):
-    """Extra size spread: every size class split into three isotropic scale classes
-    1 - a, 1, 1 + a (equal probability, a = sqrt(3/2) s) so that the clump scale factor has mean
-    1 and coefficient of variation s = strength (fraction). `types`: particle types it applies to
-    (all when empty)."""
+    """Extra size spread: every size class split into isotropic scale classes whose scale factor
+    has coefficient of variation strength (fraction) and mean 1, both in the measure `by`
+    (number: the particle count's mean size kept; mass: the mass-weighted mean size, as a sieve
+    analysis states it). `distribution`: three_point (1 - a, 1, 1 + a at equal shares,
+    a = sqrt(3/2) s), normal or lognormal (k quadrature classes, truncated at +-truncation sd),
+    or classes (a lab's table: `sizes`, any size measure, and `fractions` in the measure `by`;
+    strength = the table's own CV reproduces it). The strength is reported as the CV by number
+    and by mass (`strength_meaning`). `types`: particle types it applies to (all when empty)."""
 
     name = "polydispersity"
     unit = "1"
     strength_range = (0.0, 0.5)
     typical = 0.15
 
-    def __init__(self, strength: float = 0.0, types=None):
+    def __init__(self, strength: float = 0.0, types=None, distribution: str = "three_point", by: str = "number",
+                 k: int = 5, truncation: float = 2.0, sizes=None, fractions=None):
         super().__init__(strength)
+        from warpdem.shapes.distributions import distribution_classes
+
         self.types = list(types or [])
+        self.options = dict(distribution=distribution, by=by, k=k, truncation=truncation, sizes=sizes,
+                            fractions=fractions)
+        # checked here, before any run: the field names the effect's own keys
+        self.factors, self.probabilities = distribution_classes(
+            cv=self.strength, field=f"effect.{self.name}.strength", **self._checked_options())
+
+    def _checked_options(self) -> dict:
+        o = dict(self.options)
+        f = f"effect.{self.name}."
+        from warpdem.shapes.distributions import SIZE_DISTRIBUTIONS, SIZE_MEASURES
+
+        if o["distribution"] not in SIZE_DISTRIBUTIONS:
+            raise ConfigError(f"{f}distribution = {o['distribution']!r}; allowed: {list(SIZE_DISTRIBUTIONS)}")
+        if o["by"] not in SIZE_MEASURES:
+            raise ConfigError(f"{f}by = {o['by']!r}; allowed: {list(SIZE_MEASURES)}")
+        if o["distribution"] != "classes" and (o["sizes"] is not None or o["fractions"] is not None):
+            raise ConfigError(f"{f}sizes/fractions are for distribution = 'classes', not {o['distribution']!r}")
+        for key in ("sizes", "fractions"):
+            if o[key] is not None:
+                o[key] = list(o[key])
+        return o
+
+    def strength_meaning(self) -> dict:
+        """What the strength is as a lab reads it: the classes' CV and mean of the size factor by
+        number and by mass, and how the distribution was stated."""
+        from warpdem.shapes.distributions import size_statistics
+
+        stats = size_statistics(self.factors, self.probabilities)
+        o = self.options
+        stated = o["distribution"] + (f" ({len(self.factors)} classes)" if len(self.factors) > 1 else "")
+        return {**stats, "distribution": o["distribution"], "by": o["by"], "classes": len(self.factors),
+                "text": f"size CV {stats['cv_by_number']:.3g} by number, {stats['cv_by_mass']:.3g} by mass "
+                        f"({stated}, strength = CV by {o['by']})"}
 
     def apply_shapes(self, spec, shapes, ctx):
         if not self.active or (self.types and spec.name not in self.types):
             return shapes
-        a = math.sqrt(1.5) * self.strength
         out = []
         for shape, p in shapes:
-            for f in (1.0 - a, 1.0, 1.0 + a):
-                out.append((_scaled(shape, f, f"scale={f:.4f}"), p / 3.0))
+            for f, q in zip(self.factors, self.probabilities):
+                share = p / 3.0 if self.options["distribution"] == "three_point" else p * float(q)
+                out.append((_scaled(shape, float(f), f"scale={f:.4f}"), share))
         return out
 
 

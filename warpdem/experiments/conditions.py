@@ -41,6 +41,7 @@ class ConditionKey:
     simulated: bool = True
     instead: str = ""
     doc: str = ""
+    integer: bool = False
 
     def allowed(self) -> str:
         if self.kind == "identifier":
@@ -48,6 +49,8 @@ class ConditionKey:
                     "a plain name (a letter, then letters, digits, '_')")
         lo = "-inf" if self.low is None else repr(self.low)
         hi = "inf" if self.high is None else repr(self.high)
+        if self.integer:
+            return f"a whole number in [{int(self.low)}, {int(self.high)}] {self.unit}".rstrip()
         return (f"a finite number in {'(' if self.low_open or self.low is None else '['}{lo}, {hi}"
                 f"{')' if self.high_open or self.high is None else ']'} {self.unit}").rstrip()
 
@@ -88,6 +91,14 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
         "cylinder_lift": [
             _num("lift_speed", "m/s", 0.0, 5.0, "experiment.lift_speed", doc="cylinder lift speed"),
             _num("diameter", "m", 0.0, 2.0, "scale.cylinder_lift.diameter", doc="simulated cylinder diameter"),
+            _num("tube_height", "m", 0.0, 10.0, "scale.cylinder_lift.height", doc="simulated cylinder height"),
+            _num("sample_mass", "kg", 0.0, 1.0e3, "++scale.cylinder_lift.sample_mass",
+                 doc="the weighed sample, all of it poured in (one of sample_mass, particle_count, fill_height)"),
+            ConditionKey("particle_count", "number", "", 1.0, 1.0e7, False, False, integer=True,
+                         path="++scale.cylinder_lift.particle_count",
+                         doc="the counted sample, all of it poured in (one of sample_mass, particle_count, fill_height)"),
+            _num("fill_height", "m", 0.0, 10.0, "scale.cylinder_lift.fill_height",
+                 doc="the tube filled to this level, the rest struck off (one of sample_mass, particle_count, fill_height)"),
             _num("cylinder_diameter", "m", 0.0, 5.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _num("cylinder_height", "m", 0.0, 10.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _ident("base", doc="material of the base plate"),
@@ -96,6 +107,13 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
         "compression": [_ident("material")],
         "particle_geometry": [_ident("particle_type")],
     }.items()
+}
+
+
+#: experiment -> groups of keys a record gives at most one of; the simulator clears the others
+#: (their paths set to null where they have a null, a sample given one way replaces the others)
+ONE_OF: dict[str, tuple[tuple[str, ...], ...]] = {
+    "cylinder_lift": (("sample_mass", "particle_count", "fill_height"),),
 }
 
 
@@ -133,6 +151,10 @@ def check_condition_value(field: str, spec: ConditionKey, value):
         bad = True
     if bad:
         raise ConfigError(f"{field} = {value!r} is outside the allowed range: {spec.allowed()}")
+    if spec.integer:
+        if v != int(v):
+            raise ConfigError(f"{field} = {value!r} is not a whole number; allowed: {spec.allowed()}")
+        return int(v)
     return v
 
 
@@ -171,15 +193,25 @@ def check_condition(experiment: str, condition, where: str = "condition") -> dic
             raise ConfigError(f"{where}.{key} = {value!r}: {key!r} is not a condition of experiment "
                               f"{experiment!r}; allowed: {sorted(schema)}")
         out[key] = check_condition_value(f"{where}.{key}", schema[key], value)
+    for group in ONE_OF.get(experiment, ()):
+        given = [k for k in group if k in out]
+        if len(given) > 1:
+            raise ConfigError(f"{where}.{given[1]} = {condition[given[1]]!r} is given together with "
+                              f"{where}.{given[0]} = {condition[given[0]]!r}; allowed: one of {list(group)}")
     return out
 
 
 def condition_settings(experiment: str, condition, where: str = "condition") -> list[tuple[str, object]]:
-    """The config values a record's condition sets for a simulation: [(path, float|str)], in a
-    fixed order. ConfigError for a value outside the schema or a key the simulator cannot set."""
+    """The config values a record's condition sets for a simulation: [(path, float|int|str|None)]
+    in a fixed order (None: set to null; a path starting `++` adds a key the scale may not have).
+    ConfigError for a value outside the schema or a key the simulator cannot set."""
     checked = check_condition(experiment, condition, where)
     schema = SCHEMAS[experiment]
     out = []
+    for group in ONE_OF.get(experiment, ()):
+        if any(k in checked for k in group):  # the sample given one way: the others cleared
+            out += [(schema[k].path, None) for k in group
+                    if k not in checked and schema[k].path.startswith("++")]
     for key in sorted(checked):
         spec, value = schema[key], checked[key]
         if not spec.simulated:

@@ -49,7 +49,8 @@ DEFAULT_SECTION = dict(diameter=0.16, height=0.48, fill_height=0.30, max_solid_f
                        batch_interval=0.08, rest_velocity=0.01, max_fill_time=10.0,
                        max_rest_time=10.0, max_particles=200000, insert_speed=0.3,
                        frame_interval=0.02, mass_rate=None, fill_settle_velocity=0.05,
-                       batch_settle_time=0.5, checkpoint_interval=120.0)
+                       batch_settle_time=0.5, checkpoint_interval=120.0,
+                       sample_mass=None, particle_count=None)
 
 
 class CylinderLift(Experiment):
@@ -59,7 +60,9 @@ class CylinderLift(Experiment):
         wall_material: material of cylinder and base plate.
         measure: keyword arguments for measure_pile (n_sectors, fit_range, ...).
     Sizes and limits come from the scale's `cylinder_lift` section (diameter, height,
-    fill_height, rest_velocity [m/s rms], batch_interval [s], max_* times [s], mass_rate
+    the sample: fill_height [m], or sample_mass [kg] or particle_count (at most one of the two;
+    either replaces the fill to a level by a weighed or counted sample, all of it poured in,
+    as labs state their tests), rest_velocity [m/s rms], batch_interval [s], max_* times [s], mass_rate
     [kg/s] of the factory (None: each batch fills the free space above the bed and is let come
     down until its rms speed is below fill_settle_velocity [m/s], at most batch_settle_time [s]),
     checkpoint_interval [s of wall time] (null: no checkpoints).
@@ -99,6 +102,14 @@ class CylinderLift(Experiment):
             sec["mass_rate"] = check_range(f + "mass_rate", sec["mass_rate"], 0.0, None, low_open=True)
         if sec["checkpoint_interval"] is not None:  # wall seconds; 0: at every block, null: never
             sec["checkpoint_interval"] = check_range(f + "checkpoint_interval", sec["checkpoint_interval"], 0.0, None)
+        if sec["sample_mass"] is not None and sec["particle_count"] is not None:
+            raise bad_value(f + "sample_mass", sec["sample_mass"],
+                            f"given together with {f}particle_count = {sec['particle_count']!r}",
+                            "one of sample_mass, particle_count (or neither: fill to fill_height)")
+        if sec["sample_mass"] is not None:
+            sec["sample_mass"] = check_range(f + "sample_mass", sec["sample_mass"], 0.0, None, low_open=True)
+        if sec["particle_count"] is not None:
+            sec["particle_count"] = check_int(f + "particle_count", sec["particle_count"], 1, sec["max_particles"])
         if not self.particles:
             raise ConfigError("experiment.particles = []: no particles; allowed: shape names, e.g. [long_stem]")
         check_shapes_and_material(ctx, self.particles, "experiment.particles", self.wall_material,
@@ -155,8 +166,12 @@ class CylinderLift(Experiment):
         dens = {name: mt.materials[mt.index(ctx.shapes[name].material)].density for name in self.particles}
         mean_density = sum(dens[n] * ctx.shapes[n].mass_share for n in self.particles) / max(
             sum(ctx.shapes[n].mass_share for n in self.particles), 1e-12)
-        target_mass = 1.3 * math.pi * radius ** 2 * fill_h * sec["max_solid_fraction"] * mean_density
-        ids = clump_counts(templates, target_mass, rng)
+        if sec["sample_mass"] is None and sec["particle_count"] is None:
+            target_mass = 1.3 * math.pi * radius ** 2 * fill_h * sec["max_solid_fraction"] * mean_density
+            ids = clump_counts(templates, target_mass, rng)
+        else:
+            ids = self._sample_ids(templates, sec, rng)
+            fill_h = self._check_sample_fits(mt, ctx, templates, ids, radius, height, sec)
         if len(ids) > sec["max_particles"]:
             raise ConfigError(f"cylinder_lift would need {len(ids)} particles, above "
                               f"scale.cylinder_lift.max_particles = {sec['max_particles']}")
@@ -200,6 +215,8 @@ class CylinderLift(Experiment):
         meta = sim.checkpoint_meta
         if resumed is None:
             t_settled, bed_h, bulk = self._fill_and_settle(sim, factory_args=(radius, height, fill_h, sec, rng),
+                                                          whole_sample=sec["sample_mass"] is not None
+                                                          or sec["particle_count"] is not None,
                                                           bed_top=bed_top, v_rms=v_rms, r_max=r_max,
                                                           clump_extent=clump_extent, frame_dt=frame_dt)
             meta.update(fingerprint=fingerprint, phase="lift", phase_start_step=sim.step_count,
@@ -254,7 +271,9 @@ class CylinderLift(Experiment):
                    "height_profile": {"r": pile.profile_r, "h": pile.profile_h, "h_sd": pile.profile_h_sd}}
         info = {"dt": ts.as_dict(), "reduced_stiffness": reduced, "particles": int(act.sum()),
                 "spheres": n_spheres, "steps": sim.step_count, "sim_time": sim.state.time,
-                "settled_at": t_settled, "bed_height": bed_h, "fill_height": fill_h,
+                "settled_at": t_settled, "bed_height": bed_h,
+                "fill_height": fill_h if sec["sample_mass"] is None and sec["particle_count"] is None else None,
+                "sample_mass": float(masses[act].sum()), "sample_particles": int(act.sum()),
                 "lift_started_at": t_lift, "rested": bool(rested),
                 "carried_clumps": int(carried.sum()),
                 "storage_sorts": sim.storage_sorts,
@@ -265,10 +284,53 @@ class CylinderLift(Experiment):
         return ExperimentResult(observables=finite_or_none(obs), details=finite_or_none(details),
                                 info=finite_or_none(info))
 
+    @staticmethod
+    def _sample_ids(templates: dict[str, dict], sec: dict, rng: np.random.Generator) -> list[int]:
+        """The template ids of a weighed (sample_mass) or counted (particle_count) sample, the
+        types in their mass shares."""
+        if sec["sample_mass"] is not None:
+            return clump_counts(templates, float(sec["sample_mass"]), rng)
+        shares = np.array([t["mass_share"] for t in templates.values()], float)
+        mean_mass = np.array([float((t["probabilities"] * t["masses"]).sum() / t["probabilities"].sum())
+                              for t in templates.values()])
+        per_number = shares / shares.sum() / mean_mass
+        exact = sec["particle_count"] * per_number / per_number.sum()
+        counts = np.floor(exact).astype(int)
+        counts[np.argsort(counts - exact)[:sec["particle_count"] - counts.sum()]] += 1  # largest remainders
+        ids = []
+        for n, t in zip(counts, templates.values()):
+            ids.extend(rng.choice(t["templates"], size=int(n), p=t["probabilities"] / t["probabilities"].sum()).tolist())
+        rng.shuffle(ids)
+        return ids
+
+    @staticmethod
+    def _check_sample_fits(mt, ctx: RunContext, templates: dict[str, dict], ids: list[int], radius: float,
+                           height: float, sec: dict) -> float:
+        """The least bed height [m] the sample can make (its solid volume at the densest packing,
+        scale.cylinder_lift.max_solid_fraction); ConfigError before any step if that is above the
+        tube, or if the lift of that bed exceeds the step budget."""
+        density = {}
+        for name, t in templates.items():
+            rho = mt.materials[mt.index(ctx.shapes[name].material)].density
+            density.update({tid: (m, rho) for tid, m in zip(t["templates"], t["masses"])})
+        volume = sum(density[i][0] / density[i][1] for i in ids)
+        mass = sum(density[i][0] for i in ids)
+        h_min = volume / (math.pi * radius ** 2 * sec["max_solid_fraction"])
+        key = "sample_mass" if sec["sample_mass"] is not None else "particle_count"
+        if h_min >= height:
+            cap = mass * height / h_min
+            raise bad_value(f"scale.cylinder_lift.{key}", sec[key],
+                            f"the sample ({mass:.4g} kg, {len(ids)} particles, {volume:.4g} m^3 solid) fills "
+                            f"at least {h_min:.4g} m of the tube even at solid fraction "
+                            f"{sec['max_solid_fraction']:g}, above its height {height:.4g} m",
+                            f"a sample below {cap:.4g} kg (or scale.cylinder_lift.height > {h_min:.4g} m)")
+        return h_min
+
     def _fill_and_settle(self, sim: Simulation, factory_args, bed_top, v_rms, r_max: float,
-                         clump_extent: float, frame_dt: float):
-        """Fill in batches, trim to the fill height, settle; returns (settled time [s], bed
-        height [m], bulk density result as a dict)."""
+                         clump_extent: float, frame_dt: float, whole_sample: bool = False):
+        """Fill in batches, trim to the fill height (a whole weighed or counted sample: pour all
+        of it, trim nothing), settle; returns (settled time [s], bed height [m], bulk density
+        result as a dict)."""
         from warpdem.measure.density import bulk_density_in_cylinder
 
         radius, height, fill_h, sec, rng = factory_args
@@ -277,7 +339,7 @@ class CylinderLift(Experiment):
         t_fill0 = sim.state.time
         while factory.pending and sim.state.time - t_fill0 < sec["max_fill_time"]:
             top = bed_top(sim) if sim.state.clump_active.numpy().any() else 0.0
-            if top >= fill_h:
+            if top >= fill_h and not whole_sample:
                 break
             factory.region = CylinderRegion(radius - 1e-4, max(top + r_max, 0.0), height)
             rate = sec["mass_rate"]  # [kg/s] as the study's factory; None: fill what fits
@@ -288,10 +350,17 @@ class CylinderLift(Experiment):
                 # judged (a falling batch is far above its resting height)
                 sim.run(sec["batch_settle_time"], frame_interval=frame_dt, check_every=0.01,
                         stop_when=lambda s: v_rms(s) < sec["fill_settle_velocity"], desc="fill settle")
-            if n_in == 0 and bed_top(sim) >= fill_h - 2 * clump_extent:
+            if n_in == 0 and bed_top(sim) >= (height if whole_sample else fill_h) - 2 * clump_extent:
                 break
-        # drop what lies above the fill height (the study filled to a level)
-        self._trim_above(sim, fill_h)
+        if whole_sample and factory.pending:
+            placed = len(factory.pending)
+            raise ConfigError(f"scale.cylinder_lift: {placed} particles of the sample could not be poured into "
+                              f"the tube (height {height:.4g} m) within max_fill_time = {sec['max_fill_time']:g} s; "
+                              "allowed: a smaller sample, a taller tube (scale.cylinder_lift.height) or a "
+                              "longer scale.cylinder_lift.max_fill_time")
+        if not whole_sample:
+            # drop what lies above the fill height (the study filled to a level)
+            self._trim_above(sim, fill_h)
         sim.run(sec["max_rest_time"], frame_interval=frame_dt, check_every=0.01,
                 stop_when=lambda s: v_rms(s) < float(sec["rest_velocity"]), desc="settle")
         s = sim.state

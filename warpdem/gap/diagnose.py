@@ -103,6 +103,19 @@ def profile_refine_targets(points, bounds=(None, None)) -> list:
     return out
 
 
+def _strength_meaning(simulator, effect: str, strength) -> dict | None:
+    """The added effect's strength in a lab's terms, with the simulator's settings of the effect."""
+    from warpdem.effects import strength_meaning
+    from warpdem.safeconfig import parse_value
+
+    raw = (getattr(simulator, "effect_settings", None) or {}).get(effect, {})
+    settings = {k: parse_value(f"effect_settings.{effect}.{k}", v) for k, v in raw.items()}
+    try:
+        return strength_meaning(effect, strength, settings)
+    except ConfigError:  # a strength outside what the statement allows (reported as it is)
+        return None
+
+
 def strength_agreement(fit: dict | None, screened) -> dict:
     """The added effect's strength as the screen read it (linear, at the base parameters) beside
     the re-fit's, and how many combined standard errors apart they are. Far apart (more than
@@ -1019,6 +1032,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "added_effect": added,
         "added_strength": fits[added]["strength"] if added else None,
         "added_strength_se": fits[added]["strength_se"] if added else None,
+        "added_strength_meaning": _strength_meaning(setup.simulator, added, fits[added]["strength"]) if added else None,
         "added_strength_correlation": fits[added]["strength_correlation"] if added else None,
         **strength_agreement(fits.get(added) if added else None, ev_added),
         "added_strength_interval": profile["interval"] if profile else None,

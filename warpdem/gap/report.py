@@ -152,6 +152,8 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
         lines += [f"Strength of {diag['added_effect']} re-fitted by simulation: {_fmt(diag['added_strength'])}"
                   + (f" ± {_fmt(diag['added_strength_se'])} (standard error, linearised at the fit)"
                      if diag.get("added_strength_se") else "") + "."]
+        if (diag.get("added_strength_meaning") or {}).get("text"):
+            lines += [f"As a lab states it: {diag['added_strength_meaning']['text']}."]
         corr = {k: v for k, v in (diag.get("added_strength_correlation") or {}).items() if v is not None}
         if corr:
             top = max(corr, key=lambda k: abs(corr[k]))

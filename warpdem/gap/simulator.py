@@ -342,7 +342,8 @@ class HydraSimulator(CachedSimulator):
         if experiment not in SIMULATED_EXPERIMENTS:
             raise ConfigError(f"record experiment = {experiment!r} cannot be simulated; allowed: "
                               f"{list(SIMULATED_EXPERIMENTS)}")
-        return [f"{path}={format_value(value)}" for path, value in condition_settings(experiment, condition)]
+        return [f"{path}={'null' if value is None else format_value(value)}"
+                for path, value in condition_settings(experiment, condition)]
 
     def check_condition(self, experiment: str, condition: dict) -> None:
         """ConfigError unless the condition can be simulated (called for every record before

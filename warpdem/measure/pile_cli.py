@@ -49,13 +49,13 @@ import numpy as np
 import yaml
 
 from warpdem.errors import ConfigError
+from warpdem.experiments.conditions import SCHEMAS, check_condition
 from warpdem.fileio import read_user_text
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 CSV_COLUMNS = {"x": "x", "y": "y", "z": "z", "r": "r", "radius": "r", "type": "type", "mass": "mass"}
-#: --condition keys the gap diagnosis knows for cylinder_lift, and whether each must be a number
-CONDITION_KEYS = {"lift_speed": True, "diameter": True, "cylinder_diameter": True, "cylinder_height": True,
-                  "base": False}
+#: --condition keys: the cylinder lift's condition schema (warpdem.experiments.conditions)
+CONDITION_KEYS = list(SCHEMAS["cylinder_lift"])
 
 
 class _Parser(argparse.ArgumentParser):
@@ -299,17 +299,8 @@ def _parse_conditions(items) -> dict:
             raise ConfigError(f"--condition {item!r}: {key!r} is not one of {list(CONDITION_KEYS)}")
         if key in cond:
             raise ConfigError(f"--condition {key} is given twice")
-        if CONDITION_KEYS[key]:
-            try:
-                v = float(raw)
-            except ValueError:
-                raise ConfigError(f"--condition {key}={raw!r}: {raw!r} is not a number") from None
-            if not (math.isfinite(v) and v > 0):
-                raise ConfigError(f"--condition {key}={raw!r} is outside the allowed range (0, inf)")
-            cond[key] = v
-        else:
-            cond[key] = raw
-    return cond
+        cond[key] = raw
+    return check_condition("cylinder_lift", cond, where="--condition")
 
 
 def pile_records(res: dict, condition: dict, source: str, id_prefix: str, cv_percent=None,

@@ -199,3 +199,123 @@ def size_class_templates(shape: ClumpShape, classes: SizeClasses) -> list[ClumpS
         label = ",".join(f"{k}={v:.4f}" for k, v in factors.items())
         out.append(scale_shape(shape, name=f"{shape.name}[{label}]", **factors))
     return out
+
+
+# ------------------------------------------------------------------ size distributions as labs state them
+#: how a polydisperse sample's sizes can be stated (warpdem.effects.SizePolydispersity)
+SIZE_DISTRIBUTIONS = ("three_point", "normal", "lognormal", "classes")
+SIZE_MEASURES = ("number", "mass")
+
+
+def size_statistics(factors, probabilities) -> dict:
+    """Mean and CV of isotropic size factors (k,) with number probabilities (k,), by number and
+    by mass (a particle's mass goes with factor^3)."""
+    f = np.asarray(factors, dtype=np.float64)
+    p = np.asarray(probabilities, dtype=np.float64)
+    p = p / p.sum()
+    q = p * f**3
+    q = q / q.sum()
+    out = {}
+    for measure, w in (("number", p), ("mass", q)):
+        mean = float(w @ f)
+        out[f"mean_by_{measure}"] = mean
+        out[f"cv_by_{measure}"] = math.sqrt(max(float(w @ (f - mean) ** 2), 0.0)) / mean
+    return out
+
+
+def _to_number(factors: np.ndarray, weights: np.ndarray, by: str) -> tuple[np.ndarray, np.ndarray]:
+    """Weights in the measure `by` as number probabilities (mass fraction / factor^3)."""
+    p = weights / factors**3 if by == "mass" else weights
+    return factors, p / p.sum()
+
+
+def _positive(field: str, factors: np.ndarray, cv: float, limit: str):
+    if factors.min() <= 0.0:
+        raise ConfigError(f"{field} = {cv!r} makes the smallest size class {factors.min():.4g} of the mean, not "
+                          f"a size; allowed: {limit}")
+
+
+def distribution_classes(distribution: str, cv: float, *, by: str = "number", k: int = DEFAULT_CLASSES,
+                         truncation: float = DEFAULT_TRUNCATION, sizes=None, fractions=None,
+                         field: str = "cv") -> tuple[np.ndarray, np.ndarray]:
+    """Isotropic size factors (k,) and their number probabilities (k,) whose CV in the measure
+    `by` (number or mass) is exactly `cv` and whose mean in that measure is 1:
+
+    * three_point: 1 - a, 1, 1 + a at equal shares, a = sqrt(3/2) cv;
+    * normal: a Gauss quadrature of the normal truncated at +-truncation sd (k classes);
+    * lognormal: the same quadrature through exp(s x), s solved so the classes have CV cv;
+    * classes: a table (a sieve analysis, another code's radii): `sizes` (any size measure,
+      proportional to the particle size: radius, diameter, sieve aperture) with `fractions` in
+      the measure `by`; its spread about the mean is scaled to CV cv (cv = the table's own CV,
+      size_statistics, reproduces the table exactly).
+    cv = 0 is one class at factor 1."""
+    if distribution not in SIZE_DISTRIBUTIONS:
+        raise ConfigError(f"distribution = {distribution!r}; allowed: {list(SIZE_DISTRIBUTIONS)}")
+    if by not in SIZE_MEASURES:
+        raise ConfigError(f"by = {by!r}; allowed: {list(SIZE_MEASURES)}")
+    cv = check_range(field, cv, 0.0, None)
+    if distribution == "classes":
+        sizes, fractions = _class_table(sizes, fractions)
+    if cv == 0.0:
+        return np.ones(1), np.ones(1)
+    if distribution == "three_point":
+        a = math.sqrt(1.5) * cv
+        f, w = np.array([1.0 - a, 1.0, 1.0 + a]), np.full(3, 1.0 / 3.0)
+        _positive(field, f, cv, f"< {1.0 / math.sqrt(1.5):.4g} (three_point)")
+        return _to_number(f, w, by)
+    if distribution == "classes":
+        w = fractions / fractions.sum()
+        mean = float(w @ sizes)
+        f0 = sizes / mean
+        cv0 = math.sqrt(float(w @ (f0 - 1.0) ** 2))
+        if cv0 == 0.0:
+            raise ConfigError(f"sizes = {sizes.tolist()!r}: the table has one size only; allowed: two or more sizes")
+        f = 1.0 + (cv / cv0) * (f0 - 1.0)
+        _positive(field, f, cv, f"<= {cv0 / (1.0 - f0.min()):.4g} for this table (its own CV is {cv0:.4g})")
+        return _to_number(f, w, by)
+    truncation = check_range("truncation", truncation, 0.5, 10.0)
+    if isinstance(k, bool) or int(k) != k or not 2 <= int(k) <= 15:
+        raise ConfigError(f"k = {k!r}: the number of size classes; allowed: a whole number in [2, 15]")
+    z, w = _truncated_normal_gauss(int(k), truncation)
+    w = w.copy()
+    if distribution == "normal":
+        f = 1.0 + cv * z
+        _positive(field, f, cv, f"< {1.0 / -z.min():.4g} (normal, {int(k)} classes, truncated at "
+                                f"{truncation:g} sd)")
+        return _to_number(f, w, by)
+    x = z * _truncated_std_ratio(truncation)  # the nodes in the parent normal's sd
+
+    def cv_of(s):
+        f = np.exp(s * x)
+        f = f / (w @ f)
+        return math.sqrt(float(w @ (f - 1.0) ** 2))
+
+    hi = 1.0
+    while cv_of(hi) < cv:
+        hi *= 2.0
+        if hi > 64.0:
+            raise ConfigError(f"{field} = {cv!r} is beyond what {int(k)} lognormal classes truncated at "
+                              f"{truncation:g} sd reach; allowed: < {cv_of(64.0):.4g}")
+    from scipy.optimize import brentq
+
+    s = brentq(lambda s: cv_of(s) - cv, 0.0, hi, xtol=1e-15, rtol=1e-15)
+    f = np.exp(s * x)
+    return _to_number(f / (w @ f), w, by)
+
+
+def _class_table(sizes, fractions) -> tuple[np.ndarray, np.ndarray]:
+    if sizes is None or fractions is None:
+        raise ConfigError("distribution = 'classes' needs sizes (a list of sizes) and fractions (their shares); "
+                          f"given sizes = {sizes!r}, fractions = {fractions!r}")
+    out = []
+    for field, values in (("sizes", sizes), ("fractions", fractions)):
+        if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or len(values) < 1:
+            raise ConfigError(f"{field} = {values!r}: allowed: a list of positive numbers")
+        out.append(np.array([check_range(f"{field}[{j}]", v, 0.0, None, low_open=True)
+                             for j, v in enumerate(values)], dtype=np.float64))
+    if len(out[0]) != len(out[1]):
+        raise ConfigError(f"sizes has {len(out[0])} entries and fractions {len(out[1])}; allowed: one fraction "
+                          "per size")
+    if len(out[0]) > 25:
+        raise ConfigError(f"sizes has {len(out[0])} classes; allowed: at most 25 (each is a particle template)")
+    return out[0], out[1]
