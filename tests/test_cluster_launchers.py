@@ -6,6 +6,7 @@ must give exactly the numbers of the in-process basic launcher: same seeds, same
 difference is the launcher's (a lost override, a job run twice, a result read from the wrong dir)."""
 
 import os
+import secrets
 import shutil
 import signal
 import socket
@@ -35,9 +36,15 @@ SPHERE_RTOL = 0.03  # measured vs input restitution of a sphere (as in test_expe
 TIMEOUT_S = 300
 
 
+#: the private Ray cluster's token file (Ray >= 2.5x starts with token authentication on; the head
+#: and every client read the token from RAY_AUTH_TOKEN_PATH, as on a user's cluster)
+_RAY_TOKEN: dict = {}
+
+
 def _env():
     # the jobs (and Ray's workers, started by the head) import warpdem and its Hydra plugins
     env = dict(os.environ)
+    env.update(_RAY_TOKEN)
     paths = [str(ROOT), str(ROOT / "warpdem" / "doe" / "hydra_plugin_src")]
     env["PYTHONPATH"] = os.pathsep.join(paths + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
     return env
@@ -120,6 +127,10 @@ def ray_head():
     # short private temp dir: Ray's socket paths must stay under the OS limit, and a private one
     # leaves any other Ray on this machine alone
     temp = tempfile.mkdtemp(prefix="wdray", dir="/tmp")
+    token = Path(temp) / "auth_token"
+    token.write_text(secrets.token_hex(32))
+    token.chmod(0o600)
+    _RAY_TOKEN["RAY_AUTH_TOKEN_PATH"] = str(token)
     log = open(Path(temp) / "head.log", "w+")
     proc = subprocess.Popen([ray_bin, "start", "--head", "--block", "--port", str(port),
                              "--node-ip-address", "127.0.0.1", "--num-cpus", "2", "--num-gpus", "0",
@@ -141,6 +152,7 @@ def ray_head():
             os.killpg(proc.pid, signal.SIGKILL)  # our own process group only
             proc.wait(timeout=30)
         log.close()
+        _RAY_TOKEN.clear()
         shutil.rmtree(temp, ignore_errors=True)
 
 
