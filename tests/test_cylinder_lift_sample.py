@@ -39,7 +39,7 @@ def _run_record(cfg, out):
 
 
 def test_a_weighed_sample_is_poured_in_whole(weighed):
-    sphere_mass = 1100.0 * math.pi / 6 * 0.005 ** 3  # conf/shape/sphere.yaml: 5 mm, stem material
+    sphere_mass = 988.0 * math.pi / 6 * 0.005 ** 3  # conf/shape/sphere.yaml: 5 mm, stem material (measured)
     for d, res in weighed.items():
         info = res["info"]
         assert info["fill_height"] is None

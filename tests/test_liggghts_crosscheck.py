@@ -12,7 +12,6 @@ the liggghts binary is missing (tools/install_test_deps.sh installs it).
 from __future__ import annotations
 
 import importlib.util
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -31,16 +30,6 @@ def _bench():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
-
-
-@pytest.fixture(scope="module")
-def liggghts():
-    exe = shutil.which("liggghts") or shutil.which("lmp_auto")
-    if exe is None:
-        msg = "liggghts binary not found (apt-get install liggghts, or run tools/install_test_deps.sh)"
-        print(f"SKIPPED: {msg}")
-        pytest.skip(msg)
-    return exe
 
 
 def test_cylinder_lift_angle_of_repose_agrees_with_liggghts(liggghts):

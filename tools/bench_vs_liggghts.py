@@ -53,7 +53,7 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import numpy as np  # noqa: E402
-from warpdem.fileio import atomic_write_text  # noqa: E402
+from warpdem.io.liggghts_run import run_liggghts as _run_liggghts, write_cylinder_stl  # noqa: E402,F401
 
 HERE = Path(__file__).resolve().parent
 TEMPLATE = HERE / "liggghts" / "box_pour.in"
@@ -142,23 +142,8 @@ def read_dump(path: Path) -> dict[str, np.ndarray]:
 
 def run_liggghts(exe: str, template: Path, variables: dict, procs: int, workdir: Path,
                  timeout: float = 3600.0) -> dict:
-    """Run LIGGGHTS on `template` with -var NAME VALUE for each variable, on `procs` MPI ranks.
-    Returns the parsed log plus the log text; raises RuntimeError with the log tail on failure."""
-    # (no "-screen none": some LIGGGHTS warnings fprintf to the screen stream and crash on NULL)
-    cmd = [exe, "-in", str(template), "-echo", "none", "-log", str(workdir / "log.liggghts")]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
-    if procs > 1:
-        mpirun = shutil.which("mpirun")
-        if mpirun is None:
-            raise RuntimeError("mpirun not found (install openmpi-bin) for LIGGGHTS with 2 ranks")
-        cmd = [mpirun, "--allow-run-as-root", "--oversubscribe", "-np", str(procs), "--bind-to", "none"] + cmd
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
-    p = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
-    log = (workdir / "log.liggghts").read_text() if (workdir / "log.liggghts").exists() else ""
-    if p.returncode != 0 or "ERROR" in log:
-        tail = "\n".join((log + p.stdout + p.stderr).splitlines()[-15:])
-        raise RuntimeError(f"LIGGGHTS failed (rc {p.returncode}):\n{tail}")
+    """warpdem.io.liggghts_run.run_liggghts, its log parsed (parse_log) and kept under "log"."""
+    log = _run_liggghts(exe, template, workdir, variables=variables, procs=procs, timeout_s=timeout)
     out = parse_log(log)
     out["log"] = log
     return out
@@ -324,26 +309,6 @@ def cylinder_fill(seed: int, radius: float = RADIUS, cyl_radius: float = CYL["ra
         out.append(np.column_stack([pts, np.full(len(pts), z)]))
         z += 2.2 * radius
     return np.concatenate(out)
-
-
-def write_cylinder_stl(path: Path, radius: float, height: float, segments: int,
-                       centre=(0.0, 0.0)) -> None:
-    """ASCII STL of the open lateral surface of a cylinder (axis z through `centre`, bottom
-    circle at z = 0), vertices on the circle, written atomically."""
-    a = np.linspace(0, 2 * np.pi, segments + 1)
-    cx, cy = centre
-    lines = ["solid cylinder\n"]
-    for k in range(segments):
-        p0 = (float(cx + radius * np.cos(a[k])), float(cy + radius * np.sin(a[k])))
-        p1 = (float(cx + radius * np.cos(a[k + 1])), float(cy + radius * np.sin(a[k + 1])))
-        mid = 0.5 * (a[k] + a[k + 1])
-        nx, ny = float(-np.cos(mid)), float(-np.sin(mid))
-        for tri in (((p0, 0), (p1, 0), (p1, height)), ((p0, 0), (p1, height), (p0, height))):
-            lines.append(f"facet normal {nx!r} {ny!r} 0.0\n outer loop\n")
-            lines += [f"  vertex {p[0]!r} {p[1]!r} {z!r}\n" for p, z in tri]
-            lines.append(" endloop\nendfacet\n")
-    lines.append("endsolid cylinder\n")
-    atomic_write_text(path, "".join(lines))
 
 
 def _cyl_steps():

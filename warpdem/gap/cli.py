@@ -200,9 +200,17 @@ def cmd_validate(args) -> int:
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     _apply_fit_options(args, data)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
+    truth = setup.truth_simulator
+    if truth is not None:   # what the other code cannot run: refused before any case runs
+        for case in data["cases"]:
+            strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
+            for d in data["design"]:
+                truth.check_runnable(d["experiment"], dict(d["condition"]), strengths)
     out = Path(args.out)
     hold_until_exit(out, what="gap validate")
     setup.simulator.use_disk_cache(out / "simulations")
+    if truth is not None:
+        truth.use_disk_cache(out / "simulations")
     t0 = time.perf_counter()
     results = []
 
@@ -219,16 +227,23 @@ def cmd_validate(args) -> int:
                           "wall_time_s": time.perf_counter() - t0,
                           "simulations": getattr(setup.simulator, "runs", None),
                           "simulations_reused": getattr(setup.simulator, "reused", None),
-                          "simulation_time_s": getattr(setup.simulator, "wall_time", None)}}
+                          "simulation_time_s": getattr(setup.simulator, "wall_time", None),
+                          "truth": (data.get("truth") or {}).get("kind", "warpdem"),
+                          "truth_simulations": getattr(truth, "runs", None),
+                          "truth_simulation_time_s": getattr(truth, "wall_time", None)}}
         write_json_atomic(out / "validation.json", finite_or_none(doc))
         write_validation_report(out, doc)
         return doc
 
-    _start_progress(setup.simulator)
+    progress = _start_progress(setup.simulator)
+    if truth is not None:
+        truth.attach_progress(progress)
     try:
         _validate_cases(setup, data, out, results, after_case=lambda: write(False))
     finally:
         setup.simulator.close()
+        if truth is not None:
+            truth.close()
         _stop_progress()
     doc = write(True)
     if args.json:

@@ -245,6 +245,9 @@ class GapSetup:
     #: (its points then cost what the all-seed re-fit's do), instead of before it with the control
     #: variate
     profile_all_seeds: bool = False
+    #: a twin study's truth made by another simulator (e.g. LIGGGHTS,
+    #: warpdem.gap.liggghts_truth); None: the diagnosing simulator with the effect switched on
+    truth_simulator: object = None
 
     def __post_init__(self):
         if not self.seeds:

@@ -298,4 +298,20 @@ def write_validation_report(out: Path, doc: dict):
                      f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "
                      f"{_fmt(c.get('oracle_gap_heldout'))} | {_fmt(c.get('structural_gap_base_recalibrated_heldout'))} / "
                      f"{_fmt(c.get('structural_gap_after_heldout'))} | {_fmt(c.get('heldout_structural_shrinkage'))} |")
+    bg = s.get("background")
+    if bg:
+        lines += ["", "## Background: the null cases' truth against the model with no effect", "",
+                  f"{bg['null_cases']} null cases"
+                  + (f" (truth by {doc['inputs']['truth']})" if doc["inputs"].get("truth", "warpdem") != "warpdem" else "")
+                  + f": the base re-fit leaves an RMS gap of {_fmt(bg['median_gap_base_recalibrated'])} and a structural "
+                  f"gap of {_fmt(bg['median_structural_gap'])} (medians); ranked first: "
+                  + ", ".join(f"{k} {v}x" for k, v in bg["first_ranked"].items())
+                  + (f". The background looks like {bg['resembles']} at strength {_fmt(bg['resembles_strength'])}."
+                     if bg.get("resembles") else "."), ""]
+        if bg["cases_against_background"]:
+            lines += ["| case | effect | strength read | background's strength of it | z | stands out |",
+                      "|---|---|---|---|---|---|"]
+            lines += [f"| {r['name']} | {r['effect']} | {_fmt(r['recovered_strength'])} | "
+                      f"{_fmt(r['background_strength'])} | {_fmt(r['z'])} | {r['stands_out']} |"
+                      for r in bg["cases_against_background"]]
     _write(out / "validation.md", "\n".join(lines) + "\n")

@@ -7,6 +7,8 @@ Cases file (YAML):
     version: 1
     simulator: {kind: hydra, scale: ci, overrides: [...], experiment_overrides: {...},
                 effect_settings: {effect: {key: value}}}      # or {kind: toy, noise: 0.0}
+    truth: {kind: liggghts, timeout_s: 1800}   # optional: the truth run by LIGGGHTS 3.8 from the
+                                               # same configs (warpdem.gap.liggghts_truth)
     parameters: [{name, path, step, low, high}]                # base theta (recalibrated)
     effects: [{name, typical, low, high}]                      # candidates (all withheld from base)
     seeds: [1, 2]                                              # the diagnosis' seeds
@@ -60,7 +62,8 @@ def case_expect(case: dict) -> str:
 _TOP_KEYS = {"format", "version", "description", "simulator", "parameters", "effects", "seeds", "noise_seeds",
              "truth_replicates", "gn_steps", "gn_polish_steps", "confirm_top", "gn_trust_radius", "profile_points",
              "profile_refine", "profile_steps", "restart_steps", "all_seed_steps", "profile_all_seeds", "design",
-             "cases"}
+             "cases", "truth"}
+_TRUTH_KINDS = ("warpdem", "liggghts")
 _SIM_KEYS = {"kind", "scale", "overrides", "experiment_overrides", "effect_settings", "noise"}
 _INT_KEYS = ("gn_steps", "gn_polish_steps", "confirm_top", "profile_points", "profile_refine", "profile_steps",
              "restart_steps", "all_seed_steps", "truth_replicates")
@@ -126,6 +129,15 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
     kind = sim.get("kind", "hydra")
     if kind not in ("hydra", "toy"):
         raise ConfigError(f"{name}: simulator.kind = {kind!r}; allowed: hydra, toy")
+    if data.get("truth") is not None:
+        truth = _mapping(f"{name}: truth", data["truth"], {"kind", "timeout_s"}, ("kind",))
+        if truth["kind"] not in _TRUTH_KINDS:
+            raise ConfigError(f"{name}: truth.kind = {truth['kind']!r}; allowed: {list(_TRUTH_KINDS)}")
+        if truth["kind"] == "liggghts" and kind != "hydra":
+            raise ConfigError(f"{name}: truth.kind = 'liggghts' needs simulator.kind = 'hydra' (the truth runs "
+                              f"the same configs); simulator.kind is {kind!r}")
+        if truth.get("timeout_s") is not None:
+            _finite(f"{name}: truth.timeout_s", truth["timeout_s"], 0.0, None, low_open=True)
     for i, p in enumerate(_list(f"{name}: parameters", data["parameters"])):
         w = f"{name}: parameters[{i}]"
         _mapping(w, p, {"name", "path", "step", "low", "high", "value"}, ("name", "step", "low", "high"))
@@ -261,6 +273,14 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
     if kind == "toy":
         for p in params:
             p.value = sim.theta0[p.name] if p.value is None else p.value
+    truth_sim = None
+    if (data.get("truth") or {}).get("kind") == "liggghts":
+        from warpdem.gap.liggghts_truth import LiggghtsTruthSimulator
+
+        truth_sim = LiggghtsTruthSimulator(scale=sim.scale, parameters=sim.parameters, overrides=s.get("overrides", []),
+                                           experiment_overrides=s.get("experiment_overrides"),
+                                           effect_settings=s.get("effect_settings"), log=log, jobs=jobs,
+                                           timeout_s=float(data["truth"].get("timeout_s", 1800.0)))
     effects = [EffectSpec(e["name"], float(e["typical"]), float(e.get("low", 0.0)),
                           None if e.get("high") is None else float(e["high"])) for e in data["effects"]]
     return GapSetup(simulator=sim, parameters=params, effects=effects, seeds=tuple(data.get("seeds", (1, 2))),
@@ -274,7 +294,8 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     profile_steps=None if data.get("profile_steps") is None else int(data["profile_steps"]),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
                     confirm_top=int(data.get("confirm_top", 3)),
-                    noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log)
+                    noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log,
+                    truth_simulator=truth_sim)
 
 
 def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int]]:
@@ -296,20 +317,24 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
              for p in setup.parameters}
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
+    truth = setup.truth_simulator or setup.simulator
     seeds = truth_seeds(case, len(design), replicates)
     clash = sorted(set(s for row in seeds for s in row) & (set(setup.seeds) | set(setup.noise_seeds)))
     if clash:
         raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds} "
                           f"or noise seeds {setup.noise_seeds}")
-    prefetch = getattr(setup.simulator, "prefetch", None)
+    runnable = getattr(truth, "check_runnable", None)
+    if runnable is not None:   # what the other code cannot run, refused before any run
+        for d in design:
+            runnable(d["experiment"], dict(d["condition"]), strengths)
+    prefetch = getattr(truth, "prefetch", None)
     if prefetch is not None:
         prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)
                   for d, row in zip(design, seeds) for seed in row])
     recs = []
     missing = [] if missing is None else missing
     for j, (d, row) in enumerate(zip(design, seeds)):
-        runs = [setup.simulator.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed)
-                for seed in row]
+        runs = [truth.simulate(d["experiment"], dict(d["condition"]), theta, strengths, seed) for seed in row]
         for name in d["observables"]:
             vals = np.array([np.nan if o.get(name) is None else float(o.get(name)) for o in runs])
             if not np.all(np.isfinite(vals)):
@@ -329,7 +354,8 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
                                                   max(len(vals) - 1, 1)])))
             recs.append(Record(experiment=d["experiment"], condition=dict(d["condition"]), observable=name,
                                source=f"twin experiment, case {case['name']}: {case['effect']} "
-                                      f"{case.get('strength', 0)}; truth seeds {row}",
+                                      f"{case.get('strength', 0)}; truth seeds {row}"
+                                      + ("; truth by LIGGGHTS" if setup.truth_simulator is not None else ""),
                                value=value, cv_percent=cv, n_repeats=n, sd=sd,
                                uncertainty=math.hypot(sd / math.sqrt(n), sampling),
                                id=f"{d['experiment']}_{j}_{name}"))
@@ -373,7 +399,11 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
            "heldout_gap_shrinkage": diag["heldout_gap_shrinkage"],
            "structural_gap_base_recalibrated_heldout": diag["structural_gap_base_recalibrated_heldout"],
            "structural_gap_after_heldout": diag["structural_gap_after_heldout"],
-           "truth_missing": missing}
+           "truth_missing": missing,
+           # the screen of every candidate, for the background between simulators (summarize)
+           "first_ranked": names[0] if names else None,
+           "screen": {r["effect"]: {"strength": r["strength_estimate"], "se": r["strength_se"], "score": r["score"],
+                                    "identifiable": r["identifiable"]} for r in diag["ranking"]}}
     if true != "none":
         if diag["added_effect"] == true:
             s_hat, se = diag["added_strength"], diag.get("added_strength_se")
@@ -425,7 +455,54 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     return rec, diag
 
 
+def background(cases: list[dict]) -> dict | None:
+    """What the null cases' truth differs by from the diagnosing model with no effect in it (the
+    background between two codes, or a model's own seed-to-seed scatter): the structural gap the
+    base re-fit leaves, which candidate the screen ranks first and how often, and each
+    candidate's screen strength (mean, sd). Per case with an effect: whether its named effect's
+    strength stands out against that background (z = (s - mean) / sqrt(se^2 + sd^2) >= 2), not
+    only against noise. None without a null case."""
+    null = [c for c in cases if c.get("expect") == "none" and "error" not in c and c.get("screen")]
+    if not null:
+        return None
+    from collections import Counter
+
+    def vals(key):
+        return [float(c[key]) for c in null if c.get(key) is not None and math.isfinite(float(c[key]))]
+
+    first = Counter(c["first_ranked"] for c in null if c.get("first_ranked"))
+    strengths = {}
+    for effect in sorted({e for c in null for e in c["screen"]}):
+        v = [c["screen"][effect]["strength"] for c in null
+             if effect in c["screen"] and c["screen"][effect]["strength"] is not None]
+        se = [c["screen"][effect]["se"] for c in null if effect in c["screen"] and c["screen"][effect]["se"]]
+        if v:
+            sd = float(np.std(v, ddof=1)) if len(v) > 1 else (float(se[0]) if se else 0.0)
+            strengths[effect] = {"mean": float(np.mean(v)), "sd": sd, "values": v}
+    stand = []
+    for c in cases:
+        if c.get("expect") == "none" or "error" in c or c.get("recovered_strength") is None:
+            continue
+        bg = strengths.get(c["effect"])
+        if bg is None:
+            continue
+        se = float(c.get("recovered_strength_se") or 0.0)
+        spread = math.hypot(se, bg["sd"])
+        z = (float(c["recovered_strength"]) - bg["mean"]) / spread if spread > 0 else None
+        stand.append({"name": c["name"], "effect": c["effect"], "recovered_strength": c["recovered_strength"],
+                      "background_strength": bg["mean"], "z": z, "stands_out": None if z is None else bool(z >= 2.0)})
+    resembles = first.most_common(1)[0][0] if first else None
+    return {"null_cases": len(null),
+            "median_structural_gap": float(np.median(vals("structural_gap"))) if vals("structural_gap") else None,
+            "median_gap_base_recalibrated": float(np.median(vals("gap_base_recalibrated")))
+            if vals("gap_base_recalibrated") else None,
+            "first_ranked": dict(first), "resembles": resembles,
+            "resembles_strength": strengths.get(resembles, {}).get("mean") if resembles else None,
+            "strengths": strengths, "cases_against_background": stand}
+
+
 def summarize(cases: list[dict]) -> dict:
+    bg = background(cases)
     failed = [c for c in cases if "error" in c]
     cases = [c for c in cases if "error" not in c]
     expected = [c for c in cases if c["expect"] == "identifiable"]
@@ -472,6 +549,7 @@ def summarize(cases: list[dict]) -> dict:
         "refit_above_truth": [c["name"] for c in ident if c.get("refit_above_truth")],
         "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
+        "background": bg,
         "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
                  "median_abs_strength_error<=0.3": None, "strength_within_0.3_rate>=0.9": None,
                  "median_heldout_shrinkage>=0.7": None},
