@@ -946,3 +946,28 @@ def test_diagnose_command_on_a_twin_cases_measurements(tmp_path):
     d = json.loads((tmp_path / "d" / "diagnosis.json").read_text())
     assert d["verdict"] == "velocity_restitution"
     assert d["added_strength_interval"] is not None   # profiled: the command line's profile_points = 1
+
+
+def test_diagnose_settles_an_unsettled_strength_within_its_budget(tmp_path):
+    """`gap diagnose` settles by default: a verdict's re-fit stopped after one GN step, still
+    falling, gets a second start, polishing and a profile by simulation; a budget of one
+    simulation stops after the first stage and the report says what was left undone; with
+    --no-settle nothing more runs."""
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(dict(CASES, profile_points=0, gn_steps=1)))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "v"), "--only", "vr"]) == 0
+    meas = str(tmp_path / "v" / "vr" / "measurements.yaml")
+    runs = {}
+    for name, extra in (("settled", []), ("budget", ["--budget", "1"]), ("off", ["--no-settle"])):
+        assert cli.main(["diagnose", "--measurements", meas, "--base", str(path), "--out",
+                         str(tmp_path / name), *extra]) == 0
+        runs[name] = json.loads((tmp_path / name / "diagnosis.json").read_text())
+    st = runs["settled"]["added_strength_settling"]
+    assert runs["settled"]["verdict"] == "velocity_restitution"
+    assert "not converged" in st["needed"] and st["stages"] == ["second start", "polish", "profile"]
+    assert st["settled"] and runs["settled"]["added_strength_interval"] is not None
+    assert runs["settled"]["simulations"]["runs"] > runs["off"]["simulations"]["runs"]
+    b = runs["budget"]["added_strength_settling"]
+    assert b["stages"] == ["second start"] and b["skipped"] == ["polish", "profile"] and not b["settled"]
+    assert "left undone: the budget was spent" in (tmp_path / "budget" / "report.md").read_text()
+    assert runs["off"]["added_strength_settling"] is None and runs["off"]["added_strength_interval"] is None

@@ -82,6 +82,7 @@ def _stop_progress():
     _progress = None
 
 
+DEFAULT_SETTLE_BUDGET = 400
 FIT_OPTIONS = ("profile_points", "profile_refine", "restart_steps", "all_seed_steps", "profile_all_seeds")
 
 
@@ -114,6 +115,10 @@ def cmd_diagnose(args) -> int:
     _apply_fit_options(args, base)
     heldout = _parse_heldout(args.heldout)
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
+    if args.budget is not None and (isinstance(args.budget, bool) or args.budget < 1):
+        raise ConfigError(f"--budget = {args.budget!r}: simulations for settling the strength; allowed: an "
+                          "integer >= 1 (or --no-settle)")
+    setup.settle, setup.settle_budget = bool(args.settle), args.budget
     check_conditions(records, setup.simulator, heldout)   # before anything is written or run
     hold_until_exit(args.out, what="gap diagnose")
     setup.simulator.use_disk_cache(Path(args.out) / "simulations")
@@ -127,7 +132,8 @@ def cmd_diagnose(args) -> int:
     arrays = diag.pop("arrays")
     diag["metadata"] = run_metadata(setup.seeds[0])
     diag["inputs"] = {"measurements": str(args.measurements), "base": str(base_path), "scale": args.scale,
-                      "jobs": args.jobs, "wall_time_s": time.perf_counter() - t0}
+                      "jobs": args.jobs, "settle": setup.settle, "settle_budget": setup.settle_budget,
+                      "wall_time_s": time.perf_counter() - t0}
     out = Path(args.out)
     write_json_atomic(out / "diagnosis.json", finite_or_none(diag))
     write_diagnosis_report(out, diag, arrays)
@@ -266,6 +272,12 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     d.add_argument("--heldout", action="append", help="key=value[,key=value]: hold out matching records")
     d.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
+    d.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
+                   help="settle an unsettled strength by simulation: a second start, polishing, the "
+                        "strength profiled (default on; --no-settle: report it as the verdict's fit left it)")
+    d.add_argument("--budget", type=int, default=DEFAULT_SETTLE_BUDGET, metavar="N",
+                   help=f"at most about N simulations for settling (default {DEFAULT_SETTLE_BUDGET}; a stage "
+                        "started runs to its end)")
     v = sub.add_parser("validate", help="twin-experiment study on a cases file")
     v.add_argument("--cases", required=True)
     v.add_argument("--out", required=True)

@@ -16,6 +16,7 @@ Twin-experiment truths use other seeds (warpdem.gap.validate checks they are dis
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -31,6 +32,13 @@ STRENGTH_DISAGREEMENT_SIGMA = 2.0
 
 #: a polishing step (GapSetup.gn_polish_steps) that lowers chi2 by less than this ends the fit
 GN_POLISH_DROP = 0.5
+
+#: GapSetup.settle: what settling an unsettled strength runs (at least; a setup's own larger
+#: values stand): a second start and polishing of this many GN steps, the strength profiled at
+#: this many points a side, refined this many rounds
+SETTLE_STEPS = 6
+SETTLE_PROFILE_POINTS = 2
+SETTLE_PROFILE_REFINE = 2
 
 #: the strength's profile-likelihood interval (GapSetup.profile_points): the strengths where chi2,
 #: theta re-fitted at each, stays within this of its minimum (chi2 with 1 dof at 95 %: for a model
@@ -101,6 +109,27 @@ def profile_refine_targets(points, bounds=(None, None)) -> list:
         t = min(max(t, PROFILE_REFINE_SAFEGUARD), 1.0 - PROFILE_REFINE_SAFEGUARD)
         out.append(b["inside"] + t * (b["outside"] - b["inside"]))
     return out
+
+
+def _simulations(simulator) -> int:
+    """Simulations the simulator has run or read back so far."""
+    return int(getattr(simulator, "runs", 0) or 0) + int(getattr(simulator, "reused", 0) or 0)
+
+
+def _unsettled(fit: dict, screened, profile: dict | None = None) -> str | None:
+    """Why the fit's strength is not settled, or None: the screen's strength far from it (more
+    than STRENGTH_DISAGREEMENT_SIGMA combined se) with no profile that settles it, or its last GN
+    step still lowering chi2 by more than GN_POLISH_DROP."""
+    hist = [h["chi2"] for h in fit.get("history", []) if h.get("chi2") is not None]
+    if len(hist) >= 2 and hist[-2] - hist[-1] > GN_POLISH_DROP:
+        return f"its last step lowered chi2 by {hist[-2] - hist[-1]:.3g} (> {GN_POLISH_DROP}): not converged"
+    if profile is not None and profile.get("interval") is not None:
+        return None   # the profile's interval, simulated, is what the strength is read with
+    agree = strength_agreement(fit, screened)
+    k = agree["added_strength_disagreement_sigma"]
+    if k is not None and k > STRENGTH_DISAGREEMENT_SIGMA:
+        return f"the re-fit's and the screen's strengths are {k:.1f} standard errors apart"
+    return None
 
 
 def _strength_meaning(simulator, effect: str, strength) -> dict | None:
@@ -248,6 +277,14 @@ class GapSetup:
     #: a twin study's truth made by another simulator (e.g. LIGGGHTS,
     #: warpdem.gap.liggghts_truth); None: the diagnosing simulator with the effect switched on
     truth_simulator: object = None
+    #: settle the added effect's strength by simulation when it is not settled: the re-fit and
+    #: the screen disagree (more than STRENGTH_DISAGREEMENT_SIGMA) or the re-fit's last step
+    #: still lowered chi2 by more than GN_POLISH_DROP. Then a second start, polishing to
+    #: convergence and the strength profiled (SETTLE_*) run, stage by stage while fewer than
+    #: `settle_budget` simulations (None: no limit) have been spent on them; what the budget
+    #: leaves undone is reported. `warpdem gap diagnose` settles by default
+    settle: bool = False
+    settle_budget: int | None = None
 
     def __post_init__(self):
         if not self.seeds:
@@ -940,7 +977,32 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
     if oracle_effect and oracle_effect not in fits:
         log(f"gap: oracle re-calibration with {oracle_effect}")
         fits[oracle_effect] = recalibrate(oracle_effect, start=base_fit)
-    if setup.restart_steps:
+    settling = None
+    if setup.settle and added:
+        why = _unsettled(fits[added], next((e for e in ranking if e.effect == added), None))
+        settling = {"needed": why, "budget": setup.settle_budget, "stages": [], "skipped": []}
+        if why:
+            log(f"gap: the {added} strength is not settled ({why}): settling it by simulation"
+                + (f" within {setup.settle_budget} simulations" if setup.settle_budget else ""))
+            settling["runs_at_start"] = _simulations(setup.simulator)
+            setup = dataclasses.replace(setup, restart_steps=max(setup.restart_steps, SETTLE_STEPS),
+                                        gn_polish_steps=max(setup.gn_polish_steps, SETTLE_STEPS),
+                                        profile_points=max(setup.profile_points, SETTLE_PROFILE_POINTS),
+                                        profile_refine=max(setup.profile_refine, SETTLE_PROFILE_REFINE))
+
+    def within_budget(stage: str) -> bool:
+        """False (the stage recorded as skipped) once the settling has spent its budget."""
+        if settling is None or not settling["needed"]:
+            return True
+        spent = _simulations(setup.simulator) - settling["runs_at_start"]
+        if setup.settle_budget is not None and spent >= setup.settle_budget:
+            settling["skipped"].append(stage)
+            log(f"gap: settling budget spent ({spent} of {setup.settle_budget} simulations): {stage} not run")
+            return False
+        settling["stages"].append(stage)
+        return True
+
+    if setup.restart_steps and within_budget("second start"):
         # a second start (GapSetup.restart_steps): the effect added to the base parameters as
         # given, at the screen's strength, re-fitted from there; the lower chi2 of the two fits
         # is kept (the verdict's fit starts from the base re-fit, whose theta has already
@@ -958,7 +1020,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             log(f"gap: {name}: chi2 {first['chi2']:.4g} from the base re-fit (strength {first['strength']:.4g}), "
                 f"{alt['chi2']:.4g} from the base parameters ({alt['strength']:.4g}); kept the {keep['start']}'s")
             fits[name] = keep
-    if setup.gn_polish_steps:
+    if setup.gn_polish_steps and within_budget("polish"):
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
             fits[name] = recalibrate(name, polish=fits[name])
@@ -977,7 +1039,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         return prof
 
     profile = None
-    if added and setup.profile_points and not setup.profile_all_seeds:
+    if added and setup.profile_points and not setup.profile_all_seeds and within_budget("profile"):
         profile = profile_added()
     if setup.all_seed_steps:
         # every fit that is reported, the base re-fit included (the shrinkage compares the two),
@@ -994,8 +1056,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             log(f"gap: {name}: strength {before['strength']} -> {fits[name]['strength']}, "
                 f"chi2 at all seeds {fits[name]['history'][len(before['history'])]['chi2']:.4g} -> {fits[name]['chi2']:.4g}")
         base_fit = fits["base"]
-    if added and setup.profile_points and setup.profile_all_seeds:
+    if added and setup.profile_points and setup.profile_all_seeds and within_budget("profile"):
         profile = profile_added()
+    if settling is not None and settling["needed"]:
+        settling["simulations"] = _simulations(setup.simulator) - settling.pop("runs_at_start")
+        left = _unsettled(fits[added], next((e for e in ranking if e.effect == added), None), profile)
+        settling["settled"] = not left and not settling["skipped"]
+        settling["still"] = left
     after = fits[added] if added else base_fit
     ev_added = next((e for e in ranking if e.effect == added), None)
     predicted = None
@@ -1036,6 +1103,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "added_strength": fits[added]["strength"] if added else None,
         "added_strength_se": fits[added]["strength_se"] if added else None,
         "added_strength_meaning": _strength_meaning(setup.simulator, added, fits[added]["strength"]) if added else None,
+        "added_strength_settling": settling,
         "added_strength_correlation": fits[added]["strength_correlation"] if added else None,
         **strength_agreement(fits.get(added) if added else None, ev_added),
         "added_strength_interval": profile["interval"] if profile else None,

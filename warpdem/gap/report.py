@@ -152,6 +152,13 @@ def write_diagnosis_report(out: Path, diag: dict, arrays: dict):
         lines += [f"Strength of {diag['added_effect']} re-fitted by simulation: {_fmt(diag['added_strength'])}"
                   + (f" ± {_fmt(diag['added_strength_se'])} (standard error, linearised at the fit)"
                      if diag.get("added_strength_se") else "") + "."]
+        st = diag.get("added_strength_settling")
+        if st and st.get("needed"):
+            lines += [f"Settling: the strength was not settled ({st['needed']}); by simulation "
+                      f"{', '.join(st['stages']) or 'nothing'} ran ({st.get('simulations')} simulations"
+                      + (f" of a budget of {st['budget']}" if st.get("budget") else "") + ")"
+                      + (f"; {', '.join(st['skipped'])} left undone: the budget was spent" if st["skipped"] else "")
+                      + (". Settled." if st.get("settled") else f". **Not settled:** {st.get('still') or 'see above'}.")]
         if (diag.get("added_strength_meaning") or {}).get("text"):
             lines += [f"As a lab states it: {diag['added_strength_meaning']['text']}."]
         corr = {k: v for k, v in (diag.get("added_strength_correlation") or {}).items() if v is not None}
