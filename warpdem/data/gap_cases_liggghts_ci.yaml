@@ -5,7 +5,8 @@
 # the sphere-sphere rolling and sliding friction. Candidates LIGGGHTS has natively: SJKR cohesion,
 # a size distribution, the rolling model (type C = epsd; strength 1 only, LIGGGHTS has no blend).
 # Run:  warpdem gap validate --cases warpdem/data/gap_cases_liggghts_ci.yaml --out outputs/gap_lg --jobs 2
-# The test suite runs its null case (tests/test_gap_liggghts_truth.py).
+# The test suite runs its cohesion case, cut down (tests/test_gap_liggghts_truth.py); the full
+# cross-code study: gap_cases_liggghts.yaml.
 format: warpdem-gap-cases
 version: 1
 simulator:
