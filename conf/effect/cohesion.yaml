@@ -3,3 +3,4 @@
 _target_: warpdem.effects.library.Cohesion
 strength: 0.0
 pairs: []
+cap_force: repulsive   # the friction and rolling caps on F_rep (warpdem) or on abs(F_rep - kA) (net, LIGGGHTS)

@@ -202,6 +202,10 @@ def liggghts_fragment(card: dict) -> str:
         fix_id += 2
     coh_kw = SUB_MODELS.get(cohesion, ("", ""))[1]
     if cohesion == "SJKRCohesion":
+        if (sub["cohesion"].get("parameters") or {}).get("cap_force", "repulsive") != "net":
+            lines.append("# cohesion: warpdem capped friction and rolling on the repulsive normal force "
+                         "(cap_force repulsive); LIGGGHTS caps them on abs(F_n - k A), so a cohesive contact "
+                         "carries less friction here: calibrate with cap_force net for the same model")
         lines.append(f"fix m{fix_id} all property/global cohesionEnergyDensity "
                      + table("cohesion_energy_density", lambda v, a, b: v) + "   # [J/m^3], F = k A as warpdem")
     # LIGGGHTS parses the sub-models in this order only (model, tangential, cohesion, rolling_friction)

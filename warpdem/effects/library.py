@@ -25,15 +25,20 @@ def _with_law(contact, **changes):
 class Cohesion(Effect):
     """SJKR cohesion: energy density k = strength [J/m^3] on the chosen material pairs (all
     defined pairs when `pairs` is empty), and the contact law's cohesion switched to
-    SJKRCohesion, only when strength > 0."""
+    SJKRCohesion (with `cap_force`, repulsive or net: see there), only when strength > 0."""
 
     name = "cohesion"
     unit = "J/m^3"
     typical = 2.0e4
 
-    def __init__(self, strength: float = 0.0, pairs=None):
+    def __init__(self, strength: float = 0.0, pairs=None, cap_force: str = "repulsive"):
         super().__init__(strength)
         self.pairs = check_pairs(self.name, pairs)
+        from warpdem.engine.contact.models import COHESION_CAP_FORCES
+
+        if cap_force not in COHESION_CAP_FORCES:
+            raise ConfigError(f"effect.cohesion.cap_force = {cap_force!r}; allowed: {list(COHESION_CAP_FORCES)}")
+        self.cap_force = cap_force
 
     def _selected(self, a: str, b: str) -> bool:
         return not self.pairs or f"{a}_{b}" in self.pairs or f"{b}_{a}" in self.pairs
@@ -57,7 +62,7 @@ class Cohesion(Effect):
             return contact
         from warpdem.engine.contact.models import SJKRCohesion
 
-        return _with_law(contact, cohesion=SJKRCohesion())
+        return _with_law(contact, cohesion=SJKRCohesion(cap_force=self.cap_force))
 
 
 @register

@@ -652,7 +652,9 @@ def to_warpdem(parsed: ParsedInput, types: list[str] | None = None, densities: l
                "normal": {"_target_": f"{MODELS_PACKAGE}.{normal}"},
                "tangential": {"_target_": f"{MODELS_PACKAGE}.{tangential}"},
                "rolling": {"_target_": f"{MODELS_PACKAGE}.{rolling}"},
-               "cohesion": {"_target_": f"{MODELS_PACKAGE}.{cohesion}"}}
+               "cohesion": {"_target_": f"{MODELS_PACKAGE}.{cohesion}",
+                            # LIGGGHTS caps friction and rolling on abs(F_n - k A)
+                            **({"cap_force": "net"} if cohesion == "SJKRCohesion" else {})}}
     if rolling == "RollingTypeC":
         if rolling_kw == "epsd2":
             contact["rolling"]["damping_ratio"] = 0.0

@@ -227,10 +227,27 @@ class NullCohesion:
         return _null_cohesion
 
 
+#: what a cohesive contact's friction and rolling caps take as its normal force
+COHESION_CAP_FORCES = ("repulsive", "net")
+
+
 @dataclass(frozen=True)
 class SJKRCohesion:
     """Simplified JKR (LIGGGHTS `cohesion sjkr`): attraction k A in contact, A the area of the
-    contact disc of the overlapping spheres, k the pair's cohesion energy density [J/m^3]."""
+    contact disc of the overlapping spheres, k the pair's cohesion energy density [J/m^3].
+
+    cap_force: the normal force the tangential cap mu_s F and the rolling models take:
+    "repulsive" (warpdem's default: F_rep, cohesion does not lower friction) or "net"
+    (LIGGGHTS 3.8: abs(F_rep - k A), a cohesive contact carries less friction, none at
+    F_rep = k A)."""
+
+    cap_force: str = "repulsive"
+
+    def __post_init__(self):
+        if self.cap_force not in COHESION_CAP_FORCES:
+            from warpdem.errors import ConfigError
+
+            raise ConfigError(f"contact.cohesion.cap_force = {self.cap_force!r}; allowed: {list(COHESION_CAP_FORCES)}")
 
     def make(self):
         return _sjkr_cohesion
@@ -268,6 +285,7 @@ def _compose(law: ContactLaw, reaction: bool):
     tangential_f = law.tangential.make()
     rolling_f = law.rolling.make()
     cohesion_f = law.cohesion.make()
+    net_caps = getattr(law.cohesion, "cap_force", "repulsive") == "net"
 
     @wp.func
     def contact_law(delta: float, n: wp.vec3, v_rel: wp.vec3, w_rel: wp.vec3, r_star: float,
@@ -277,15 +295,18 @@ def _compose(law: ContactLaw, reaction: bool):
         vn = wp.dot(v_rel, n)
         vt = v_rel - vn * n
         f_rep, k_secant = wp.static(normal_f)(delta, vn, r_star, m_star, e_star, beta)
+        f_coh = wp.static(cohesion_f)(k_coh, area)
+        f_cap = f_rep   # the normal force the friction and rolling caps take
+        if wp.static(net_caps):
+            f_cap = wp.abs(f_rep - f_coh)
         ft, shear_new = wp.static(tangential_f)(vt, n, delta, r_star, m_star, g_star, beta, mu_s,
-                                                f_rep, shear, dt)
-        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_rep, k_secant, lever_i, r_star,
+                                                f_cap, shear, dt)
+        torque_i, roll_new = wp.static(rolling_f)(n, w_rel, f_cap, k_secant, lever_i, r_star,
                                                   i_roll, mu_r, roll, dt, i_guard)
         torque_j = wp.vec3(0.0)
         if wp.static(reaction):
-            torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_rep, k_secant, lever_j, r_star,
+            torque_j, roll_j = wp.static(rolling_f)(-n, -w_rel, f_cap, k_secant, lever_j, r_star,
                                                     i_roll, mu_r, -roll, dt, i_guard)
-        f_coh = wp.static(cohesion_f)(k_coh, area)
         force = -(f_rep - f_coh) * n + ft
         return force, torque_i, torque_j, shear_new, roll_new
 
