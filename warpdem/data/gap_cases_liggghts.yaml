@@ -14,7 +14,8 @@ simulator:
   kind: hydra
   scale: ci
   overrides: ["experiment.particles=[sphere]"]
-  effect_settings: {cohesion: {pairs: "[stem_stem,stem_steel]"}}
+  # cohesion capped as LIGGGHTS caps it (cap_force net: friction and rolling on abs(F_rep - kA))
+  effect_settings: {cohesion: {pairs: "[stem_stem,stem_steel]", cap_force: net}}
 truth: {kind: liggghts}
 parameters:
   - {name: mu_r, path: interaction.stem_stem.rolling_friction, step: 0.03, low: 0.0, high: 0.8}
