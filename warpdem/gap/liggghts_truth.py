@@ -12,7 +12,8 @@ case's effect) compose the same config, which is then written as a LIGGGHTS inpu
 * pair tables: restitution mapped to LIGGGHTS' damping (warpdem.calibrate.report
   .liggghts_restitution), friction, rolling friction (type A -> `cdt` with the particle-particle
   value doubled for cdt's lever R_eff = R/2, type C -> `epsd` with its viscous damping ratio),
-  SJKR cohesion energy density (`cohesion sjkr`);
+  SJKR cohesion energy density (`cohesion sjkr`; LIGGGHTS caps friction and rolling on
+  abs(F_n - k A) whatever the config's SJKRCohesion.cap_force says: warpdem's `net`);
 * the test: LIGGGHTS' own random insertion (`fix insert/pack`, its seeds primes drawn from the
   run's seed) of the sample into the tube (a count, a weighed mass, or a fill to a level struck
   off after settling), at the insertion speed, settle, `fix move/mesh` lifts the tube at the
