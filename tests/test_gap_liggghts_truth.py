@@ -106,7 +106,7 @@ def test_a_sample_the_tube_cannot_take_loosely_is_refused():
 def test_what_liggghts_lacks_is_refused_before_any_run(strengths, extra, match):
     from warpdem.gap.liggghts_truth import LiggghtsTruthSimulator
 
-    sim = LiggghtsTruthSimulator(scale="ci", overrides=[*SPHERES, *extra] if not extra else list(extra),
+    sim = LiggghtsTruthSimulator(scale="ci", overrides=list(extra) or SPHERES,
                                  parameters=PARAMS, executable="/nonexistent/liggghts")
     with pytest.raises(ConfigError, match=match):
         sim.check_runnable("cylinder_lift", {"particle_count": 300}, strengths)

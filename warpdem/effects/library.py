@@ -146,27 +146,12 @@ class SizePolydispersity(Effect):
         from warpdem.shapes.distributions import distribution_classes
 
         self.types = list(types or [])
-        self.options = dict(distribution=distribution, by=by, k=k, truncation=truncation, sizes=sizes,
-                            fractions=fractions)
-        # checked here, before any run: the field names the effect's own keys
+        self.options = dict(distribution=distribution, by=by, k=k, truncation=truncation,
+                            sizes=None if sizes is None else list(sizes),
+                            fractions=None if fractions is None else list(fractions))
+        # checked here, before any run: the messages name the effect's own keys
         self.factors, self.probabilities = distribution_classes(
-            cv=self.strength, field=f"effect.{self.name}.strength", **self._checked_options())
-
-    def _checked_options(self) -> dict:
-        o = dict(self.options)
-        f = f"effect.{self.name}."
-        from warpdem.shapes.distributions import SIZE_DISTRIBUTIONS, SIZE_MEASURES
-
-        if o["distribution"] not in SIZE_DISTRIBUTIONS:
-            raise ConfigError(f"{f}distribution = {o['distribution']!r}; allowed: {list(SIZE_DISTRIBUTIONS)}")
-        if o["by"] not in SIZE_MEASURES:
-            raise ConfigError(f"{f}by = {o['by']!r}; allowed: {list(SIZE_MEASURES)}")
-        if o["distribution"] != "classes" and (o["sizes"] is not None or o["fractions"] is not None):
-            raise ConfigError(f"{f}sizes/fractions are for distribution = 'classes', not {o['distribution']!r}")
-        for key in ("sizes", "fractions"):
-            if o[key] is not None:
-                o[key] = list(o[key])
-        return o
+            cv=self.strength, field=f"effect.{self.name}.strength", where=f"effect.{self.name}.", **self.options)
 
     def strength_meaning(self) -> dict:
         """What the strength is as a lab reads it: the classes' CV and mean of the size factor by

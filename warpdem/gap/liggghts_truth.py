@@ -229,10 +229,10 @@ def run_cylinder_lift(ctx, experiment, sec: dict, seed: int, exe: str, timeout_s
         write_cylinder_stl(wd / "cylinder.stl", run["tube_radius"], run["tube_height"], segments=64)
         (wd / "in.cylinder_lift").write_text(run["deck"])
         run_liggghts(exe, wd / "in.cylinder_lift", wd, timeout_s=timeout_s)
-        settled = dump_spheres(read_dump(wd / "settled.dump")[-1], source="settled.dump")
-        final = dump_spheres(read_dump(wd / "final.dump")[-1], source="final.dump")
-        final_mass = read_dump(wd / "final.dump")[-1].columns["mass"]
-        settled_mass = read_dump(wd / "settled.dump")[-1].columns["mass"]
+        settled_snap, final_snap = (read_dump(wd / name)[-1] for name in ("settled.dump", "final.dump"))
+    settled = dump_spheres(settled_snap, source="settled.dump")
+    final = dump_spheres(final_snap, source="final.dump")
+    settled_mass, final_mass = settled_snap.vector("mass")[:, 0], final_snap.vector("mass")[:, 0]
     if run["expected"] is not None and len(settled["radii"]) != run["expected"]:
         raise ConfigError(f"scale.cylinder_lift.particle_count = {run['expected']}: LIGGGHTS placed "
                           f"{len(settled['radii'])} spheres in the tube; allowed: a sample the tube holds "

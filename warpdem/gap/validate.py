@@ -323,10 +323,6 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
     if clash:
         raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds} "
                           f"or noise seeds {setup.noise_seeds}")
-    runnable = getattr(truth, "check_runnable", None)
-    if runnable is not None:   # what the other code cannot run, refused before any run
-        for d in design:
-            runnable(d["experiment"], dict(d["condition"]), strengths)
     prefetch = getattr(truth, "prefetch", None)
     if prefetch is not None:
         prefetch([(d["experiment"], dict(d["condition"]), theta, strengths, seed)

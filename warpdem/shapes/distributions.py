@@ -237,7 +237,7 @@ def _positive(field: str, factors: np.ndarray, cv: float, limit: str):
 
 def distribution_classes(distribution: str, cv: float, *, by: str = "number", k: int = DEFAULT_CLASSES,
                          truncation: float = DEFAULT_TRUNCATION, sizes=None, fractions=None,
-                         field: str = "cv") -> tuple[np.ndarray, np.ndarray]:
+                         field: str = "cv", where: str = "") -> tuple[np.ndarray, np.ndarray]:
     """Isotropic size factors (k,) and their number probabilities (k,) whose CV in the measure
     `by` (number or mass) is exactly `cv` and whose mean in that measure is 1:
 
@@ -248,14 +248,16 @@ def distribution_classes(distribution: str, cv: float, *, by: str = "number", k:
       proportional to the particle size: radius, diameter, sieve aperture) with `fractions` in
       the measure `by`; its spread about the mean is scaled to CV cv (cv = the table's own CV,
       size_statistics, reproduces the table exactly).
-    cv = 0 is one class at factor 1."""
+    cv = 0 is one class at factor 1. Errors name `field` (the cv) and `where` + each option."""
     if distribution not in SIZE_DISTRIBUTIONS:
-        raise ConfigError(f"distribution = {distribution!r}; allowed: {list(SIZE_DISTRIBUTIONS)}")
+        raise ConfigError(f"{where}distribution = {distribution!r}; allowed: {list(SIZE_DISTRIBUTIONS)}")
     if by not in SIZE_MEASURES:
-        raise ConfigError(f"by = {by!r}; allowed: {list(SIZE_MEASURES)}")
+        raise ConfigError(f"{where}by = {by!r}; allowed: {list(SIZE_MEASURES)}")
+    if distribution != "classes" and (sizes is not None or fractions is not None):
+        raise ConfigError(f"{where}sizes/fractions are for distribution = 'classes', not {distribution!r}")
     cv = check_range(field, cv, 0.0, None)
     if distribution == "classes":
-        sizes, fractions = _class_table(sizes, fractions)
+        sizes, fractions = _class_table(sizes, fractions, where)
     if cv == 0.0:
         return np.ones(1), np.ones(1)
     if distribution == "three_point":
@@ -269,13 +271,14 @@ def distribution_classes(distribution: str, cv: float, *, by: str = "number", k:
         f0 = sizes / mean
         cv0 = math.sqrt(float(w @ (f0 - 1.0) ** 2))
         if cv0 == 0.0:
-            raise ConfigError(f"sizes = {sizes.tolist()!r}: the table has one size only; allowed: two or more sizes")
+            raise ConfigError(f"{where}sizes = {sizes.tolist()!r}: the table has one size only; allowed: two or more "
+                              "sizes")
         f = 1.0 + (cv / cv0) * (f0 - 1.0)
         _positive(field, f, cv, f"<= {cv0 / (1.0 - f0.min()):.4g} for this table (its own CV is {cv0:.4g})")
         return _to_number(f, w, by)
-    truncation = check_range("truncation", truncation, 0.5, 10.0)
+    truncation = check_range(f"{where}truncation", truncation, 0.5, 10.0)
     if isinstance(k, bool) or int(k) != k or not 2 <= int(k) <= 15:
-        raise ConfigError(f"k = {k!r}: the number of size classes; allowed: a whole number in [2, 15]")
+        raise ConfigError(f"{where}k = {k!r}: the number of size classes; allowed: a whole number in [2, 15]")
     z, w = _truncated_normal_gauss(int(k), truncation)
     w = w.copy()
     if distribution == "normal":
@@ -303,19 +306,20 @@ def distribution_classes(distribution: str, cv: float, *, by: str = "number", k:
     return _to_number(f / (w @ f), w, by)
 
 
-def _class_table(sizes, fractions) -> tuple[np.ndarray, np.ndarray]:
+def _class_table(sizes, fractions, where: str = "") -> tuple[np.ndarray, np.ndarray]:
     if sizes is None or fractions is None:
-        raise ConfigError("distribution = 'classes' needs sizes (a list of sizes) and fractions (their shares); "
-                          f"given sizes = {sizes!r}, fractions = {fractions!r}")
+        raise ConfigError(f"{where}distribution = 'classes' needs sizes (a list of sizes) and fractions (their "
+                          f"shares); given sizes = {sizes!r}, fractions = {fractions!r}")
     out = []
-    for field, values in (("sizes", sizes), ("fractions", fractions)):
+    for field, values in ((f"{where}sizes", sizes), (f"{where}fractions", fractions)):
         if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or len(values) < 1:
             raise ConfigError(f"{field} = {values!r}: allowed: a list of positive numbers")
         out.append(np.array([check_range(f"{field}[{j}]", v, 0.0, None, low_open=True)
                              for j, v in enumerate(values)], dtype=np.float64))
     if len(out[0]) != len(out[1]):
-        raise ConfigError(f"sizes has {len(out[0])} entries and fractions {len(out[1])}; allowed: one fraction "
-                          "per size")
+        raise ConfigError(f"{where}sizes has {len(out[0])} entries and fractions {len(out[1])}; allowed: one "
+                          "fraction per size")
     if len(out[0]) > 25:
-        raise ConfigError(f"sizes has {len(out[0])} classes; allowed: at most 25 (each is a particle template)")
+        raise ConfigError(f"{where}sizes has {len(out[0])} classes; allowed: at most 25 (each is a particle "
+                          "template)")
     return out[0], out[1]
