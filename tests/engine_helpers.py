@@ -175,3 +175,26 @@ def rod_box(seed=3, n_side=4, spheres_per_rod=4):
     b.add_wall(PlaneWall("m"))
     b.add_wall(CylinderWall("m", radius=0.6 * spacing * n_side, height=0.4))
     return b.finalize()
+
+
+def tilting_rods():
+    """24 rods of three spheres (R = 3 mm) falling onto a plate that starts tilting at 10 ms and a
+    static floor below it, plus a lone sphere: rebuilds, a moving wall and its budget."""
+    from warpdem.engine.builder import ModelBuilder
+    from warpdem.engine.motion import TiltRamp
+    from warpdem.engine.walls import PlaneWall, RectangleWall
+
+    R = 0.003
+    mt = one_material_table(density=1000.0, youngs_modulus=5e6, poisson_ratio=0.3, restitution=0.5,
+                            static_friction=0.4, rolling_friction=0.05)
+    b = ModelBuilder(mt, gravity=(0, 0, -9.81))
+    rod = b.add_template("rod", [[k * 1.5 * R, 0, 0] for k in range(3)], [R] * 3, "m")
+    b.add_wall(RectangleWall("m", origin=(0.0, 0.0, 0.0), normal=(0, 0, 1), axis_u=(1, 0, 0), half_extent=(0.05, 0.05),
+                             motion=TiltRamp(axis=(1, 0, 0), pivot=(0, 0, 0), rate=2.0, max_angle=0.4, t_start=0.01)))
+    b.add_wall(PlaneWall("m", origin=(0.0, 0.0, -0.03), normal=(0, 0, 1)))
+    rng = np.random.default_rng(3)
+    for k in range(24):
+        b.add_clump(rod, (rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), 0.004 + 0.007 * k),
+                    velocity=(0.0, 0.0, -0.3))
+    b.add_sphere(R, "m", (0.0, 0.0, 0.25))
+    return b.finalize()

@@ -41,7 +41,7 @@ def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads)
         # the threads' ranges (they set how the loads are summed, so the bits) are cut from
         # what the checkpoint restores (on load), as the uninterrupted run cut them at its
         # last rebuild
-        assert resumed.solver._contact_split == first.solver._contact_split
+        assert resumed.solver._cuts == first.solver._cuts
         assert np.array_equal(resumed.solver._load_bounds.numpy(), first.solver._load_bounds.numpy())
     resumed.step(150)
 

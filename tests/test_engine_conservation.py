@@ -124,7 +124,7 @@ def run_box(threads, steps=400, law=None, box=None, **solver_kwargs):
 
 def pair_shear(contacts):
     """(n, 5) rows (i, j, shear) of every listed pair j > i, the history its owner i keeps
-    (one CPU thread lists only j > i, two threads list both sides: compare pairs, not slots)."""
+    (the fused steps list only j > i, the GPU's schedule both sides: compare pairs, not slots)."""
     k = contacts.slots
     count, index = contacts.neighbour_count.numpy(), contacts.neighbour_index.numpy()
     shear = contacts.shear.numpy()
@@ -134,15 +134,15 @@ def pair_shear(contacts):
 
 
 def test_runs_are_deterministic_for_one_and_two_threads():
-    """Repeat runs are bit-identical for a given thread count. Two threads that gather (pair +
-    gather kernels) reproduce one thread bit for bit; two threads that scatter group each
-    sphere's sums by thread, so they agree with one thread to float32 rounding (amplified by
-    400 steps of contacts)."""
+    """Repeat runs are bit-identical for a given thread count. Two threads on the GPU's schedule
+    (pair + gather kernels, cpu_native off) reproduce one thread bit for bit; the native team
+    groups each sphere's sums by thread, so it agrees with one thread to float32 rounding
+    (amplified by 400 steps of contacts)."""
     a, contacts, rebuilds = run_box(threads=1)
     b, _, _ = run_box(threads=1)
     c, _, _ = run_box(threads=2)
     d, _, _ = run_box(threads=2)
-    g, _, _ = run_box(threads=2, scatter=False)
+    g, _, _ = run_box(threads=2, cpu_native=False)
     print(f"determinism: {len(a['clump_position'])} spheres, up to {contacts} sphere contacts, "
           f"{rebuilds} list rebuilds")
     assert contacts > 50 and rebuilds > 1  # the run exercised contacts, history and rebuilds
@@ -159,34 +159,20 @@ def test_runs_are_deterministic_for_one_and_two_threads():
 
 @pytest.mark.parametrize("rolling", ["type_a", "type_c_sjkr"])
 def test_scatter_kernel_is_bit_identical_to_pair_and_gather(rolling):
-    """One CPU thread adds each pair's reaction to the partner at once (scatter); two threads
-    store it per slot and gather. Warp's CPU backend runs a launch's threads in ascending order,
-    so the sums are taken in the same order: the two must agree to the last bit, with and
-    without rolling history (type C) and with cohesion."""
+    """The CPU's fused steps add each pair's reaction to the partner at once (scatter); the GPU's
+    schedule stores it per slot and gathers. Warp's CPU backend runs a launch's threads in
+    ascending order, so the sums are taken in the same order: the two must agree to the last
+    bit, with and without rolling history (type C) and with cohesion."""
     from warpdem.engine.contact.models import ContactLaw, RollingTypeA, RollingTypeC, SJKRCohesion
 
     law = (ContactLaw(rolling=RollingTypeA()) if rolling == "type_a"
            else ContactLaw(rolling=RollingTypeC(), cohesion=SJKRCohesion()))
     box = dict(rolling_friction=0.3, cohesion=2e4)
-    a, contacts, _ = run_box(threads=1, law=law, box=box, scatter=True)
-    c, _, _ = run_box(threads=1, law=law, box=box, scatter=False)
+    a, contacts, _ = run_box(threads=1, law=law, box=box, cpu_native=True)
+    c, _, _ = run_box(threads=1, law=law, box=box, cpu_native=False)
     assert contacts > 50
     for name in a:
         assert np.array_equal(a[name], c[name]), f"{name} differs between scatter and pair+gather"
-
-
-def test_gather_only_kernel_agrees_with_pair_once():
-    """The gather-only kernel (each pair from both sides, pair_once=False) is the reference the
-    pair-once paths were checked against: after 100 steps with up to ~100 contacts the two
-    trajectories agree to float32 rounding amplified by the contacts (positions within 1e-6 of
-    the box size, velocities within 1e-4 of their largest)."""
-    a, contacts, _ = run_box(threads=1, steps=100)
-    g, _, _ = run_box(threads=1, steps=100, pair_once=False)
-    assert contacts > 20
-    dx = np.abs(a["clump_position"] - g["clump_position"]).max()
-    dv = np.abs(a["clump_velocity"] - g["clump_velocity"]).max() / np.abs(a["clump_velocity"]).max()
-    print(f"gather-only vs pair-once after 100 steps: |dx| {dx:.2e} m, |dv|/max|v| {dv:.2e}")
-    assert dx < 1e-6 * 0.12 and dv < 1e-4
 
 
 @pytest.mark.parametrize("threads,shape", [(1, "spheres"), (2, "spheres"), (1, "rods"), (2, "rods")])

@@ -1,8 +1,9 @@
-"""The GPU path compiles for CUDA (NVRTC, ahead of time: no GPU or driver needed): the solver's
-modules and the contact kernels composed for the study's laws, for sm_90. The CPU-only native
-code (the host-thread team's atomics, the vector law, the native integration and listing) is
-guarded out of CUDA builds: left in, the team's atomics break every one of these modules on a
-GPU, which only a compile test shows on a machine without one."""
+"""Every kernel of the engine compiles for CUDA (NVRTC, ahead of time: no GPU or driver needed),
+for sm_90: the solver's modules, the GPU schedule's pair and gather kernels and the CPU's fused
+steps composed for the study's laws. The CPU-only native code (engine/native/: the team's
+atomics, the vector law, the native integration and listing) compiles to a trap in CUDA builds:
+left in as C++, the team's atomics break every one of these modules on a GPU, which only a
+compile test shows on a machine without one."""
 
 from __future__ import annotations
 
@@ -11,8 +12,10 @@ import warp as wp
 
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA, RollingTypeC, SJKRCohesion
 from warpdem.engine.contact.models_effects import BlendedRolling, ViscoelasticHertzNormal
-from warpdem.engine.solver import kernels_broadphase, kernels_contact, kernels_integrate, kernels_walls, team
-from warpdem.engine.solver.kernels_contact import contact_kernel, pair_once_kernels
+from warpdem.engine.native import team
+from warpdem.engine.solver import kernels_broadphase, kernels_integrate, kernels_walls
+from warpdem.engine.solver.kernels_contact import contact_funcs
+from warpdem.engine.solver.kernels_step import fused_steps_kernel
 
 LAWS = {
     "Hertz-Mindlin": ContactLaw(),
@@ -24,12 +27,12 @@ LAWS = {
 
 def modules():
     out = {"integrate": kernels_integrate, "broadphase": kernels_broadphase, "walls": kernels_walls,
-           "team": team, "contact": kernels_contact}
+           "team": team}
     for name, law in LAWS.items():
-        out[f"contact kernel, {name}"] = contact_kernel(law).module
-        pair, gather = pair_once_kernels(law)[:2]
-        out[f"pair-once pair kernel, {name}"] = pair.module
-        out[f"pair-once gather kernel, {name}"] = gather.module
+        funcs = contact_funcs(law)
+        out[f"pair kernel, {name}"] = funcs.pair_forces.module
+        out[f"gather kernel, {name}"] = funcs.gather_forces.module
+        out[f"fused steps, {name}"] = fused_steps_kernel(law).module
     return out
 
 

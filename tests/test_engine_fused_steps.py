@@ -1,4 +1,4 @@
-"""SolverDEM.step_many runs several steps in one CPU launch (kernels_fused.py); it must be that
+"""SolverDEM.step_many runs several steps in one CPU launch (kernels_step.py); it must be that
 many calls of step() bit for bit: rods falling onto a tilting plate and a static one, through
 neighbour-list rebuilds (where it stops early and the host rebuilds), the moving wall's budget,
 a forced rebuild, a new wall array and a change of dt."""
@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from engine_helpers import Sim, granular_box
-from test_engine_fast_step import model
+from engine_helpers import Sim, granular_box, rod_box, tilting_rods
 
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA
 
@@ -33,7 +32,7 @@ def advance(sim: Sim, dt: float, n: int, fused: bool, chunk: int = 37) -> list[i
 
 
 def run(fused: bool, threads: int = 1):
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True)
+    sim = Sim(tilting_rods(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True)
     calls = advance(sim, 2e-5, 1500, fused)
     sim.solver.request_rebuild()
     calls += advance(sim, 1.5e-5, 1500, fused)
@@ -55,7 +54,7 @@ def test_step_many_is_that_many_steps_bit_for_bit(threads):
     fused_sim, fused, calls = run(True, threads)
     single_sim, single, _ = run(False, threads)
     if threads > 1:
-        assert fused_sim.solver._contact_split is not None   # (the threads did scatter into buffers)
+        assert fused_sim.solver._cuts is not None   # (the threads did scatter into buffers)
     assert fused_sim.contacts.rebuilds == single_sim.contacts.rebuilds > 3
     # it ran long launches, and stopped early at rebuilds
     assert max(calls) == 37 and any(1 < k < 37 for k in calls) and len(calls) < 3501 / 10
@@ -86,47 +85,52 @@ def test_two_threads_step_many_in_a_packed_box_is_step_bit_for_bit():
         assert np.array_equal(fused[name], single[name]), name
 
 
-def test_step_many_without_the_fused_path_is_one_step():
-    sim = Sim(model(), ContactLaw(rolling=RollingTypeA()), threads=1, cpu_native=True)
-    sim.solver.fused = False
-    assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 10) == 1
+def test_step_many_takes_no_step_for_none_and_one_where_the_states_do_not_share_their_flags():
+    sim = Sim(tilting_rods(), ContactLaw(rolling=RollingTypeA()), threads=1, cpu_native=True)
     assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 0) == 0
+    sim.previous.clump_active = type(sim.state.clump_active)(sim.state.clump_active.numpy().copy())
+    assert sim.solver.step_many(sim.state, sim.previous, None, sim.contacts, 2e-5, 10) == 1
+    assert sim.solver.step_many(sim.previous, sim.state, None, sim.contacts, 2e-5, 10) == 1
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes(threads):
-    """The fused steps (one thread, and the two-thread team, where each member packs its part)
-    read each contact partner from packed records
-    (SolverDEM.pack_partners; packed at a launch's first step, kept current by the integration):
-    the same bits as reading the arrays: rods (levers off the centre), type A with its guard
-    (which reads the partner's contact count) and type C (history), across a host edit between launches (every velocity changed),
-    which the next launch's full pack must see."""
-    from engine_helpers import granular_box, rod_box
-
+def test_packed_partner_records_give_the_array_bits_and_see_the_hosts_changes():
+    """The fused steps read each contact partner from packed records (packed at a launch's first
+    step, kept current by the integration); the GPU's schedule reads the arrays: the same bits,
+    on rods (levers off the centre), with type A and its guard (which reads the partner's
+    contact count) and type C (history), across a host edit between launches (every velocity
+    changed), which the next launch's full pack must see."""
     from warpdem.engine.contact.models import RollingTypeC
 
     rolling_box = lambda: granular_box(rolling_friction=0.1)   # noqa: E731
     for rolling, make in ((RollingTypeA(), rod_box), (RollingTypeA(), rolling_box), (RollingTypeC(), rolling_box)):
         runs = {}
-        for packed in (True, False):
-            sim = Sim(make(), ContactLaw(rolling=rolling), threads=threads, cpu_native=True)
-            sim.solver.pack_partners = packed
+        for native in (True, False):
+            sim = Sim(make(), ContactLaw(rolling=rolling), threads=1, cpu_native=native)
             advance(sim, 1e-4, 300, True)
             v = sim.state.clump_velocity.numpy()
             v[:, 0] += 0.05
             sim.state.clump_velocity.assign(v)
             advance(sim, 1e-4, 300, True)
             out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
-            out["history"] = sim.contacts.shear.numpy().copy()
-            out["roll"] = sim.contacts.roll.numpy().copy()
-            runs[packed] = (out, sim.solver._partner_records is not None)
-            if threads > 1:
-                assert sim.solver._contact_split is not None   # (the team scattered)
+            out["loads"] = sim.previous.sphere_force.numpy().copy()
+            out["torques"] = sim.previous.sphere_torque.numpy().copy()
+            runs[native] = out, pair_histories(sim)
             sim.solver.close()
-        assert runs[True][1] and not runs[False][1]
-        a, b = runs[True][0], runs[False][0]
-        assert np.abs(a["history"]).max() > 0        # particle pairs touched (slots hold history)
+        (a, ha), (b, hb) = runs[True], runs[False]
+        assert np.abs(ha[:, 2:5]).max() > 0        # particle pairs touched (slots hold history)
         if isinstance(rolling, RollingTypeC):
-            assert np.abs(a["roll"]).max() > 0
+            assert np.abs(ha[:, 5:]).max() > 0
+        assert np.array_equal(ha, hb), type(rolling).__name__
         for name in a:
             assert np.array_equal(a[name], b[name]), f"{type(rolling).__name__}: {name}"
+
+
+def pair_histories(sim: Sim) -> np.ndarray:
+    """(i, j, shear, roll) of every listed pair j > i, sorted: the histories whatever the list's
+    kind (half lists for the fused steps, full ones for the GPU's schedule)."""
+    c, k = sim.contacts, sim.contacts.slots
+    count, index = c.neighbour_count.numpy(), c.neighbour_index.numpy()
+    shear, roll = c.shear.numpy(), c.roll.numpy()
+    rows = [(i, index[i * k + s], *shear[i * k + s], *roll[i * k + s]) for i in range(len(count))
+            for s in range(count[i]) if index[i * k + s] > i]
+    return np.array(sorted(rows), dtype=np.float64).reshape(-1, 8)

@@ -1,5 +1,5 @@
-"""A model of lone spheres is integrated by native code (kernels_integrate.integrate_lone_spheres,
-SolverDEM.native_lone_spheres): the same bits as the Warp integration, on one thread and on the
+"""A model of lone spheres is integrated by native code (engine/native/lone_spheres.py): the
+same bits as the Warp integration (kernels_integrate.integrate_range), on one thread and on the
 two-thread team, in fused steps and in single steps, with the spheres' orientation turned or
 not, with spheres spun fast enough for the exact rotation (not its Taylor polynomial), and with
 clumps switched off mid-run."""
@@ -22,7 +22,7 @@ FAST_SPIN = 800.0
 def run(native: bool, threads: int, fused: bool, orientation: bool):
     sim = Sim(two_material_box(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True,
               sphere_orientation=orientation)
-    sim.solver.native_lone_spheres = native
+    sim.solver._all_lone = sim.solver._all_lone and native   # (False: the Warp integration)
     spin = sim.state.clump_angular_velocity.numpy()
     spin[::9] = FAST_SPIN * np.array([0.6, -0.48, 0.64], np.float32)
     sim.state.clump_angular_velocity.assign(spin)
@@ -37,7 +37,7 @@ def run(native: bool, threads: int, fused: bool, orientation: bool):
     out["clump_contact_count"] = sim.contacts.clump_contact_count.numpy().copy()
     out["history"] = sim.contacts.shear.numpy().copy()
     out["rebuilds"] = np.array([sim.contacts.rebuilds])
-    used = sim.solver._lone_spheres
+    used = int(sim.solver._all_lone)
     sim.solver.close()
     return out, used
 
@@ -57,5 +57,5 @@ def test_native_lone_spheres_give_the_warp_integrations_bits(threads, fused, ori
 
 
 def test_native_lone_spheres_only_for_lone_spheres():
-    assert Sim(two_material_box(n_side=2), ContactLaw(), cpu_native=True).solver._lone_spheres == 1
-    assert Sim(rod_box(), ContactLaw()).solver._lone_spheres == 0   # rods: spheres off the centre
+    assert Sim(two_material_box(n_side=2), ContactLaw(), cpu_native=True).solver._all_lone
+    assert not Sim(rod_box(), ContactLaw(), cpu_native=True).solver._all_lone   # rods: spheres off the centre

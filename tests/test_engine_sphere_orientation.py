@@ -1,7 +1,7 @@
 """`sphere_orientation=False` (SolverDEM): a lone sphere keeps the orientation it was created with,
 which nothing in the dynamics reads, and everything else comes out bit for bit the same; clumps of
 several spheres still turn. One thread (the fused steps) and two (the team), granular spheres and
-rods, and one thread step by step (the unfused kernels)."""
+rods, and the GPU's schedule (cpu_native off: the integrate_clumps kernel)."""
 
 import numpy as np
 import pytest
@@ -15,11 +15,10 @@ DT = 1e-4  # 0.04 x the Rayleigh time of the helpers' soft spheres
 
 def run(model_fn, threads, sphere_orientation, steps=400):
     model = model_fn()
-    profile = threads == "1, step by step"
+    gpu_schedule = threads == "1, GPU schedule"
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
-                     solver_options={"threads": 1 if profile else threads,
+                     solver_options={"threads": 1 if gpu_schedule else threads, "cpu_native": not gpu_schedule,
                                      "sphere_orientation": sphere_orientation})
-    sim.solver.profile = profile   # (the one-step path: the integrate_clumps kernel)
     q0 = sim.state.numpy()["clump_orientation"].copy()
     sim.step(steps)
     out = {k: np.array(v, copy=True) for k, v in sim.state.numpy().items()}
@@ -28,7 +27,7 @@ def run(model_fn, threads, sphere_orientation, steps=400):
     return out, q0
 
 
-@pytest.mark.parametrize("threads", [1, 2, "1, step by step"])
+@pytest.mark.parametrize("threads", [1, 2, "1, GPU schedule"])
 def test_lone_spheres_keep_their_orientation_and_nothing_else_changes(threads):
     on, q0 = run(granular_box, threads, True)
     off, q0_off = run(granular_box, threads, False)

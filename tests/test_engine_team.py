@@ -1,6 +1,6 @@
-"""The host-thread team (warpdem.engine.solver.team): two scattering threads whose phases are
-handed over by spinning instead of by a thread pool must give the pool's bits exactly; an idle
-worker goes to sleep and wakes for the next phase; a worker's error reaches the caller."""
+"""The host-thread team (engine/native/team.py): two threads whose phases are handed over by
+spinning give the same bits whether or not the idle worker went to sleep and was woken; a
+worker's error reaches the caller; each thread's load buffer is read only where it was written."""
 
 from __future__ import annotations
 
@@ -12,12 +12,11 @@ import warp as wp
 from engine_helpers import Sim, granular_box
 
 from warpdem.engine.solver import kernels_broadphase as kb
-from warpdem.engine.solver import team as kt
-from warpdem.engine.solver.solver_dem import _Replay
+from warpdem.engine.native import team as kt
 
 
-def run(team: bool, steps=400, pause_at=None):
-    sim = Sim(granular_box(), threads=2, team=team, cpu_native=True)
+def run(steps=400, pause_at=None):
+    sim = Sim(granular_box(), threads=2, cpu_native=True)
     for k in range(steps // 50):
         sim.run(1e-4, 50)
         if pause_at is not None and k == pause_at:
@@ -34,15 +33,12 @@ def run(team: bool, steps=400, pause_at=None):
     return {k: np.array(v, copy=True) for k, v in out.items()}, rebuilds, used_team
 
 
-def test_team_gives_the_thread_pools_bits_also_after_sleeping():
-    pool, rebuilds, used = run(team=False)
-    assert not used and rebuilds > 1
-    team, _, used = run(team=True)
-    assert used
-    slept, _, _ = run(team=True, pause_at=3)
-    for name in pool:
-        assert np.array_equal(team[name], pool[name]), f"{name}: team differs from the pool"
-        assert np.array_equal(slept[name], pool[name]), f"{name}: differs after the worker slept"
+def test_team_gives_the_same_bits_also_after_sleeping():
+    team, rebuilds, used = run()
+    assert used and rebuilds > 1
+    slept, _, _ = run(pause_at=3)
+    for name in team:
+        assert np.array_equal(slept[name], team[name]), f"{name}: differs after the worker slept"
 
 
 def test_a_workers_error_reaches_the_caller_and_the_team_goes_on():
@@ -50,20 +46,20 @@ def test_a_workers_error_reaches_the_caller_and_the_team_goes_on():
     count = wp.zeros(n, dtype=wp.int32)
     index = wp.zeros(n * slots, dtype=wp.int32)
     lower = wp.zeros(n, dtype=wp.int32)
-    team = kt.HostTeam(1, "cpu", _Replay)
+    team = kt.HostTeam(1, "cpu")
 
     def launch(lo, hi):
-        return _Replay(wp.launch(kb.count_lower_partners, 1, inputs=[slots, lo, hi, hi - lo, count, index],
-                                 outputs=[lower, team.sync, 0, kt.ROLE_NONE, 1], record_cmd=True))
+        return wp.launch(kb.count_lower_partners, 1, inputs=[slots, lo, hi, hi - lo, count, index],
+                         outputs=[lower, team.sync, 0, kt.ROLE_NONE, 1], record_cmd=True)
 
     main, worker = launch(0, n // 2), launch(n // 2, n)
 
     def phase(worker_call):
         epoch = team.next_epoch()
-        main.set("sync_epoch", epoch)
-        main.set("sync_role", kt.ROLE_MAIN)
-        worker.set("sync_epoch", epoch)
-        worker.set("sync_role", kt.ROLE_MAIN + 1)
+        main.set_param_by_name("sync_epoch", epoch)
+        main.set_param_by_name("sync_role", kt.ROLE_MAIN)
+        worker.set_param_by_name("sync_epoch", epoch)
+        worker.set_param_by_name("sync_role", kt.ROLE_MAIN + 1)
         team.run_phase(epoch, [worker_call], main.launch)
 
     def failing():
@@ -98,12 +94,12 @@ def test_two_threads_read_only_the_written_part_of_each_load_buffer():
             sim.run(1e-4, 50)
             if k == poison_at:
                 parts.append(solver._load_bounds.numpy().copy())
-                for a in solver._thread_loads:
+                b = solver._thread_buffers
+                for a in (b.force, b.torque, b.count):
                     host = a.numpy()
                     host[:] = -10 ** 6 if host.dtype == np.int32 else np.nan
-        solver.compute_forces(sim.state, sim.contacts, 1e-4)   # (the reduction kernel's path)
-        out = {**sim.state.numpy(), "force": sim.state.sphere_force.numpy(),
-               "count": sim.state.sphere_contact_count.numpy()}
+        out = {**sim.state.numpy(), "force": sim.previous.sphere_force.numpy(),
+               "count": sim.previous.sphere_contact_count.numpy()}
         rebuilds = sim.contacts.rebuilds
         solver.close()
         return {k: np.array(v, copy=True) for k, v in out.items()}, parts, rebuilds, ns

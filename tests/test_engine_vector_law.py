@@ -1,5 +1,5 @@
 """The fused steps (one thread, and the two-thread team) evaluate the Hertz-Mindlin law eight touching pairs at a time
-(kernels_vector_law, SolverDEM.vector_law): the same bits as the scalar law, on spheres of two
+(engine/native/vector_law.py): the same bits as the scalar law, on spheres of two
 materials and rods (levers off the centre), with type A rolling and without, with clumps
 switched off mid-run, and with chunks so small that most hold one sphere and a padded vector."""
 
@@ -13,7 +13,7 @@ from test_engine_fused_steps import NAMES, advance
 from warpdem.engine.contact.models import (ContactLaw, HertzNormal, MindlinTangential, NullRolling, RollingTypeA,
                                            RollingTypeC, SJKRCohesion)
 from warpdem.engine.contact.models_effects import ViscoelasticHertzNormal
-from warpdem.engine.solver import kernels_vector_law as kv
+from warpdem.engine.native import vector_law as kv
 
 
 def two_material_box(seed=11, n_side=5):
@@ -49,7 +49,8 @@ def two_material_box(seed=11, n_side=5):
 
 def run(make, law, vector: bool, switch_off=(), threads=1):
     sim = Sim(make(), law, threads=threads, cpu_native=True)
-    sim.solver.vector_law = vector
+    if not vector:   # the same fused kernel, without the vector law's buffers: the scalar law
+        sim.solver._scratch = [kv.make_scratch(0, "cpu") for _ in sim.solver._scratch]
     advance(sim, 1e-4, 250, True)
     if switch_off:   # clumps leave mid-run (their partners then skip them)
         active = sim.state.clump_active.numpy()
@@ -61,9 +62,9 @@ def run(make, law, vector: bool, switch_off=(), threads=1):
     out["torques"] = sim.previous.sphere_torque.numpy().copy()
     out["counts"] = sim.previous.sphere_contact_count.numpy().copy()
     out["history"] = sim.contacts.shear.numpy().copy()
-    used = sim.solver._pair_scratch is not None
+    used = sim.solver._scratch[0].capacity > 0
     if threads > 1:
-        assert sim.solver._contact_split is not None   # (the team scattered)
+        assert sim.solver._cuts is not None   # (the team scattered)
     sim.solver.close()
     return out, used
 

@@ -27,7 +27,7 @@ def test_profile_of_a_run_and_the_skin_knob(capsys):
     wall = float(re.search(r"([\d.]+) s wall", head).group(1))
     row = next(line for line in out.splitlines() if re.match(r"\s+0\s+\d+", line)).split()
     steps, rebuilds = int(row[2]), int(row[3])
-    phases = sum(float(v) for v in row[5:8])
+    phases = sum(float(v) for v in row[5:7])
     assert steps > 1000 and rebuilds >= 1 and 0 < phases <= wall
     assert "outside the step" in out
     thick = _run(capsys, "--skin", "1.0")

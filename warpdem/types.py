@@ -97,6 +97,116 @@ class WallData:
     t_end: float
 
 
+# ------------------------------------------------------------------ what the kernels take
+# Each kernel argument group is one struct: the model's bodies, the pair table, a state, the
+# contacts, the walls. A new per-pair parameter is a PairTable field plus the sub-model that
+# reads it.
+
+
+@wp.struct
+class Bodies:
+    """The model's per-clump and per-sphere arrays (Model.bodies()); shapes as in Model."""
+
+    clump_mass: wp.array(dtype=float)
+    clump_inertia: wp.array(dtype=wp.vec3)
+    clump_sphere_start: wp.array(dtype=wp.int32)
+    clump_sphere_count: wp.array(dtype=wp.int32)
+    sphere_clump: wp.array(dtype=wp.int32)
+    sphere_offset: wp.array(dtype=wp.vec3)
+    sphere_radius: wp.array(dtype=float)
+    sphere_material: wp.array(dtype=wp.int32)
+    clump_count: int
+    sphere_count: int
+    gravity: wp.vec3
+
+
+@wp.struct
+class PairTable:
+    """Per material pair (a, b) at a * material_count + b (Model.pair_table()): effective moduli
+    e_star, g_star [Pa], damping ratio beta (<= 0), friction mu_s, rolling friction mu_r,
+    SJKR cohesion energy density [J/m^3]."""
+
+    material_count: int
+    e_star: wp.array(dtype=float)
+    g_star: wp.array(dtype=float)
+    beta: wp.array(dtype=float)
+    mu_s: wp.array(dtype=float)
+    mu_r: wp.array(dtype=float)
+    cohesion: wp.array(dtype=float)
+
+
+@wp.struct
+class BodyState:
+    """A State's arrays (State.arrays()); the loads are the contact loads evaluated at it."""
+
+    position: wp.array(dtype=wp.vec3)
+    orientation: wp.array(dtype=wp.quat)
+    velocity: wp.array(dtype=wp.vec3)
+    angular_velocity: wp.array(dtype=wp.vec3)
+    active: wp.array(dtype=wp.int32)
+    sphere_position: wp.array(dtype=wp.vec3)
+    sphere_force: wp.array(dtype=wp.vec3)
+    sphere_torque: wp.array(dtype=wp.vec3)
+    sphere_contact_count: wp.array(dtype=wp.int32)
+
+
+@wp.struct
+class ContactArrays:
+    """The contact store as the kernels read it: Contacts' current list and histories, plus
+    what the solver derives from the list at each rebuild: lower_count (ns,) the partners
+    j < i at the head of each sorted list, wall_near (ns * WALL_LIST_STRIDE,) each sphere's
+    near walls; half_skin [m] the displacement that calls for a rebuild."""
+
+    slots: int
+    half_skin: float
+    neighbour_count: wp.array(dtype=wp.int32)
+    neighbour_index: wp.array(dtype=wp.int32)
+    lower_count: wp.array(dtype=wp.int32)
+    shear: wp.array(dtype=wp.vec3)
+    roll: wp.array(dtype=wp.vec3)
+    wall_shear: wp.array(dtype=wp.vec3)
+    wall_roll: wp.array(dtype=wp.vec3)
+    wall_near: wp.array(dtype=wp.int32)
+    reference_position: wp.array(dtype=wp.vec3)
+    rebuild_flag: wp.array(dtype=wp.int32)
+    clump_contact_count: wp.array(dtype=wp.int32)
+
+
+@wp.struct
+class WallSet:
+    """The walls: `reference` as built (with their motion), `posed` the array the contact law
+    reads (the reference itself when no wall moves, else each moving wall posed at the step's
+    time); count walls, moving != 0 when any wall but a mesh moves."""
+
+    reference: wp.array(dtype=WallData)
+    posed: wp.array(dtype=WallData)
+    count: int
+    moving: int
+
+
+@wp.struct
+class Loads:
+    """Where contact loads are summed into: `copies` buffers of `stride` spheres each (one per
+    host thread; buffer k holds the spheres [bounds[2k], bounds[2k + 1])), or one buffer (a
+    state's own loads, copies 1)."""
+
+    force: wp.array(dtype=wp.vec3)
+    torque: wp.array(dtype=wp.vec3)
+    count: wp.array(dtype=wp.int32)
+    copies: int
+    stride: int
+    bounds: wp.array(dtype=wp.int32)
+
+
+@wp.struct
+class PartnerRecords:
+    """Each sphere's and clump's record (SphereRecord, ClumpRecord), read for contact partners
+    instead of the arrays: what the CPU's fused steps keep current."""
+
+    spheres: wp.array(dtype=SphereRecord)
+    clumps: wp.array(dtype=ClumpRecord)
+
+
 @dataclass
 class Model:
     """Static description of a DEM system (built by warpdem.engine.builder.ModelBuilder).
@@ -155,6 +265,25 @@ class Model:
     meshes: list = field(default_factory=list)  # keeps wp.Mesh objects alive
     host: dict = field(default_factory=dict)
 
+    def bodies(self) -> Bodies:
+        """The per-clump and per-sphere arrays as one kernel argument."""
+        b = Bodies()
+        for name in ("clump_mass", "clump_inertia", "clump_sphere_start", "clump_sphere_count", "sphere_clump",
+                     "sphere_offset", "sphere_radius", "sphere_material"):
+            setattr(b, name, getattr(self, name))
+        b.clump_count = self.clump_capacity
+        b.sphere_count = self.sphere_count
+        b.gravity = self.gravity
+        return b
+
+    def pair_table(self) -> PairTable:
+        """The per-pair contact properties as one kernel argument."""
+        t = PairTable()
+        t.material_count = self.material_count
+        for name in ("e_star", "g_star", "beta", "mu_s", "mu_r", "cohesion"):
+            setattr(t, name, getattr(self, "pair_" + name))
+        return t
+
     def state(self) -> "State":
         """A new State holding the builder's initial conditions."""
         h = self.host
@@ -200,6 +329,15 @@ class State:
     sphere_torque: wp.array
     sphere_contact_count: wp.array
     time: float = 0.0
+
+    def arrays(self) -> BodyState:
+        """The arrays as one kernel argument."""
+        b = BodyState()
+        for name in ("position", "orientation", "velocity", "angular_velocity", "active"):
+            setattr(b, name, getattr(self, "clump_" + name))
+        for name in ("sphere_position", "sphere_force", "sphere_torque", "sphere_contact_count"):
+            setattr(b, name, getattr(self, name))
+        return b
 
     def numpy(self) -> dict[str, np.ndarray]:
         """Host copies of the arrays (for output and analysis). Copies, not views: on the CPU

@@ -11,11 +11,8 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 
 import warp as wp
 
-from warpdem.engine.solver.native import cpu_only
-
-from warpdem.engine.solver.kernels_vector_law import with_record_offsets
-from warpdem.engine.solver.team import team_begin, team_end
-from warpdem.types import ClumpRecord, SphereRecord
+from warpdem.engine.native.lone_spheres import integrate_lone_spheres
+from warpdem.types import Bodies, BodyState, ContactArrays, Loads, PartnerRecords
 
 # forward only (no autodiff): the adjoint code doubled build time and code size
 wp.set_module_options({"enable_backward": False})
@@ -95,280 +92,59 @@ def summed_loads(s: int, copies: int, stride: int, bounds: wp.array(dtype=wp.int
     return f, t, n
 
 
-_LONE_SPHERES_SNIPPET = cpu_only(r"""
-typedef wp::vec_t<3, wp::float32> wd_V3;
-typedef wp::quat_t<wp::float32> wd_Q;
-const float* MASS = (const float*)clump_mass.data;
-const wd_V3* INERT = (const wd_V3*)clump_inertia.data;
-const int* START = (const int*)clump_sphere_start.data;
-const wd_V3* XI = (const wd_V3*)position_in.data;
-const wd_Q* QI = (const wd_Q*)orientation_in.data;
-const wd_V3* VI = (const wd_V3*)velocity_in.data;
-const wd_V3* WI = (const wd_V3*)angular_velocity_in.data;
-const int* ACTIVE = (const int*)clump_active.data;
-const wd_V3* LF = (const wd_V3*)load_force.data;
-const wd_V3* LT = (const wd_V3*)load_torque.data;
-const int* LN = (const int*)load_count.data;
-const int* LB = (const int*)load_bounds.data;
-const wd_V3* REF = (const wd_V3*)reference_position.data;
-wd_V3* XO = (wd_V3*)position_out.data;
-wd_Q* QO = (wd_Q*)orientation_out.data;
-wd_V3* VO = (wd_V3*)velocity_out.data;
-wd_V3* WO = (wd_V3*)angular_velocity_out.data;
-wd_V3* PO = (wd_V3*)sphere_position_out.data;
-int* CCC = (int*)clump_contact_count.data;
-wd_V3* SF = (wd_V3*)sphere_force.data;
-wd_V3* ST = (wd_V3*)sphere_torque.data;
-int* SN = (int*)sphere_contact_count.data;
-char* SR = (char*)sphere_rec.data;
-char* CR = (char*)clump_rec.data;
-const wp::float32 skin_sq = wp::mul(half_skin, half_skin);
-int moved = 0;
-for (int c = first; c < last; ++c) {
-    wd_V3 x = XI[c];
-    wd_Q q = QI[c];
-    wd_V3 v = VI[c];
-    wd_V3 w = WI[c];
-    const wp::float32 m = MASS[c];
-    wd_V3 f = wp::mul(gravity, m);
-    wd_V3 t = wd_V3(wp::float32(0.0));
-    int n_contacts = 0;
-    const int s = START[c];
-    wd_V3 fs, ts;
-    int ns;
-    if (load_copies == 1) {
-        fs = LF[s];
-        ts = LT[s];
-        ns = LN[s];
-    } else {   // summed_loads' sum, in buffer order, the first term as it is
-        fs = wd_V3(wp::float32(0.0));
-        ts = wd_V3(wp::float32(0.0));
-        ns = 0;
-        int started = 0;
-        for (int k = 0; k < load_copies; ++k) {
-            if (s >= LB[2 * k] && s < LB[2 * k + 1]) {
-                const int o = k * load_stride + s;
-                if (started == 0) {
-                    fs = LF[o];
-                    ts = LT[o];
-                    ns = LN[o];
-                    started = 1;
-                } else {
-                    fs = wp::add(fs, LF[o]);
-                    ts = wp::add(ts, LT[o]);
-                    ns = ns + LN[o];
-                }
-            }
-        }
-        SF[s] = fs;
-        ST[s] = ts;
-        SN[s] = ns;
-    }
-    f = wp::add(f, fs);
-    t = wp::add(t, ts);
-    n_contacts = n_contacts + ns;
-    const int active = ACTIVE[c];
-    if (active != 0) {
-        CCC[c] = n_contacts;
-        v = wp::add(v, wp::mul(f, wp::div(dt, m)));
-        x = wp::add(x, wp::mul(v, dt));
-        const wd_V3 inert = INERT[c];
-        w = wp::add(w, wp::mul(t, wp::div(dt, inert[0])));
-    }
-    XO[c] = x;
-    QO[c] = q;
-    VO[c] = v;
-    WO[c] = w;
-    PO[s] = x;
-    if (write_records != 0) {
-        char* cr = CR + (size_t)CLUMP_SIZE * c;
-        memcpy(cr + CLUMP_POSITION, &x, 12);
-        memcpy(cr + CLUMP_VELOCITY, &v, 12);
-        memcpy(cr + CLUMP_ANGULAR_VELOCITY, &w, 12);
-        if (active != 0)
-            memcpy(cr + CLUMP_CONTACT_COUNT, &n_contacts, 4);
-        memcpy(SR + (size_t)SPHERE_SIZE * s + SPHERE_POSITION, &x, 12);
-    }
-    if (wp::length_sq(wp::sub(x, REF[s])) > skin_sq)
-        moved = 1;
-}
-if (moved != 0)
-    ((int*)rebuild_flag.data)[0] = 1;
-if (turn_lone_spheres == 0)
-    return;
-// rotate_by_f32 on the active spheres, eight at a time: each lane does its operations in its
-// order, with its contractions (dot and the quaternion product written as vec.h and quat.h
-// write them, every other operation a statement of its own), so the same bits; a lane whose
-// turn is too large for the Taylor polynomials takes the exact branch on its own
-typedef float wd_v8 __attribute__((ext_vector_type(8)));
-const wp::float32 h2_scale = wp::mul(wp::mul(wp::float32(0.25), dt), dt);
-const wp::float32 half_dt = wp::mul(wp::float32(0.5), dt);
-for (int c0 = first; c0 < last; c0 += 8) {
-    wd_v8 qx, qy, qz, qw, wx, wy, wz;
-    for (int l = 0; l < 8; ++l) {   // (lanes past the range repeat its last clump, not stored)
-        const int c = c0 + l < last ? c0 + l : last - 1;
-        const wd_Q qq = QO[c];
-        const wd_V3 ww = WO[c];
-        qx[l] = qq.x; qy[l] = qq.y; qz[l] = qq.z; qw[l] = qq.w;
-        wx[l] = ww[0]; wy[l] = ww[1]; wz[l] = ww[2];
-    }
-    const wd_v8 w2 = wx * wx + wy * wy + wz * wz;
-    const wd_v8 h2 = h2_scale * w2;
-    const wd_v8 h2_6 = h2 / wp::float32(6.0);
-    const wd_v8 one_minus = wp::float32(1.0) - h2_6;
-    wd_v8 sin_over_w = half_dt * one_minus;
-    const wd_v8 h2_24 = h2 / wp::float32(24.0);
-    const wd_v8 half_minus = wp::float32(0.5) - h2_24;
-    const wd_v8 h2_half = h2 * half_minus;
-    wd_v8 cos_h = wp::float32(1.0) - h2_half;
-    for (int l = 0; l < 8; ++l) {
-        if (!(h2[l] < wp::float32(0.0001))) {
-            const wp::float32 wl = wp::sqrt(w2[l]);
-            const wp::float32 h = wp::mul(wp::mul(wp::float32(0.5), wl), dt);
-            sin_over_w[l] = wp::div(wp::sin(h), wl);
-            cos_h[l] = wp::cos(h);
-        }
-    }
-    const wd_v8 rx = wx * sin_over_w;
-    const wd_v8 ry = wy * sin_over_w;
-    const wd_v8 rz = wz * sin_over_w;
-    // quat(r, cos_h) * q
-    const wd_v8 tx = cos_h * qx + qw * rx + ry * qz - qy * rz;
-    const wd_v8 ty = cos_h * qy + qw * ry + rz * qx - qz * rx;
-    const wd_v8 tz = cos_h * qz + qw * rz + rx * qy - qx * ry;
-    const wd_v8 tw = cos_h * qw - rx * qx - ry * qy - rz * qz;
-    const wd_v8 t2 = tx * tx + ty * ty + tz * tz + tw * tw;
-    const wd_v8 half_t2 = wp::float32(0.5) * t2;
-    const wd_v8 newton = wp::float32(1.5) - half_t2;
-    const wd_v8 ox = tx * newton, oy = ty * newton, oz = tz * newton, ow = tw * newton;
-    for (int l = 0; l < 8 && c0 + l < last; ++l) {
-        if (ACTIVE[c0 + l] != 0)
-            QO[c0 + l] = wd_Q(ox[l], oy[l], oz[l], ow[l]);
-    }
-}
-""")
-_LONE_SPHERES_SNIPPET = with_record_offsets(_LONE_SPHERES_SNIPPET)
-
-
-@wp.func_native(_LONE_SPHERES_SNIPPET)
-def integrate_lone_spheres(
-    clump_mass: wp.array(dtype=float), clump_inertia: wp.array(dtype=wp.vec3),
-    clump_sphere_start: wp.array(dtype=wp.int32), gravity: wp.vec3,
-    position_in: wp.array(dtype=wp.vec3), orientation_in: wp.array(dtype=wp.quat),
-    velocity_in: wp.array(dtype=wp.vec3), angular_velocity_in: wp.array(dtype=wp.vec3),
-    clump_active: wp.array(dtype=wp.int32), load_force: wp.array(dtype=wp.vec3),
-    load_torque: wp.array(dtype=wp.vec3), load_count: wp.array(dtype=wp.int32), load_copies: int,
-    load_stride: int, load_bounds: wp.array(dtype=wp.int32), dt: float, first: int, last: int,
-    reference_position: wp.array(dtype=wp.vec3), half_skin: float,
-    position_out: wp.array(dtype=wp.vec3), orientation_out: wp.array(dtype=wp.quat),
-    velocity_out: wp.array(dtype=wp.vec3), angular_velocity_out: wp.array(dtype=wp.vec3),
-    sphere_position_out: wp.array(dtype=wp.vec3), rebuild_flag: wp.array(dtype=wp.int32),
-    clump_contact_count: wp.array(dtype=wp.int32), sphere_force: wp.array(dtype=wp.vec3),
-    sphere_torque: wp.array(dtype=wp.vec3), sphere_contact_count: wp.array(dtype=wp.int32),
-    turn_lone_spheres: int, sphere_rec: wp.array(dtype=SphereRecord), clump_rec: wp.array(dtype=ClumpRecord),
-    write_records: int,
-):
-    """integrate_range's work where every clump is a lone sphere (one sphere at its centre,
-    isotropic inertia: SolverDEM._lone_spheres), in native code over raw pointers: one pass
-    for the motion, a second that turns the active spheres eight at a time; the same wp::
-    operations in the same order, hence the same bits, without Warp's per-access array
-    arithmetic on ~20 arrays. Contiguous arrays only; CPU only."""
-    ...
-
-
 @wp.func
-def integrate_range(
-    # model
-    clump_mass: wp.array(dtype=float),
-    clump_inertia: wp.array(dtype=wp.vec3),
-    clump_sphere_start: wp.array(dtype=wp.int32),
-    clump_sphere_count: wp.array(dtype=wp.int32),
-    gravity: wp.vec3,
-    # state in
-    position_in: wp.array(dtype=wp.vec3),
-    orientation_in: wp.array(dtype=wp.quat),
-    velocity_in: wp.array(dtype=wp.vec3),
-    angular_velocity_in: wp.array(dtype=wp.vec3),
-    clump_active: wp.array(dtype=wp.int32),
-    # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
-    # that scattered, summed here in thread order, buffer k over the spheres
-    # [load_bounds[2k], load_bounds[2k + 1]); one buffer, the state's own, otherwise)
-    load_force: wp.array(dtype=wp.vec3),
-    load_torque: wp.array(dtype=wp.vec3),
-    load_count: wp.array(dtype=wp.int32),
-    load_copies: int,
-    load_stride: int,
-    load_bounds: wp.array(dtype=wp.int32),
-    dt: float,
-    first: int,
-    last: int,
-    # sphere placement and the Verlet displacement check, fused into this pass
-    sphere_offset: wp.array(dtype=wp.vec3),
-    reference_position: wp.array(dtype=wp.vec3),
-    half_skin: float,
-    # state out
-    position_out: wp.array(dtype=wp.vec3),
-    orientation_out: wp.array(dtype=wp.quat),
-    velocity_out: wp.array(dtype=wp.vec3),
-    angular_velocity_out: wp.array(dtype=wp.vec3),
-    sphere_position_out: wp.array(dtype=wp.vec3),
-    rebuild_flag: wp.array(dtype=wp.int32),
-    clump_contact_count: wp.array(dtype=wp.int32),
-    # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
-    sphere_force: wp.array(dtype=wp.vec3),
-    sphere_torque: wp.array(dtype=wp.vec3),
-    sphere_contact_count: wp.array(dtype=wp.int32),
-    # 0: a lone sphere (a clump of one sphere at its centre) keeps its orientation, which
-    # nothing in the dynamics reads (SolverDEM's sphere_orientation)
-    turn_lone_spheres: int,
-    # the contact partners' records (kernels_contact.pack_partner_records), kept current with the
-    # new pose where write_records != 0 (the fused one-thread steps; any arrays otherwise)
-    sphere_rec: wp.array(dtype=SphereRecord),
-    clump_rec: wp.array(dtype=ClumpRecord),
-    write_records: int,
-    # 1: every clump is a lone sphere (SolverDEM._lone_spheres): integrate_lone_spheres does it all
-    lone_spheres: int,
-):
-    """integrate_clumps' work on the clumps [first, last) (also called by the fused multi-step
-    kernel, kernels_contact.fused_steps_kernel).
+def integrate_range(bodies: Bodies, st_in: BodyState, loads: Loads, dt: float, first: int, last: int,
+                    contacts: ContactArrays, st_out: BodyState, turn_lone_spheres: int, records: PartnerRecords,
+                    write_records: int, lone_spheres: int):
+    """The integration of the clumps [first, last): from st_in and the spheres' loads (`loads`:
+    summed over its buffers in buffer order, and then written back into st_in's loads when there
+    are several) to st_out, with the sphere placement and the Verlet half-skin check fused in.
+
+    turn_lone_spheres 0: a lone sphere (one sphere at its clump's centre) keeps its orientation,
+    which nothing in the dynamics reads. write_records != 0: the partner records are kept current
+    with the new pose. lone_spheres != 0 (every clump a lone sphere, the native layer on):
+    native/lone_spheres.py does it all, to the same bits.
 
     Two passes over the range: the first moves every clump and turns the anisotropic ones; the
     second turns the isotropic ones (spheres) and places the spheres. The isotropic turn is one
-    long chain of dependent float operations; in a pass of its own the CPU overlaps it across
-    clumps (tools/PERFORMANCE.md); the same bits."""
+    long chain of dependent float operations, which the CPU overlaps across clumps in a pass of
+    its own (tools/PERFORMANCE.md, entry 44); the same bits."""
     if lone_spheres != 0:
-        integrate_lone_spheres(clump_mass, clump_inertia, clump_sphere_start, gravity, position_in, orientation_in,
-                               velocity_in, angular_velocity_in, clump_active, load_force, load_torque, load_count,
-                               load_copies, load_stride, load_bounds, dt, first, last, reference_position, half_skin,
-                               position_out, orientation_out, velocity_out, angular_velocity_out,
-                               sphere_position_out, rebuild_flag, clump_contact_count, sphere_force, sphere_torque,
-                               sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records)
+        integrate_lone_spheres(bodies.clump_mass, bodies.clump_inertia, bodies.clump_sphere_start, bodies.gravity,
+                               st_in.position, st_in.orientation, st_in.velocity, st_in.angular_velocity,
+                               st_in.active, loads.force, loads.torque, loads.count, loads.copies, loads.stride,
+                               loads.bounds, dt, first, last, contacts.reference_position, contacts.half_skin,
+                               st_out.position, st_out.orientation, st_out.velocity, st_out.angular_velocity,
+                               st_out.sphere_position, contacts.rebuild_flag, contacts.clump_contact_count,
+                               st_in.sphere_force, st_in.sphere_torque, st_in.sphere_contact_count, turn_lone_spheres,
+                               records.spheres, records.clumps, write_records)
         return
     for c in range(first, last):
-        x = position_in[c]
-        q = orientation_in[c]
-        v = velocity_in[c]
-        w = angular_velocity_in[c]
-        m = clump_mass[c]
-        f = gravity * m
+        x = st_in.position[c]
+        q = st_in.orientation[c]
+        v = st_in.velocity[c]
+        w = st_in.angular_velocity[c]
+        m = bodies.clump_mass[c]
+        f = bodies.gravity * m
         t = wp.vec3(0.0)
-        start = clump_sphere_start[c]
+        start = bodies.clump_sphere_start[c]
         n_contacts = int(0)
-        for s in range(start, start + clump_sphere_count[c]):
-            fs, ts, ns = summed_loads(s, load_copies, load_stride, load_bounds, load_force, load_torque, load_count)
-            if load_copies > 1:
-                sphere_force[s] = fs
-                sphere_torque[s] = ts
-                sphere_contact_count[s] = ns
+        for s in range(start, start + bodies.clump_sphere_count[c]):
+            fs, ts, ns = summed_loads(s, loads.copies, loads.stride, loads.bounds, loads.force, loads.torque,
+                                      loads.count)
+            if loads.copies > 1:
+                st_in.sphere_force[s] = fs
+                st_in.sphere_torque[s] = ts
+                st_in.sphere_contact_count[s] = ns
             f += fs
             t += ts
             n_contacts += ns
-        if clump_active[c] != 0:
+        if st_in.active[c] != 0:
             # read by the next step's rolling guard (its torque is shared by all contacts)
-            clump_contact_count[c] = n_contacts
+            contacts.clump_contact_count[c] = n_contacts
             v = v + f * (dt / m)
             x = x + v * dt
-            inert = clump_inertia[c]
+            inert = bodies.clump_inertia[c]
             if inert[0] == inert[1] and inert[1] == inert[2]:
                 # isotropic body (a sphere): omega = L / I in any frame, so the general update
                 # below reduces to omega += tau dt / I and one exact rotation; no frame round trip,
@@ -387,122 +163,63 @@ def integrate_range(
                 qd = rotate_by(qd, w_half, dtd)
                 q = wp.quat(qd)
                 w = wp.vec3(world_angular_velocity(qd, inertia, ang_mom))
-        position_out[c] = x
-        orientation_out[c] = q
-        velocity_out[c] = v
-        angular_velocity_out[c] = w
+        st_out.position[c] = x
+        st_out.orientation[c] = q
+        st_out.velocity[c] = v
+        st_out.angular_velocity[c] = w
         if write_records != 0:
-            rec = clump_rec[c]
+            rec = records.clumps[c]
             rec.position = x
             rec.velocity = v
             rec.angular_velocity = w
-            if clump_active[c] != 0:
+            if st_in.active[c] != 0:
                 rec.contact_count = n_contacts
-            clump_rec[c] = rec
+            records.clumps[c] = rec
     moved = int(0)
+    half_skin = contacts.half_skin
     for c in range(first, last):
-        x = position_out[c]
-        q = orientation_out[c]
-        start = clump_sphere_start[c]
-        if clump_active[c] != 0:
-            inert = clump_inertia[c]
+        x = st_out.position[c]
+        q = st_out.orientation[c]
+        start = bodies.clump_sphere_start[c]
+        if st_in.active[c] != 0:
+            inert = bodies.clump_inertia[c]
             if inert[0] == inert[1] and inert[1] == inert[2]:
                 turn = turn_lone_spheres
                 if turn == 0:
-                    if clump_sphere_count[c] != 1:
+                    if bodies.clump_sphere_count[c] != 1:
                         turn = 1
                     else:
-                        o = sphere_offset[start]
+                        o = bodies.sphere_offset[start]
                         if o[0] != 0.0 or o[1] != 0.0 or o[2] != 0.0:
                             turn = 1
                 if turn != 0:
-                    q = rotate_by_f32(q, angular_velocity_out[c], dt)
-                    orientation_out[c] = q
+                    q = rotate_by_f32(q, st_out.angular_velocity[c], dt)
+                    st_out.orientation[c] = q
         # world sphere centres of the new pose, and whether one moved half the skin since the
         # last neighbour-list build
-        for s in range(start, start + clump_sphere_count[c]):
-            offset_s = sphere_offset[s]
+        for s in range(start, start + bodies.clump_sphere_count[c]):
+            offset_s = bodies.sphere_offset[s]
             p = x
             if offset_s[0] != 0.0 or offset_s[1] != 0.0 or offset_s[2] != 0.0:
                 p = x + wp.quat_rotate(q, offset_s)  # (a lone sphere sits at its clump's centre)
-            sphere_position_out[s] = p
+            st_out.sphere_position[s] = p
             if write_records != 0:
-                srec = sphere_rec[s]
+                srec = records.spheres[s]
                 srec.position = p
-                sphere_rec[s] = srec
-            if wp.length_sq(p - reference_position[s]) > half_skin * half_skin:
+                records.spheres[s] = srec
+            if wp.length_sq(p - contacts.reference_position[s]) > half_skin * half_skin:
                 moved = 1
     if moved != 0:
-        rebuild_flag[0] = 1   # (a benign race between threads: every writer stores 1)
+        contacts.rebuild_flag[0] = 1   # (a benign race between threads: every writer stores 1)
 
 
 @wp.kernel
-def integrate_clumps(
-    # model
-    clump_mass: wp.array(dtype=float),
-    clump_inertia: wp.array(dtype=wp.vec3),
-    clump_sphere_start: wp.array(dtype=wp.int32),
-    clump_sphere_count: wp.array(dtype=wp.int32),
-    gravity: wp.vec3,
-    # state in
-    position_in: wp.array(dtype=wp.vec3),
-    orientation_in: wp.array(dtype=wp.quat),
-    velocity_in: wp.array(dtype=wp.vec3),
-    angular_velocity_in: wp.array(dtype=wp.vec3),
-    clump_active: wp.array(dtype=wp.int32),
-    # the spheres' loads: load_copies buffers of load_stride entries each (one per host thread
-    # that scattered, summed here in thread order, buffer k over the spheres
-    # [load_bounds[2k], load_bounds[2k + 1]); one buffer, the state's own, otherwise)
-    load_force: wp.array(dtype=wp.vec3),
-    load_torque: wp.array(dtype=wp.vec3),
-    load_count: wp.array(dtype=wp.int32),
-    load_copies: int,
-    load_stride: int,
-    load_bounds: wp.array(dtype=wp.int32),
-    dt: float,
-    offset: int,
-    end: int,
-    block: int,
-    # sphere placement and the Verlet displacement check, fused into this pass
-    sphere_offset: wp.array(dtype=wp.vec3),
-    reference_position: wp.array(dtype=wp.vec3),
-    half_skin: float,
-    # state out
-    position_out: wp.array(dtype=wp.vec3),
-    orientation_out: wp.array(dtype=wp.quat),
-    velocity_out: wp.array(dtype=wp.vec3),
-    angular_velocity_out: wp.array(dtype=wp.vec3),
-    sphere_position_out: wp.array(dtype=wp.vec3),
-    rebuild_flag: wp.array(dtype=wp.int32),
-    clump_contact_count: wp.array(dtype=wp.int32),
-    # the summed loads, written back when load_copies > 1 (each sphere by its clump's thread)
-    sphere_force: wp.array(dtype=wp.vec3),
-    sphere_torque: wp.array(dtype=wp.vec3),
-    sphere_contact_count: wp.array(dtype=wp.int32),
-    turn_lone_spheres: int,
-    sphere_rec: wp.array(dtype=SphereRecord),
-    clump_rec: wp.array(dtype=ClumpRecord),
-    write_records: int,
-    lone_spheres: int,
-    # host-thread team (warpdem.engine.solver.team; role 0: none)
-    sync: wp.array(dtype=wp.int32),
-    sync_epoch: int,
-    sync_role: int,
-    sync_workers: int,
-):
-    # each launch thread integrates a block of clumps (lo + t*block ..): on the CPU one thread
-    # takes the whole range, so Warp's per-thread setup (a copy of every argument) is paid
-    # once per launch instead of once per clump
-    team_begin(sync, sync_epoch, sync_role)
+def integrate_clumps(bodies: Bodies, st_in: BodyState, loads: Loads, dt: float, offset: int, end: int, block: int,
+                     contacts: ContactArrays, st_out: BodyState, turn_lone_spheres: int, records: PartnerRecords):
+    """integrate_range over a block of clumps per launch thread (the whole range on the CPU)."""
     first = offset + wp.tid() * block
-    integrate_range(clump_mass, clump_inertia, clump_sphere_start, clump_sphere_count, gravity,
-        position_in, orientation_in, velocity_in, angular_velocity_in, clump_active, load_force,
-        load_torque, load_count, load_copies, load_stride, load_bounds, dt, first, wp.min(first + block, end),
-        sphere_offset, reference_position, half_skin, position_out, orientation_out, velocity_out,
-        angular_velocity_out, sphere_position_out, rebuild_flag, clump_contact_count, sphere_force,
-        sphere_torque, sphere_contact_count, turn_lone_spheres, sphere_rec, clump_rec, write_records,
-        lone_spheres)
-    team_end(sync, sync_epoch, sync_role, sync_workers)
+    integrate_range(bodies, st_in, loads, dt, first, wp.min(first + block, end), contacts, st_out, turn_lone_spheres,
+                    records, 0, 0)
 
 
 @wp.kernel

@@ -64,7 +64,7 @@ class DoeSweeper(Sweeper):
 
     def _check_cores(self, extra: Sequence[str]) -> None:
         """Local parallel jobs x host threads per job must fit the CPUs: the solver's threads
-        spin while they wait for each other (warpdem.engine.solver.team), and on shared cores
+        spin while they wait for each other (warpdem.engine.native.team), and on shared cores
         they wait for whole time slices."""
         import os
 

@@ -28,7 +28,7 @@ import re
 import numpy as np
 import warp as wp
 
-from warpdem.engine.solver.native import cpu_only
+from warpdem.engine.native import cpu_only
 
 from warpdem.engine.contact.models import (DAMPING_PREFACTOR as _DAMPING_PREFACTOR, ContactLaw, HertzNormal,
                                            MindlinTangential, NullCohesion, NullRolling, RollingTypeA)
@@ -64,7 +64,7 @@ CLUMP_RECORD_LAYOUT = {"position": 0, "velocity": 12, "angular_velocity": 24, "i
 for _record, _layout in ((SphereRecord, SPHERE_RECORD_LAYOUT), (ClumpRecord, CLUMP_RECORD_LAYOUT)):
     if _offsets(_record) != _layout:
         raise RuntimeError(f"{_record.__name__}'s layout {_offsets(_record)} is not the {_layout} "
-                           "that the native code of kernels_vector_law and kernels_integrate reads: update them together")
+                           "that the native code of vector_law.py and lone_spheres.py reads: update them together")
 
 
 def with_record_offsets(snippet: str) -> str:

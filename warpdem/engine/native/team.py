@@ -3,7 +3,7 @@
 Warp's CPU launch runs on the calling thread and releases the GIL, so several Python threads
 can each run a kernel over their own range at once. Handing the ranges to a thread pool and
 waiting for them costs a futex sleep and wake-up on each side per hand-off, a large share of
-a step per phase (tools/PERFORMANCE.md).
+a step per phase (tools/PERFORMANCE.md, entry 13).
 
 Here the threads never sleep between phases; they spin in native code (``wp.func_native`` with
 C++ atomics: Warp's own CPU atomics are plain loads and stores), and they take turns at the GIL
@@ -28,7 +28,7 @@ import threading
 
 import warp as wp
 
-from warpdem.engine.solver.native import cpu_only
+from warpdem.engine.native import cpu_only
 
 # slots of the sync array, each on its own 64-byte cache line (16 int32) to avoid false sharing
 LINE = 16
@@ -67,7 +67,7 @@ ROLE_MAIN = 1   # publishes GO first, then waits for every worker after its own 
 
 
 # (host threads only: on a GPU no kernel runs with a team role, and CUDA has no __atomic_*
-# builtins, so there the functions trap: warpdem.engine.solver.native)
+# builtins, so there the functions trap: warpdem.engine.native)
 @wp.func_native(cpu_only("""
 int* p = (int*)flag.data;
 long long n = 0;
@@ -115,7 +115,7 @@ def team_barrier(sync: wp.array(dtype=wp.int32), workers: int, member: int, coun
     """Every team member waits here until all have arrived `count` times (counts start at 0
     with each phase: the host zeroes them). Between the phases of one team kernel (a step's
     contacts and its integration): no hand-off through Python. 1, or 0 if a member is lost.
-    A team of one (no workers: kernels_fused's one-thread steps) passes at once, in plain Warp."""
+    A team of one (no workers: the one-thread fused steps) passes at once, in plain Warp."""
     if workers == 0:
         return 1
     base = (2 + 2 * wp.max(workers, 1)) * LINE
@@ -147,7 +147,7 @@ class HostTeam:
     report_done(k, epoch)); main() launches the main thread's team kernel (role ROLE_MAIN).
     """
 
-    def __init__(self, workers: int, device, replay, sync: wp.array | None = None):
+    def __init__(self, workers: int, device, sync: wp.array | None = None):
         self.workers = int(workers)
         self.sync = sync if sync is not None else wp.zeros(sync_size(self.workers), dtype=wp.int32,
                                                            device=device)
@@ -159,14 +159,13 @@ class HostTeam:
         self._requested = 0
         self._sleeping = [False] * self.workers
         self._closed = False
-        self._replay = replay
-        self._done = [replay(wp.launch(publish_kernel, 1, inputs=[self.sync, done_slot(k + 1), 0],
-                                       device=device, record_cmd=True)) for k in range(self.workers)]
+        self._done = [wp.launch(publish_kernel, 1, inputs=[self.sync, done_slot(k + 1), 0], device=device,
+                                record_cmd=True) for k in range(self.workers)]
         self._threads = []
         for k in range(1, self.workers + 1):
             ok = wp.zeros(1, dtype=wp.int32, device=device)
-            wait = replay(wp.launch(worker_wait, 1, inputs=[self.sync, k, 0, wp.int64(IDLE_SPINS), ok],
-                                    device=device, record_cmd=True))
+            wait = wp.launch(worker_wait, 1, inputs=[self.sync, k, 0, wp.int64(IDLE_SPINS), ok], device=device,
+                             record_cmd=True)
             t = threading.Thread(target=self._work, args=(k, wait, ok), name=f"warpdem-team-{k}",
                                  daemon=True)
             self._threads.append(t)
@@ -179,7 +178,7 @@ class HostTeam:
 
     def report_done(self, worker: int, epoch: int):
         cmd = self._done[worker - 1]
-        cmd.set("value", epoch)
+        cmd.set_param_by_name("value", epoch)
         cmd.launch()
 
     def run_phase(self, epoch: int, tasks, main):
@@ -201,7 +200,7 @@ class HostTeam:
         epoch = 1
         ok_host = ok.numpy()  # (a view on the CPU)
         while True:
-            wait.set("epoch", epoch)
+            wait.set_param_by_name("epoch", epoch)
             wait.launch()
             if ok_host[0] == 0:
                 # idle: sleep until a phase with this epoch is requested (or the team closes)
