@@ -5,6 +5,7 @@
                                       [--procs 1 2] [--rounds 3] [--json] [--no-install]
     python tools/bench_vs_liggghts.py --repose-seeds 1 2 3   # the cylinder-lift cross-check
     [--order random] [--sort-interval S] [--sphere-orientation off]   # variants, see --help
+    [--plain-warp]   # also warpdem without its CPU native layer (the GPU's schedule), beside
 
 The problem, identical in both codes: N monodisperse spheres (R = 2.5 mm, rho = 1000 kg/m^3,
 E = 15 MPa, nu = 0.28; e = 0.5, mu_s = 0.5, constant-torque rolling friction mu_r = 0.1) start
@@ -174,7 +175,7 @@ def kinetic_energy_host(v: np.ndarray, w: np.ndarray, radius: float = RADIUS) ->
 
 def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_steps: int,
                 device: str = "cpu", thermo_every: int = THERMO_EVERY, sphere_orientation: bool = True,
-                sort_interval: int | None = None) -> dict:
+                sort_interval: int | None = None, cpu_native: bool = True) -> dict:
     """The same problem in warpdem: timings of both phases, the KE series, final state."""
     import warp as wp
 
@@ -195,7 +196,8 @@ def run_warpdem(positions: np.ndarray, box, threads: int, pour_steps: int, bed_s
     add_box_walls(b, box)
     model = b.finalize(damping="edem")
     sim = Simulation(model, ContactLaw(rolling=RollingTypeA()), dt=DT,
-                     solver_options={"threads": threads, "skin": SKIN, "sphere_orientation": sphere_orientation},
+                     solver_options={"threads": threads, "skin": SKIN, "sphere_orientation": sphere_orientation,
+                                     "cpu_native": cpu_native},
                      sort_interval=sort_interval)
     ke = [(0, sim.kinetic_energy())]
     phase_s = []
@@ -416,6 +418,8 @@ def main(argv=None) -> int:
     ap.add_argument("--order", choices=["lattice", "random"], default="lattice",
                     help="the order the spheres are created in, the same in both codes: layer by layer "
                          "(memory order follows space) or a random permutation of it (seeded)")
+    ap.add_argument("--plain-warp", action="store_true",
+                    help="also run warpdem without its CPU native layer (cpu_native off: the GPU's schedule)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-install", action="store_true", help="do not apt-get install liggghts")
     ap.add_argument("--repose-seeds", type=int, nargs="*", default=None,
@@ -451,6 +455,13 @@ def main(argv=None) -> int:
                                     sphere_orientation=a.sphere_orientation == "on",
                                     sort_interval=a.sort_interval)
                 runs.setdefault(p, (w, lg))   # (the physics checks: the first round's runs)
+                if a.plain_warp:
+                    with contextlib.redirect_stdout(sys.stderr):
+                        pw = run_warpdem(pos, box, p, a.pour_steps, a.bed_steps,
+                                         sphere_orientation=a.sphere_orientation == "on",
+                                         sort_interval=a.sort_interval, cpu_native=False)
+                    rates.setdefault(f"plain_{p}", []).append(n * a.bed_steps / pw["bed_s"])
+                    rates.setdefault(f"plain_{p}_pour", []).append(n * a.pour_steps / pw["pour_s"])
                 if lg["atoms_left"] != n:
                     raise RuntimeError(f"LIGGGHTS lost particles: {lg['atoms_left']} of {n} left")
                 for code, r in (("warpdem", w), ("liggghts", lg)):
@@ -510,7 +521,9 @@ def print_row(row: dict, procs) -> None:
     for phase, suf in (("bed", ""), ("pour", "_pour")):
         for p in procs:
             w, lg = row[f"warpdem_{p}{suf}"], row[f"liggghts_{p}{suf}"]
-            print(f"  {phase:6s} {p:5d} {w / 1e6:9.2f} {lg / 1e6:9.2f} {w / lg:6.2f}")
+            plain = row.get(f"plain_{p}{suf}")
+            extra = f"   plain Warp {plain / 1e6:6.2f} ({plain / lg:.2f})" if plain else ""
+            print(f"  {phase:6s} {p:5d} {w / 1e6:9.2f} {lg / 1e6:9.2f} {w / lg:6.2f}{extra}")
     if len(procs) > 1:
         p2, p1 = procs[-1], procs[0]
         print(f"  bed: warpdem {p2} threads / LIGGGHTS {p1} process = "

@@ -1,17 +1,15 @@
-"""Profile warpdem's contact paths side by side on the settled bed of tools/bench_vs_liggghts.py.
+"""Profile warpdem's two schedules side by side on the settled bed of tools/bench_vs_liggghts.py.
 
-    python tools/profile_contact.py [--n 10000] [--steps 1000] [--rounds 3]
+    python tools/profile_contact.py [--n 10000] [--steps 1000] [--rounds 3] [--two-threads]
 
-Pours the benchmark's box once (5,000 steps), checkpoints it, then, alternating the paths round
-after round so that other load on the machine hits them alike, runs each path from the same
-checkpoint: gather-only (each pair from both sides), pair + gather (each pair once, results per
-slot, then a gather pass), scatter (each pair once, the reaction added to the partner at once;
-and optionally pair + gather and scatter on two threads (scatter both on the host-thread team and
-on a thread pool). Prints, per path, the best and
-median CPU-time rate in million particle-steps per second, the share of the step in the
-neighbour list / contacts / integration (from SolverDEM.profile, one extra run), and the ratio
-to the pair + gather path (or the first path given). CPU time (time.process_time) of the whole process is used for one
-thread, wall time for two (their CPU time adds up).
+Pours the benchmark's box once (5,000 steps), checkpoints it, then, alternating the schedules
+round after round so that other load on the machine hits them alike, runs each from the same
+checkpoint: native (the CPU's fused steps with its native layer) and gpu-schedule (cpu_native
+off: a launch per phase, pairs once into slots, then gathered), optionally on two threads too.
+Prints, per schedule, the best and median CPU-time rate in million particle-steps per second,
+the share of the step in the neighbour list and in the steps (from SolverDEM.profile, one extra
+run), and the ratio to the first. CPU time (time.process_time) of the whole process is used for
+one thread, wall time for two (their CPU time adds up).
 """
 
 from __future__ import annotations
@@ -29,9 +27,8 @@ sys.path.insert(0, str(HERE))
 import bench_vs_liggghts as bench  # noqa: E402
 
 PATHS = {
-    "gather-only": {"pair_once": False},
-    "pair+gather": {"pair_once": True, "scatter": False},
-    "scatter": {"pair_once": True, "scatter": True},
+    "native": {"cpu_native": True},
+    "gpu-schedule": {"cpu_native": False},
 }
 
 
@@ -80,17 +77,14 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, default=1000, help="timed bed steps per run")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--two-threads", action="store_true",
-                    help="also pair + gather and scatter on 2 threads")
+                    help="also each schedule on 2 threads")
     ap.add_argument("--paths", nargs="+", choices=list(PATHS), default=list(PATHS))
     args = ap.parse_args(argv)
 
     positions, box = bench.initial_lattice(args.n)
     runs = [(name, PATHS[name], 1) for name in args.paths]
     if args.two_threads:
-        runs += [(f"{name}, 2 threads", PATHS[name], 2) for name in ("pair+gather", "scatter")
-                 if name in args.paths]
-        if "scatter" in args.paths:  # the same ranges handed over by a thread pool (futex waits)
-            runs.append(("scatter, 2 threads, pool", {**PATHS["scatter"], "team": False}, 2))
+        runs += [(f"{name}, 2 threads", PATHS[name], 2) for name in args.paths]
     with tempfile.TemporaryDirectory() as tmp:
         pour = make_sim(positions, box, {})
         t0 = time.perf_counter()
@@ -117,15 +111,13 @@ def main(argv=None) -> int:
             total = sum(sim.solver.timings.values())
             shares[name] = {k: v / total for k, v in sim.solver.timings.items()}
             shares[name]["ms"] = {k: 1e3 * v / n_prof for k, v in sim.solver.timings.items()}
-    ref = statistics.median(rates["pair+gather" if "pair+gather" in rates else runs[0][0]])
-    print(f"\n{'path':26s} {'best':>6s} {'median':>7s} {'ratio':>6s}  list / contact / integrate "
-          "(share; ms per step)")
+    ref = statistics.median(rates[runs[0][0]])
+    print(f"\n{'schedule':26s} {'best':>6s} {'median':>7s} {'ratio':>6s}  list / steps (share; ms per step)")
     for name, _, _ in runs:
         med = statistics.median(rates[name])
         sh = shares[name]
         print(f"{name:26s} {max(rates[name]):6.2f} {med:7.2f} {med / ref:6.2f}  "
-              f"{sh['broadphase']:.0%} / {sh['contact']:.0%} / {sh['integrate']:.0%}; "
-              f"{sh['ms']['broadphase']:.3f} / {sh['ms']['contact']:.3f} / {sh['ms']['integrate']:.3f}")
+              f"{sh['broadphase']:.0%} / {sh['steps']:.0%}; {sh['ms']['broadphase']:.3f} / {sh['ms']['steps']:.3f}")
     return 0
 
 

@@ -48,7 +48,7 @@ def main():
 
     import warp as wp
 
-    from warpdem.engine.solver.kernels_fused import fused_steps_kernel
+    from warpdem.engine.solver.kernels_step import fused_steps_kernel
 
     positions, box = bench.initial_lattice(args.n)
     sim = make_sim(positions, box, {"threads": 1})
