@@ -36,8 +36,8 @@ def run(fused: bool, threads: int = 1):
     calls = advance(sim, 2e-5, 1500, fused)
     sim.solver.request_rebuild()
     calls += advance(sim, 1.5e-5, 1500, fused)
-    sim.model.walls = type(sim.model.walls)(sim.model.walls.numpy(), dtype=sim.model.walls.dtype,
-                                            device=sim.model.walls.device)
+    walls = sim.solver.walls
+    sim.solver.set_walls(type(walls)(walls.numpy(), dtype=walls.dtype, device=walls.device), sim.solver.wall_specs)
     calls += advance(sim, 1.5e-5, 501, fused)
     out = {name: getattr(sim.state, name).numpy().copy() for name in NAMES}
     out["loads"] = sim.previous.sphere_force.numpy().copy()

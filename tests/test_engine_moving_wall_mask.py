@@ -75,13 +75,13 @@ def test_masked_moving_walls_give_the_same_bits_with_fewer_wall_contacts():
         assert np.array_equal(masked[name], plain[name]), f"{name} differs with moving walls masked"
 
 
-def reference_budget(model, state, skin):
+def reference_budget(model, state, skin, wall_specs=None):
     """The budget wall by wall, in float64, from the walls' motions as they stand now."""
     h = model.host
     p = state.sphere_position.numpy()[state.clump_active.numpy()[h["sphere_clump"]] != 0].astype(float)
     reach = float(h["sphere_radius"].max()) + 0.5 * skin
     t, speed = float(state.time), 0.0
-    for w in model.wall_specs:
+    for w in wall_specs or model.wall_specs:
         f = w.motion.fields()
         if f["motion"] == 0 or (f["motion"] in (1, 2) and t >= f["t_end"]) or \
                 (f["motion"] == 3 and f["rate"] > 0 and t >= f["t_start"] + f["max_angle"] / f["rate"]):
@@ -109,10 +109,12 @@ def test_wall_budget_is_the_per_wall_bound_and_follows_a_new_motion():
         sim.run(5e-5, n)
         got = sim.solver._moving_wall_budget(sim.state)
         assert got == reference_budget(m, sim.state, sim.solver.skin)
-    wrapper = Simulation.__new__(Simulation)  # set_wall_motion needs only .model
-    wrapper.model = m
+    wrapper = Simulation.__new__(Simulation)  # set_wall_motion needs only .model and .solver
+    wrapper.model, wrapper.solver = m, sim.solver
+    motion_before = m.wall_specs[0].motion
     wrapper.set_wall_motion(0, TiltRamp(axis=(1, 0, 0), pivot=(0.3, 0, 0.2), rate=4.0, max_angle=1.0,
                                         t_start=float(sim.time)))
+    assert m.wall_specs[0].motion is motion_before   # (the model keeps its walls as built)
     got = sim.solver._moving_wall_budget(sim.state)
-    assert got == reference_budget(m, sim.state, sim.solver.skin)
+    assert got == reference_budget(m, sim.state, sim.solver.skin, sim.solver.wall_specs)
     assert got < 0.5 * sim.solver.skin / (4.0 * 0.05)  # the new, faster tilt sets it

@@ -48,9 +48,9 @@ def mixed_model(seed=2, n=48, active=None):
     return b.finalize()
 
 
-def make(threads=1, sort_interval=0, **kw):
+def make(threads=1, sort_interval=0, cpu_native=True, **kw):
     return Simulation(mixed_model(**kw), ContactLaw(rolling=RollingTypeC()), dt=DT,
-                      solver_options={"threads": threads}, sort_interval=sort_interval)
+                      solver_options={"threads": threads, "cpu_native": cpu_native}, sort_interval=sort_interval)
 
 
 # ------------------------------------------------------------------------------ pure NumPy
@@ -80,7 +80,7 @@ def test_sphere_order_moves_whole_blocks():
 @pytest.mark.parametrize("half", [True, False])
 def test_remapped_lists_come_back_under_the_inverse_permutation(half):
     rng = np.random.default_rng(1)
-    ns, slots = 60, 8
+    ns, slots = 60, 16   # (room for every partner: a list is never cut short)
     count = np.zeros(ns, np.int32)
     index = np.zeros(ns * slots, np.int32)
     pairs = set()
@@ -98,6 +98,9 @@ def test_remapped_lists_come_back_under_the_inverse_permutation(half):
         index[i * slots:i * slots + len(part)] = part
     shear = rng.normal(size=(ns * slots, 3)).astype(np.float32)
     roll = rng.normal(size=(ns * slots, 3)).astype(np.float32)
+    if not half:   # a full list's history is its lower sphere's: the higher one's slot holds none
+        higher = index < np.repeat(np.arange(ns), slots)
+        shear[higher] = roll[higher] = 0.0
     perm = rng.permutation(ns)
     c2, i2, s2, r2 = so.remap_pair_lists(count, index, shear, roll, perm, slots, half)
     for a in range(ns):   # sorted rows, a half list only above its sphere
@@ -113,9 +116,10 @@ def test_remapped_lists_come_back_under_the_inverse_permutation(half):
 
 
 # ------------------------------------------------------------------------------ the engine
-@pytest.mark.parametrize("threads", [1, 2])
-def test_a_reversed_storage_gives_the_same_dynamics(threads):
-    a, b, nohist = make(threads), make(threads), make(threads)
+@pytest.mark.parametrize("threads,native", [(1, True), (2, True), (1, False)])
+def test_a_reversed_storage_gives_the_same_dynamics(threads, native):
+    """The native schedule's half lists and the GPU schedule's full ones (cpu_native off)."""
+    a, b, nohist = (make(threads, cpu_native=native) for _ in range(3))
     for s in (a, b, nohist):
         s.step(3000)   # a heap: contacts with history (shear and type C rolling) everywhere
     assert a.frame()["clump_contacts"].sum() > 60
@@ -148,14 +152,21 @@ def test_outputs_stay_in_the_order_the_model_was_built_in():
     for key in fa:
         assert np.array_equal(fa[key], fb[key]), key
     # the storage itself did move, consistently: each sphere on its clump's pose
-    h = b.model.host
+    h = b.host
     s = b.state.numpy()
     rot = quat_to_matrix(s["clump_orientation"].astype(np.float64))[h["sphere_clump"]]
     placed = s["clump_position"][h["sphere_clump"]] + np.einsum("nij,nj->ni", rot, h["sphere_offset"])
     assert np.abs(placed - s["sphere_position"]).max() < 1e-6
-    assert np.array_equal(b.model.clump_sphere_start.numpy(), h["clump_sphere_start"])
-    assert np.array_equal(b.model.sphere_clump.numpy(), h["sphere_clump"])
-    assert not np.array_equal(h["clump_mass"], a.model.host["clump_mass"])
+    assert np.array_equal(b.solver._bodies.clump_sphere_start.numpy(), h["clump_sphere_start"])
+    assert np.array_equal(b.solver._bodies.sphere_clump.numpy(), h["sphere_clump"])
+    assert not np.array_equal(h["clump_mass"], a.host["clump_mass"])
+    # and the model did not: it stays as built, its arrays and their host copies
+    for key, v in b.model.host.items():
+        assert np.array_equal(v, a.model.host[key]), key
+    for name in ("clump_mass", "clump_sphere_start", "sphere_clump", "sphere_offset", "sphere_radius"):
+        assert np.array_equal(getattr(b.model, name).numpy(), getattr(a.model, name).numpy()), name
+    assert np.array_equal(b.clump_array("clump_position"), a.clump_array("clump_position"))
+    assert np.array_equal(b.clump_contacts(), a.clump_contacts())
 
 
 def test_sorting_every_interval_resumes_bit_for_bit(tmp_path):
@@ -182,14 +193,14 @@ def test_a_factory_fills_the_right_slots_between_sorts():
         inserted += factory.insert(max_count=16)
         sim.step(120)
     assert inserted == 64 and sim.state.clump_active.numpy().sum() == 64
-    h = sim.model.host
+    h = sim.host
     s = sim.state.numpy()
     rot = quat_to_matrix(s["clump_orientation"].astype(np.float64))[h["sphere_clump"]]
     placed = s["clump_position"][h["sphere_clump"]] + np.einsum("nij,nj->ni", rot, h["sphere_offset"])
     assert np.abs(placed - s["sphere_position"]).max() < 1e-6
     assert sim._sorted_at == 450 and not np.array_equal(sim.clump_order, np.arange(64))
     # the inserted mass (by template) is what was built
-    assert np.isclose(factory.inserted_mass, sim.model.host["clump_mass"].sum())
+    assert np.isclose(factory.inserted_mass, sim.host["clump_mass"].sum())
 
 
 def test_default_sorts_only_large_models_and_bad_intervals_are_named():

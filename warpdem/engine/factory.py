@@ -86,7 +86,7 @@ class ParticleFactory:
     def _read_model(self):
         """The model's sphere layout, read again before each insertion: a storage sort
         (Simulation.sort_storage) moves the spheres of the active clumps' blocks."""
-        h = self.sim.model.host
+        h = self.sim.host
         self._start = h["clump_sphere_start"]
         self._count = h["clump_sphere_count"]
         self._offset = h["sphere_offset"].astype(np.float64)
@@ -104,7 +104,7 @@ class ParticleFactory:
         self._read_model()
         s = self.sim.state
         act = s.clump_active.numpy().copy()
-        sph_act = act[self.sim.model.host["sphere_clump"]] == 1
+        sph_act = act[self.sim.host["sphere_clump"]] == 1
         existing = s.sphere_position.numpy().astype(np.float64)[sph_act]
         existing_r = self._radius[sph_act]
         tree = cKDTree(existing) if len(existing) else None

@@ -29,13 +29,13 @@ from warpdem.types import Model, WallData
 ROLL_HISTORY = "rolling spring torque [N m]"
 
 
-def wall_records(model: Model) -> list[dict]:
+def wall_records(wall_specs: list) -> list[dict]:
     """Walls as the results file describes them (warpdem.io.hdf5 layout)."""
     from warpdem.engine.walls import MeshWall
 
     out = []
     kinds = {0: "plane", 1: "rectangle", 2: "cylinder", 3: "disc", 4: "mesh"}
-    for w in model.wall_specs:
+    for w in wall_specs:
         g = w.geometry()
         mf = w.motion.fields()
         rec = {"name": w.name, "kind": kinds[w.kind], "material": w.material,
@@ -148,13 +148,31 @@ class Simulation:
     def static_data(self):
         from warpdem.io.hdf5 import StaticData
 
-        h = self.model.host
+        h = self.host
         uc, us = self._user_clumps(), self._user_spheres()
         return StaticData(sphere_radius=h["sphere_radius"][us],
                           sphere_clump=self.clump_order[h["sphere_clump"][us]].astype(np.int32),
                           sphere_offset=h["sphere_offset"][us], clump_type=h["clump_type"][uc],
                           clump_mass=h["clump_mass"][uc], type_names=self.model.type_names,
-                          walls=wall_records(self.model))
+                          walls=wall_records(self.solver.wall_specs))
+
+    @property
+    def host(self) -> dict:
+        """NumPy copies of the model's per-clump and per-sphere arrays in storage order, the
+        order of the state's arrays (the Model's own stay in the order it was built)."""
+        return self.solver.host
+
+    def clump_array(self, name: str) -> np.ndarray:
+        """The state's clump array `name` (e.g. "clump_position") in the order the model was
+        built, whatever the storage order (a copy)."""
+        return getattr(self.state, name).numpy()[self._user_clumps()]
+
+    def clump_contacts(self) -> np.ndarray:
+        """Each clump's contacts (its spheres' overlaps with particles and walls) in the order the
+        model was built."""
+        counts = np.bincount(self.host["sphere_clump"], weights=self.state.sphere_contact_count.numpy(),
+                             minlength=self.model.clump_capacity)
+        return counts[self._user_clumps()]
 
     def _user_clumps(self) -> np.ndarray:
         """Storage slot of each clump of the built model (storage[u] is clump u's value)."""
@@ -234,9 +252,9 @@ class Simulation:
 
     def frame(self) -> dict[str, np.ndarray]:
         s = self.state.numpy()
-        h = self.model.host
+        h = self.host
         poses = []
-        for w in self.model.wall_specs:
+        for w in self.solver.wall_specs:
             d, q = wall_pose_host(w.motion.fields(), self.state.time)
             poses.append(np.concatenate([d, q]))
         counts = np.bincount(h["sphere_clump"], weights=s["sphere_contact_count"],
@@ -282,16 +300,17 @@ class Simulation:
         once the fill has settled). The motion's times are absolute simulation times."""
         from warpdem.engine.builder import wall_data
 
+        import copy
+
         m = self.model
         if not 0 <= index < m.wall_count:
             raise ConfigError(f"wall index {index} out of range [0, {m.wall_count - 1}]")
-        spec = m.wall_specs[index]
-        spec.motion = motion
+        specs = list(self.solver.wall_specs)
+        specs[index] = copy.copy(specs[index])   # (the model's wall keeps its motion)
+        specs[index].motion = motion
         meshes = iter(m.meshes)
-        records = [wall_data(w, m.materials, next(meshes).id if w.kind == 4 else 0)
-                   for w in m.wall_specs]
-        # the kernels read model.walls at every launch, so replacing the array is enough
-        m.walls = wp.array(records, dtype=WallData, device=m.device)
+        records = [wall_data(w, m.materials, next(meshes).id if w.kind == 4 else 0) for w in specs]
+        self.solver.set_walls(wp.array(records, dtype=WallData, device=m.device), specs)
 
     # ------------------------------------------------------------------ checks
     def check(self):
@@ -324,7 +343,7 @@ class Simulation:
 
     def kinetic_energy(self) -> float:
         """Translational + rotational kinetic energy of the active clumps [J] (float64 on host)."""
-        h = self.model.host
+        h = self.host
         s = self.state
         act = s.clump_active.numpy() == 1
         v = s.clump_velocity.numpy().astype(np.float64)[act]

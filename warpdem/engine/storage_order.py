@@ -6,8 +6,9 @@ partners hit cache lines it has just used. LIGGGHTS does the same (``atom_modify
 cylinder lift's fill) runs its settled bed markedly slower than the same bed in cell order
 (tools/PERFORMANCE.md).
 
-Pure NumPy: the solver applies the permutations (SolverDEM.reorder), the Simulation keeps the
-map back to the order the model was built in, which is what every output uses.
+NumPy only (no kernels): the solver applies the permutations to its own storage
+(SolverDEM.reorder, permute_storage; the Model stays as built), the Simulation keeps the map
+back to the order the model was built in, which is what every output uses.
 """
 
 from __future__ import annotations
@@ -59,11 +60,11 @@ def remap_pair_lists(count: np.ndarray, index: np.ndarray, shear: np.ndarray, ro
     old sphere perm[a]): (count, index, shear, roll) in the new numbering, each row sorted
     ascending as the list builder makes them.
 
-    A slot's history is its row sphere's view of the pair (the relative velocity i - j), so a
-    full list (both sides listed) keeps each view with its sphere; a half list (only partners
-    j > i, the pair's history kept by its lower sphere) moves a pair whose order flips to the
-    new lower sphere with its history negated (exact in floating point: shear and the rolling
-    history (type C: a spring torque) are odd in the pair's roles)."""
+    A pair's history is kept by its lower sphere (the relative velocity i - j, i < j), in a half
+    list (only partners j > i listed) and in a full one (both sides listed, the higher sphere's
+    slot holding no history). A pair whose order flips moves its history to the new lower
+    sphere, negated (exact in floating point: shear and the rolling history (type C: a spring
+    torque) are odd in the pair's roles)."""
     ns = len(count)
     count = np.asarray(count, np.int64)
     inv = inverse(np.asarray(perm, np.int64))
@@ -74,11 +75,17 @@ def remap_pair_lists(count: np.ndarray, index: np.ndarray, shear: np.ndarray, ro
     partner = inv[np.asarray(index, np.int64)[slot]]
     sh = np.asarray(shear).reshape(-1, 3)[slot].copy()
     ro = np.asarray(roll).reshape(-1, 3)[slot].copy()
-    if half:
-        flip = row > partner
-        row, partner = np.where(flip, partner, row), np.where(flip, row, partner)
-        sh[flip] = -sh[flip]
-        ro[flip] = -ro[flip]
+    if not half:   # the pairs from their owners' slots (i < j); the mirrored slots are added below
+        owner = slot // slots < np.asarray(index, np.int64)[slot]
+        row, partner, sh, ro = row[owner], partner[owner], sh[owner], ro[owner]
+    flip = row > partner
+    row, partner = np.where(flip, partner, row), np.where(flip, row, partner)
+    sh[flip] = -sh[flip]
+    ro[flip] = -ro[flip]
+    if not half:
+        row, partner = np.concatenate([row, partner]), np.concatenate([partner, row])
+        sh = np.concatenate([sh, np.zeros_like(sh)])
+        ro = np.concatenate([ro, np.zeros_like(ro)])
     o = np.lexsort((partner, row))
     row, partner, sh, ro = row[o], partner[o], sh[o], ro[o]
     new_count = np.bincount(row, minlength=ns)
@@ -95,3 +102,62 @@ def remap_pair_lists(count: np.ndarray, index: np.ndarray, shear: np.ndarray, ro
     out_shear[dest] = sh
     out_roll[dest] = ro
     return new_count.astype(np.int32), out_index, out_shear, out_roll
+
+
+def permute_storage(order: np.ndarray, bodies, host: dict, states, contacts, slots: int) -> np.ndarray:
+    """Apply the clump permutation `order` to a solver's storage: the per-clump and per-sphere
+    arrays of `bodies` (warpdem.types.Bodies) and their NumPy copies `host`, each of `states`
+    and `contacts` (its lists renumbered with their history); in place, so every reference to
+    them stays valid. Returns the sphere permutation (new sphere a is old sphere perm[a])."""
+    nc, ns = bodies.clump_count, bodies.sphere_count
+    if order.shape != (nc,) or not np.array_equal(np.sort(order), np.arange(nc)):
+        raise ConfigError(f"reorder: order must be a permutation of the {nc} clump slots")
+    perm, starts, new_sphere_clump = sphere_order(order, host["clump_sphere_start"], host["clump_sphere_count"])
+
+    def permute(a, p: np.ndarray, rows: int):
+        v = a.numpy()   # (rows * per_row, ...) -> rows of per_row entries, moved together
+        a.assign(np.ascontiguousarray(v.reshape((rows, -1) + v.shape[1:])[p].reshape(v.shape)))
+
+    # host copies: clump_* by clump, sphere_* by sphere; the block layout anew
+    for key, v in host.items():
+        if key == "clump_sphere_start":
+            v[...] = starts
+        elif key == "sphere_clump":
+            v[...] = new_sphere_clump
+        elif key.startswith("clump_") and len(v) == nc:
+            v[...] = v[order]
+        elif key.startswith("sphere_") and len(v) == ns:
+            v[...] = v[perm]
+    for name in ("clump_mass", "clump_inertia", "clump_sphere_count"):
+        permute(getattr(bodies, name), order, nc)
+    bodies.clump_sphere_start.assign(starts)
+    bodies.sphere_clump.assign(new_sphere_clump)
+    for name in ("sphere_offset", "sphere_radius", "sphere_material"):
+        permute(getattr(bodies, name), perm, ns)
+    done = set()
+    for s in states:
+        for name in ("clump_position", "clump_orientation", "clump_velocity", "clump_angular_velocity",
+                     "clump_active"):
+            a = getattr(s, name)
+            if id(a) not in done:   # two states may share an array (clump_active)
+                done.add(id(a))
+                permute(a, order, nc)
+        for name in ("sphere_position", "sphere_force", "sphere_torque", "sphere_contact_count"):
+            a = getattr(s, name)
+            if id(a) not in done:
+                done.add(id(a))
+                permute(a, perm, ns)
+    c = contacts
+    count = c.neighbour_count.numpy()
+    index = c.neighbour_index.numpy()
+    used = np.arange(slots)[None, :] < count[:, None]
+    rows = np.broadcast_to(np.arange(ns)[:, None], used.shape)[used]
+    # a half list holds only partners above their sphere (a full list also those below)
+    half = bool(np.all(index.reshape(ns, slots)[used] > rows))
+    new = remap_pair_lists(count, index, c.shear.numpy(), c.roll.numpy(), perm, slots, half)
+    for a, v in zip((c.neighbour_count, c.neighbour_index, c.shear, c.roll), new):
+        a.assign(v)
+    for a in (c.wall_shear, c.wall_roll, c.reference_position):
+        permute(a, perm, ns)
+    permute(c.clump_contact_count, order, nc)
+    return perm

@@ -190,19 +190,18 @@ class CylinderLift(Experiment):
                          solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
                          checkpoint_interval_s=None, sort_interval=ctx.device.sort_interval,
                          max_speed=DIVERGED_SPEED_FACTOR * v_max)
-        masses = model.host["clump_mass"]
         r_max = float(model.host["sphere_radius"].max())
         clump_extent = float(max(np.linalg.norm(model.host["sphere_offset"], axis=1).max() + r_max, r_max))
         rest_v = float(sec["rest_velocity"])
 
         def v_rms(s):
             act = s.state.clump_active.numpy() == 1
-            m = masses[act].sum()
+            m = s.host["clump_mass"][act].sum()   # (the storage order, as the state's)
             return math.sqrt(2 * s.kinetic_energy() / m) if m > 0 else 0.0
 
         def bed_top(s):
-            act = s.state.clump_active.numpy()[model.host["sphere_clump"]] == 1
-            z = s.state.sphere_position.numpy()[act, 2] + model.host["sphere_radius"][act]
+            act = s.state.clump_active.numpy()[s.host["sphere_clump"]] == 1
+            z = s.state.sphere_position.numpy()[act, 2] + s.host["sphere_radius"][act]
             return float(np.percentile(z, 98)) if len(z) else 0.0
 
         frame_dt = float(sec["frame_interval"])
@@ -253,13 +252,14 @@ class CylinderLift(Experiment):
         # tube) left with it in the real test, which removes the cylinder: not part of the pile
         carried = self._carried(sim, radius, lift_h)
         pile = self._measure(sim, exclude=carried)
+        masses = sim.host["clump_mass"]
         carried_fraction = float(masses[carried].sum() / masses[act].sum()) if act.any() else 0.0
         if sim.output_dir is not None:
             self._write_pile_lines(sim, pile)   # into the results file before it is closed
         sim.close()
         if ckpt is not None and ckpt.exists():
             ckpt.unlink()  # the run is complete: results.h5 and the result hold everything
-        n_spheres = int(model.host["clump_sphere_count"][act].sum())
+        n_spheres = int(sim.host["clump_sphere_count"][act].sum())
         pile_obs = pile_observables(pile, self.particles)
         obs = {
             **{k: pile_obs[k] for k in PILE_OBSERVABLES},
@@ -366,7 +366,7 @@ class CylinderLift(Experiment):
         s = sim.state
         act = s.clump_active.numpy() == 1
         bed_h = bed_top(sim)
-        bulk = bulk_density_in_cylinder(s.clump_position.numpy()[act], sim.model.host["clump_mass"][act],
+        bulk = bulk_density_in_cylinder(s.clump_position.numpy()[act], sim.host["clump_mass"][act],
                                         (0, 0), radius, 0.0, bed_h)
         return float(sim.state.time), float(bed_h), json_safe(bulk.to_dict())
 
@@ -421,7 +421,7 @@ class CylinderLift(Experiment):
     def _measure(self, sim: Simulation, exclude: np.ndarray | None = None):
         from warpdem.measure.pile import measure_pile_robust
 
-        h = sim.model.host
+        h = sim.host
         s = sim.state
         on_plate = s.clump_active.numpy() == 1
         if exclude is not None:

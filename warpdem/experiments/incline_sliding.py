@@ -167,7 +167,7 @@ class InclineSliding(Experiment):
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
-                         sort_interval=0)  # it follows its clumps by index through the state
+                         sort_interval=ctx.device.sort_interval)
         sim.run(self.settle_time, frame_interval=sec["frame_interval"], desc="settle")
         margin = int(self.detection.get("min_consecutive", 3))
         log = _TiltLog(pivots, self.settle_time, rate, max_angle, self.stop_distance,
@@ -242,10 +242,10 @@ class _TiltLog:
     def sample(self, sim):
         s = sim.state
         n = len(self.pivots)
-        pos = s.clump_position.numpy()[:n].astype(np.float64)
+        pos = sim.clump_array("clump_position")[:n].astype(np.float64)   # (in the order they were built)
         self.t.append(s.time)
         self.pos.append(pos)
-        self.omega.append(s.clump_angular_velocity.numpy()[:n].astype(np.float64))
+        self.omega.append(sim.clump_array("clump_angular_velocity")[:n].astype(np.float64))
         a = self.angle(s.time)
         # position in the plate's reference frame: rotate back by the tilt about -y
         c, sn = math.cos(a), math.sin(a)

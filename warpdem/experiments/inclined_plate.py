@@ -188,8 +188,7 @@ class InclinedPlate(Experiment):
         sim = Simulation(model, ctx.contact.law(), dt=ts.dt, output_dir=ctx.output_dir,
                          config_yaml=ctx.config_yaml, seed=ctx.seed, progress=ctx.progress,
                          solver_options=ctx.device.solver_options(), viewer=ctx.viewer,
-                         max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0),
-                         sort_interval=0)  # it follows its clumps by index through the state
+                         max_speed=DIVERGED_SPEED_FACTOR * (1.5 * v0), sort_interval=ctx.device.sort_interval)
         t_max = self._flight_time(sec)
         rec = _FlightRecorder(model, impact, self.depths)
         rec.sample(sim)
@@ -321,18 +320,15 @@ class _FlightRecorder:
         self.episodes = np.zeros(n, int)
         self._in_contact = np.zeros(n, bool)
         self._prev = None
-        self._sphere_clump = model.host["sphere_clump"]
 
     @property
     def done(self) -> bool:
         return bool(np.isfinite(self.distance).all())
 
     def sample(self, sim):
-        s = sim.state
-        pos = s.clump_position.numpy().astype(np.float64)
-        counts = np.bincount(self._sphere_clump, weights=s.sphere_contact_count.numpy(),
-                             minlength=len(self.impact))
-        contact = counts > 0
+        # (the clumps in the order they were built, whatever the storage order)
+        pos = sim.clump_array("clump_position").astype(np.float64)
+        contact = sim.clump_contacts() > 0
         self.episodes += contact & ~self._in_contact
         self._in_contact = contact
         depth = self.impact[:, 2] - pos[:, 2]  # > 0 below the impact point
@@ -348,5 +344,5 @@ class _FlightRecorder:
                     self.distance[k, j] = p[0] - self.impact[k, 0]
                     self.lateral[k, j] = p[1] - self.impact[k, 1]
                     if h == self.depths.max():
-                        self.spin[k] = float(np.linalg.norm(s.clump_angular_velocity.numpy()[k]))
+                        self.spin[k] = float(np.linalg.norm(sim.clump_array("clump_angular_velocity")[k]))
         self._prev = (pos, depth)

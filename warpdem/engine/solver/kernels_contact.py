@@ -81,29 +81,33 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
 
     @wp.func
     def add_walls(i: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float, ii: float,
-                  imin_i: float, n_i: float, mat_i: int, pairs: PairTable, walls: WallSet, contacts: ContactArrays,
-                  time: float, dt: float, force_in: wp.vec3, torque_in: wp.vec3, count_in: int):
+                  imin_i: float, n_i: float, mat_i: int, pairs: PairTable, walls: WallSet,
+                  wall_near: wp.array(dtype=wp.int32), wall_shear: wp.array(dtype=wp.vec3),
+                  wall_roll: wp.array(dtype=wp.vec3), time: float, dt: float, force_in: wp.vec3, torque_in: wp.vec3,
+                  count_in: int):
         """Sphere i's wall contacts added to (force, torque, count), wall after wall: only the walls
-        near i at the last rebuild (a wall further away cannot touch before the next)."""
+        near i at the last rebuild (a wall further away cannot touch before the next). (The
+        per-contact functions take the arrays they use, not whole structs: each call copies its
+        arguments.)"""
         force = force_in
         torque = torque_in
         count = count_in
         wbase = i * walls.count
         lbase = i * WALL_LIST_STRIDE
-        n_near = contacts.wall_near[lbase]
+        n_near = wall_near[lbase]
         n_walls = n_near
         if n_near < 0:
             n_walls = walls.count
         for q in range(n_walls):
             k = q
             if n_near >= 0:
-                k = contacts.wall_near[lbase + 1 + q]
+                k = wall_near[lbase + 1 + q]
             s = wbase + k
             w = walls.posed[k]
             delta, n, c, v_wall, w_wall = sphere_wall_contact(w, time, pi, ri)
             if delta <= 0.0:
-                contacts.wall_shear[s] = wp.vec3(0.0)
-                contacts.wall_roll[s] = wp.vec3(0.0)
+                wall_shear[s] = wp.vec3(0.0)
+                wall_roll[s] = wp.vec3(0.0)
                 continue
             v_rel = (vi + wp.cross(wi, c - xi)) - v_wall
             lever_i = wp.length(c - xi)
@@ -113,31 +117,30 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
             f, t, _, sh, ro = wall_law(
                 delta, n, v_rel, wi - w_wall, ri, mi, lever_i, 0.0, ii + mi * lever_i * lever_i,
                 pairs.e_star[pair], pairs.g_star[pair], pairs.beta[pair], pairs.mu_s[pair], pairs.mu_r[pair],
-                pairs.cohesion[pair], area, contacts.wall_shear[s], contacts.wall_roll[s], dt, imin_i / n_i)
-            contacts.wall_shear[s] = sh
-            contacts.wall_roll[s] = ro
+                pairs.cohesion[pair], area, wall_shear[s], wall_roll[s], dt, imin_i / n_i)
+            wall_shear[s] = sh
+            wall_roll[s] = ro
             force += f
             torque += wp.cross(c - xi, f) + t
             count += 1
         return force, torque, count
 
     @wp.func
-    def sphere_walls(i: int, bodies: Bodies, pairs: PairTable, walls: WallSet, st: BodyState,
-                     contacts: ContactArrays, time: float, dt: float, force: wp.vec3, torque: wp.vec3, count: int):
-        """add_walls for sphere i with its clump's values read here."""
-        ci = bodies.sphere_clump[i]
-        inert = bodies.clump_inertia[ci]
-        return add_walls(i, st.sphere_position[i], bodies.sphere_radius[i], st.position[ci], st.velocity[ci],
-                         st.angular_velocity[ci], bodies.clump_mass[ci], (inert[0] + inert[1] + inert[2]) / 3.0,
-                         wp.min(inert[0], wp.min(inert[1], inert[2])),
-                         float(wp.max(contacts.clump_contact_count[ci], 1)), bodies.sphere_material[i], pairs,
-                         walls, contacts, time, dt, force, torque, count)
+    def sphere_walls(i: int, ci: int, pi: wp.vec3, ri: float, mat_i: int, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3,
+                     mi: float, inert: wp.vec3, count_i: int, pairs: PairTable, walls: WallSet,
+                     wall_near: wp.array(dtype=wp.int32), wall_shear: wp.array(dtype=wp.vec3),
+                     wall_roll: wp.array(dtype=wp.vec3), time: float, dt: float, force: wp.vec3, torque: wp.vec3,
+                     count: int):
+        """add_walls for sphere i from its clump's values."""
+        return add_walls(i, pi, ri, xi, vi, wi, mi, (inert[0] + inert[1] + inert[2]) / 3.0,
+                         wp.min(inert[0], wp.min(inert[1], inert[2])), float(wp.max(count_i, 1)), mat_i, pairs, walls,
+                         wall_near, wall_shear, wall_roll, time, dt, force, torque, count)
 
     @wp.func
     def touching_pair(s: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float, ii: float,
                       imin_i: float, n_i: float, mat_i: int, rj: float, dvec: wp.vec3, dist: float, delta: float,
                       xj: wp.vec3, vj: wp.vec3, wj: wp.vec3, mj: float, inert_j: wp.vec3, count_j: int, mat_j: int,
-                      pairs: PairTable, contacts: ContactArrays, dt: float):
+                      pairs: PairTable, shear: wp.array(dtype=wp.vec3), roll: wp.array(dtype=wp.vec3), dt: float):
         """A touching pair (i, j) of slot s, owned by i, from its partner's values (however they
         were read): updates the slot's history, returns (force on i, torque on i, torque on j)."""
         n = dvec / dist
@@ -155,22 +158,22 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
         pair = mat_i * pairs.material_count + mat_j
         roll_old = wp.vec3(0.0)
         if wp.static(roll_history):
-            roll_old = contacts.roll[s]
+            roll_old = roll[s]
         fp, tp_i, tp_j, sh, ro = pair_law(
             delta, n, v_rel, wi - wj, ri * rj / (ri + rj), mi * mj / (mi + mj), lever_i, lever_j, i_roll,
             pairs.e_star[pair], pairs.g_star[pair], pairs.beta[pair], pairs.mu_s[pair], pairs.mu_r[pair],
-            pairs.cohesion[pair], pair_contact_area(ri, rj, dist), contacts.shear[s], roll_old, dt, i_guard)
-        contacts.shear[s] = sh
+            pairs.cohesion[pair], pair_contact_area(ri, rj, dist), shear[s], roll_old, dt, i_guard)
+        shear[s] = sh
         if wp.static(roll_history):
-            contacts.roll[s] = ro
+            roll[s] = ro
         return fp, wp.cross(c - xi, fp) + tp_i, wp.cross(c - xj, -fp) + tp_j
 
     @wp.func
-    def apart(s: int, contacts: ContactArrays):
+    def apart(s: int, shear: wp.array(dtype=wp.vec3), roll: wp.array(dtype=wp.vec3)):
         """A listed pair apart loses its history."""
-        contacts.shear[s] = wp.vec3(0.0)
+        shear[s] = wp.vec3(0.0)
         if wp.static(roll_history):
-            contacts.roll[s] = wp.vec3(0.0)
+            roll[s] = wp.vec3(0.0)
 
     @wp.func
     def evaluate_pair(s: int, j: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3, mi: float,
@@ -198,7 +201,7 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
         t_i = wp.vec3(0.0)
         t_j = wp.vec3(0.0)
         if touch == 0:
-            apart(s, contacts)
+            apart(s, contacts.shear, contacts.roll)
         else:
             inert_j = wp.vec3(0.0)
             if wp.static(needs_roll_inertia or needs_guard):
@@ -209,13 +212,14 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
             f, t_i, t_j = touching_pair(
                 s, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, rj, dvec, dist, delta, st.position[cj],
                 st.velocity[cj], st.angular_velocity[cj], bodies.clump_mass[cj], inert_j, count_j,
-                bodies.sphere_material[j], pairs, contacts, dt)
+                bodies.sphere_material[j], pairs, contacts.shear, contacts.roll, dt)
         return touch, f, t_i, t_j
 
     @wp.func
     def evaluate_pair_packed(s: int, j: int, pi: wp.vec3, ri: float, xi: wp.vec3, vi: wp.vec3, wi: wp.vec3,
                              mi: float, ii: float, imin_i: float, n_i: float, mat_i: int, records: PartnerRecords,
-                             pairs: PairTable, contacts: ContactArrays, dt: float):
+                             pairs: PairTable, shear: wp.array(dtype=wp.vec3), roll: wp.array(dtype=wp.vec3),
+                             dt: float):
         """evaluate_pair with the partner read from packed records: the same arithmetic on the
         same values, from two cache lines instead of up to eleven arrays."""
         sj = records.spheres[j]
@@ -237,11 +241,11 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
         t_i = wp.vec3(0.0)
         t_j = wp.vec3(0.0)
         if touch == 0:
-            apart(s, contacts)
+            apart(s, shear, roll)
         else:
             f, t_i, t_j = touching_pair(
                 s, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, rj, dvec, dist, delta, cr.position, cr.velocity,
-                cr.angular_velocity, cr.mass, cr.inertia, cr.contact_count, sj.material, pairs, contacts, dt)
+                cr.angular_velocity, cr.mass, cr.inertia, cr.contact_count, sj.material, pairs, shear, roll, dt)
         return touch, f, t_i, t_j
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -301,8 +305,12 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
                     force += slot.force[s]
                     torque += slot.torque_i[s]
                     count += slot.touch[s]
-                force, torque, count = sphere_walls(i, bodies, pairs, walls, st, contacts, time, dt, force, torque,
-                                                    count)
+                ci = bodies.sphere_clump[i]
+                force, torque, count = sphere_walls(
+                    i, ci, st.sphere_position[i], bodies.sphere_radius[i], bodies.sphere_material[i], st.position[ci],
+                    st.velocity[ci], st.angular_velocity[ci], bodies.clump_mass[ci], bodies.clump_inertia[ci],
+                    contacts.clump_contact_count[ci], pairs, walls, contacts.wall_near, contacts.wall_shear,
+                    contacts.wall_roll, time, dt, force, torque, count)
             st.sphere_force[i] = force
             st.sphere_torque[i] = torque
             st.sphere_contact_count[i] = count
@@ -339,9 +347,14 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
                               out.count)
             for k in range(chunk_start, i):
                 if contacts.wall_near[k * WALL_LIST_STRIDE] != 0:
-                    if st.active[bodies.sphere_clump[k]] != 0:
-                        force, torque, n = sphere_walls(k, bodies, pairs, walls, st, contacts, time, dt, out.force[k],
-                                                        out.torque[k], out.count[k])
+                    ck = bodies.sphere_clump[k]
+                    if st.active[ck] != 0:
+                        force, torque, n = sphere_walls(
+                            k, ck, st.sphere_position[k], bodies.sphere_radius[k], bodies.sphere_material[k],
+                            st.position[ck], st.velocity[ck], st.angular_velocity[ck], bodies.clump_mass[ck],
+                            bodies.clump_inertia[ck], contacts.clump_contact_count[ck], pairs, walls,
+                            contacts.wall_near, contacts.wall_shear, contacts.wall_roll, time, dt, out.force[k],
+                            out.torque[k], out.count[k])
                         out.force[k] = force
                         out.torque[k] = torque
                         out.count[k] = n
@@ -394,7 +407,7 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
                     t_j = wp.vec3(0.0)
                     if packed != 0:
                         touch, f, t_i, t_j = evaluate_pair_packed(s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
-                                                                  records, pairs, contacts, dt)
+                                                                  records, pairs, contacts.shear, contacts.roll, dt)
                     else:
                         touch, f, t_i, t_j = evaluate_pair(s, j, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i,
                                                            bodies, pairs, st, contacts, dt)
@@ -407,7 +420,8 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
                         out.torque[j] = out.torque[j] + t_j
                         out.count[j] = out.count[j] + 1
                 force, torque, count = add_walls(i, pi, ri, xi, vi, wi, mi, ii, imin_i, n_i, mat_i, pairs, walls,
-                                                 contacts, time, dt, force, torque, count)
+                                                 contacts.wall_near, contacts.wall_shear, contacts.wall_roll, time,
+                                                 dt, force, torque, count)
             out.force[i] = force
             out.torque[i] = torque
             out.count[i] = count

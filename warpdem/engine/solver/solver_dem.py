@@ -19,7 +19,7 @@ from warpdem.engine.solver.kernels_contact import SlotLoads, contact_funcs
 from warpdem.engine.solver.kernels_step import Member, fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import (WALL_MESH, WALL_NEAR_SLOTS, ClumpRecord, ContactArrays, Contacts, Control, Loads, Model,
-                           PartnerRecords, SphereRecord, State, WallSet)
+                           PartnerRecords, SphereRecord, State, WallData, WallSet)
 
 
 def _all_lone_spheres(model: Model) -> bool:
@@ -125,7 +125,13 @@ class SolverDEM:
         # which on shared cores would wait for each other for whole time slices (more threads
         # than CPUs: the GPU's schedule on a pool instead)
         self._fused = self.native and (self._members == 1 or self.threads <= (os.cpu_count() or 1))
+        # the storage: the per-clump and per-sphere arrays in the order the clumps are stored,
+        # the model's own until the first reorder (which permutes copies: the Model stays as
+        # built); `host` their NumPy copies; `walls` the wall array (set_walls replaces it)
         self._bodies = model.bodies()
+        self.host = model.host
+        self.walls = model.walls
+        self.wall_specs = list(model.wall_specs)
         self._pairs = model.pair_table()
         # what the solver derives from each list (ContactArrays): the partners j < i heading
         # each sorted list, and each sphere's near walls ("every wall", -1, until a rebuild)
@@ -290,19 +296,19 @@ class SolverDEM:
         and where a wall (other than a mesh, which moves by its contact frame) moves, a copy of
         them for each to pose at each step's time. Made again when the wall array is replaced."""
         m = self.model
-        if self._walls is None or self._walls[0] is not m.walls:
-            host = m.walls.numpy()[: m.wall_count]   # (a model without walls keeps one unused entry)
+        if self._walls is None or self._walls[0] is not self.walls:
+            host = self.walls.numpy()[: m.wall_count]   # (a model without walls keeps one unused entry)
             moving = int(bool(len(host)) and bool(((host["motion"] != 0) & (host["kind"] != WALL_MESH)).any()))
 
             def wall_set():
                 s = WallSet()
-                s.reference = m.walls
-                s.posed = wp.zeros(m.walls.shape[0], dtype=m.walls.dtype, device=m.device) if moving else m.walls
+                s.reference = self.walls
+                s.posed = wp.zeros(self.walls.shape[0], dtype=WallData, device=m.device) if moving else self.walls
                 s.count = m.wall_count
                 s.moving = moving
                 return s
 
-            self._walls = (m.walls, wall_set(), [wall_set() for _ in range(self._members)])
+            self._walls = (self.walls, wall_set(), [wall_set() for _ in range(self._members)])
             self._posed_at = None
         return self._walls[1], self._walls[2]
 
@@ -490,7 +496,8 @@ class SolverDEM:
         m = self.model
         ns, slots, members = m.sphere_count, self.slots, self._members
         wp.launch(kb.scatter_work, 1, inputs=[slots, ns, c.neighbour_count, c.neighbour_index, self._lower_count,
-                                              c.reference_position, m.sphere_radius], outputs=[self._work],
+                                              c.reference_position, self._bodies.sphere_radius],
+                  outputs=[self._work],
                   device=m.device)
         work = self._work.numpy()
         count, lower, index = c.neighbour_count.numpy(), self._lower_count.numpy(), c.neighbour_index.numpy()
@@ -569,68 +576,32 @@ class SolverDEM:
                       inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count, c.neighbour_index],
                       outputs=[self._slot_loads.reverse, self._lower_count], device=m.device)
 
+    def set_walls(self, walls: wp.array, specs: list):
+        """The wall array the kernels read from now on (the same walls, e.g. with a new motion:
+        Simulation.set_wall_motion) and the wall objects it was made from; the near-wall lists
+        are rebuilt at the next step."""
+        self.walls = walls
+        self.wall_specs = list(specs)
+
     def reorder(self, order: np.ndarray, states, contacts: Contacts) -> np.ndarray:
         """Permute the storage of clumps and their spheres: new clump slot s holds old slot
-        order[s] (warpdem.engine.storage_order.cell_order). The model's per-clump and
-        per-sphere arrays (device and host, in place: every reference stays valid), each of
-        `states` and `contacts` are permuted alike, the lists renumbered with their history,
-        and a list rebuild is requested (it carries the history over, as at any rebuild). The
-        dynamics are the same; only the order of the force sums changes (rounding level).
-        Returns the sphere permutation (new sphere a is old sphere perm[a])."""
+        order[s] (warpdem.engine.storage_order.cell_order). The solver's storage (its arrays and
+        `host`, copies of the model's: the Model stays as built), each of `states` and
+        `contacts` are permuted alike, the lists renumbered with their history, and a list
+        rebuild is requested (it carries the history over, as at any rebuild). The dynamics are
+        the same; only the order of the force sums changes (rounding level). Returns the sphere
+        permutation (new sphere a is old sphere perm[a])."""
         m = self.model
-        h = m.host
-        order = np.asarray(order, np.int64)
-        nc, ns = m.clump_capacity, m.sphere_count
-        if order.shape != (nc,) or not np.array_equal(np.sort(order), np.arange(nc)):
-            raise ConfigError(f"reorder: order must be a permutation of the {nc} clump slots")
-        perm, starts, sphere_clump = storage_order.sphere_order(order, h["clump_sphere_start"], h["clump_sphere_count"])
-
-        def permute(a: wp.array, p: np.ndarray, rows: int):
-            v = a.numpy()   # (rows * per_row, ...) -> rows of per_row entries, moved together
-            a.assign(np.ascontiguousarray(v.reshape((rows, -1) + v.shape[1:])[p].reshape(v.shape)))
-
-        # host copies: clump_* by clump, sphere_* by sphere; the block layout anew
-        for key, v in h.items():
-            if key == "clump_sphere_start":
-                v[...] = starts
-            elif key == "sphere_clump":
-                v[...] = sphere_clump
-            elif key.startswith("clump_") and len(v) == nc:
-                v[...] = v[order]
-            elif key.startswith("sphere_") and len(v) == ns:
-                v[...] = v[perm]
-        for name in ("clump_mass", "clump_inertia", "clump_sphere_count", "clump_type"):
-            permute(getattr(m, name), order, nc)
-        m.clump_sphere_start.assign(starts)
-        m.sphere_clump.assign(sphere_clump)
-        for name in ("sphere_offset", "sphere_radius", "sphere_material"):
-            permute(getattr(m, name), perm, ns)
-        done = set()
-        for s in states:
-            for name in ("clump_position", "clump_orientation", "clump_velocity",
-                         "clump_angular_velocity", "clump_active"):
-                a = getattr(s, name)
-                if id(a) not in done:   # two states may share an array (clump_active)
-                    done.add(id(a))
-                    permute(a, order, nc)
-            for name in ("sphere_position", "sphere_force", "sphere_torque", "sphere_contact_count"):
-                a = getattr(s, name)
-                if id(a) not in done:
-                    done.add(id(a))
-                    permute(a, perm, ns)
-        c = contacts
-        count = c.neighbour_count.numpy()
-        index = c.neighbour_index.numpy()
-        used = np.arange(self.slots)[None, :] < count[:, None]
-        rows = np.broadcast_to(np.arange(ns)[:, None], used.shape)[used]
-        # a half list holds only partners above their sphere (a full list also those below)
-        half = bool(np.all(index.reshape(ns, self.slots)[used] > rows))
-        new = storage_order.remap_pair_lists(count, index, c.shear.numpy(), c.roll.numpy(), perm, self.slots, half)
-        for a, v in zip((c.neighbour_count, c.neighbour_index, c.shear, c.roll), new):
-            a.assign(v)
-        for a in (c.wall_shear, c.wall_roll, c.reference_position):
-            permute(a, perm, ns)
-        permute(c.clump_contact_count, order, nc)
+        if self.host is m.host:   # the first reorder: the storage becomes the solver's own
+            self.host = {k: np.array(v, copy=True) for k, v in m.host.items()}
+            b = self._bodies
+            for name in ("clump_mass", "clump_inertia", "clump_sphere_start", "clump_sphere_count", "sphere_clump",
+                         "sphere_offset", "sphere_radius", "sphere_material"):
+                setattr(b, name, wp.clone(getattr(b, name)))
+            self._state_structs.clear()
+            self._launches.clear()
+        perm = storage_order.permute_storage(np.asarray(order, np.int64), self._bodies, self.host, states, contacts,
+                                             self.slots)
         self._checked_state = None
         self._rebuild_pending = True
         return perm
@@ -639,13 +610,14 @@ class SolverDEM:
         m = self.model
         self._checked_state = None
         wp.launch(kb.update_sphere_positions, m.sphere_count,
-                  inputs=[m.sphere_clump, m.sphere_offset, state.clump_position, state.clump_orientation],
+                  inputs=[self._bodies.sphere_clump, self._bodies.sphere_offset, state.clump_position,
+                          state.clump_orientation],
                   outputs=[state.sphere_position], device=m.device)
 
     # ------------------------------------------------------------------ the neighbour list
     def _maybe_rebuild(self, state: State, contacts: Contacts):
         m = self.model
-        if self._walls_at_build is not None and m.walls is not self._walls_at_build:
+        if self._walls_at_build is not None and self.walls is not self._walls_at_build:
             self._rebuild_pending = True  # walls replaced (set_wall_motion): rebuild the near-wall lists
         if self._wall_budget is not None and state.time - self._built_at >= self._wall_budget:
             self._rebuild_pending = True  # a moving wall may have used up its half skin
@@ -677,8 +649,8 @@ class SolverDEM:
             cells = [0, wp.vec3(0.0), 1.0, 1, 1, 1, self._no_cells, self._sorted_sphere]
         # each sphere writes only its own list: the ranges run on the threads
         self._split([(wp.launch(kb.build_neighbours, self._tasks(hi - lo),
-                                inputs=[*cells, grid_id, m.sphere_radius, m.sphere_clump, m.clump_sphere_start,
-                                        m.clump_sphere_count, m.max_radius, self.skin, self.slots, int(self._fused),
+                                inputs=[*cells, grid_id, self._bodies.sphere_radius, self._bodies.sphere_clump,
+                                        self._bodies.clump_sphere_start, self._bodies.clump_sphere_count, m.max_radius, self.skin, self.slots, int(self._fused),
                                         int(self.native), lo, hi, self._block(hi - lo), *list_args],
                                 outputs=list_out + [self._sync, 0, kt.ROLE_NONE, self.threads - 1],
                                 device=m.device, record_cmd=True), {})
@@ -701,11 +673,11 @@ class SolverDEM:
         walls = self._posed_walls(time)
         self._split([(wp.launch(kb.build_wall_list, self._tasks(hi - lo),
                                 inputs=[walls.posed, m.wall_count, time, self.skin, lo, hi, self._block(hi - lo),
-                                        sphere_position, m.sphere_radius, mask_moving],
+                                        sphere_position, self._bodies.sphere_radius, mask_moving],
                                 outputs=[self._wall_near, self._sync, 0, kt.ROLE_NONE, self.threads - 1],
                                 device=m.device, record_cmd=True), {})
                      for lo, hi in self._ranges(lambda lo, hi: (lo, hi), m.sphere_count)], team=True)
-        self._walls_at_build = m.walls
+        self._walls_at_build = self.walls
 
     def _moving_wall_budget(self, state: State) -> float | None:
         """Simulated time [s] until a moving wall's surface near the spheres may have moved
@@ -715,15 +687,15 @@ class SolverDEM:
         spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
         motion kind without a bound here."""
         m = self.model
-        if self._moving_walls[0] is not m.walls:
-            # a motion changes only with the wall array (set_wall_motion replaces it): read the
+        if self._moving_walls[0] is not self.walls:
+            # a motion changes only with the wall array (set_walls replaces it): read the
             # fields once, not at every rebuild (they validate on each call)
-            fields = [w.motion.fields() for w in m.wall_specs if getattr(w.motion, "fields", None)]
-            self._moving_walls = (m.walls, [f for f in fields if f["motion"] != 0])
+            fields = [w.motion.fields() for w in self.wall_specs if getattr(w.motion, "fields", None)]
+            self._moving_walls = (self.walls, [f for f in fields if f["motion"] != 0])
         moving = self._moving_walls[1]
         if not moving:
             return float("inf")
-        h = m.host
+        h = self.host
         active = state.clump_active.numpy()[h["sphere_clump"]] != 0
         p = state.sphere_position.numpy()[active].astype(np.float64)
         reach = float(h["sphere_radius"].max()) + 0.5 * self.skin
@@ -761,7 +733,7 @@ class SolverDEM:
         the cell arguments of build_neighbours, or None (no active sphere, a non-finite
         position, or a sparse box, see DENSE_CELLS_PER_SPHERE: the hash grid then)."""
         m = self.model
-        active = state.clump_active.numpy()[m.host["sphere_clump"]] != 0
+        active = state.clump_active.numpy()[self.host["sphere_clump"]] != 0
         if not active.any():
             return None
         p = state.sphere_position.numpy()
@@ -781,7 +753,8 @@ class SolverDEM:
             self._cell_fill = wp.zeros(2 * n_cells, dtype=wp.int32, device=m.device)
         origin = wp.vec3(*(float(v) for v in lo))
         nx, ny, nz = (int(v) for v in dims)
-        wp.launch(kb.bin_spheres, 1, inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, m.sphere_clump,
+        wp.launch(kb.bin_spheres, 1, inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count,
+                                             self._bodies.sphere_clump,
                                              state.clump_active, state.sphere_position],
                   outputs=[self._cell_start, self._cell_fill, self._sorted_sphere], device=m.device)
         return [1, origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
