@@ -21,6 +21,8 @@ demo: $(STAMP)
 test: $(STAMP)
 	bash tools/install_test_deps.sh
 	$(BIN)/python -m pytest -q -ra
+	# the engine once more without the CPU's native layer: the plain-Warp schedule a GPU runs
+	WARPDEM_CPU_NATIVE=off $(BIN)/python -m pytest -q -ra tests/test_engine_*.py
 
 clean:
 	rm -rf $(VENV)
