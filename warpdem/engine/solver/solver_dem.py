@@ -390,12 +390,15 @@ class SolverDEM:
         loads.bounds = self._load_bounds
         return loads
 
-    def _ranges(self, record, n: int, bounds=None) -> list:
-        """record(lo, hi) for the threads' ranges of [0, n) (equal ranges, or cut at `bounds`)."""
+    def _bounds(self, n: int) -> list:
+        """The threads' ranges [lo, hi) of [0, n): equal ones, each of two items at least."""
         threads = self.threads if n >= 2 * self.threads else 1
-        if bounds is None:
-            bounds = np.linspace(0, n, threads + 1).astype(int)
-        return [record(int(bounds[t]), int(bounds[t + 1])) for t in range(len(bounds) - 1)]
+        cuts = np.linspace(0, n, threads + 1).astype(int)
+        return [(int(cuts[t]), int(cuts[t + 1])) for t in range(threads)]
+
+    def _ranges(self, record, n: int) -> list:
+        """record(lo, hi) for the threads' ranges of [0, n)."""
+        return [record(lo, hi) for lo, hi in self._bounds(n)]
 
     def _split(self, launches, team: bool = False):
         """Run the launches [(wp.Launch, {scalar argument: value})] at once: the first on this
@@ -563,12 +566,11 @@ class SolverDEM:
         partners j < i and, for the gather, each slot's partner slot."""
         m = self.model
         if self._fused:
-            self._split([(wp.launch(kb.count_lower_partners, self._tasks(hi - lo),
-                                    inputs=[self.slots, lo, hi, self._block(hi - lo), c.neighbour_count,
-                                            c.neighbour_index],
-                                    outputs=[self._lower_count, self._sync, 0, kt.ROLE_NONE, self.threads - 1],
-                                    device=m.device, record_cmd=True), {})
-                         for lo, hi in self._ranges(lambda lo, hi: (lo, hi), m.sphere_count)], team=True)
+            self._split([(self._recorded(("count_lower", lo, hi), (c.neighbour_count, c.neighbour_index), lambda: wp.launch(
+                kb.count_lower_partners, self._tasks(hi - lo),
+                inputs=[self.slots, lo, hi, self._block(hi - lo), c.neighbour_count, c.neighbour_index],
+                outputs=[self._lower_count, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
+                record_cmd=True)), {}) for lo, hi in self._bounds(m.sphere_count)], team=True)
             if self._members > 1:
                 self._update_load_bounds(c)
         else:
@@ -648,13 +650,15 @@ class SolverDEM:
             grid_id = grid.id
             cells = [0, wp.vec3(0.0), 1.0, 1, 1, 1, self._no_cells, self._sorted_sphere]
         # each sphere writes only its own list: the ranges run on the threads
-        self._split([(wp.launch(kb.build_neighbours, self._tasks(hi - lo),
-                                inputs=[*cells, grid_id, self._bodies.sphere_radius, self._bodies.sphere_clump,
-                                        self._bodies.clump_sphere_start, self._bodies.clump_sphere_count, m.max_radius, self.skin, self.slots, int(self._fused),
-                                        int(self.native), lo, hi, self._block(hi - lo), *list_args],
-                                outputs=list_out + [self._sync, 0, kt.ROLE_NONE, self.threads - 1],
-                                device=m.device, record_cmd=True), {})
-                     for lo, hi in self._ranges(lambda lo, hi: (lo, hi), m.sphere_count)], team=True)
+        b = self._bodies
+        box = dict(zip(("use_cells", "origin", "inv_cell", "nx", "ny", "nz"), cells[:6]), grid=grid_id)
+        self._split([(self._recorded(("neighbours", lo, hi), (*cells[6:], *list_args, *list_out), lambda: wp.launch(
+            kb.build_neighbours, self._tasks(hi - lo),
+            inputs=[*cells, grid_id, b.sphere_radius, b.sphere_clump, b.clump_sphere_start, b.clump_sphere_count,
+                    m.max_radius, self.skin, self.slots, int(self._fused), int(self.native), lo, hi,
+                    self._block(hi - lo), *list_args],
+            outputs=list_out + [self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device, record_cmd=True)),
+            box) for lo, hi in self._bounds(m.sphere_count)], team=True)
         self._wall_budget = self._moving_wall_budget(state) if self.mask_moving_walls else None
         self._built_at = float(state.time)
         self._build_wall_lists(state.sphere_position, float(state.time), int(self._wall_budget is not None))
@@ -671,12 +675,13 @@ class SolverDEM:
         walls posed at `time`; a later change of the wall array then forces a rebuild."""
         m = self.model
         walls = self._posed_walls(time)
-        self._split([(wp.launch(kb.build_wall_list, self._tasks(hi - lo),
-                                inputs=[walls.posed, m.wall_count, time, self.skin, lo, hi, self._block(hi - lo),
-                                        sphere_position, self._bodies.sphere_radius, mask_moving],
-                                outputs=[self._wall_near, self._sync, 0, kt.ROLE_NONE, self.threads - 1],
-                                device=m.device, record_cmd=True), {})
-                     for lo, hi in self._ranges(lambda lo, hi: (lo, hi), m.sphere_count)], team=True)
+        self._split([(self._recorded(("wall_list", lo, hi), (walls.posed, sphere_position), lambda: wp.launch(
+            kb.build_wall_list, self._tasks(hi - lo),
+            inputs=[walls.posed, m.wall_count, time, self.skin, lo, hi, self._block(hi - lo), sphere_position,
+                    self._bodies.sphere_radius, mask_moving],
+            outputs=[self._wall_near, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
+            record_cmd=True)), {"time": float(time), "mask_moving": int(mask_moving)})
+            for lo, hi in self._bounds(m.sphere_count)], team=True)
         self._walls_at_build = self.walls
 
     def _moving_wall_budget(self, state: State) -> float | None:
