@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import os
 import time as _time
 
@@ -42,6 +43,22 @@ def _cpu_native_default() -> bool:
     if value not in ("auto", "off"):
         raise ConfigError(f"WARPDEM_CPU_NATIVE = {value!r}: the CPU's native routines; allowed: auto or off")
     return value == "auto"
+
+
+def _set_scalars(cmd: wp.Launch, values: dict):
+    """Set a recorded launch's scalar arguments by name (the kernel's own parameter names, read
+    once per kernel): a number packed in place, no search through the arguments."""
+    index = _ARG_INDEX.get(cmd.kernel)
+    if index is None:
+        index = _ARG_INDEX[cmd.kernel] = {n: i for i, n in enumerate(inspect.signature(cmd.kernel.func).parameters)}
+    for name, value in values.items():
+        if isinstance(value, (int, float)):
+            cmd.set_param_at_index_from_ctype(index[name], value)
+        else:
+            cmd.set_param_at_index(index[name], value)
+
+
+_ARG_INDEX: dict = {}
 
 
 def _same(old: tuple, new: tuple) -> bool:
@@ -196,7 +213,7 @@ class SolverDEM:
         self._moving_walls = (None, [])   # (the wall array they were read from, their motion fields)
         self._built_at = 0.0
         self._rebuild_pending = True
-        self._contact_struct = None   # (contacts' arrays, their ContactArrays)
+        self._contact_structs = []   # [(contacts' arrays, their ContactArrays)]
         self._state_structs: dict = {}
         self._launches: dict = {}
         # the state the last step advanced into: its half-skin check is done (by the integration)
@@ -280,16 +297,18 @@ class SolverDEM:
         """`c`'s ContactArrays (its current list: the arrays swap at each rebuild)."""
         arrays = (c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.wall_shear, c.wall_roll,
                   c.reference_position, c.rebuild_flag, c.clump_contact_count)
-        if self._contact_struct is None or not _same(self._contact_struct[0], arrays):
-            s = ContactArrays()
-            s.slots = self.slots
-            s.half_skin = 0.5 * self.skin
-            (s.neighbour_count, s.neighbour_index, s.shear, s.roll, s.wall_shear, s.wall_roll, s.reference_position,
-             s.rebuild_flag, s.clump_contact_count) = arrays
-            s.lower_count = self._lower_count
-            s.wall_near = self._wall_near
-            self._contact_struct = (arrays, s)
-        return self._contact_struct[1]
+        for kept, struct in self._contact_structs:   # (two sets: the lists swap at each rebuild)
+            if _same(kept, arrays):
+                return struct
+        s = ContactArrays()
+        s.slots = self.slots
+        s.half_skin = 0.5 * self.skin
+        (s.neighbour_count, s.neighbour_index, s.shear, s.roll, s.wall_shear, s.wall_roll, s.reference_position,
+         s.rebuild_flag, s.clump_contact_count) = arrays
+        s.lower_count = self._lower_count
+        s.wall_near = self._wall_near
+        self._contact_structs = [(arrays, s)] + self._contact_structs[:3]
+        return s
 
     def _wall_sets(self) -> tuple:
         """(the WallSet the GPU's schedule reads, each team member's WallSet): the model's walls,
@@ -316,8 +335,11 @@ class SolverDEM:
         """The GPU schedule's WallSet with its moving walls posed at `time` (once per step)."""
         walls = self._wall_sets()[0]
         if walls.moving and self._posed_at != time:
-            wp.launch(kw.pose_walls, walls.count, inputs=[walls.reference, float(time)], outputs=[walls.posed],
-                      device=self.model.device)
+            cmd = self._recorded("pose_walls", (walls,), lambda: wp.launch(
+                kw.pose_walls, walls.count, inputs=[walls.reference, float(time)], outputs=[walls.posed],
+                device=self.model.device, record_cmd=True))
+            _set_scalars(cmd, {"time": float(time)})
+            cmd.launch()
             self._posed_at = time
         return walls
 
@@ -405,8 +427,7 @@ class SolverDEM:
         thread, the others on the host-thread team (`team`: kernels with the team's arguments)
         or on a persistent pool (Warp's CPU launch releases the GIL)."""
         for cmd, scalars in launches:
-            for name, value in scalars.items():
-                cmd.set_param_by_name(name, value)
+            _set_scalars(cmd, scalars)
         if len(launches) == 1:
             launches[0][0].launch()
             return
@@ -429,8 +450,7 @@ class SolverDEM:
             self._team = kt.HostTeam(self.threads - 1, self.model.device, sync=self._sync)
         epoch = self._team.next_epoch()
         for t, cmd in enumerate(cmds):
-            cmd.set_param_by_name("sync_epoch", epoch)
-            cmd.set_param_by_name("sync_role", kt.ROLE_MAIN + t)
+            _set_scalars(cmd, {"sync_epoch": epoch, "sync_role": kt.ROLE_MAIN + t})
         self._team.run_phase(epoch, [cmd.launch for cmd in cmds[1:]], cmds[0].launch)
 
     # ------------------------------------------------------------------ the CPU's fused steps
@@ -449,21 +469,25 @@ class SolverDEM:
         for t in range(members):
             if members == 1:
                 part = (0, 0, 0, m.sphere_count, 0, m.sphere_count, 0, m.clump_capacity)
-                own_a = loads_a = self._own_loads(a)
-                own_b = loads_b = self._own_loads(b)
             else:
                 part = (t, members - 1) + self._cuts[t]
-                own_a = own_b = self._thread_views[t]
-                loads_a = loads_b = self._thread_buffers
-            cmd = self._recorded(("fused", t), (a, b, c, walls[t], part), lambda: wp.launch(
-                kernel, 1, inputs=[self._bodies, self._pairs, walls[t], a, b, c, own_a, own_b, loads_a, loads_b,
-                                   self._member(part), self._records, 1, lone, int(self.sphere_orientation),
-                                   self._scratch[t], 0, 0.0, 0.0, 0.0, 0, 0.0, 0.0, self._steps_done, self._sync, 0,
-                                   kt.ROLE_NONE], device=m.device, record_cmd=True))
-            for name, value in (("n_steps", int(n)), ("t0", float(state_a.time)), ("dt", float(dt)),
-                                ("dt64", float(dt)), ("has_budget", int(budget is not None)),
-                                ("built_at", float(self._built_at)), ("budget", float(budget or 0.0))):
-                cmd.set_param_by_name(name, value)
+
+            def record():
+                if members == 1:
+                    own_a = loads_a = self._own_loads(a)
+                    own_b = loads_b = self._own_loads(b)
+                else:
+                    own_a = own_b = self._thread_views[t]
+                    loads_a = loads_b = self._thread_buffers
+                return wp.launch(kernel, 1, inputs=[
+                    self._bodies, self._pairs, walls[t], a, b, c, own_a, own_b, loads_a, loads_b, self._member(part),
+                    self._records, 1, lone, int(self.sphere_orientation), self._scratch[t], 0, 0.0, 0.0, 0.0, 0, 0.0,
+                    0.0, self._steps_done, self._sync, 0, kt.ROLE_NONE], device=m.device, record_cmd=True)
+
+            cmd = self._recorded(("fused", t), (a, b, c, walls[t], part), record)
+            _set_scalars(cmd, {"n_steps": int(n), "t0": float(state_a.time), "dt": float(dt), "dt64": float(dt),
+                               "has_budget": int(budget is not None), "built_at": float(self._built_at),
+                               "budget": float(budget or 0.0)})
             cmds.append(cmd)
         if members == 1:
             cmds[0].launch()
@@ -758,10 +782,12 @@ class SolverDEM:
             self._cell_fill = wp.zeros(2 * n_cells, dtype=wp.int32, device=m.device)
         origin = wp.vec3(*(float(v) for v in lo))
         nx, ny, nz = (int(v) for v in dims)
-        wp.launch(kb.bin_spheres, 1, inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count,
-                                             self._bodies.sphere_clump,
-                                             state.clump_active, state.sphere_position],
-                  outputs=[self._cell_start, self._cell_fill, self._sorted_sphere], device=m.device)
+        cmd = self._recorded("bin", (state.clump_active, state.sphere_position, self._cell_start), lambda: wp.launch(
+            kb.bin_spheres, 1, inputs=[origin, 1.0 / self._cell, nx, ny, nz, m.sphere_count, self._bodies.sphere_clump,
+                                       state.clump_active, state.sphere_position],
+            outputs=[self._cell_start, self._cell_fill, self._sorted_sphere], device=m.device, record_cmd=True))
+        _set_scalars(cmd, {"origin": origin, "nx": nx, "ny": ny, "nz": nz})
+        cmd.launch()
         return [1, origin, 1.0 / self._cell, nx, ny, nz, self._cell_start, self._sorted_sphere]
 
     def _hash_grid(self) -> wp.HashGrid:
