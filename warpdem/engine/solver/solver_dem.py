@@ -290,7 +290,10 @@ class SolverDEM:
         hit = self._state_structs.get(id(state))
         if hit is None or hit[0] is not state or not _same(hit[1], arrays):
             hit = (state, arrays, state.arrays())
+            self._state_structs.pop(id(state), None)
             self._state_structs[id(state)] = hit
+            while len(self._state_structs) > 8:   # (a simulation steps two states: keep a few)
+                self._state_structs.pop(next(iter(self._state_structs)))
         return hit[2]
 
     def _contacts(self, c: Contacts) -> ContactArrays:
