@@ -236,11 +236,10 @@ class Scale:
 
 @dataclass
 class DeviceSpec:
-    """`device/`: Warp device, CPU host threads for the contact kernel, how often the
-    cylinder lift's (large) models sort their storage by cell (steps; 0 never; None: the
-    engine's default, Simulation.sort_interval), and whether the CPU runs its native routines
-    (`cpu_native`: auto, where they apply; off, the plain-Warp code a GPU runs, which gives the
-    same results more slowly)."""
+    """`device/`: Warp device, CPU host threads for one simulation, how often large models sort
+    their storage by cell (steps; 0 never; None: the engine's default, Simulation.sort_interval),
+    and whether the CPU runs its native layer (`cpu_native`: auto; off, the plain-Warp schedule a
+    GPU runs, which gives one native thread's results whatever the thread count, more slowly)."""
 
     name: str = "cpu"
     threads: int = 1
