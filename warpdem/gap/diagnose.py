@@ -1130,7 +1130,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         "rows": [{"label": r.label, "experiment": r.experiment, "condition": r.condition,
                   "observable": r.observable, "coordinate": r.coordinate, "heldout": r.heldout,
                   "real": r.value, "sigma_real": r.sigma, "sigma_real_dof": r.dof if math.isfinite(r.dof) else None,
-                  "dof": float(dof[k]) if math.isfinite(dof[k]) else None, "sim_base": float(y0[k] + offset[k]), "z_before": float(z0[k]),
+                  "dof": float(dof[k]) if math.isfinite(dof[k]) else None, "sigma": float(sigma[k]), "sim_base": float(y0[k] + offset[k]), "z_before": float(z0[k]),
                   "z_base_recalibrated": float(base_fit["z"][k]), "z_after": float(after["z"][k])}
                  for k, r in enumerate(rows)],
         "skipped_records": skipped,

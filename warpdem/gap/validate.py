@@ -62,7 +62,7 @@ def case_expect(case: dict) -> str:
 _TOP_KEYS = {"format", "version", "description", "simulator", "parameters", "effects", "seeds", "noise_seeds",
              "truth_replicates", "gn_steps", "gn_polish_steps", "confirm_top", "gn_trust_radius", "profile_points",
              "profile_refine", "profile_steps", "restart_steps", "all_seed_steps", "profile_all_seeds", "design",
-             "cases", "truth"}
+             "cases", "truth", "next"}
 _TRUTH_KINDS = ("warpdem", "liggghts")
 _SIM_KEYS = {"kind", "scale", "overrides", "experiment_overrides", "effect_settings", "noise"}
 _INT_KEYS = ("gn_steps", "gn_polish_steps", "confirm_top", "profile_points", "profile_refine", "profile_steps",
@@ -186,6 +186,8 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
         _int(f"{w}.n_repeats", d["n_repeats"], 1)
         if not isinstance(d.get("heldout", False), bool):
             raise ConfigError(f"{w}.heldout = {d['heldout']!r}; allowed: true or false")
+    if data.get("next") is not None:
+        check_next_section(data["next"], f"{name}: next", [e["name"] for e in data["effects"]])
     seen = {}
     for i, c in enumerate(_list(f"{name}: cases", data["cases"]) if "cases" in data else []):
         w = f"{name}: cases[{i}]"
@@ -206,6 +208,32 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
                 raise ConfigError(f"{w}.theta_true.{k}: not a parameter; allowed: {pnames}")
             _finite(f"{w}.theta_true.{k}", v)
     return data
+
+
+#: the most conditions the next-experiment loop may add to one case
+MAX_ADDED = 5
+_NEXT_KEYS = {"candidates", "max_added", "ranges"}
+
+
+def check_next_section(nxt, where: str, effect_names: list) -> dict:
+    """A cases or base file's `next` section: the condition set the next-experiment design picks
+    from (a list of entries or a shipped set's name), how many conditions a twin case may add
+    (max_added, default 2) and optional strength ranges {effect: [low, high]}."""
+    from warpdem.gap.next import load_condition_set
+
+    _mapping(where, nxt, _NEXT_KEYS, ("candidates",))
+    load_condition_set(nxt["candidates"], where=f"{where}.candidates")
+    if nxt.get("max_added") is not None:
+        _int(f"{where}.max_added", nxt["max_added"], 0, MAX_ADDED)
+    for k, v in _mapping(f"{where}.ranges", nxt["ranges"]).items() if nxt.get("ranges") is not None else ():
+        if k not in effect_names:
+            raise ConfigError(f"{where}.ranges.{k}: not a candidate effect; allowed: {effect_names}")
+        pair = _list(f"{where}.ranges.{k}", v)
+        if len(pair) != 2:
+            raise ConfigError(f"{where}.ranges.{k} = {v!r}: expected [low, high]")
+        for j, x in enumerate(pair):
+            _finite(f"{where}.ranges.{k}[{j}]", x)
+    return nxt
 
 
 def load_cases(path) -> dict:
@@ -237,8 +265,10 @@ def _load_cases(path: Path) -> dict:
     reps = data.get("truth_replicates", 1)
     if not isinstance(reps, int) or isinstance(reps, bool) or not 1 <= reps <= 20:
         raise ConfigError(f"{path}: truth_replicates = {reps!r}; allowed: an integer in [1, 20]")
-    if len(data["design"]) > 99:
-        raise ConfigError(f"{path}: design has {len(data['design'])} conditions; allowed: at most 99")
+    added = int((data.get("next") or {}).get("max_added", 2)) if data.get("next") else 0
+    if len(data["design"]) + added > 99:
+        raise ConfigError(f"{path}: design has {len(data['design'])} conditions (and next.max_added {added}); "
+                          "allowed: at most 99 together")
     for i, c in enumerate(data["cases"]):
         names = [e["name"] for e in data["effects"]]
         if c["effect"] != "none" and c["effect"] not in names:
@@ -298,14 +328,16 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     truth_simulator=truth_sim)
 
 
-def truth_seeds(case: dict, n_conditions: int, replicates: int) -> list[list[int]]:
-    """seeds[j][r]: the truth's seed for design condition j, replicate r."""
+def truth_seeds(case: dict, n_conditions: int, replicates: int, first: int = 0) -> list[list[int]]:
+    """seeds[j][r]: the truth's seed for design condition first + j, replicate r (a condition
+    the next-experiment loop adds is numbered after the design's)."""
     return [[TRUTH_SEED_BASE + 100 * int(case["seed"]) + j + TRUTH_REPLICATE_STRIDE * r
-             for r in range(replicates)] for j in range(n_conditions)]
+             for r in range(replicates)] for j in range(first, first + n_conditions)]
 
 
 def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator,
-                 missing: list | None = None, replicates: int = 1, dofs: list | None = None) -> list[Record]:
+                 missing: list | None = None, replicates: int = 1, dofs: list | None = None,
+                 first_index: int = 0) -> list[Record]:
     """The case's "real" measurements: full simulator with the effect at the truth seeds, the mean
     of `replicates` runs per condition plus noise at the stated sigma; the records' uncertainty
     is that sigma combined with the replicates' sampling noise (sd / sqrt(replicates)). A reading
@@ -318,7 +350,7 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
     truth = setup.truth_simulator or setup.simulator
-    seeds = truth_seeds(case, len(design), replicates)
+    seeds = truth_seeds(case, len(design), replicates, first=first_index)
     clash = sorted(set(s for row in seeds for s in row) & (set(setup.seeds) | set(setup.noise_seeds)))
     if clash:
         raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds} "
@@ -354,7 +386,7 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
                                       + ("; truth by LIGGGHTS" if setup.truth_simulator is not None else ""),
                                value=value, cv_percent=cv, n_repeats=n, sd=sd,
                                uncertainty=math.hypot(sd / math.sqrt(n), sampling),
-                               id=f"{d['experiment']}_{j}_{name}"))
+                               id=f"{d['experiment']}_{first_index + j}_{name}"))
     if missing:
         log = getattr(setup, "log", None) or (lambda msg: None)
         log(f"gap: case {case['name']}: the truth gives no reading for {missing}; left out of its data")
@@ -376,9 +408,81 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     else:
         heldout = [dict(d["condition"]) for d in data["design"] if d.get("heldout")]
     true = case["effect"]
-    diag = diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true,
-                    oracle_strength=None if true == "none" else float(case["strength"]), uncertainty_dof=dofs,
-                    oracle_theta=case.get("theta_true"))
+
+    def run_diagnosis():
+        return diagnose(recs, setup, heldout=heldout, oracle_effect=None if true == "none" else true,
+                        oracle_strength=None if true == "none" else float(case["strength"]), uncertainty_dof=dofs,
+                        oracle_theta=case.get("theta_true"))
+
+    diag = run_diagnosis()
+    rec = case_record(diag, case, missing)
+    nxt = data.get("next")
+    max_added = int(nxt.get("max_added", 2)) if nxt else 0
+    if max_added:
+        # the next-experiment loop: the design's recommendation measured on the truth, the
+        # record added, the diagnosis run again, until an effect is claimed, every candidate is
+        # ruled out, nothing helps or the budget of added conditions is spent
+        from warpdem.gap.next import design_next, load_condition_set, parse_effect_ranges
+
+        log = setup.log or (lambda msg: None)
+        candidates = load_condition_set(nxt["candidates"], where="next.candidates")
+        ranges = parse_effect_ranges(nxt.get("ranges") or {}, setup.effects)
+        steps = []
+        before = {k: rec.get(k) for k in ("verdict", "added_effect", "recovered_strength", "strength_error",
+                                           "detectable", "unmimicable_sigma_at_strength", "detection_limit_sigma",
+                                           "true_effect_identifiable", "rank_of_true_effect")}
+        stop = None
+        for i in range(max_added + 1):
+            if diag["verdict"] != "none" and not isinstance(diag["verdict"], dict):
+                stop = "identified"
+                break
+            design = design_next(setup, diag, candidates, ranges, heldout=heldout,
+                                 sampling_replicates=int(data.get("truth_replicates", 1)), log=log)
+            if not design["state"]["undecided"]:
+                stop = "ruled out"
+                break
+            if not design["protocol"]:
+                stop = "no candidate adds to an undecided effect"
+                break
+            if i == max_added:
+                stop = "budget spent"
+                break
+            pick = design["protocol"][0]
+            entry = {"experiment": pick["experiment"], "condition": dict(pick["condition"]),
+                     "observables": list(pick["measure"]), "cv_percent": pick["cv_percent"],
+                     "n_repeats": int(pick["repeats"])}
+            log(f"gap next: case {case['name']}: adding {pick['candidate']} ({pick['repeats']} repeats)")
+            recs = recs + twin_records(setup, [entry], case, rng, missing,
+                                       replicates=int(data.get("truth_replicates", 1)), dofs=dofs,
+                                       first_index=len(data["design"]) + i)
+            diag = run_diagnosis()
+            step_rec = case_record(diag, case, missing)
+            steps.append({"added": pick["candidate"], "experiment": pick["experiment"],
+                          "condition": pick["condition"], "observables": pick["measure"],
+                          "repeats": pick["repeats"], "lab_effort_h": pick["lab_effort_h"],
+                          "predicted_sigma": pick["sigma_after"], "undecided": design["state"]["undecided"],
+                          "verdict": diag["verdict"], "added_effect": diag["added_effect"],
+                          "strength": diag["added_strength"],
+                          "true_effect_strength": step_rec.get("recovered_strength"),
+                          "true_effect_unmimicable_sigma": step_rec.get("unmimicable_sigma_at_strength")})
+            rec = step_rec
+        # what the cases file's design shows (the main bars' detectable and mimic verdicts are
+        # the design's, today's); the loop's outcome is reported beside (summarize: next_design)
+        if true != "none":
+            rec["detectable"] = before["detectable"]
+        rec["mimic_reported_correctly"] = (not before["true_effect_identifiable"] and before["verdict"] != true) \
+            if rec["expect"] == "not_identifiable" else None
+        rec["next_design"] = {"before": before, "steps": steps, "conditions_added": len(steps),
+                              "stopped": stop, "max_added": max_added}
+        if out_dir is not None and steps:
+            save_records(out_dir / "measurements.yaml", recs,
+                         description=f"twin case {case['name']}, {len(steps)} condition(s) added by the design")
+    return rec, diag
+
+
+def case_record(diag: dict, case: dict, missing: list) -> dict:
+    """A twin case's row of the validation table from its diagnosis."""
+    true = case["effect"]
     names = [r["effect"] for r in diag["ranking"]]
     ident_names = [r["effect"] for r in diag["ranking"] if r["identifiable"]]
     expect = case_expect(case)
@@ -448,7 +552,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     rec["mimic_reported_correctly"] = (not rec["true_effect_identifiable"] and v != true) \
         if expect == "not_identifiable" else None
     rec["rank_among_identifiable"] = (ident_names.index(true) + 1) if true in ident_names else None
-    return rec, diag
+    return rec
 
 
 def background(cases: list[dict]) -> dict | None:
@@ -497,8 +601,49 @@ def background(cases: list[dict]) -> dict | None:
             "strengths": strengths, "cases_against_background": stand}
 
 
+def next_design_summary(cases: list[dict]) -> dict | None:
+    """The next-experiment loop against its bars: of the cases below the detection limit with the
+    cases file's design, the share identified with the right effect and a strength within +-30 %
+    after at most two added conditions; no false alarm added in the null cases; the cases found
+    with the design unchanged (the loop adds nothing to them); the mimic cases resolved by the
+    conditions the design recommended. None when no case ran the loop."""
+    looped = [c for c in cases if "error" not in c and c.get("next_design")]
+    if not looped:
+        return None
+
+    def ok(c):
+        return (c["verdict"] == c["effect"] and c.get("strength_error") is not None
+                and abs(c["strength_error"]) <= 0.3 and c["next_design"]["conditions_added"] <= 2)
+
+    below = [c for c in looped if c["expect"] == "identifiable" and not c["next_design"]["before"]["detectable"]]
+    found = [c for c in looped if c["expect"] == "identifiable" and c["next_design"]["before"]["verdict"] == c["effect"]]
+    null = [c for c in looped if c["expect"] == "none"]
+    mimic = [c for c in looped if c["expect"] == "not_identifiable"]
+    rows = [{"name": c["name"], "effect": c["effect"], "strength": c["strength"],
+             "verdict_before": c["next_design"]["before"]["verdict"],
+             "conditions_added": [s["added"] for s in c["next_design"]["steps"]],
+             "verdicts": [s["verdict"] for s in c["next_design"]["steps"]],
+             "strengths": [s["true_effect_strength"] for s in c["next_design"]["steps"]],
+             "verdict": c["verdict"], "strength_error": c.get("strength_error"),
+             "stopped": c["next_design"]["stopped"]} for c in looped]
+    rate = sum(ok(c) for c in below) / len(below) if below else None
+    false_added = [c["name"] for c in null if c["verdict"] != "none"
+                   and c["next_design"]["before"]["verdict"] == "none"]
+    changed = [c["name"] for c in found if c["next_design"]["steps"]]
+    resolved = [c["name"] for c in mimic if c["verdict"] == c["effect"] and c["next_design"]["steps"]]
+    return {"cases": rows, "below_limit_cases": len(below), "below_limit_identified": sum(ok(c) for c in below),
+            "below_limit_identified_rate": rate, "null_cases": len(null), "null_false_alarms_added": false_added,
+            "found_cases": len(found), "found_cases_changed": changed,
+            "mimic_cases": len(mimic), "mimic_resolved": resolved,
+            "bars": {"below_limit_identified_rate>=0.5": None if rate is None else rate >= 0.5,
+                     "no_false_alarm_added": None if not null else not false_added,
+                     "found_cases_unchanged": None if not found else not changed,
+                     "mimic_resolved_by_recommendation": None if not mimic else len(resolved) == len(mimic)}}
+
+
 def summarize(cases: list[dict]) -> dict:
     bg = background(cases)
+    nxt = next_design_summary(cases)
     failed = [c for c in cases if "error" in c]
     cases = [c for c in cases if "error" not in c]
     expected = [c for c in cases if c["expect"] == "identifiable"]
@@ -546,6 +691,7 @@ def summarize(cases: list[dict]) -> dict:
         "median_heldout_gap_shrinkage": med([c["heldout_gap_shrinkage"] for c in ident]),
         "median_oracle_heldout_shrinkage": med([c.get("oracle_heldout_shrinkage") for c in ident]),
         "background": bg,
+        "next_design": nxt,
         "bars": {"identification_rate>=0.9": None, "false_alarm_rate<=0.1": None,
                  "median_abs_strength_error<=0.3": None, "strength_within_0.3_rate>=0.9": None,
                  "median_heldout_shrinkage>=0.7": None},

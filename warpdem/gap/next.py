@@ -1,0 +1,601 @@
+"""The next experiment: which condition a lab could add would tell the undecided effects apart,
+per unit of lab effort (spec gap-diagnosis.md, "Designing the next test").
+
+A *condition set* declares, per experiment, the conditions a lab can change and what a run
+there costs (warpdem/data/gap_conditions/*.yaml, or a list in a cases or base file):
+
+    format: warpdem-gap-conditions
+    version: 1
+    candidates:
+      - experiment: inclined_plate
+        condition: {partner: steel}             # fixed for this entry
+        vary: {drop_height: [0.05, 0.2, 0.6]}   # one candidate per combination
+        observables: [restitution, landing_distance_s2]
+        cv_percent: 3.0                         # the lab's sd of one reading, % of the value
+        repeats: [10, 25, 50]                   # repeat counts a lab may choose
+        cost: {setup_h: 0.5, per_repeat_h: 0.02}   # lab hours: setting up once, each repeat
+
+For a diagnosis' current state (its base re-fit theta, its calibration rows and the candidate
+effects not yet decided, each with a strength range) every candidate condition is simulated at
+the base re-fit: the base point, one finite-difference step per parameter and each undecided
+effect at both ends of its range, at the diagnosis' seeds (differences taken seed by seed:
+common random numbers). The calibration rows are simulated at the same points, so the current
+state and every candidate are compared on one linearisation. An effect's *unmimicable
+signature* is the norm of its record change that no parameter change reproduces (whitened,
+projected off the span of the parameters' columns, each row counted with its normal-score
+efficiency as the claim test counts it); a candidate adds the rows it would measure, and the
+signature is recomputed with the parameters re-fitted on all rows together.
+
+Ranking: a candidate's gain is, summed over the undecided effects, the signature it adds at the
+low end of each effect's range, counted only up to the detection limit (a signature past the
+limit is found; more of it buys nothing), in units of the limit; divided by its lab effort
+(setup + repeats * per repeat). The top three form the lab protocol.
+
+The maths (unmimicable_sigma, candidate_gain, rank_candidates) is pure NumPy, tested in
+milliseconds (tests/test_gap_next.py); design_next decides what to simulate.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from warpdem.errors import ConfigError
+from warpdem.gap import core
+
+FORMAT = "warpdem-gap-conditions"
+#: shipped condition sets (named in a cases or base file by their file stem)
+CONDITION_SET_DIR = Path(__file__).resolve().parent.parent / "data" / "gap_conditions"
+#: at most this many candidate conditions in one set (each is simulated)
+MAX_CANDIDATES = 60
+#: the protocol's length
+TOP = 3
+#: the default strength range of an undecided effect, as fractions of its typical strength: the
+#: strengths at which the bench study's weak cases sat below the detection limit (0.75 typical)
+DEFAULT_RANGE = (0.5, 1.0)
+
+_ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note"}
+_COST_KEYS = {"setup_h", "per_repeat_h"}
+
+
+# ---------------------------------------------------------------- condition sets (data)
+
+@dataclass
+class Candidate:
+    """One condition a lab could add: the experiment, its condition, what to measure there, the
+    lab's cv of one reading, the repeat counts it may choose and the cost in lab hours."""
+
+    experiment: str
+    condition: dict
+    observables: list
+    cv_percent: float
+    repeats: list
+    setup_h: float
+    per_repeat_h: float
+    note: str = ""
+
+    @property
+    def key(self) -> str:
+        return f"{self.experiment}[" + ",".join(f"{k}={v}" for k, v in sorted(self.condition.items())) + "]"
+
+    def effort(self, repeats: int) -> float:
+        return self.setup_h + repeats * self.per_repeat_h
+
+
+def _check_entry(where: str, e) -> list[Candidate]:
+    from warpdem.experiments.conditions import check_condition, check_identifier, plain_value
+    from warpdem.gap.simulator import SIMULATED_EXPERIMENTS
+    from warpdem.measure.records import OBSERVABLES
+
+    if not isinstance(e, dict):
+        raise ConfigError(f"{where} = {e!r}: expected a mapping with {sorted(_ENTRY_KEYS)}")
+    unknown = sorted(str(k) for k in set(e) - _ENTRY_KEYS)
+    if unknown:
+        raise ConfigError(f"{where}: unknown field(s) {unknown}; allowed: {sorted(_ENTRY_KEYS)}")
+    for k in ("experiment", "observables", "cv_percent", "repeats", "cost"):
+        if e.get(k) is None:
+            raise ConfigError(f"{where}.{k} is missing")
+    exp = e["experiment"]
+    if exp not in SIMULATED_EXPERIMENTS:
+        raise ConfigError(f"{where}.experiment = {exp!r}; allowed: {list(SIMULATED_EXPERIMENTS)}")
+    fixed = e.get("condition") or {}
+    if not isinstance(fixed, dict):
+        raise ConfigError(f"{where}.condition = {fixed!r}: expected a mapping")
+    vary = e.get("vary") or {}
+    if not isinstance(vary, dict):
+        raise ConfigError(f"{where}.vary = {vary!r}: expected {{key: [values]}}")
+    for k, vals in vary.items():
+        check_identifier(f"{where}.vary key", k)
+        if not isinstance(vals, list) or not vals:
+            raise ConfigError(f"{where}.vary.{k} = {vals!r}: expected a non-empty list of values")
+        for j, v in enumerate(vals):
+            plain_value(f"{where}.vary.{k}[{j}]", v)
+        if k in fixed:
+            raise ConfigError(f"{where}.vary.{k}: {k!r} is also fixed in {where}.condition")
+    obs = e["observables"]
+    if not isinstance(obs, list) or not obs:
+        raise ConfigError(f"{where}.observables = {obs!r}: expected a non-empty list")
+    for j, o in enumerate(obs):
+        if o not in OBSERVABLES[exp] or o == "height_profile":
+            allowed = [x for x in OBSERVABLES[exp] if x != "height_profile"]
+            raise ConfigError(f"{where}.observables[{j}] = {o!r}; allowed (scalar observables): {allowed}")
+    cv = core_check(f"{where}.cv_percent", e["cv_percent"], 0.0, 100.0, low_open=True)
+    reps = e["repeats"]
+    if isinstance(reps, int) and not isinstance(reps, bool):
+        reps = [reps]
+    if not isinstance(reps, list) or not reps:
+        raise ConfigError(f"{where}.repeats = {e['repeats']!r}: expected a whole number or a list of them")
+    for j, n in enumerate(reps):
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 1000:
+            raise ConfigError(f"{where}.repeats[{j}] = {n!r}; allowed: a whole number in [1, 1000]")
+    cost = e["cost"]
+    if not isinstance(cost, dict) or set(cost) - _COST_KEYS or "per_repeat_h" not in cost:
+        raise ConfigError(f"{where}.cost = {cost!r}: expected {{setup_h: hours >= 0, per_repeat_h: hours > 0}}")
+    setup_h = core_check(f"{where}.cost.setup_h", cost.get("setup_h", 0.0), 0.0, 1.0e4)
+    per_h = core_check(f"{where}.cost.per_repeat_h", cost["per_repeat_h"], 0.0, 1.0e3, low_open=True)
+    note = e.get("note", "")
+    if not isinstance(note, str) or len(note) > 300:
+        raise ConfigError(f"{where}.note: expected a text of at most 300 characters")
+    keys = list(vary)
+    out = []
+    for combo in itertools.product(*(vary[k] for k in keys)):
+        cond = dict(fixed) | dict(zip(keys, combo))
+        cond = check_condition(exp, cond, where=f"{where}.condition")
+        out.append(Candidate(exp, cond, list(obs), cv, sorted(set(reps)), setup_h, per_h, note))
+    return out
+
+
+def core_check(field_name, value, low, high, low_open=False):
+    from warpdem.errors import check_range
+
+    x = check_range(field_name, value, low, high, low_open=low_open)
+    if not math.isfinite(x):
+        raise ConfigError(f"{field_name} = {value!r} is not a finite number")
+    return x
+
+
+def check_condition_set(data, name: str) -> list[Candidate]:
+    """The candidates of a condition set: a mapping (format, version, candidates) or the list of
+    entries itself. ConfigError names the set, the entry and the field."""
+    if isinstance(data, dict):
+        if data.get("format") != FORMAT:
+            raise ConfigError(f"{name}: format = {data.get('format')!r}, expected {FORMAT!r}")
+        if data.get("version", 1) != 1:
+            raise ConfigError(f"{name}: version = {data.get('version')!r}; supported: [1]")
+        unknown = sorted(str(k) for k in set(data) - {"format", "version", "description", "candidates"})
+        if unknown:
+            raise ConfigError(f"{name}: unknown field(s) {unknown}; allowed: ['candidates', 'description', "
+                              "'format', 'version']")
+        data = data.get("candidates")
+    if not isinstance(data, list) or not data:
+        raise ConfigError(f"{name}: candidates = {data!r}: expected a non-empty list of entries")
+    out: list[Candidate] = []
+    for i, e in enumerate(data):
+        out += _check_entry(f"{name}: candidates[{i}]", e)
+    if len(out) > MAX_CANDIDATES:
+        raise ConfigError(f"{name}: {len(out)} candidate conditions; allowed: at most {MAX_CANDIDATES} "
+                          "(each is simulated)")
+    seen = {}
+    for c in out:
+        if c.key in seen:
+            raise ConfigError(f"{name}: the candidate {c.key} is declared twice")
+        seen[c.key] = True
+    return out
+
+
+def shipped_condition_sets() -> list[str]:
+    return sorted(p.stem for p in CONDITION_SET_DIR.glob("*.yaml"))
+
+
+def load_condition_set(spec, where: str = "candidates", allow_path: bool = False) -> list[Candidate]:
+    """The candidates a cases/base file's `candidates` (a list, or the name of a shipped set) or
+    the command line's --conditions (a shipped set's name or, allow_path, a file) declare."""
+    from warpdem.yamlfile import load_yaml_file
+
+    if isinstance(spec, list):
+        return check_condition_set(spec, where)
+    if not isinstance(spec, str):
+        raise ConfigError(f"{where} = {spec!r}: expected a list of candidate entries or the name of a "
+                          f"condition set; shipped: {shipped_condition_sets()}")
+    if spec in shipped_condition_sets():
+        path = CONDITION_SET_DIR / f"{spec}.yaml"
+    elif allow_path and Path(spec).is_file():
+        path = Path(spec)
+    else:
+        raise ConfigError(f"{where} = {spec!r}: not a shipped condition set"
+                          + (" nor a file" if allow_path else "") + f"; shipped: {shipped_condition_sets()}")
+    return check_condition_set(load_yaml_file(path, what="condition set"), str(path))
+
+
+def parse_effect_ranges(text: str | None, effects) -> dict:
+    """--effects' `name=lo:hi` items (or a cases file's next.ranges {name: [lo, hi]}) checked
+    against the candidates' bounds: {name: (lo, hi)}; effects without a range get DEFAULT_RANGE
+    times their typical strength."""
+    specs = {e.name: e for e in effects}
+    given = {}
+    if isinstance(text, dict):
+        items = list(text.items())
+    else:
+        items = []
+        for item in (text or "").split(","):
+            item = item.strip()
+            if not item or "=" not in item:
+                continue
+            name, rng = item.split("=", 1)
+            if ":" not in rng:
+                raise ConfigError(f"--effects {item!r}: a strength range is written name=low:high")
+            items.append((name.strip(), rng.split(":", 1)))
+    for name, pair in items:
+        if name not in specs:
+            raise ConfigError(f"strength range of {name!r}: not a candidate effect; allowed: {sorted(specs)}")
+        if not isinstance(pair, (list, tuple)) or len(pair) != 2:
+            raise ConfigError(f"strength range of {name} = {pair!r}: expected [low, high]")
+        e = specs[name]
+        lo_b = -math.inf if e.low is None else e.low
+        hi_b = math.inf if e.high is None else e.high
+        lo = core_check(f"strength range of {name}: low", _number(pair[0]), None, None)
+        hi = core_check(f"strength range of {name}: high", _number(pair[1]), None, None)
+        if not lo < hi or not lo_b <= lo or not hi <= hi_b or lo * hi <= 0:
+            raise ConfigError(f"strength range of {name} = [{pair[0]}, {pair[1]}]; allowed: low < high, both of "
+                              f"one sign (not 0), within the effect's bounds [{e.low}, {e.high}]")
+        given[name] = (lo, hi)
+    out = {}
+    for e in effects:
+        if e.name in given:
+            out[e.name] = given[e.name]
+        else:
+            a, b = sorted((DEFAULT_RANGE[0] * e.typical, DEFAULT_RANGE[1] * e.typical))
+            out[e.name] = (a, b)
+    return out
+
+
+def _number(v):
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            raise ConfigError(f"strength range value {v!r} is not a number") from None
+    return v
+
+
+# ---------------------------------------------------------------- the maths (pure NumPy)
+
+def row_efficiency(dof) -> np.ndarray:
+    """The claim test's weight of each row: (nu + 1) / (nu + 3) for a sigma with nu degrees of
+    freedom (its normal score's efficiency under Student t), 1 for a known sigma."""
+    nu = np.asarray(dof, float)
+    fin = np.isfinite(nu)
+    v = np.where(fin, nu, 0.0)
+    return np.where(fin, (v + 1.0) / (v + 3.0), 1.0)
+
+
+def unmimicable_sigma(jw, d, efficiency=None) -> float:
+    """The part of the whitened record change d (n,) that no change of the parameters
+    (whitened columns jw (n, p)) reproduces, as a norm with each row weighted by its efficiency:
+    the noncentrality of the claim test once theta is re-fitted on these rows."""
+    d = np.asarray(d, float)
+    dp = core.orthogonal_part(d, core.column_space(np.asarray(jw, float).reshape(len(d), -1)))
+    w = np.ones(len(d)) if efficiency is None else np.asarray(efficiency, float)
+    return float(np.sqrt(np.sum(w * dp ** 2)))
+
+
+def signature_cos(jw, d_a, d_b) -> float:
+    """|cos| between two effects' unmimicable signatures on these rows (above core.AMBIGUITY_COS
+    the tests cannot tell them apart)."""
+    basis = core.column_space(jw)
+    a, b = core.orthogonal_part(np.asarray(d_a, float), basis), core.orthogonal_part(np.asarray(d_b, float), basis)
+    na, nb = np.linalg.norm(a), np.linalg.norm(b)
+    return float(abs(a @ b) / (na * nb)) if na > 0 and nb > 0 else 0.0
+
+
+def capped_gain(before: dict, after: dict, limit: float) -> float:
+    """sum_k (min(after_k, limit) - min(before_k, limit)) / limit: the signature added towards the
+    detection limit, over the undecided effects k."""
+    return float(sum(min(after[k], limit) - min(before[k], limit) for k in before) / limit)
+
+
+def candidate_sigmas(jw_now, d_now: dict, eff_now, jw_new, d_new: dict, eff_new) -> dict:
+    """{effect: unmimicable sigma} with the candidate's rows (whitened jw_new (m, p), changes
+    d_new {effect: (m,)}) added to the current rows (jw_now (n, p), d_now {effect: (n,)})."""
+    jw = np.vstack([np.asarray(jw_now, float), np.asarray(jw_new, float)])
+    eff = np.r_[np.asarray(eff_now, float), np.asarray(eff_new, float)]
+    return {k: unmimicable_sigma(jw, np.r_[np.asarray(d_now[k], float), np.asarray(d_new[k], float)], eff)
+            for k in d_now}
+
+
+def rank_candidates(scored: list[dict]) -> list[dict]:
+    """scored: per (candidate, repeats) {'key', 'gain', 'effort', ...}; per candidate the repeats
+    with the best gain per effort (ties: the larger gain, then fewer repeats), ranked by gain per
+    effort, then gain. Candidates that add nothing (gain <= 0) are left out."""
+    best = {}
+    for s in scored:
+        if not s["gain"] > 1e-12:
+            continue
+        s = dict(s, gain_per_effort=s["gain"] / s["effort"])
+        cur = best.get(s["key"])
+        if cur is None or (s["gain_per_effort"], s["gain"], -s["repeats"]) > (
+                cur["gain_per_effort"], cur["gain"], -cur["repeats"]):
+            best[s["key"]] = s
+    return sorted(best.values(), key=lambda s: (s["gain_per_effort"], s["gain"]), reverse=True)
+
+
+# ---------------------------------------------------------------- what to simulate
+
+@dataclass
+class _Rows:
+    """Scalar rows of one condition (an experiment at one condition): observables, coordinates
+    (profiles: one row per coordinate), whitening sigma where known."""
+
+    experiment: str
+    condition: dict
+    observables: list
+    coordinates: list = field(default_factory=list)
+
+
+def _read(obs: dict, observable: str, coordinate):
+    v = obs.get(observable)
+    if isinstance(v, tuple):
+        return float(np.interp(coordinate, v[0], v[1], left=np.nan, right=np.nan))
+    return np.nan if v is None else float(v)
+
+
+def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, heldout=(),
+                sampling_replicates: int | None = None, top: int = TOP, log=None) -> dict:
+    """The next-experiment design for diagnosis `diag` (diagnose()'s dict, with its rows' sigma)
+    made with `setup`: which effects are undecided, each candidate simulated at the base re-fit,
+    the ranking, and the top `top` as a lab protocol. ranges: {effect: (lo, hi)} strength ranges.
+    heldout: the diagnosis' held-out patterns (a candidate matching one is not offered: its
+    records would be held out). sampling_replicates: in a twin study, the truth runs averaged
+    per reading (their sampling noise is part of a record's uncertainty; None for a lab)."""
+    from warpdem.gap.diagnose import _matches
+
+    log = log or setup.log or (lambda msg: None)
+    sim = setup.simulator
+    names = [e.name for e in setup.effects]
+    theta = dict(diag["fits"]["base"]["theta"])
+    steps = {}
+    for p in setup.parameters:
+        steps[p.name] = p.step if theta[p.name] + p.step <= p.high else -p.step
+    limit = core.detection_limit_sigma(len(names))
+    verdict = diag["verdict"]
+    claimed = [verdict] if isinstance(verdict, str) and verdict != "none" else []
+    seeds = tuple(setup.seeds)
+
+    cal_rows = [r for r in diag["rows"] if not r["heldout"]]
+    sigma_now = np.array([r["sigma"] for r in cal_rows])
+    eff_now = row_efficiency([math.inf if r["dof"] is None else r["dof"] for r in cal_rows])
+    have = {(r["experiment"], tuple(sorted(r["condition"].items())), r["observable"]) for r in diag["rows"]}
+    offered, refused = [], []
+    for c in candidates:
+        if any(_matches(c.condition, h) for h in heldout):
+            refused.append({"candidate": c.key, "why": "matches a held-out pattern"})
+            continue
+        obs = [o for o in c.observables if (c.experiment, tuple(sorted(c.condition.items())), o) not in have]
+        if not obs:
+            refused.append({"candidate": c.key, "why": "every observable is already measured there"})
+            continue
+        offered.append((c, obs))
+
+    # points: the base re-fit, a step per parameter, each effect at its range's ends
+    points = [("base", theta, {})]
+    points += [(f"step:{p.name}", {**theta, p.name: theta[p.name] + steps[p.name]}, {}) for p in setup.parameters]
+    for name in names:
+        for end, s in zip(("lo", "hi"), ranges[name]):
+            points.append((f"{name}:{end}", theta, {name: float(s)}))
+    conds = list(dict.fromkeys((r["experiment"], tuple(sorted(r["condition"].items()))) for r in cal_rows))
+    conds += [(c.experiment, tuple(sorted(c.condition.items()))) for c, _ in offered]
+    conds = list(dict.fromkeys(conds))
+    noise_seeds = tuple(setup.noise_seeds)
+
+    # which conditions are seed-independent (identical base replicates): one seed there
+    if hasattr(sim, "prefetch"):
+        sim.prefetch([(exp, dict(cond), theta, {}, s) for exp, cond in conds for s in seeds])
+    base_obs = {c: [sim.simulate(c[0], dict(c[1]), theta, {}, s) for s in seeds] for c in conds}
+    seeds_of = {}
+    for c, outs in base_obs.items():
+        same = len(outs) > 1 and all(_same_obs(outs[0], o) for o in outs[1:])
+        seeds_of[c] = (seeds[0],) if same else seeds
+    extra = [(exp, dict(cond), th, st, s) for _, th, st in points[1:] for (exp, cond) in conds
+             for s in seeds_of[(exp, cond)]]
+    extra += [(exp, dict(cond), theta, {}, s) for (exp, cond) in conds if len(seeds_of[(exp, cond)]) > 1
+              for s in noise_seeds if (exp, cond) not in [(r["experiment"], tuple(sorted(r["condition"].items())))
+                                                          for r in cal_rows]]
+    log(f"gap next: {len(offered)} candidate conditions ({len(refused)} not offered), simulated with the "
+        f"{len(cal_rows)} calibration rows at the base re-fit: {len(points)} points")
+    lost_points = set()
+    try:
+        if hasattr(sim, "prefetch"):
+            sim.prefetch(extra)
+    except ConfigError:
+        pass   # the point that cannot run is named below
+
+    def at(cond, label, th, st):
+        """(R, observables...) list of observation dicts at the condition's seeds."""
+        try:
+            return [sim.simulate(cond[0], dict(cond[1]), th, st, s) for s in seeds_of[cond]]
+        except ConfigError as err:
+            lost_points.add(label)
+            log(f"gap next: {label} cannot be simulated at {cond[0]}{dict(cond[1])} ({err})")
+            return None
+
+    def vectors(cond, rows_):
+        """{point label: (R, m) values} of rows_ [(observable, coordinate)] at the condition."""
+        out = {}
+        for label, th, st in points:
+            obs = at(cond, label, th, st) if label != "base" else [base_obs[cond][seeds.index(s)]
+                                                                  for s in seeds_of[cond]]
+            if obs is None:
+                continue
+            out[label] = np.array([[_read(o, name, coord) for name, coord in rows_] for o in obs])
+        return out
+
+    # the current calibration rows at the base re-fit, per condition
+    by_cond: dict = {}
+    for k, r in enumerate(cal_rows):
+        by_cond.setdefault((r["experiment"], tuple(sorted(r["condition"].items()))), []).append(k)
+    jw_now = np.zeros((len(cal_rows), len(setup.parameters)))
+    d_now = {f"{n}:{end}": np.zeros(len(cal_rows)) for n in names for end in ("lo", "hi")}
+    for cond, idx in by_cond.items():
+        rows_ = [(cal_rows[k]["observable"], cal_rows[k]["coordinate"]) for k in idx]
+        v = vectors(cond, rows_)
+        base = v["base"]
+        for j, p in enumerate(setup.parameters):
+            if f"step:{p.name}" in v:
+                jw_now[idx, j] = _mean_change(v[f"step:{p.name}"], base) / sigma_now[idx]
+        for key in d_now:
+            if key in v:
+                d_now[key][idx] = _mean_change(v[key], base) / sigma_now[idx]
+    # effects decided already: the one claimed, and those the records already rule out (signature
+    # past the limit at the low end of the range, and not claimed)
+    now = {key: unmimicable_sigma(jw_now, d, eff_now) for key, d in d_now.items()}
+    status = {}
+    for n in names:
+        if n in claimed:
+            status[n] = "identified"
+        elif n in [x.split(":")[0] for x in lost_points]:
+            status[n] = "cannot be simulated at its range"
+        elif now[f"{n}:lo"] >= limit:
+            status[n] = "ruled out at its range"
+        else:
+            status[n] = "undecided"
+    undecided = [n for n in names if status[n] == "undecided"]
+
+    scored, table = [], []
+    for c, obs in offered:
+        cond = (c.experiment, tuple(sorted(c.condition.items())))
+        rows_ = [(o, None) for o in obs]
+        v = vectors(cond, rows_)
+        base = v["base"]
+        y = base.mean(axis=0)
+        if not np.all(np.isfinite(y)):
+            refused.append({"candidate": c.key, "why": "the simulation gives no reading of "
+                            + ", ".join(o for o, ok in zip(obs, np.isfinite(y)) if not ok)})
+            continue
+        # the simulation's noise there: the sd over the base point's seeds (and noise seeds),
+        # pooled with the parameter steps' (the same noise, a small step away)
+        reps = [base] + [v[f"step:{p.name}"] for p in setup.parameters if f"step:{p.name}" in v]
+        all_base = base
+        if len(seeds_of[cond]) > 1 and noise_seeds:
+            more = [sim.simulate(cond[0], dict(cond[1]), theta, {}, s) for s in noise_seeds]
+            all_base = np.vstack([base, [[_read(o, n_, None) for n_, _ in rows_] for o in more]])
+            reps = [all_base]
+        sd_sim = core.pooled_noise(reps)
+        r_sim = max(len(all_base), 1)
+        sim_dof = float(max(sum(len(g) - 1 for g in reps), 0)) or math.inf
+        var_sim = sd_sim ** 2 / r_sim
+        if sampling_replicates:
+            var_sim = var_sim + sd_sim ** 2 / int(sampling_replicates)
+        entry = {"candidate": c.key, "experiment": c.experiment, "condition": c.condition, "observables": obs,
+                 "base_reading": dict(zip(obs, y.tolist())), "simulation_sd": dict(zip(obs, sd_sim.tolist())),
+                 "by_repeats": []}
+        for n_rep in c.repeats:
+            lab_sd = np.abs(y) * c.cv_percent / 100.0
+            var_lab = lab_sd ** 2 / n_rep
+            sigma_c = np.sqrt(var_lab + var_sim)
+            if not np.all(sigma_c > 0):
+                continue
+            dof_c = core.welch_dof([var_lab, var_sim], [np.full(len(y), n_rep - 1.0 if n_rep > 1 else math.inf),
+                                                        np.full(len(y), sim_dof)])
+            eff_c = row_efficiency(dof_c)
+            jw_c = np.zeros((len(obs), len(setup.parameters)))
+            for j, p in enumerate(setup.parameters):
+                if f"step:{p.name}" in v:
+                    jw_c[:, j] = _mean_change(v[f"step:{p.name}"], base) / sigma_c
+            d_c = {key: (_mean_change(v[key], base) / sigma_c if key in v else np.zeros(len(obs))) for key in d_now}
+            after = candidate_sigmas(jw_now, d_now, eff_now, jw_c, d_c, eff_c)
+            gain = capped_gain({n: now[f"{n}:lo"] for n in undecided}, {n: after[f"{n}:lo"] for n in undecided},
+                               limit)
+            told_apart = {}
+            for a, b in itertools.combinations(undecided, 2):
+                cos = signature_cos(np.vstack([jw_now, jw_c]), np.r_[d_now[f"{a}:lo"], d_c[f"{a}:lo"]],
+                                    np.r_[d_now[f"{b}:lo"], d_c[f"{b}:lo"]])
+                told_apart[f"{a}|{b}"] = cos
+            row = {"key": c.key, "repeats": n_rep, "effort": c.effort(n_rep), "gain": gain,
+                   "sigma": {n: {"lo": after[f"{n}:lo"], "hi": after[f"{n}:hi"]} for n in names},
+                   "signature_cos": told_apart, "sigma_of_records": sigma_c.tolist()}
+            entry["by_repeats"].append(row)
+            scored.append({**row, "_candidate": c, "_obs": obs})
+        table.append(entry)
+    ranked = rank_candidates(scored)
+    protocol = []
+    for s in ranked[:top]:
+        c = s["_candidate"]
+        first = next((n for n in sorted(undecided, key=lambda n: -s["sigma"][n]["lo"])), None)
+        protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
+                         "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
+                         "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
+                         "gain_per_hour": s["gain_per_effort"], "note": c.note,
+                         "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
+                         "best_served": first,
+                         "reaches_limit": [n for n in undecided if s["sigma"][n]["lo"] >= limit]})
+    return {"state": {"theta_base_refit": theta, "verdict": verdict, "detection_limit_sigma": limit,
+                      "strength_ranges": {n: list(ranges[n]) for n in names}, "status": status,
+                      "undecided": undecided, "seeds": list(seeds),
+                      "sigma_now": {n: {"lo": now[f"{n}:lo"], "hi": now[f"{n}:hi"]} for n in names},
+                      "calibration_rows": len(cal_rows)},
+            "protocol": protocol, "candidates": table, "not_offered": refused,
+            "simulations": {"runs": getattr(sim, "runs", None), "reused": getattr(sim, "reused", None)}}
+
+
+def _mean_change(values, base) -> np.ndarray:
+    """Seed-by-seed change from the base point, averaged (common random numbers); a reading lost
+    at a seed counts as no change there."""
+    d = np.asarray(values, float) - np.asarray(base, float)
+    d = np.where(np.isfinite(d), d, 0.0)
+    return d.mean(axis=0)
+
+
+def _same_obs(a: dict, b: dict) -> bool:
+    if set(a) != set(b):
+        return False
+    for k in a:
+        x, y = a[k], b[k]
+        if isinstance(x, tuple) or isinstance(y, tuple):
+            if not (isinstance(x, tuple) and isinstance(y, tuple)):
+                return False
+            if not (np.array_equal(x[0], y[0]) and np.array_equal(x[1], y[1], equal_nan=True)):
+                return False
+        elif not (x == y or (x is None and y is None) or (x is not None and y is not None
+                                                         and math.isnan(float(x)) and math.isnan(float(y)))):
+            return False
+    return True
+
+
+def protocol_markdown(doc: dict) -> str:
+    """The lab protocol as Markdown: what to measure next, how often, and what it would show."""
+    st = doc["state"]
+    lim = st["detection_limit_sigma"]
+    lines = ["# The next experiment", "",
+             f"Diagnosis verdict: **{st['verdict']}**. Detection limit {lim:.2f} sigma (the unmimicable "
+             "signature an effect needs for the claim test to find it with 90 % power).", "",
+             "| effect | strength range | status | unmimicable sigma now (low - high end) |", "|---|---|---|---|"]
+    for n, (lo, hi) in st["strength_ranges"].items():
+        s = st["sigma_now"][n]
+        lines.append(f"| {n} | {lo:.3g} - {hi:.3g} | {st['status'][n]} | {s['lo']:.2f} - {s['hi']:.2f} |")
+    lines += [""]
+    if not doc["protocol"]:
+        lines += ["No candidate condition adds to an undecided effect's signature." if st["undecided"] else
+                  "No effect is undecided: nothing to design.", ""]
+    for p in doc["protocol"]:
+        cond = ", ".join(f"{k} = {v}" for k, v in sorted(p["condition"].items()))
+        lines += [f"## {p['rank']}. {p['experiment']} at {cond}", "",
+                  f"- measure: {', '.join(p['measure'])}, {p['repeats']} repeats (cv {p['cv_percent']:g} % each); "
+                  f"lab effort {p['lab_effort_h']:.3g} h",
+                  f"- gain {p['gain']:.3g} (signature added towards the limit, in limits), "
+                  f"{p['gain_per_hour']:.3g} per lab hour" + (f"; {p['note']}" if p["note"] else "")]
+        for n in st["undecided"]:
+            a, b = st["sigma_now"][n], p["sigma_after"][n]
+            lines.append(f"- {n}: {a['lo']:.2f} -> **{b['lo']:.2f}** sigma at {st['strength_ranges'][n][0]:.3g}, "
+                         f"{a['hi']:.2f} -> {b['hi']:.2f} at {st['strength_ranges'][n][1]:.3g}"
+                         + (" (reaches the limit)" if n in p["reaches_limit"] else ""))
+        close = [k.replace("|", " and ") for k, c in p["signature_cos"].items() if c > core.AMBIGUITY_COS]
+        if close:
+            lines.append(f"- still hard to tell apart there: {', '.join(close)} (|cos| > {core.AMBIGUITY_COS})")
+        lines.append("")
+    if doc["not_offered"]:
+        lines += ["Not offered: " + "; ".join(f"{r['candidate']} ({r['why']})" for r in doc["not_offered"]), ""]
+    return "\n".join(lines)
