@@ -4,7 +4,7 @@
     warpdem calibrate [hydra overrides]     the calibration chain (same as warpdem-calibrate)
     warpdem doe analyze FILE.csv ...        DOE statistics on an existing table
     warpdem lab restitution FILE.csv ...    lab readings to measurement records
-    warpdem gap diagnose|validate ...       sim-to-real gap diagnosis
+    warpdem gap diagnose|validate|next ...  sim-to-real gap diagnosis
     warpdem view PATH/results.h5            replay a recorded run in the browser
     warpdem import liggghts IN_FILE --out DIR   a LIGGGHTS input's materials as warpdem configs
 

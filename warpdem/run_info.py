@@ -44,7 +44,8 @@ def run_metadata(seed: int | None = None) -> dict:
 #: no simulated result, so it leaves the fingerprint that cached simulations and checkpoints are
 #: matched by unchanged, and improving an analysis does not re-run hours of simulation
 ANALYSIS_ONLY = ("doe/", "calibrate/chain.py", "calibrate/cli.py", "calibrate/report.py",
-                 "gap/cli.py", "gap/core.py", "gap/diagnose.py", "gap/report.py", "gap/validate.py")
+                 "gap/cli.py", "gap/core.py", "gap/diagnose.py", "gap/next.py", "gap/report.py",
+                 "gap/validate.py")
 
 
 def fingerprint_files() -> list[tuple[Path, Path]]:

@@ -2,7 +2,8 @@
 
     warpdem gap diagnose --measurements FILE [--base CASES_OR_BASE.yaml] [--effects a,b] --out DIR
         [--scale ci|bench] [--heldout key=value[,key=value]] ...
-    warpdem gap validate --cases FILE.yaml --out DIR [--scale ci|bench]
+    warpdem gap validate --cases FILE.yaml --out DIR [--scale ci|bench] [--next-budget N]
+    warpdem gap next --measurements FILE --base BASE.yaml [--effects a,b=lo:hi] [--conditions SET] --out DIR
 
 Both take --jobs N: independent simulations (replicates, finite differences, the conditions of
 one evaluation, a case's truth runs) then run in N worker processes; results do not depend on N.
@@ -93,6 +94,85 @@ def _apply_fit_options(args, data: dict) -> None:
             data[name] = getattr(args, name)
 
 
+def _base_with_effects(args):
+    """The base file (default: the CI cases file) with --effects' candidates in place of its own:
+    `name` or `name=low:high` (a strength range, used by `gap next`)."""
+    from warpdem.gap.validate import load_base
+
+    base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_cases_ci.yaml"
+    base = load_base(base_path)
+    if args.effects:
+        wanted = [e.split("=", 1)[0].strip() for e in args.effects.split(",") if e.strip()]
+        known = {e["name"]: e for e in base["effects"]}
+        from warpdem.effects import EFFECTS
+        for name in wanted:
+            check_identifier("--effects name", name)
+            if name not in known and name not in EFFECTS:
+                raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
+        base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
+    return base_path, base
+
+
+def cmd_next(args) -> int:
+    from warpdem.experiments.base import finite_or_none, write_json_atomic
+    from warpdem.fileio import atomic_write_text
+    from warpdem.gap.diagnose import check_conditions, diagnose
+    from warpdem.gap.next import (design_next, load_condition_set, parse_effect_ranges, protocol_markdown,
+                                  shipped_condition_sets)
+    from warpdem.gap.validate import make_setup
+    from warpdem.measure.records import load_records
+    from warpdem.run_info import run_metadata
+
+    base_path, base = _base_with_effects(args)
+    if args.conditions is not None:
+        candidates = load_condition_set(args.conditions, where="--conditions", allow_path=True)
+    elif (base.get("next") or {}).get("candidates") is not None:
+        candidates = load_condition_set(base["next"]["candidates"], where=f"{base_path}: next.candidates")
+    else:
+        raise ConfigError(f"--conditions is missing and {base_path} has no next.candidates; give a condition "
+                          f"set (shipped: {shipped_condition_sets()}) "
+                          "or a file")
+    records = load_records(args.measurements)
+    heldout = _parse_heldout(args.heldout)
+    setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
+    ranges = parse_effect_ranges((base.get("next") or {}).get("ranges") or {}, setup.effects)
+    ranges.update(parse_effect_ranges(args.effects, setup.effects) if args.effects and "=" in args.effects else {})
+    if not 1 <= args.top <= 10:
+        raise ConfigError(f"--top = {args.top!r}: conditions in the protocol; allowed: an integer in [1, 10]")
+    check = getattr(setup.simulator, "check_condition", None)
+    for c in candidates if check is not None else ():   # each one a condition the simulator can set
+        check(c.experiment, dict(c.condition))
+    check_conditions(records, setup.simulator, heldout)   # before anything is written or run
+    hold_until_exit(args.out, what="gap next")
+    setup.simulator.use_disk_cache(Path(args.out) / "simulations")
+    t0 = time.perf_counter()
+    _start_progress(setup.simulator).set_stage("diagnose")
+    try:
+        diag = diagnose(records, setup, heldout=heldout)
+        if _progress is not None:
+            _progress.set_stage("candidate conditions")
+        doc = design_next(setup, diag, candidates, ranges, heldout=heldout, top=args.top, log=_log)
+    finally:
+        setup.simulator.close()
+        _stop_progress()
+    doc["metadata"] = run_metadata(setup.seeds[0])
+    doc["inputs"] = {"measurements": str(args.measurements), "base": str(base_path), "scale": args.scale,
+                     "effects": args.effects, "conditions": args.conditions, "heldout": heldout, "jobs": args.jobs,
+                     "wall_time_s": time.perf_counter() - t0,
+                     "simulations": getattr(setup.simulator, "runs", None),
+                     "simulations_reused": getattr(setup.simulator, "reused", None)}
+    out = Path(args.out)
+    write_json_atomic(out / "next.json", finite_or_none(doc))
+    atomic_write_text(out / "next.md", protocol_markdown(doc))
+    if args.json:
+        _print_json({"command": "gap next", "verdict": diag["verdict"], "protocol": doc["protocol"],
+                     "out": str(out), "report": str(out / "next.md"), "next": str(out / "next.json")})
+    else:
+        top = doc["protocol"][0]["candidate"] if doc["protocol"] else "none (no candidate adds to an undecided effect)"
+        print(f"[gap next] verdict: {diag['verdict']}; next condition: {top}; protocol in {out / 'next.md'}")
+    return 0
+
+
 def cmd_diagnose(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.diagnose import check_conditions, diagnose
@@ -101,16 +181,10 @@ def cmd_diagnose(args) -> int:
     from warpdem.measure.records import load_records
     from warpdem.run_info import run_metadata
 
-    base_path = Path(args.base) if args.base else Path(__file__).resolve().parent.parent / "data" / "gap_cases_ci.yaml"
-    base = load_base(base_path)
-    if args.effects:
-        wanted = [e.strip() for e in args.effects.split(",") if e.strip()]
-        known = {e["name"]: e for e in base["effects"]}
-        from warpdem.effects import EFFECTS
-        for name in wanted:
-            if name not in known and name not in EFFECTS:
-                raise ConfigError(f"--effects: {name!r} is not an effect; allowed: {sorted(EFFECTS)}")
-        base["effects"] = [known.get(n) or {"name": n, "typical": EFFECTS[n].typical} for n in wanted]
+    if args.effects and "=" in args.effects:
+        raise ConfigError(f"--effects {args.effects!r}: strength ranges (name=low:high) are for `gap next`; "
+                          "diagnose takes effect names")
+    base_path, base = _base_with_effects(args)
     records = load_records(args.measurements)
     _apply_fit_options(args, base)
     heldout = _parse_heldout(args.heldout)
@@ -205,6 +279,17 @@ def cmd_validate(args) -> int:
             raise ConfigError(f"--only: {unknown} are not cases of {args.cases}; allowed: {names}")
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     _apply_fit_options(args, data)
+    if args.next_budget is not None:
+        from warpdem.gap.validate import MAX_ADDED
+
+        if not 0 <= args.next_budget <= MAX_ADDED:
+            raise ConfigError(f"--next-budget = {args.next_budget!r}: conditions the next-experiment loop may add "
+                              f"to a case; allowed: an integer in [0, {MAX_ADDED}]")
+        if args.next_budget and not data.get("next"):
+            raise ConfigError(f"--next-budget = {args.next_budget}: {args.cases} has no `next` section (the "
+                              "condition set the design picks from)")
+        if data.get("next"):
+            data["next"] = dict(data["next"], max_added=args.next_budget)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
     truth = setup.truth_simulator
     if truth is not None:   # what the other code cannot run: refused before any case runs
@@ -284,6 +369,25 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     v.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
     v.add_argument("--only", default=None, help="comma-separated case names: run these cases only")
+    v.add_argument("--next-budget", type=int, default=None, metavar="N",
+                   help="conditions the next-experiment loop may add to a case whose verdict is none (0-5; "
+                        "default: the cases file's next.max_added, 2 where it has a next section; 0: off)")
+    n = sub.add_parser("next", help="design the next lab test: the condition that best tells the undecided "
+                                    "effects apart, per lab hour")
+    n.add_argument("--measurements", required=True)
+    n.add_argument("--base", default=None)
+    n.add_argument("--effects", default=None,
+                   help="comma-separated candidate effects, each optionally with its strength range name=low:high "
+                        "(default range: 0.5-1 x its typical strength)")
+    n.add_argument("--conditions", default=None,
+                   help="the condition set to pick from: a shipped set's name or a file (default: the base "
+                        "file's next.candidates)")
+    n.add_argument("--out", required=True)
+    n.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
+    n.add_argument("--heldout", action="append", help="key=value[,key=value]: hold out matching records")
+    n.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
+    n.add_argument("--top", type=int, default=3, help="conditions in the protocol (default 3)")
+    n.add_argument("--json", action="store_true", help="print the result as JSON on stdout (log lines go to stderr)")
     for command in (d, v):
         command.add_argument("--json", action="store_true",
                              help="print the result as JSON on stdout (log lines go to stderr)")
@@ -308,7 +412,7 @@ def main(argv: list[str] | None = None) -> int:
     global _log_stream
     _log_stream = sys.stderr if args.json else None
     try:
-        return cmd_diagnose(args) if args.command == "diagnose" else cmd_validate(args)
+        return {"diagnose": cmd_diagnose, "validate": cmd_validate, "next": cmd_next}[args.command](args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return getattr(exc, "exit_code", 2)   # 1: the output folder is in use by another run

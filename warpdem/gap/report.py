@@ -321,4 +321,29 @@ def write_validation_report(out: Path, doc: dict):
             lines += [f"| {r['name']} | {r['effect']} | {_fmt(r['recovered_strength'])} | "
                       f"{_fmt(r['background_strength'])} | {_fmt(r['z'])} | {r['stands_out']} |"
                       for r in bg["cases_against_background"]]
+    nxt = s.get("next_design")
+    if nxt:
+        b = nxt["bars"]
+        lines += ["", "## The next experiment, measured on the truth", "",
+                  "For a case whose verdict is none (or ambiguous), the design (`warpdem gap next`) ranks the "
+                  "candidate conditions; the truth is measured at the first, the record added and the "
+                  "diagnosis run again, until an effect is claimed, every candidate is ruled out, nothing "
+                  "helps or the budget of added conditions is spent.", "",
+                  "| figure | value | bar | met |", "|---|---|---|---|",
+                  f"| cases below the detection limit with the file's design, identified (right effect, strength "
+                  f"within +-30 %) with at most two added conditions | {nxt['below_limit_identified']} of "
+                  f"{nxt['below_limit_cases']} | >= half | {b['below_limit_identified_rate>=0.5']} |",
+                  f"| null cases with a false alarm added ({nxt['null_cases']} cases) | "
+                  f"{', '.join(nxt['null_false_alarms_added']) or 'none'} | none | {b['no_false_alarm_added']} |",
+                  f"| cases found with the file's design that the loop changed ({nxt['found_cases']} found) | "
+                  f"{', '.join(nxt['found_cases_changed']) or 'none'} | none | {b['found_cases_unchanged']} |",
+                  f"| mimic cases resolved by the recommended conditions ({nxt['mimic_cases']} cases) | "
+                  f"{', '.join(nxt['mimic_resolved']) or 'none'} | all | {b['mimic_resolved_by_recommendation']} |",
+                  "", "| case | truth | verdict before | conditions added | verdict after each | strength after each "
+                  "| final strength error | stopped |", "|---|---|---|---|---|---|---|---|"]
+        for r in nxt["cases"]:
+            lines.append(f"| {r['name']} | {r['effect']} {_fmt(r['strength']) if r['effect'] != 'none' else ''} | "
+                         f"{r['verdict_before']} | {'; '.join(r['conditions_added']) or 'none'} | "
+                         f"{'; '.join(str(v) for v in r['verdicts'])} | "
+                         f"{'; '.join(_fmt(v) for v in r['strengths'])} | {_fmt(r['strength_error'])} | {r['stopped']} |")
     _write(out / "validation.md", "\n".join(lines) + "\n")

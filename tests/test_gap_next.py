@@ -1,0 +1,319 @@
+"""The next-experiment design (warpdem.gap.next): its maths on known answers, condition sets as
+checked data, the design on the closed-form toy simulator, the loop in `warpdem gap validate`
+and the `warpdem gap next` command (all in seconds)."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from warpdem.errors import ConfigError
+from warpdem.gap import cli, core
+from warpdem.gap import next as nx
+
+# ---------------------------------------------------------------- the maths
+
+
+def test_unmimicable_sigma_is_the_part_no_parameter_reproduces():
+    jw = np.array([[1.0], [0.0], [0.0]])
+    assert nx.unmimicable_sigma(jw, [3.0, 4.0, 0.0]) == pytest.approx(4.0)
+    # a row weighted by its efficiency counts that much of its square
+    assert nx.unmimicable_sigma(jw, [3.0, 4.0, 2.0], [1.0, 1.0, 0.25]) == pytest.approx(np.sqrt(16 + 1))
+    # a signature the parameters can follow exactly is mimicable: nothing left
+    assert nx.unmimicable_sigma(jw, [5.0, 0.0, 0.0]) == pytest.approx(0.0)
+
+
+def test_a_new_row_where_the_parameter_and_the_effect_part_makes_the_effect_visible():
+    # one row: e and the effect move it alike (mimicable); a second row where only the effect acts
+    jw_now, d_now = np.array([[1.0]]), {"vr": np.array([1.0])}
+    assert nx.unmimicable_sigma(jw_now, d_now["vr"]) == pytest.approx(0.0)
+    after = nx.candidate_sigmas(jw_now, d_now, [1.0], np.array([[1.0]]), {"vr": np.array([3.0])}, [1.0])
+    # residual of (1, 3) off span (1, 1): |1 - 3| / sqrt(2)
+    assert after["vr"] == pytest.approx(2.0 / np.sqrt(2.0))
+    # and the same row whose efficiency is 0.5 counts half as much of its square
+    half = nx.candidate_sigmas(jw_now, d_now, [1.0], np.array([[1.0]]), {"vr": np.array([3.0])}, [0.5])
+    assert 0.0 < half["vr"] < after["vr"]
+
+
+def test_row_efficiency_is_that_of_a_t_normal_score():
+    assert nx.row_efficiency([np.inf, 4.0, 24.0]).tolist() == pytest.approx([1.0, 5 / 7, 25 / 27])
+
+
+def test_gain_counts_signature_only_up_to_the_detection_limit():
+    lim = 4.0
+    assert nx.capped_gain({"a": 1.0, "b": 3.0}, {"a": 2.0, "b": 9.0}, lim) == pytest.approx((1.0 + 1.0) / lim)
+    assert nx.capped_gain({"a": 5.0}, {"a": 9.0}, lim) == 0.0
+
+
+def test_ranking_takes_each_candidates_best_repeats_per_effort_and_drops_what_adds_nothing():
+    scored = [{"key": "h=0.6", "repeats": 10, "effort": 0.7, "gain": 0.4},
+              {"key": "h=0.6", "repeats": 50, "effort": 1.5, "gain": 0.6},
+              {"key": "h=0.02", "repeats": 25, "effort": 1.0, "gain": 0.5},
+              {"key": "h=0.2", "repeats": 25, "effort": 1.0, "gain": 0.0}]
+    ranked = nx.rank_candidates(scored)
+    assert [r["key"] for r in ranked] == ["h=0.6", "h=0.02"]
+    assert ranked[0]["repeats"] == 10 and ranked[0]["gain_per_effort"] == pytest.approx(0.4 / 0.7)
+
+
+def test_signature_cos_says_when_two_effects_cannot_be_told_apart():
+    jw = np.array([[1.0], [1.0], [1.0]])
+    assert nx.signature_cos(jw, [0.0, 1.0, -1.0], [0.0, 2.0, -2.0]) == pytest.approx(1.0)
+    assert nx.signature_cos(jw, [1.0, -1.0, 0.0], [1.0, 1.0, -2.0]) == pytest.approx(0.0, abs=1e-12)
+
+
+# ---------------------------------------------------------------- condition sets are data
+
+ENTRY = {"experiment": "inclined_plate", "condition": {"partner": "steel"}, "vary": {"drop_height": [0.05, 0.6]},
+         "observables": ["restitution"], "cv_percent": 3.0, "repeats": [10, 25],
+         "cost": {"setup_h": 0.5, "per_repeat_h": 0.02}}
+
+
+def test_a_condition_set_expands_its_vary_grid_and_states_each_runs_cost():
+    cands = nx.check_condition_set([ENTRY], "set")
+    assert [c.condition for c in cands] == [{"partner": "steel", "drop_height": 0.05},
+                                            {"partner": "steel", "drop_height": 0.6}]
+    assert cands[0].effort(25) == pytest.approx(0.5 + 25 * 0.02)
+    assert cands[0].key == "inclined_plate[drop_height=0.05,partner=steel]"
+
+
+@pytest.mark.parametrize("change, match", [
+    ({"experiment": "wind_tunnel"}, r"candidates\[0\]\.experiment = 'wind_tunnel'"),
+    ({"observables": ["height_profile"]}, r"observables\[0\] = 'height_profile'"),
+    ({"vary": {"drop_height": [0.1, -1.0]}}, r"drop_height = -1.0 is outside the allowed range"),
+    ({"vary": {"drop_height": ["${oc.env:HOME}"]}}, r"vary\.drop_height\[0\]"),
+    ({"condition": {"partner": "steel; rm"}}, r"partner = 'steel; rm'"),
+    ({"repeats": [0]}, r"repeats\[0\] = 0; allowed: a whole number in \[1, 1000\]"),
+    ({"cost": {"per_repeat_h": 0}}, r"cost\.per_repeat_h"),
+    ({"cost": {"setup": 1}}, r"cost = \{'setup': 1\}"),
+    ({"cv_percent": float("nan")}, r"cv_percent"),
+    ({"colour": "red"}, r"unknown field\(s\) \['colour'\]"),
+])
+def test_a_bad_condition_set_entry_names_the_field(change, match):
+    with pytest.raises(ConfigError, match=match):
+        nx.check_condition_set([dict(ENTRY, **change)], "set")
+
+
+def test_a_condition_set_names_only_shipped_sets_unless_a_path_is_allowed(tmp_path):
+    assert "inclined_plate_sphere_ci" in nx.shipped_condition_sets()
+    f = tmp_path / "mine.yaml"
+    f.write_text(yaml.safe_dump({"format": nx.FORMAT, "version": 1, "candidates": [ENTRY]}))
+    # a cases file's `candidates: NAME` is not a path
+    with pytest.raises(ConfigError, match=r"not a shipped condition set; shipped"):
+        nx.load_condition_set(str(f))
+    assert len(nx.load_condition_set(str(f), allow_path=True)) == 2
+    with pytest.raises(ConfigError, match=r"declared twice"):
+        nx.check_condition_set([ENTRY, ENTRY], "set")
+    with pytest.raises(ConfigError, match=r"format = 'other'"):
+        nx.check_condition_set({"format": "other", "candidates": [ENTRY]}, "set")
+
+
+def test_shipped_condition_sets_load():
+    for name in nx.shipped_condition_sets():
+        assert nx.load_condition_set(name)
+
+
+def test_strength_ranges_default_to_half_to_one_typical_and_are_checked():
+    from warpdem.gap.diagnose import EffectSpec
+
+    effects = [EffectSpec("velocity_restitution", 0.02, 0.0, 0.5), EffectSpec("cohesion", 0.02, 0.0, 1.0)]
+    r = nx.parse_effect_ranges("velocity_restitution=0.01:0.03,cohesion", effects)
+    assert r == {"velocity_restitution": (0.01, 0.03), "cohesion": pytest.approx((0.01, 0.02))}
+    for bad, match in [("velocity_restitution=0.03:0.01", r"low < high"),
+                       ("velocity_restitution=0:0.01", r"not 0"),
+                       ("velocity_restitution=0.1:0.9", r"within the effect's bounds \[0.0, 0.5\]"),
+                       ("gravity=1:2", r"'gravity': not a candidate effect"),
+                       ("cohesion=a:b", r"'a' is not a number")]:
+        with pytest.raises(ConfigError, match=match):
+            nx.parse_effect_ranges(bad, effects)
+
+
+# ---------------------------------------------------------------- the design on the toy simulator
+
+TOY = {
+    "format": "warpdem-gap-cases", "version": 1, "simulator": {"kind": "toy", "noise": 0.0},
+    "parameters": [{"name": "e", "step": 0.02, "low": 0.05, "high": 0.95}],
+    "effects": [{"name": "velocity_restitution", "typical": 0.02, "low": 0.0, "high": 0.5},
+                {"name": "cohesion", "typical": 0.02, "low": 0.0, "high": 1.0}],
+    "seeds": [1], "gn_steps": 3,
+    "design": [{"experiment": "inclined_plate", "condition": {"drop_height": h},
+                "observables": ["restitution"], "cv_percent": 3.0, "n_repeats": 25} for h in (0.1, 0.15)],
+    "next": {"max_added": 2, "candidates": [
+        {"experiment": "inclined_plate", "vary": {"drop_height": [0.01, 0.05, 0.15, 0.4, 1.0]},
+         "observables": ["restitution"], "cv_percent": 3.0, "repeats": [10, 25],
+         "cost": {"setup_h": 0.5, "per_repeat_h": 0.02}}]},
+    "cases": [{"name": "vr", "effect": "velocity_restitution", "strength": 0.015, "seed": 1},
+              {"name": "coh", "effect": "cohesion", "strength": 0.015, "seed": 2},
+              {"name": "null", "effect": "none", "seed": 3},
+              {"name": "vr_mimic", "effect": "velocity_restitution", "strength": 0.03, "seed": 4,
+               "expect": "not_identifiable", "heldout": [{"drop_height": 0.15}]}]}
+
+
+def _toy_diagnosis(cases=TOY, case_name="vr"):
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.validate import make_setup, twin_records
+
+    setup = make_setup(cases)
+    case = next(c for c in cases["cases"] if c["name"] == case_name)
+    recs = twin_records(setup, cases["design"], case, np.random.default_rng(7))
+    return setup, diagnose(recs, setup, heldout=case.get("heldout", ()))
+
+
+def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitution():
+    setup, diag = _toy_diagnosis()
+    cands = nx.load_condition_set(TOY["next"]["candidates"])
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    doc = nx.design_next(setup, diag, cands, ranges)
+    st = doc["state"]
+    assert diag["verdict"] == "none" and st["undecided"] == ["velocity_restitution", "cohesion"]
+    # 0.15 m is measured already: not offered; the others are, each with its best repeats
+    assert [r["candidate"] for r in doc["not_offered"]] == ["inclined_plate[drop_height=0.15]"]
+    prot = doc["protocol"]
+    assert len(prot) == 3 and prot[0]["gain_per_hour"] >= prot[1]["gain_per_hour"] >= prot[2]["gain_per_hour"]
+    # cohesion (e - s / v) shows at the lowest drop, velocity restitution (e - s v^0.4) at the
+    # highest: those two extremes lead, the middle heights add less
+    assert {p["condition"]["drop_height"] for p in prot[:2]} == {0.01, 1.0}
+    for p in prot:
+        for n in st["undecided"]:
+            assert p["sigma_after"][n]["lo"] >= st["sigma_now"][n]["lo"] - 1e-9
+            # the signature grows with the strength (both ends simulated)
+            assert p["sigma_after"][n]["hi"] > p["sigma_after"][n]["lo"]
+    # the figures are the maths' on what was simulated: recomputed from the table's rows
+    by = {c["candidate"]: c for c in doc["candidates"]}
+    assert set(by) == {"inclined_plate[drop_height=0.01]", "inclined_plate[drop_height=0.05]",
+                       "inclined_plate[drop_height=0.4]", "inclined_plate[drop_height=1.0]"}
+    assert doc["state"]["detection_limit_sigma"] == pytest.approx(core.detection_limit_sigma(2))
+    md = nx.protocol_markdown(doc)
+    assert md.startswith("# The next experiment") and "## 1. inclined_plate at drop_height = " in md
+    assert "repeats" in md and "lab effort" in md
+
+
+def test_an_effect_the_records_already_exclude_is_ruled_out_not_designed_for():
+    setup, diag = _toy_diagnosis()
+    cands = nx.load_condition_set(TOY["next"]["candidates"])
+    # at 20x typical velocity restitution would move these two heights far past the limit
+    ranges = nx.parse_effect_ranges("velocity_restitution=0.3:0.4", setup.effects)
+    doc = nx.design_next(setup, diag, cands, ranges)
+    assert doc["state"]["status"]["velocity_restitution"] == "ruled out at its range"
+    assert doc["state"]["undecided"] == ["cohesion"]
+
+
+def test_a_held_out_condition_is_not_offered_unless_it_may_replace_its_records():
+    setup, diag = _toy_diagnosis(case_name="vr_mimic")
+    cands = nx.load_condition_set(TOY["next"]["candidates"])
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}])
+    assert {"candidate": "inclined_plate[drop_height=0.15]", "why": "matches a held-out pattern"} in doc["not_offered"]
+    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}], replace_heldout=True)
+    assert "inclined_plate[drop_height=0.15]" in [c["candidate"] for c in doc["candidates"]]
+
+
+# ---------------------------------------------------------------- the loop and the command
+
+
+def test_the_loop_in_a_twin_study_finds_what_the_design_could_not_see(tmp_path):
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(TOY))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    by = {c["name"]: c for c in doc["cases"]}
+    for name in ("vr", "coh"):
+        nd = by[name]["next_design"]
+        # below the limit with the two heights, found after one or two added conditions
+        assert nd["before"]["detectable"] is False and nd["before"]["verdict"] == "none"
+        assert 1 <= nd["conditions_added"] <= 2 and nd["stopped"] == "identified"
+        assert by[name]["verdict"] == by[name]["effect"] and abs(by[name]["strength_error"]) <= 0.3
+        assert nd["steps"][-1]["verdict"] == by[name]["effect"]
+    # the null case may add conditions, but no claim comes of them
+    assert by["null"]["verdict"] == "none" and by["null"]["next_design"]["stopped"] == "budget spent"
+    # the mimic case is resolved by what the design recommended
+    assert by["vr_mimic"]["next_design"]["before"]["true_effect_identifiable"] is False
+    assert by["vr_mimic"]["verdict"] == "velocity_restitution" and by["vr_mimic"]["mimic_reported_correctly"] is True
+    s = doc["summary"]["next_design"]
+    assert s["below_limit_cases"] == 2 and s["below_limit_identified_rate"] == 1.0
+    assert all(s["bars"][k] for k in ("below_limit_identified_rate>=0.5", "no_false_alarm_added",
+                                      "mimic_resolved_by_recommendation"))
+    # the records added are in the case's measurements, seeds after the design's
+    recs = yaml.safe_load((tmp_path / "out" / "vr" / "measurements.yaml").read_text())["records"]
+    assert len(recs) == 2 + by["vr"]["next_design"]["conditions_added"]
+    md = (tmp_path / "out" / "validation.md").read_text()
+    assert "## The next experiment, measured on the truth" in md and "| vr | velocity_restitution" in md
+    # --next-budget 0 switches the loop off: the verdicts are the design's alone
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "off"), "--only", "vr",
+                     "--next-budget", "0"]) == 0
+    off = json.loads((tmp_path / "off" / "validation.json").read_text())
+    assert off["cases"][0]["verdict"] == "none" and "next_design" not in off["cases"][0]
+
+
+def test_a_case_found_with_the_design_adds_nothing(tmp_path):
+    cases = dict(TOY, design=[dict(d, condition={"drop_height": h}) for d, h in
+                              zip(TOY["design"] * 3, (0.01, 0.1, 1.0))],
+                 cases=[{"name": "vr_strong", "effect": "velocity_restitution", "strength": 0.05, "seed": 5}])
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(cases))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    c = json.loads((tmp_path / "out" / "validation.json").read_text())["cases"][0]
+    assert c["verdict"] == "velocity_restitution" and c["next_design"]["steps"] == []
+    assert c["next_design"]["stopped"] == "identified"
+
+
+def test_gap_next_command_writes_the_protocol(tmp_path, capsys):
+    from warpdem.gap.validate import make_setup, twin_records
+    from warpdem.measure.records import save_records
+
+    base = tmp_path / "base.yaml"
+    base.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k not in ("design", "cases")}))
+    setup = make_setup(TOY)
+    recs = twin_records(setup, TOY["design"], TOY["cases"][0], np.random.default_rng(3))
+    save_records(tmp_path / "m.yaml", recs)
+    out = tmp_path / "next"
+    assert cli.main(["next", "--measurements", str(tmp_path / "m.yaml"), "--base", str(base),
+                     "--effects", "velocity_restitution=0.01:0.02,cohesion", "--out", str(out), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    doc = json.loads((out / "next.json").read_text())
+    assert printed["protocol"][0]["candidate"] == doc["protocol"][0]["candidate"]
+    assert doc["state"]["strength_ranges"]["velocity_restitution"] == [0.01, 0.02]
+    assert len(doc["protocol"]) == 3 and doc["metadata"]["seed"] == 1 and "git_revision" in doc["metadata"]
+    assert (out / "next.md").read_text().startswith("# The next experiment")
+    # run again: every simulation is read back
+    assert cli.main(["next", "--measurements", str(tmp_path / "m.yaml"), "--base", str(base),
+                     "--out", str(out)]) == 0
+    assert json.loads((out / "next.json").read_text())["inputs"]["simulations"] == 0
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--effects", "velocity_restitution=2:1"], r"strength range of velocity_restitution"),
+    (["--conditions", "no_such_set"], r"--conditions = 'no_such_set': not a shipped condition set nor a file"),
+    (["--top", "0"], r"--top = 0"),
+    (["--effects", "gravity"], r"'gravity' is not an effect"),
+])
+def test_gap_next_refuses_bad_input_before_any_work(tmp_path, capsys, extra, match):
+    import re
+
+    base = tmp_path / "base.yaml"
+    base.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k not in ("design", "cases")}))
+    m = tmp_path / "m.yaml"
+    m.write_text(yaml.safe_dump({"format": "warpdem-measurements", "version": 1, "records": [
+        {"id": "r", "experiment": "inclined_plate", "observable": "restitution", "value": 0.4, "cv_percent": 3.0,
+         "n_repeats": 25, "source": "lab", "condition": {"drop_height": 0.1}}]}))
+    assert cli.main(["next", "--measurements", str(m), "--base", str(base), "--out", str(tmp_path / "o")]
+                    + extra) == 2
+    err = capsys.readouterr().err
+    assert re.search(match, err) and "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+def test_a_bad_next_section_in_a_cases_file_names_the_field(tmp_path):
+    from warpdem.gap.validate import load_cases
+
+    for nxt, match in [({"candidates": "nope"}, r"next\.candidates = 'nope'"),
+                       ({"candidates": "inclined_plate_sphere_ci", "max_added": 9}, r"next\.max_added = 9"),
+                       ({"candidates": "inclined_plate_sphere_ci", "ranges": {"cohesion": [1]}},
+                        r"next\.ranges\.cohesion"),
+                       ({"max_added": 1}, r"next\.candidates is missing")]:
+        path = tmp_path / "c.yaml"
+        path.write_text(yaml.safe_dump(dict(TOY, next=nxt)))
+        with pytest.raises(ConfigError, match=match):
+            load_cases(path)
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k != "next"}))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o"), "--next-budget", "1"]) == 2
