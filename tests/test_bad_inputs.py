@@ -290,7 +290,10 @@ def _env():
     (["-m", "warpdem", "seed=nan"], ["seed = nan"], 2),
     (["-m", "warpdem.calibrate.cli", "target=nan"], ["target = nan"], 2),
     (["-m", "warpdem", "calibrate", "launcher=ray_cluster_typo"], ["launcher", "ray_cluster_typo"], 2),
-], ids=["unknown-command", "run-frame-interval", "bare-overrides-seed", "warpdem-calibrate-target", "launcher"])
+    (["-m", "warpdem", "gap", "next", "--measurements", "m.yaml", "--out", "outputs/n", "--conditions", "nope"],
+     ["--conditions = 'nope': not a shipped condition set nor a file", "inclined_plate_sphere_ci"], 2),
+], ids=["unknown-command", "run-frame-interval", "bare-overrides-seed", "warpdem-calibrate-target", "launcher",
+        "gap-next-conditions"])
 def test_real_command_line(argv, expected, code, tmp_path):
     proc = subprocess.run([sys.executable, *argv], cwd=tmp_path, env=_env(), capture_output=True, text=True,
                           timeout=120)

@@ -198,14 +198,15 @@ def test_an_effect_the_records_already_exclude_is_ruled_out_not_designed_for():
     assert doc["state"]["undecided"] == ["cohesion"]
 
 
-def test_a_held_out_condition_is_not_offered_unless_it_may_replace_its_records():
+def test_a_condition_a_held_out_pattern_matches_is_not_offered():
     setup, diag = _toy_diagnosis(case_name="vr_mimic")
     cands = nx.load_condition_set(TOY["next"]["candidates"])
     ranges = nx.parse_effect_ranges(None, setup.effects)
-    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}])
-    assert {"candidate": "inclined_plate[drop_height=0.15]", "why": "matches a held-out pattern"} in doc["not_offered"]
-    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}], replace_heldout=True)
-    assert "inclined_plate[drop_height=0.15]" in [c["candidate"] for c in doc["candidates"]]
+    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}, {"drop_height": 1.0}])
+    assert {"candidate": "inclined_plate[drop_height=1.0]", "why": "matches a held-out pattern"} in doc["not_offered"]
+    assert "inclined_plate[drop_height=1.0]" not in [c["candidate"] for c in doc["candidates"]]
+    # the held-out records' condition, measured already, is not offered either
+    assert "inclined_plate[drop_height=0.15]" in [r["candidate"] for r in doc["not_offered"]]
 
 
 # ---------------------------------------------------------------- the loop and the command
@@ -317,3 +318,15 @@ def test_a_bad_next_section_in_a_cases_file_names_the_field(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k != "next"}))
     assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o"), "--next-budget", "1"]) == 2
+
+
+def test_next_conditions_runs_the_loop_on_a_cases_file_without_a_next_section(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k != "next"}))
+    sets = tmp_path / "set.yaml"
+    sets.write_text(yaml.safe_dump({"format": nx.FORMAT, "version": 1, "candidates": TOY["next"]["candidates"]}))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o"), "--only", "coh",
+                     "--next-conditions", str(sets), "--next-budget", "1"]) == 0
+    c = json.loads((tmp_path / "o" / "validation.json").read_text())["cases"][0]
+    assert c["next_design"]["max_added"] == 1 and c["next_design"]["conditions_added"] == 1
+    assert c["next_design"]["steps"][0]["added"] == "inclined_plate[drop_height=0.01]"

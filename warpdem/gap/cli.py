@@ -279,6 +279,16 @@ def cmd_validate(args) -> int:
             raise ConfigError(f"--only: {unknown} are not cases of {args.cases}; allowed: {names}")
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     _apply_fit_options(args, data)
+    if args.next_conditions is not None:
+        # the loop on any cases file: its `next` section's candidates replaced (or given)
+        from warpdem.gap.next import CONDITION_SET_DIR, load_condition_set, shipped_condition_sets
+        from warpdem.yamlfile import load_yaml_file
+
+        load_condition_set(args.next_conditions, where="--next-conditions", allow_path=True)   # checked
+        src = CONDITION_SET_DIR / f"{args.next_conditions}.yaml" \
+            if args.next_conditions in shipped_condition_sets() else Path(args.next_conditions)
+        doc = load_yaml_file(src, what="condition set")
+        data["next"] = dict(data.get("next") or {}, candidates=doc["candidates"])
     if args.next_budget is not None:
         from warpdem.gap.validate import MAX_ADDED
 
@@ -369,6 +379,9 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     v.add_argument("--jobs", type=int, default=1, help="worker processes for the simulations (default 1)")
     v.add_argument("--only", default=None, help="comma-separated case names: run these cases only")
+    v.add_argument("--next-conditions", default=None, metavar="SET",
+                   help="run the next-experiment loop with this condition set (a shipped set's name or a "
+                        "file) in place of the cases file's next.candidates")
     v.add_argument("--next-budget", type=int, default=None, metavar="N",
                    help="conditions the next-experiment loop may add to a case whose verdict is none (0-5; "
                         "default: the cases file's next.max_added, 2 where it has a next section; 0: off)")

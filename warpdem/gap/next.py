@@ -344,17 +344,13 @@ def _read(obs: dict, observable: str, coordinate):
 
 
 def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, heldout=(),
-                sampling_replicates: int | None = None, top: int = TOP, log=None,
-                replace_heldout: bool = False) -> dict:
+                sampling_replicates: int | None = None, top: int = TOP, log=None) -> dict:
     """The next-experiment design for diagnosis `diag` (diagnose()'s dict, with its rows' sigma)
     made with `setup`: which effects are undecided, each candidate simulated at the base re-fit,
     the ranking, and the top `top` as a lab protocol. ranges: {effect: (lo, hi)} strength ranges.
     heldout: the diagnosis' held-out patterns (a candidate matching one is not offered: its
     records would be held out). sampling_replicates: in a twin study, the truth runs averaged
-    per reading (their sampling noise is part of a record's uncertainty; None for a lab).
-    replace_heldout: heldout holds exact conditions, and a candidate at one of them (that no other
-    pattern matches) is offered, measured for calibration in place of the held-out records there
-    (a twin study's loop: the held-out records of a mimic case are the conditions it lacks)."""
+    per reading (their sampling noise is part of a record's uncertainty; None for a lab)."""
     from warpdem.gap.diagnose import _matches
 
     log = log or setup.log or (lambda msg: None)
@@ -372,16 +368,14 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     cal_rows = [r for r in diag["rows"] if not r["heldout"]]
     sigma_now = np.array([r["sigma"] for r in cal_rows])
     eff_now = row_efficiency([math.inf if r["dof"] is None else r["dof"] for r in cal_rows])
-    have = {(r["experiment"], tuple(sorted(r["condition"].items())), r["observable"]) for r in diag["rows"]
-            if not (replace_heldout and r["heldout"])}
+    have = {(r["experiment"], tuple(sorted(r["condition"].items())), r["observable"]) for r in diag["rows"]}
     offered, refused = [], []
     for c in candidates:
         if any(_matches(c.condition, h) for h in heldout):
-            others = [h for h in heldout if h != c.condition]
-            if not (replace_heldout and len(others) < len(heldout)
-                    and not any(_matches(c.condition, h) for h in others)):
-                refused.append({"candidate": c.key, "why": "matches a held-out pattern"})
-                continue
+            # its records would be held out, and those a held-out pattern keeps are checks of
+            # the fit, not data to find an effect with
+            refused.append({"candidate": c.key, "why": "matches a held-out pattern"})
+            continue
         obs = [o for o in c.observables if (c.experiment, tuple(sorted(c.condition.items())), o) not in have]
         if not obs:
             refused.append({"candidate": c.key, "why": "every observable is already measured there"})

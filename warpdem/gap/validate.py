@@ -432,18 +432,12 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                                            "detectable", "unmimicable_sigma_at_strength", "detection_limit_sigma",
                                            "true_effect_identifiable", "rank_of_true_effect")}
         stop = None
-        # held out by exact condition from here on (the same records), so that a condition the
-        # design picks can leave the held-out set: measured for calibration, in place of its
-        # held-out records
-        heldout = list({(r["experiment"], tuple(sorted(r["condition"].items()))): dict(r["condition"])
-                        for r in diag["rows"] if r["heldout"]}.values())
         for i in range(max_added + 1):
             if diag["verdict"] != "none" and not isinstance(diag["verdict"], dict):
                 stop = "identified"
                 break
             design = design_next(setup, diag, candidates, ranges, heldout=heldout,
-                                 sampling_replicates=int(data.get("truth_replicates", 1)), log=log,
-                                 replace_heldout=True)
+                                 sampling_replicates=int(data.get("truth_replicates", 1)), log=log)
             if not design["state"]["undecided"]:
                 stop = "ruled out"
                 break
@@ -458,19 +452,12 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                      "observables": list(pick["measure"]), "cv_percent": pick["cv_percent"],
                      "n_repeats": int(pick["repeats"])}
             log(f"gap next: case {case['name']}: adding {pick['candidate']} ({pick['repeats']} repeats)")
-            replaced = pick["condition"] in heldout
-            if replaced:
-                heldout = [h for h in heldout if h != pick["condition"]]
-                keep = [k for k, r in enumerate(recs) if not (r.experiment == pick["experiment"]
-                                                              and r.condition == pick["condition"])]
-                recs, dofs[:] = [recs[k] for k in keep], [dofs[k] for k in keep]
             recs = recs + twin_records(setup, [entry], case, rng, missing,
                                        replicates=int(data.get("truth_replicates", 1)), dofs=dofs,
                                        first_index=len(data["design"]) + i)
             diag = run_diagnosis()
             step_rec = case_record(diag, case, missing)
             steps.append({"added": pick["candidate"], "experiment": pick["experiment"],
-                          "replaced_heldout": replaced,
                           "condition": pick["condition"], "observables": pick["measure"],
                           "repeats": pick["repeats"], "lab_effort_h": pick["lab_effort_h"],
                           "predicted_sigma": pick["sigma_after"], "undecided": design["state"]["undecided"],
