@@ -330,3 +330,23 @@ def test_next_conditions_runs_the_loop_on_a_cases_file_without_a_next_section(tm
     c = json.loads((tmp_path / "o" / "validation.json").read_text())["cases"][0]
     assert c["next_design"]["max_added"] == 1 and c["next_design"]["conditions_added"] == 1
     assert c["next_design"]["steps"][0]["added"] == "inclined_plate[drop_height=0.01]"
+
+
+def test_a_noisy_candidate_carries_its_simulation_noise_into_the_sigma_it_would_reach():
+    noisy = dict(TOY, simulator={"kind": "toy", "noise": 0.01}, seeds=[1, 2], noise_seeds=[3, 4, 5])
+    setup, diag = _toy_diagnosis(noisy)
+    cands = nx.load_condition_set(TOY["next"]["candidates"])
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    quiet = nx.design_next(*_toy_diagnosis()[:2], cands, ranges)
+    doc = nx.design_next(setup, diag, cands, ranges)
+    by = {c["candidate"]: c for c in doc["candidates"]}
+    top = by["inclined_plate[drop_height=1.0]"]
+    # the sd over the five seeds at the base re-fit, not zero; and the record's sigma above the lab's alone
+    assert top["simulation_sd"]["restitution"] > 0.002
+    row = next(r for r in top["by_repeats"] if r["repeats"] == 25)
+    lab = abs(top["base_reading"]["restitution"]) * 0.03 / 5
+    assert row["sigma_of_records"][0] > lab * 1.05
+    # so the same condition promises less than on the noise-free simulator
+    q = next(r for r in next(c for c in quiet["candidates"] if c["candidate"] == top["candidate"])["by_repeats"]
+             if r["repeats"] == 25)
+    assert row["sigma"]["velocity_restitution"]["hi"] < q["sigma"]["velocity_restitution"]["hi"]

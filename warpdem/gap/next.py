@@ -403,9 +403,11 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
         seeds_of[c] = (seeds[0],) if same else seeds
     extra = [(exp, dict(cond), th, st, s) for _, th, st in points[1:] for (exp, cond) in conds
              for s in seeds_of[(exp, cond)]]
-    extra += [(exp, dict(cond), theta, {}, s) for (exp, cond) in conds if len(seeds_of[(exp, cond)]) > 1
-              for s in noise_seeds if (exp, cond) not in [(r["experiment"], tuple(sorted(r["condition"].items())))
-                                                          for r in cal_rows]]
+    # the candidates' simulation noise from the noise seeds too (the calibration rows' sigma is
+    # the diagnosis')
+    n_cal_conds = len(dict.fromkeys((r["experiment"], tuple(sorted(r["condition"].items()))) for r in cal_rows))
+    extra += [(exp, dict(cond), theta, {}, s) for (exp, cond) in conds[n_cal_conds:]
+              if len(seeds_of[(exp, cond)]) > 1 for s in noise_seeds]
     log(f"gap next: {len(offered)} candidate conditions ({len(refused)} not offered), simulated with the "
         f"{len(cal_rows)} calibration rows at the base re-fit: {len(points)} points")
     lost_points = set()
