@@ -29,8 +29,16 @@ next:
   max_added: 2
 cases:
   - {name: vr_weak, effect: velocity_restitution, strength: 1.5e-5, seed: 1}
+  - {name: vr_weak_b, effect: velocity_restitution, strength: 1.5e-5, seed: 5}
+  - {name: vr_weak_c, effect: velocity_restitution, strength: 1.5e-5, seed: 6}
   - {name: coh_weak, effect: cohesion, strength: 1.5e+4, seed: 2}
+  - {name: coh_weak_b, effect: cohesion, strength: 1.5e+4, seed: 7}
+  - {name: coh_weak_c, effect: cohesion, strength: 1.5e+4, seed: 8}
+  - {name: vr_strong, effect: velocity_restitution, strength: 4.0e-5, seed: 9}
+  - {name: coh_strong, effect: cohesion, strength: 4.0e+4, seed: 10}
   - {name: null_case, effect: none, seed: 3}
+  - {name: null_b, effect: none, seed: 11}
+  - {name: null_c, effect: none, seed: 12}
   - name: vr_one_height
     effect: velocity_restitution
     strength: 3.0e-5
