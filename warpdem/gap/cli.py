@@ -177,7 +177,7 @@ def cmd_diagnose(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.gap.diagnose import check_conditions, diagnose
     from warpdem.gap.report import write_diagnosis_report
-    from warpdem.gap.validate import load_base, make_setup
+    from warpdem.gap.validate import make_setup
     from warpdem.measure.records import load_records
     from warpdem.run_info import run_metadata
 

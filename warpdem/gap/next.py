@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -324,17 +324,6 @@ def rank_candidates(scored: list[dict]) -> list[dict]:
 
 
 # ---------------------------------------------------------------- what to simulate
-
-@dataclass
-class _Rows:
-    """Scalar rows of one condition (an experiment at one condition): observables, coordinates
-    (profiles: one row per coordinate), whitening sigma where known."""
-
-    experiment: str
-    condition: dict
-    observables: list
-    coordinates: list = field(default_factory=list)
-
 
 def _read(obs: dict, observable: str, coordinate):
     v = obs.get(observable)
