@@ -350,3 +350,20 @@ def test_a_noisy_candidate_carries_its_simulation_noise_into_the_sigma_it_would_
     q = next(r for r in next(c for c in quiet["candidates"] if c["candidate"] == top["candidate"])["by_repeats"]
              if r["repeats"] == 25)
     assert row["sigma"]["velocity_restitution"]["hi"] < q["sigma"]["velocity_restitution"]["hi"]
+
+
+def test_a_candidate_the_simulator_cannot_run_is_not_offered_and_the_others_are(monkeypatch):
+    setup, diag = _toy_diagnosis()
+    real = setup.simulator.compute
+
+    def no_high_drops(experiment, condition, theta, strengths, seed):
+        if condition["drop_height"] > 0.5:
+            raise ConfigError("drop_height: the particle leaves the plate")
+        return real(experiment, condition, theta, strengths, seed)
+
+    monkeypatch.setattr(setup.simulator, "compute", no_high_drops)
+    cands = nx.load_condition_set(TOY["next"]["candidates"])
+    doc = nx.design_next(setup, diag, cands, nx.parse_effect_ranges(None, setup.effects))
+    assert any(r["candidate"] == "inclined_plate[drop_height=1.0]" and "leaves the plate" in r["why"]
+               for r in doc["not_offered"])
+    assert doc["protocol"] and all(p["condition"]["drop_height"] < 0.5 for p in doc["protocol"])

@@ -383,9 +383,25 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     noise_seeds = tuple(setup.noise_seeds)
 
     # which conditions are seed-independent (identical base replicates): one seed there
-    if hasattr(sim, "prefetch"):
-        sim.prefetch([(exp, dict(cond), theta, {}, s) for exp, cond in conds for s in seeds])
-    base_obs = {c: [sim.simulate(c[0], dict(c[1]), theta, {}, s) for s in seeds] for c in conds}
+    try:
+        if hasattr(sim, "prefetch"):
+            sim.prefetch([(exp, dict(cond), theta, {}, s) for exp, cond in conds for s in seeds])
+    except ConfigError:
+        pass   # the condition that cannot run is named below
+    n_cal_conds = len(dict.fromkeys((r["experiment"], tuple(sorted(r["condition"].items()))) for r in cal_rows))
+    base_obs = {}
+    for i, c in enumerate(conds):
+        try:
+            base_obs[c] = [sim.simulate(c[0], dict(c[1]), theta, {}, s) for s in seeds]
+        except ConfigError as err:
+            if i < n_cal_conds:
+                raise
+            # a candidate the base model cannot run there (a sample that does not fit the tube)
+            key = f"{c[0]}[" + ",".join(f"{k}={v}" for k, v in c[1]) + "]"
+            refused.append({"candidate": key, "why": f"cannot be simulated: {err}"})
+            log(f"gap next: {key} cannot be simulated at the base re-fit ({err}); not offered")
+    offered = [(c, obs) for c, obs in offered if (c.experiment, tuple(sorted(c.condition.items()))) in base_obs]
+    conds = [c for c in conds if c in base_obs]
     seeds_of = {}
     for c, outs in base_obs.items():
         same = len(outs) > 1 and all(_same_obs(outs[0], o) for o in outs[1:])
@@ -394,7 +410,6 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
              for s in seeds_of[(exp, cond)]]
     # the candidates' simulation noise from the noise seeds too (the calibration rows' sigma is
     # the diagnosis')
-    n_cal_conds = len(dict.fromkeys((r["experiment"], tuple(sorted(r["condition"].items()))) for r in cal_rows))
     extra += [(exp, dict(cond), theta, {}, s) for (exp, cond) in conds[n_cal_conds:]
               if len(seeds_of[(exp, cond)]) > 1 for s in noise_seeds]
     log(f"gap next: {len(offered)} candidate conditions ({len(refused)} not offered), simulated with the "
