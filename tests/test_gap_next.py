@@ -237,6 +237,10 @@ def test_the_loop_in_a_twin_study_finds_what_the_design_could_not_see(tmp_path):
     # the records added are in the case's measurements, seeds after the design's
     recs = yaml.safe_load((tmp_path / "out" / "vr" / "measurements.yaml").read_text())["records"]
     assert len(recs) == 2 + by["vr"]["next_design"]["conditions_added"]
+    # each design the loop made is kept in the case's folder, the one after the budget too
+    assert (tmp_path / "out" / "null" / "next_3.md").read_text().startswith("# The next experiment")
+    first = json.loads((tmp_path / "out" / "vr" / "next_1.json").read_text())
+    assert first["protocol"][0]["candidate"] == by["vr"]["next_design"]["steps"][0]["added"]
     md = (tmp_path / "out" / "validation.md").read_text()
     assert "## The next experiment, measured on the truth" in md and "| vr | velocity_restitution" in md
     # --next-budget 0 switches the loop off: the verdicts are the design's alone

@@ -438,6 +438,13 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                 break
             design = design_next(setup, diag, candidates, ranges, heldout=heldout,
                                  sampling_replicates=int(data.get("truth_replicates", 1)), log=log)
+            if out_dir is not None:   # each design, the last (after the budget) included
+                from warpdem.experiments.base import finite_or_none, write_json_atomic
+                from warpdem.fileio import atomic_write_text
+                from warpdem.gap.next import protocol_markdown
+
+                write_json_atomic(out_dir / f"next_{i + 1}.json", finite_or_none(design))
+                atomic_write_text(out_dir / f"next_{i + 1}.md", protocol_markdown(design))
             if not design["state"]["undecided"]:
                 stop = "ruled out"
                 break
