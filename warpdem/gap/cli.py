@@ -1,4 +1,5 @@
-"""`warpdem gap diagnose|validate ...`: the sim-to-real gap diagnosis and its twin-experiment study.
+"""`warpdem gap diagnose|validate|next ...`: the sim-to-real gap diagnosis, its twin-experiment
+study and the next-experiment design.
 
     warpdem gap diagnose --measurements FILE [--base CASES_OR_BASE.yaml] [--effects a,b] --out DIR
         [--scale ci|bench] [--heldout key=value[,key=value]] ...
