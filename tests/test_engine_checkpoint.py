@@ -35,8 +35,8 @@ def test_resumed_run_is_bit_identical_to_an_uninterrupted_one(tmp_path, threads)
     resumed.load_checkpoint(path)
     # the near-wall lists are made again from where the spheres were at the list's build: the
     # lists the uninterrupted run holds (not "every wall", which costs more per step)
-    assert np.array_equal(resumed.solver._wall_near.numpy(), first.solver._wall_near.numpy())
-    assert (first.solver._wall_near.numpy()[::WALL_LIST_STRIDE] >= 0).all()
+    assert np.array_equal(resumed.contacts.wall_near.numpy(), first.contacts.wall_near.numpy())
+    assert (first.contacts.wall_near.numpy()[::WALL_LIST_STRIDE] >= 0).all()
     if threads > 1:
         # the threads' ranges (they set how the loads are summed, so the bits) are cut from
         # what the checkpoint restores (on load), as the uninterrupted run cut them at its

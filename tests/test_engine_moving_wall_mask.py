@@ -47,7 +47,7 @@ def model():
 
 def walls_evaluated(sim) -> int:
     """Sphere-wall pairs the contact kernel evaluates per step (the near-wall lists' counts)."""
-    counts = sim.solver._wall_near.numpy()[::WALL_LIST_STRIDE]
+    counts = sim.contacts.wall_near.numpy()[::WALL_LIST_STRIDE]
     return int(np.where(counts < 0, sim.model.wall_count, counts).sum())
 
 

@@ -55,7 +55,7 @@ def run(monkeypatch, reference: bool, threads: int, steps=1500, dt=2e-5):
         evaluated, overflowed, touched = 0, False, np.zeros(sim.model.sphere_count, bool)
         for _ in range(steps // 50):
             sim.run(dt, 50)
-            counts = sim.solver._wall_near.numpy()[::WALL_LIST_STRIDE]
+            counts = sim.contacts.wall_near.numpy()[::WALL_LIST_STRIDE]
             evaluated += int(np.where(counts < 0, sim.model.wall_count, counts).sum())
             overflowed |= bool(counts[-1] == -1)
             touched |= sim.previous.sphere_contact_count.numpy() > 0

@@ -152,10 +152,8 @@ class BodyState:
 
 @wp.struct
 class ContactArrays:
-    """The contact store as the kernels read it: Contacts' current list and histories, plus
-    what the solver derives from the list at each rebuild: lower_count (ns,) the partners
-    j < i at the head of each sorted list, wall_near (ns * WALL_LIST_STRIDE,) each sphere's
-    near walls; half_skin [m] the displacement that calls for a rebuild."""
+    """Contacts as the kernels read it: its current list, histories and what is derived from the
+    list (lower_count, wall_near); half_skin [m] the displacement that calls for a rebuild."""
 
     slots: int
     half_skin: float
@@ -381,6 +379,10 @@ class Contacts:
         overflow: (1,) int32 count of neighbours dropped because K was too small.
         clump_contact_count: (nc,) int32 contacts of each clump at the previous step (the
             type A rolling guard shares its one-step stopping torque among them).
+        lower_count: (ns,) int32 the partners j < i at the head of each sorted list (none in a
+            half list), derived from the list at each rebuild.
+        wall_near: (ns * WALL_LIST_STRIDE,) int32 each sphere's near walls (see
+            WALL_LIST_STRIDE), made at each rebuild; -1 ("every wall") until the first.
     """
 
     slots: int
@@ -400,6 +402,8 @@ class Contacts:
     prev_shear: wp.array
     prev_roll: wp.array
     clump_contact_count: wp.array = None
+    lower_count: wp.array = None
+    wall_near: wp.array = None
     rebuilds: int = 0
 
 

@@ -150,10 +150,6 @@ class SolverDEM:
         self.walls = model.walls
         self.wall_specs = list(model.wall_specs)
         self._pairs = model.pair_table()
-        # what the solver derives from each list (ContactArrays): the partners j < i heading
-        # each sorted list, and each sphere's near walls ("every wall", -1, until a rebuild)
-        self._lower_count = wp.zeros(max(ns, 1), dtype=wp.int32, device=d)
-        self._wall_near = wp.full(ns * WALL_NEAR_SLOTS + ns, -1, dtype=wp.int32, device=d)
         copies = self._members if self._fused else 1
         # buffer k of the loads holds the spheres [bounds[2k], bounds[2k + 1]) (_update_load_bounds)
         self._load_bounds = wp.array(np.tile(np.array([0, ns], dtype=np.int32), copies), dtype=wp.int32, device=d)
@@ -299,7 +295,7 @@ class SolverDEM:
     def _contacts(self, c: Contacts) -> ContactArrays:
         """`c`'s ContactArrays (its current list: the arrays swap at each rebuild)."""
         arrays = (c.neighbour_count, c.neighbour_index, c.shear, c.roll, c.wall_shear, c.wall_roll,
-                  c.reference_position, c.rebuild_flag, c.clump_contact_count)
+                  c.reference_position, c.rebuild_flag, c.clump_contact_count, c.lower_count, c.wall_near)
         for kept, struct in self._contact_structs:   # (two sets: the lists swap at each rebuild)
             if _same(kept, arrays):
                 return struct
@@ -307,9 +303,7 @@ class SolverDEM:
         s.slots = self.slots
         s.half_skin = 0.5 * self.skin
         (s.neighbour_count, s.neighbour_index, s.shear, s.roll, s.wall_shear, s.wall_roll, s.reference_position,
-         s.rebuild_flag, s.clump_contact_count) = arrays
-        s.lower_count = self._lower_count
-        s.wall_near = self._wall_near
+         s.rebuild_flag, s.clump_contact_count, s.lower_count, s.wall_near) = arrays
         self._contact_structs = [(arrays, s)] + self._contact_structs[:3]
         return s
 
@@ -525,12 +519,12 @@ class SolverDEM:
         (any cut gives the same bits; entry 49)."""
         m = self.model
         ns, slots, members = m.sphere_count, self.slots, self._members
-        wp.launch(kb.scatter_work, 1, inputs=[slots, ns, c.neighbour_count, c.neighbour_index, self._lower_count,
+        wp.launch(kb.scatter_work, 1, inputs=[slots, ns, c.neighbour_count, c.neighbour_index, c.lower_count,
                                               c.reference_position, self._bodies.sphere_radius],
                   outputs=[self._work],
                   device=m.device)
         work = self._work.numpy()
-        count, lower, index = c.neighbour_count.numpy(), self._lower_count.numpy(), c.neighbour_index.numpy()
+        count, lower, index = c.neighbour_count.numpy(), c.lower_count.numpy(), c.neighbour_index.numpy()
         cut = np.searchsorted(work, work[-1] * np.arange(1, members) // members, side="right")
         cut = np.concatenate(([0], np.clip(cut, np.arange(1, members), ns - np.arange(members - 1, 0, -1)),
                               [ns])).astype(int)
@@ -562,7 +556,8 @@ class SolverDEM:
             wall_shear=z3(ns * nw), wall_roll=z3(ns * nw), reference_position=z3(ns),
             rebuild_flag=zi(1), overflow=zi(1), clump_contact_count=zi(m.clump_capacity),
             prev_neighbour_count=zi(ns), prev_neighbour_index=zi(ns * k), prev_shear=z3(ns * k),
-            prev_roll=z3(ns * k),
+            prev_roll=z3(ns * k), lower_count=zi(max(ns, 1)),
+            wall_near=wp.full(ns * WALL_NEAR_SLOTS + ns, -1, dtype=wp.int32, device=d),
         )
 
     def request_rebuild(self):
@@ -585,7 +580,7 @@ class SolverDEM:
         half = bool(np.all(index[used] > np.broadcast_to(np.arange(ns)[:, None], used.shape)[used]))
         if self._fused != half and used.any():
             self._rebuild_pending = True
-        self._build_wall_lists(contacts.reference_position, 0.0, 0)
+        self._build_wall_lists(contacts, contacts.reference_position, 0.0, 0)
         self._build_pair_maps(contacts)
 
     def _build_pair_maps(self, c: Contacts):
@@ -593,17 +588,18 @@ class SolverDEM:
         partners j < i and, for the gather, each slot's partner slot."""
         m = self.model
         if self._fused:
-            self._split([(self._recorded(("count_lower", lo, hi), (c.neighbour_count, c.neighbour_index), lambda: wp.launch(
+            sources = (c.neighbour_count, c.neighbour_index, c.lower_count)
+            self._split([(self._recorded(("count_lower", lo, hi), sources, lambda: wp.launch(
                 kb.count_lower_partners, self._tasks(hi - lo),
                 inputs=[self.slots, lo, hi, self._block(hi - lo), c.neighbour_count, c.neighbour_index],
-                outputs=[self._lower_count, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
+                outputs=[c.lower_count, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
                 record_cmd=True)), {}) for lo, hi in self._bounds(m.sphere_count)], team=True)
             if self._members > 1:
                 self._update_load_bounds(c)
         else:
             wp.launch(kb.build_reverse_slots, dim=m.sphere_count,
                       inputs=[self.slots, m.sphere_count * self.slots, c.neighbour_count, c.neighbour_index],
-                      outputs=[self._slot_loads.reverse, self._lower_count], device=m.device)
+                      outputs=[self._slot_loads.reverse, c.lower_count], device=m.device)
 
     def set_walls(self, walls: wp.array, specs: list):
         """The wall array the kernels read from now on (the same walls, e.g. with a new motion:
@@ -688,7 +684,7 @@ class SolverDEM:
             box) for lo, hi in self._bounds(m.sphere_count)], team=True)
         self._wall_budget = self._moving_wall_budget(state) if self.mask_moving_walls else None
         self._built_at = float(state.time)
-        self._build_wall_lists(state.sphere_position, float(state.time), int(self._wall_budget is not None))
+        self._build_wall_lists(c, state.sphere_position, float(state.time), int(self._wall_budget is not None))
         self._build_pair_maps(c)
         c.rebuilds += 1
         overflow = int(c.overflow.numpy()[0])
@@ -697,16 +693,17 @@ class SolverDEM:
                 f"solver.slots = {self.slots} is too small: {overflow} neighbours "
                 f"did not fit (rebuild {c.rebuilds}); raise solver.slots")
 
-    def _build_wall_lists(self, sphere_position: wp.array, time: float, mask_moving: int):
+    def _build_wall_lists(self, contacts: Contacts, sphere_position: wp.array, time: float, mask_moving: int):
         """Each sphere's near walls (kb.build_wall_list) for spheres at `sphere_position`, the
         walls posed at `time`; a later change of the wall array then forces a rebuild."""
         m = self.model
         walls = self._posed_walls(time)
-        self._split([(self._recorded(("wall_list", lo, hi), (walls.posed, sphere_position), lambda: wp.launch(
+        sources = (walls.posed, sphere_position, contacts.wall_near)
+        self._split([(self._recorded(("wall_list", lo, hi), sources, lambda: wp.launch(
             kb.build_wall_list, self._tasks(hi - lo),
             inputs=[walls.posed, m.wall_count, time, self.skin, lo, hi, self._block(hi - lo), sphere_position,
                     self._bodies.sphere_radius, mask_moving],
-            outputs=[self._wall_near, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
+            outputs=[contacts.wall_near, self._sync, 0, kt.ROLE_NONE, self.threads - 1], device=m.device,
             record_cmd=True)), {"time": float(time), "mask_moving": int(mask_moving)})
             for lo, hi in self._bounds(m.sphere_count)], team=True)
         self._walls_at_build = self.walls
