@@ -67,6 +67,19 @@ def _print_json(doc: dict):
     print(json.dumps(finite_or_none(json_safe(doc)), allow_nan=False), flush=True)
 
 
+def _start_diagnosis(records, setup, heldout, out, what: str) -> float:
+    """Before a diagnosis: the records' conditions checked (before anything is written or run),
+    the folder locked, the simulations' cache opened there and the progress line started.
+    Returns the start time."""
+    from warpdem.gap.diagnose import check_conditions
+
+    check_conditions(records, setup.simulator, heldout)
+    hold_until_exit(out, what=what)
+    setup.simulator.use_disk_cache(Path(out) / "simulations")
+    _start_progress(setup.simulator).set_stage("diagnose")
+    return time.perf_counter()
+
+
 def _start_progress(simulator):
     """One progress line over the command's simulations, in place of a log line per simulation."""
     global _progress
@@ -117,7 +130,7 @@ def _base_with_effects(args):
 def cmd_next(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.fileio import atomic_write_text
-    from warpdem.gap.diagnose import check_conditions, diagnose
+    from warpdem.gap.diagnose import diagnose
     from warpdem.gap.next import (design_next, load_condition_set, parse_effect_ranges, protocol_markdown,
                                   shipped_condition_sets)
     from warpdem.gap.validate import make_setup
@@ -143,11 +156,7 @@ def cmd_next(args) -> int:
     check = getattr(setup.simulator, "check_condition", None)
     for c in candidates if check is not None else ():   # each one a condition the simulator can set
         check(c.experiment, dict(c.condition))
-    check_conditions(records, setup.simulator, heldout)   # before anything is written or run
-    hold_until_exit(args.out, what="gap next")
-    setup.simulator.use_disk_cache(Path(args.out) / "simulations")
-    t0 = time.perf_counter()
-    _start_progress(setup.simulator).set_stage("diagnose")
+    t0 = _start_diagnosis(records, setup, heldout, args.out, "gap next")
     try:
         diag = diagnose(records, setup, heldout=heldout)
         if _progress is not None:
@@ -176,7 +185,7 @@ def cmd_next(args) -> int:
 
 def cmd_diagnose(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
-    from warpdem.gap.diagnose import check_conditions, diagnose
+    from warpdem.gap.diagnose import diagnose
     from warpdem.gap.report import write_diagnosis_report
     from warpdem.gap.validate import make_setup
     from warpdem.measure.records import load_records
@@ -194,11 +203,7 @@ def cmd_diagnose(args) -> int:
         raise ConfigError(f"--budget = {args.budget!r}: simulations for settling the strength; allowed: an "
                           "integer >= 1 (or --no-settle)")
     setup.settle, setup.settle_budget = bool(args.settle), args.budget
-    check_conditions(records, setup.simulator, heldout)   # before anything is written or run
-    hold_until_exit(args.out, what="gap diagnose")
-    setup.simulator.use_disk_cache(Path(args.out) / "simulations")
-    t0 = time.perf_counter()
-    _start_progress(setup.simulator).set_stage("diagnose")
+    t0 = _start_diagnosis(records, setup, heldout, args.out, "gap diagnose")
     try:
         diag = diagnose(records, setup, heldout=heldout)
     finally:
