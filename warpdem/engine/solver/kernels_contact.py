@@ -291,7 +291,8 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
             force = wp.vec3(0.0)
             torque = wp.vec3(0.0)
             count = int(0)
-            if st.active[bodies.sphere_clump[i]] != 0:
+            ci = bodies.sphere_clump[i]
+            if st.active[ci] != 0:
                 # branch-free sums in list order: partners j < i (their slots, via reverse; a
                 # slot that does not touch holds zeros), then i's own slots
                 base = i * contacts.slots
@@ -305,7 +306,6 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
                     force += slot.force[s]
                     torque += slot.torque_i[s]
                     count += slot.touch[s]
-                ci = bodies.sphere_clump[i]
                 force, torque, count = sphere_walls(
                     i, ci, st.sphere_position[i], bodies.sphere_radius[i], bodies.sphere_material[i], st.position[ci],
                     st.velocity[ci], st.angular_velocity[ci], bodies.clump_mass[ci], bodies.clump_inertia[ci],

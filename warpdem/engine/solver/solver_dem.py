@@ -715,7 +715,6 @@ class SolverDEM:
         sphere, plus its radius and half the skin, which is as far as it gets before the
         spheres' own half-skin rebuild). inf without moving walls; None (walls unmasked) for a
         motion kind without a bound here."""
-        m = self.model
         if self._moving_walls[0] is not self.walls:
             # a motion changes only with the wall array (set_walls replaces it): read the
             # fields once, not at every rebuild (they validate on each call)
