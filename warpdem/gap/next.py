@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from warpdem.errors import ConfigError
+from warpdem.errors import ConfigError, check_range
 from warpdem.gap import core
 
 FORMAT = "warpdem-gap-conditions"
@@ -123,7 +123,7 @@ def _check_entry(where: str, e) -> list[Candidate]:
         if o not in OBSERVABLES[exp] or o == "height_profile":
             allowed = [x for x in OBSERVABLES[exp] if x != "height_profile"]
             raise ConfigError(f"{where}.observables[{j}] = {o!r}; allowed (scalar observables): {allowed}")
-    cv = core_check(f"{where}.cv_percent", e["cv_percent"], 0.0, 100.0, low_open=True)
+    cv = check_range(f"{where}.cv_percent", e["cv_percent"], 0.0, 100.0, low_open=True)
     reps = e["repeats"]
     if isinstance(reps, int) and not isinstance(reps, bool):
         reps = [reps]
@@ -135,8 +135,8 @@ def _check_entry(where: str, e) -> list[Candidate]:
     cost = e["cost"]
     if not isinstance(cost, dict) or set(cost) - _COST_KEYS or "per_repeat_h" not in cost:
         raise ConfigError(f"{where}.cost = {cost!r}: expected {{setup_h: hours >= 0, per_repeat_h: hours > 0}}")
-    setup_h = core_check(f"{where}.cost.setup_h", cost.get("setup_h", 0.0), 0.0, 1.0e4)
-    per_h = core_check(f"{where}.cost.per_repeat_h", cost["per_repeat_h"], 0.0, 1.0e3, low_open=True)
+    setup_h = check_range(f"{where}.cost.setup_h", cost.get("setup_h", 0.0), 0.0, 1.0e4)
+    per_h = check_range(f"{where}.cost.per_repeat_h", cost["per_repeat_h"], 0.0, 1.0e3, low_open=True)
     note = e.get("note", "")
     if not isinstance(note, str) or len(note) > 300:
         raise ConfigError(f"{where}.note: expected a text of at most 300 characters")
@@ -147,15 +147,6 @@ def _check_entry(where: str, e) -> list[Candidate]:
         cond = check_condition(exp, cond, where=f"{where}.condition")
         out.append(Candidate(exp, cond, list(obs), cv, sorted(set(reps)), setup_h, per_h, note))
     return out
-
-
-def core_check(field_name, value, low, high, low_open=False):
-    from warpdem.errors import check_range
-
-    x = check_range(field_name, value, low, high, low_open=low_open)
-    if not math.isfinite(x):
-        raise ConfigError(f"{field_name} = {value!r} is not a finite number")
-    return x
 
 
 def check_condition_set(data, name: str) -> list[Candidate]:
@@ -237,8 +228,8 @@ def parse_effect_ranges(text: str | None, effects) -> dict:
         e = specs[name]
         lo_b = -math.inf if e.low is None else e.low
         hi_b = math.inf if e.high is None else e.high
-        lo = core_check(f"strength range of {name}: low", _number(pair[0]), None, None)
-        hi = core_check(f"strength range of {name}: high", _number(pair[1]), None, None)
+        lo = check_range(f"strength range of {name}: low", _number(pair[0]), None, None)
+        hi = check_range(f"strength range of {name}: high", _number(pair[1]), None, None)
         if not lo < hi or not lo_b <= lo or not hi <= hi_b or lo * hi <= 0:
             raise ConfigError(f"strength range of {name} = [{pair[0]}, {pair[1]}]; allowed: low < high, both of "
                               f"one sign (not 0), within the effect's bounds [{e.low}, {e.high}]")
