@@ -1,6 +1,6 @@
 """Every kernel of the engine compiles for CUDA (NVRTC, ahead of time: no GPU or driver needed),
-for sm_90: the solver's modules, the GPU schedule's pair and gather kernels and the CPU's fused
-steps composed for the study's laws. The CPU-only native code (engine/native/: the team's
+for sm_90: the solver's modules (the step clock's kernels among them), the GPU schedule's pair
+and gather kernels and the CPU's fused steps composed for the study's laws. The CPU-only native code (engine/native/: the team's
 atomics, the vector law, the native integration and listing) compiles to a trap in CUDA builds:
 left in as C++, the team's atomics break every one of these modules on a GPU, which only a
 compile test shows on a machine without one."""
@@ -13,7 +13,7 @@ import warp as wp
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA, RollingTypeC, SJKRCohesion
 from warpdem.engine.contact.models_effects import BlendedRolling, ViscoelasticHertzNormal
 from warpdem.engine.native import team
-from warpdem.engine.solver import kernels_broadphase, kernels_integrate, kernels_walls
+from warpdem.engine.solver import kernels_broadphase, kernels_integrate, kernels_step, kernels_walls
 from warpdem.engine.solver.kernels_contact import contact_funcs
 from warpdem.engine.solver.kernels_step import fused_steps_kernel
 
@@ -27,7 +27,7 @@ LAWS = {
 
 def modules():
     out = {"integrate": kernels_integrate, "broadphase": kernels_broadphase, "walls": kernels_walls,
-           "team": team}
+           "team": team, "step clock": kernels_step}
     for name, law in LAWS.items():
         funcs = contact_funcs(law)
         out[f"pair kernel, {name}"] = funcs.pair_forces.module

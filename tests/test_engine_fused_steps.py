@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import warp as wp
 from engine_helpers import Sim, granular_box, rod_box, tilting_rods
 
 from warpdem.engine.contact.models import ContactLaw, RollingTypeA
@@ -31,8 +32,8 @@ def advance(sim: Sim, dt: float, n: int, fused: bool, chunk: int = 37) -> list[i
     return calls
 
 
-def run(fused: bool, threads: int = 1):
-    sim = Sim(tilting_rods(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=True)
+def run(fused: bool, threads: int = 1, native: bool = True):
+    sim = Sim(tilting_rods(), ContactLaw(rolling=RollingTypeA()), threads=threads, cpu_native=native)
     calls = advance(sim, 2e-5, 1500, fused)
     sim.solver.request_rebuild()
     calls += advance(sim, 1.5e-5, 1500, fused)
@@ -62,6 +63,32 @@ def test_step_many_is_that_many_steps_bit_for_bit(threads):
     for name in fused:
         assert np.array_equal(fused[name], single[name]), name
     assert fused_sim.state.time == single_sim.state.time and fused_sim.previous.time == single_sim.previous.time
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_the_gpus_schedule_runs_the_steps_between_rebuilds_without_the_host(threads, monkeypatch):
+    """cpu_native off: the clock and the stop rule on the device (kernels_step.begin_step), the
+    loop of steps a graph on one thread (Warp's CPU graph, as a CUDA graph on the GPU) and
+    launched from the host on two. The same calls and bits as the native steps and as single
+    steps, through rebuilds, the moving walls' budget and a new wall array."""
+    replays = []
+    capture_launch = wp.capture_launch
+    monkeypatch.setattr(wp, "capture_launch", lambda graph, *a, **k: (replays.append(graph),
+                                                                      capture_launch(graph, *a, **k)))
+    plain_sim, plain, plain_calls = run(True, threads, native=False)
+    graphs = len(replays)
+    _, single, _ = run(False, threads, native=False)
+    native_sim, native, native_calls = run(True, 1)
+    assert not plain_sim.solver._fused and native_sim.solver._fused
+    assert plain_calls == native_calls and max(plain_calls) == 37 and any(1 < k < 37 for k in plain_calls)
+    if threads == 1:   # replayed at nearly every call (the first for a set of states and lists is eager)
+        assert graphs > 0.8 * len(plain_calls)
+    else:
+        assert graphs == 0
+    for name in native:
+        assert np.array_equal(plain[name], native[name]), name
+        assert np.array_equal(single[name], native[name]), name
+    assert plain_sim.state.time == native_sim.state.time
 
 
 def test_two_threads_step_many_in_a_packed_box_is_step_bit_for_bit():

@@ -12,9 +12,10 @@ Hertz-Mindlin with history, rolling type A, dt = 2e-5 s), ten layers deep, so co
 particle grow during the warm-up as in the CPU comparison. Per size it prints particle-steps/s,
 ms per step, neighbour-list rebuilds, contacts per particle and device memory in use.
 
-The step reads the rebuild flag on the host every step (one small device-to-host copy), so no
-CUDA graph spans several steps yet; the printed "host_sync_share" is the part of a step spent in
-that read, the upper bound of what a graph-captured path would save.
+The steps between neighbour-list rebuilds run as one CUDA graph (the clock and the rebuild
+decision stay on the device: SolverDEM._plain_steps); the host reads back once per call. Each
+size is also timed stepping one step per call (the host launching and reading every step), and
+the ratio of the two is printed: what keeping the steps on the device gains.
 """
 
 from __future__ import annotations
@@ -109,16 +110,22 @@ def run_size(n: int, device: str, steps: int, warmup: int, clump_spheres: int = 
     sim.step(warmup)
     wp.synchronize_device(device)
     r0 = sim.contacts.rebuilds
+    calls = []
+    step_many = sim.solver.step_many
+    sim.solver.step_many = lambda *args: calls.append(args[-1]) or step_many(*args)
     t0 = time.perf_counter()
     sim.step(steps)
     wp.synchronize_device(device)
     el = time.perf_counter() - t0
-    # cost of the per-step host read of the rebuild flag alone
-    flag = sim.contacts.rebuild_flag
+    rebuilds = sim.contacts.rebuilds - r0
+    host_calls = len(calls)
+    # the same number of steps, one per call: the host launches and reads back every step
     t1 = time.perf_counter()
     for _ in range(steps):
-        int(flag.numpy()[0])
-    sync_s = time.perf_counter() - t1
+        sim.step(1)
+    wp.synchronize_device(device)
+    per_step_s = time.perf_counter() - t1
+    sim.solver.step_many = step_many
     mem = None
     if wp.get_device(device).is_cuda:
         try:
@@ -132,9 +139,10 @@ def run_size(n: int, device: str, steps: int, warmup: int, clump_spheres: int = 
             "device": device, "steps": steps, "seconds": el,
             "particle_steps_per_s": ns * steps / el, "ms_per_step": 1e3 * el / steps,
             "bytes_per_sphere": nbytes / ns,
-            "rebuilds": sim.contacts.rebuilds - r0,
+            "rebuilds": rebuilds, "host_calls": host_calls,
             "contacts_per_particle": float(sim.state.sphere_contact_count.numpy().mean()),
-            "host_sync_share": sync_s / el, "device_memory_mib": mem, "build_s": t_build}
+            "one_step_per_call_s": per_step_s, "graph_speedup": per_step_s / el,
+            "device_memory_mib": mem, "build_s": t_build}
 
 
 def main(argv=None) -> int:
@@ -172,7 +180,8 @@ def main(argv=None) -> int:
             print(f"{device} spheres={r['n']:8d} per-clump={k} "
                   f"{r['particle_steps_per_s'] / 1e6:8.2f} M sphere-steps/s "
                   f"{r['ms_per_step']:8.3f} ms/step  rebuilds {r['rebuilds']:3d}  contacts/particle "
-                  f"{r['contacts_per_particle']:.2f}  host-sync {100 * r['host_sync_share']:.1f}%  "
+                  f"{r['contacts_per_particle']:.2f}  host calls {r['host_calls']}  "
+                  f"x{r['graph_speedup']:.2f} vs one step per call  "
                   f"arrays {r['bytes_per_sphere']:.0f} B/sphere  device memory {mem}", flush=True)
     if a.json:
         print(json.dumps({"rows": rows, "provenance": run_metadata(0)}, indent=1))

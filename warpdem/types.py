@@ -171,6 +171,21 @@ class ContactArrays:
 
 
 @wp.struct
+class StepClock:
+    """The clock and stop rule of the steps between two neighbour-list rebuilds, kept on the
+    device so that those steps run without the host (a graph on the GPU): each array holds one
+    value. The host sets them before the steps (kernels_step.start_steps) and reads `steps`
+    after; every step's kernels do nothing once `go` is 0."""
+
+    time: wp.array(dtype=wp.float64)       # [s] the time of the state the next step starts from
+    built_at: wp.array(dtype=wp.float64)   # [s] the time of the last rebuild
+    budget: wp.array(dtype=wp.float64)     # [s] how long after it a moving wall's lists hold (inf: always)
+    steps: wp.array(dtype=wp.int32)        # steps taken since start_steps
+    wanted: wp.array(dtype=wp.int32)       # steps asked for
+    go: wp.array(dtype=wp.int32)           # 1 while the steps go on: the loop's condition
+
+
+@wp.struct
 class WallSet:
     """The walls: `reference` as built (with their motion), `posed` the array the contact law
     reads (the reference itself when no wall moves, else each moving wall posed at the step's

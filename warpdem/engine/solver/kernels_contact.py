@@ -32,7 +32,7 @@ from warpdem.engine.contact.models import ContactLaw, NullRolling, RollingTypeA
 from warpdem.engine.native import vector_law as kv
 from warpdem.engine.solver.kernels_walls import sphere_wall_contact
 from warpdem.types import (WALL_LIST_STRIDE, Bodies, BodyState, ClumpRecord, ContactArrays, Loads, PairTable,
-                           PartnerRecords, SphereRecord, WallSet)
+                           PartnerRecords, SphereRecord, StepClock, WallSet)
 
 
 @wp.struct
@@ -249,9 +249,11 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
         return touch, f, t_i, t_j
 
     @wp.kernel(module="unique", enable_backward=False)
-    def pair_forces(bodies: Bodies, pairs: PairTable, st: BodyState, contacts: ContactArrays, dt: float,
-                    offset: int, end: int, block: int, slot: SlotLoads):
-        """Each sphere's own pairs (j > i) into their slots."""
+    def pair_forces(bodies: Bodies, pairs: PairTable, st: BodyState, contacts: ContactArrays, clock: StepClock,
+                    dt: float, offset: int, end: int, block: int, slot: SlotLoads):
+        """Each sphere's own pairs (j > i) into their slots (nothing once the clock stopped)."""
+        if clock.go[0] == 0:
+            return
         # a block of spheres per launch thread (a whole range on the CPU: SolverDEM._block)
         first_i = offset + wp.tid() * block
         for i in range(first_i, wp.min(first_i + block, end)):
@@ -284,8 +286,12 @@ def contact_funcs(law: ContactLaw) -> SimpleNamespace:
 
     @wp.kernel(module="unique", enable_backward=False)
     def gather_forces(bodies: Bodies, pairs: PairTable, walls: WallSet, st: BodyState, contacts: ContactArrays,
-                      time: float, dt: float, offset: int, end: int, block: int, slot: SlotLoads):
-        """Each sphere's loads: its slots in list order, then its walls, into the state's loads."""
+                      clock: StepClock, dt: float, offset: int, end: int, block: int, slot: SlotLoads):
+        """Each sphere's loads: its slots in list order, then its walls at the clock's time, into
+        the state's loads (nothing once the clock stopped)."""
+        if clock.go[0] == 0:
+            return
+        time = float(clock.time[0])
         first_i = offset + wp.tid() * block
         for i in range(first_i, wp.min(first_i + block, end)):
             force = wp.vec3(0.0)

@@ -12,7 +12,7 @@ the stored q and omega remains (a random walk, ~1e-5 over 10,000 steps).
 import warp as wp
 
 from warpdem.engine.native.lone_spheres import integrate_lone_spheres
-from warpdem.types import Bodies, BodyState, ContactArrays, Loads, PartnerRecords
+from warpdem.types import Bodies, BodyState, ContactArrays, Loads, PartnerRecords, StepClock
 
 # forward only (no autodiff): the adjoint code doubled build time and code size
 wp.set_module_options({"enable_backward": False})
@@ -214,9 +214,13 @@ def integrate_range(bodies: Bodies, st_in: BodyState, loads: Loads, dt: float, f
 
 
 @wp.kernel
-def integrate_clumps(bodies: Bodies, st_in: BodyState, loads: Loads, dt: float, offset: int, end: int, block: int,
-                     contacts: ContactArrays, st_out: BodyState, turn_lone_spheres: int, records: PartnerRecords):
-    """integrate_range over a block of clumps per launch thread (the whole range on the CPU)."""
+def integrate_clumps(bodies: Bodies, st_in: BodyState, loads: Loads, clock: StepClock, dt: float, offset: int, end: int,
+                     block: int, contacts: ContactArrays, st_out: BodyState, turn_lone_spheres: int,
+                     records: PartnerRecords):
+    """integrate_range over a block of clumps per launch thread (the whole range on the CPU);
+    nothing once the clock stopped."""
+    if clock.go[0] == 0:
+        return
     first = offset + wp.tid() * block
     integrate_range(bodies, st_in, loads, dt, first, wp.min(first + block, end), contacts, st_out, turn_lone_spheres,
                     records, 0, 0)

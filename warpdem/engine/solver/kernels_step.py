@@ -1,4 +1,7 @@
-"""The CPU's fused steps: up to n steps of SolverDEM.step's sequence in one launch per host thread.
+"""The steps between two neighbour-list rebuilds, run without the host: the stop rule both
+schedules share (`rebuild_due`), the GPU schedule's clock kernels (`start_steps`, `begin_step`,
+`end_step`: its steps run as a graph, see SolverDEM._plain_steps), and the CPU's fused steps: up
+to n steps of SolverDEM.step's sequence in one launch per host thread.
 
 `member_step` is one step of one member of the host-thread team (native/team.py; a team of one
 on one thread): pose the walls, pack the partners' records, zero its part of its load buffer,
@@ -28,7 +31,52 @@ from warpdem.engine.native.vector_law import PairScratch
 from warpdem.engine.solver.kernels_contact import contact_funcs, pack_partner_records
 from warpdem.engine.solver.kernels_integrate import integrate_range
 from warpdem.engine.solver.kernels_walls import posed_wall
-from warpdem.types import Bodies, BodyState, ContactArrays, Loads, PairTable, PartnerRecords, WallSet
+from warpdem.types import Bodies, BodyState, ContactArrays, Loads, PairTable, PartnerRecords, StepClock, WallSet
+
+
+@wp.func
+def rebuild_due(contacts: ContactArrays, time: wp.float64, built_at: wp.float64, budget: wp.float64) -> int:
+    """Whether the host would rebuild the neighbour lists before a step at `time`: a sphere moved
+    half the skin (the flag the integration sets) or a moving wall used up its budget [s] since
+    the build at `built_at` (inf: none)."""
+    if contacts.rebuild_flag[0] != 0 or time - built_at >= budget:
+        return 1
+    return 0
+
+
+@wp.kernel(enable_backward=False)
+def start_steps(clock: StepClock, t0: wp.float64, wanted: int, built_at: wp.float64, budget: wp.float64):
+    """Set the clock for up to `wanted` steps from t0 [s] (the host's only write per call)."""
+    clock.time[0] = t0
+    clock.built_at[0] = built_at
+    clock.budget[0] = budget
+    clock.steps[0] = 0
+    clock.wanted[0] = wanted
+    clock.go[0] = 1
+
+
+@wp.kernel(enable_backward=False)
+def begin_step(clock: StepClock, contacts: ContactArrays, walls: WallSet):
+    """Stop before a step the host would not take now (the steps asked for are taken or a
+    rebuild is due; the first step's rebuild the host has decided), else pose the moving walls
+    at the step's time."""
+    if clock.go[0] == 0:
+        return
+    if clock.steps[0] >= clock.wanted[0] or (
+            clock.steps[0] > 0 and rebuild_due(contacts, clock.time[0], clock.built_at[0], clock.budget[0]) != 0):
+        clock.go[0] = 0
+        return
+    if walls.moving != 0:
+        for k in range(walls.count):
+            walls.posed[k] = posed_wall(walls.reference[k], float(clock.time[0]))
+
+
+@wp.kernel(enable_backward=False)
+def end_step(clock: StepClock, dt64: wp.float64):
+    """Count a step taken and advance the clock by dt [s] in float64, as the host does."""
+    if clock.go[0] != 0:
+        clock.time[0] = clock.time[0] + dt64
+        clock.steps[0] = clock.steps[0] + 1
 
 
 @wp.struct
@@ -95,9 +143,8 @@ def fused_steps_kernel(law: ContactLaw):
         # by the integration), the lone-sphere integration, the vector law's buffers
         records: PartnerRecords, packed: int, lone_spheres: int, turn_lone_spheres: int, scratch: PairScratch,
         # up to n_steps from t0 [s] (float64, as the host keeps it); dt [s] as float32 for the
-        # physics and float64 for the clock; has_budget: stop once time - built_at >= budget
-        n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64, has_budget: int, built_at: wp.float64,
-        budget: wp.float64,
+        # physics and float64 for the clock; stop once time - built_at >= budget (rebuild_due)
+        n_steps: int, t0: wp.float64, dt: float, dt64: wp.float64, built_at: wp.float64, budget: wp.float64,
         steps_done: wp.array(dtype=wp.int32),
         sync: wp.array(dtype=wp.int32), sync_epoch: int, sync_role: int,
     ):
@@ -112,12 +159,8 @@ def fused_steps_kernel(law: ContactLaw):
             packed_k = packed
             if k > 0 and packed != 0:
                 packed_k = 2
-            if k > 0:
-                # the host would rebuild before this step: stop and let it
-                if contacts.rebuild_flag[0] != 0:
-                    break
-                if has_budget != 0 and t - built_at >= budget:
-                    break
+            if k > 0 and rebuild_due(contacts, t, built_at, budget) != 0:
+                break   # the host would rebuild before this step: stop and let it
             ok = int(0)
             if k % 2 == 0:
                 ok = member_step(bodies, pairs, walls, a, b, contacts, own_a, loads_a, part, sync, 2 * k + first_count,

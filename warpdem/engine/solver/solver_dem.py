@@ -15,12 +15,13 @@ from warpdem.engine.native import team as kt
 from warpdem.engine.native import vector_law as kv
 from warpdem.engine.solver import kernels_broadphase as kb
 from warpdem.engine.solver import kernels_integrate as ki
+from warpdem.engine.solver import kernels_step as ks
 from warpdem.engine.solver import kernels_walls as kw
 from warpdem.engine.solver.kernels_contact import SlotLoads, contact_funcs
 from warpdem.engine.solver.kernels_step import Member, fused_steps_kernel
 from warpdem.errors import ConfigError, SimulationDiverged
 from warpdem.types import (WALL_MESH, WALL_NEAR_SLOTS, ClumpRecord, ContactArrays, Contacts, Control, Loads, Model,
-                           PartnerRecords, SphereRecord, State, WallData, WallSet)
+                           PartnerRecords, SphereRecord, State, StepClock, WallData, WallSet)
 
 
 def _all_lone_spheres(model: Model) -> bool:
@@ -79,7 +80,9 @@ class SolverDEM:
     - the GPU's (and the CPU's with `cpu_native` off): a launch per phase, the pairs evaluated
       once per pair into their slots and gathered per sphere (kernels_contact), then integrated
       (kernels_integrate); on the CPU each launch's ranges run on `threads` host threads. The
-      sums do not depend on the thread count.
+      sums do not depend on the thread count. The clock and the rebuild decision stay on the
+      device (kernels_step.begin_step), so the steps between rebuilds run as one graph: a CUDA
+      graph on the GPU, Warp's CPU graph on one host thread.
     - the CPU's with its native layer (engine/native/): up to n steps in one launch per host
       thread (kernels_step), each step the same phases, the pairs' reactions scattered at once
       and the threads handed from phase to phase by spinning barriers. On one thread the same
@@ -187,6 +190,15 @@ class SolverDEM:
             self._no_records = PartnerRecords()
             self._no_records.spheres = wp.zeros(1, dtype=SphereRecord, device=d)
             self._no_records.clumps = wp.zeros(1, dtype=ClumpRecord, device=d)
+            self._clock = StepClock()
+            for name in ("time", "built_at", "budget"):
+                setattr(self._clock, name, wp.zeros(1, dtype=wp.float64, device=d))
+            for name in ("steps", "wanted", "go"):
+                setattr(self._clock, name, wp.zeros(1, dtype=wp.int32, device=d))
+            # the steps as a graph, replayed from the host (several CPU threads launch each
+            # phase's ranges from the host instead; a GPU without conditional graph nodes, CUDA
+            # < 12.4, runs the same loop reading the clock's `go` after each step)
+            self._graphs = self.threads == 1 if self._cpu else wp.is_conditional_graph_supported()
         self._cuts = None   # per member: (zero range, sphere range, clump range), set at each rebuild
         self._sync = wp.zeros(kt.sync_size(self.threads - 1), dtype=wp.int32, device=d)
         self._steps_done = wp.zeros(max(self.threads, 1), dtype=wp.int32, device=d)
@@ -263,9 +275,7 @@ class SolverDEM:
         if self._fused:
             k = self._fused_steps(state_a, state_b, contacts, dt, n)    # loads + integration, k steps
         else:
-            self._contact_loads(state_a, contacts, dt)                  # contact loads
-            self._integrate(state_a, state_b, contacts, dt)             # integration
-            k = 1
+            k = self._plain_steps(state_a, state_b, contacts, dt, n)    # the same, a launch per phase
         if state_b.clump_active is not state_a.clump_active:
             wp.copy(state_b.clump_active, state_a.clump_active)
         if self.profile:
@@ -362,43 +372,79 @@ class SolverDEM:
     def _tasks(self, n: int) -> int:
         return -(-n // self._block(n))
 
-    def _contact_loads(self, state: State, contacts: Contacts, dt: float):
-        """Every sphere's contact loads into `state`: each pair once into its slot, then each
-        sphere's slots and walls gathered."""
+    def _plain_steps(self, state_a: State, state_b: State, contacts: Contacts, dt: float, n: int) -> int:
+        """Up to n steps, the states ping-ponging: the clock is set once, then two steps (a -> b,
+        b -> a) at a time while its `go` holds, each step stopped on the device before a step
+        the host would not take (kernels_step.begin_step). The loop runs as a graph where one
+        was captured for these states, contacts and dt; the first time eagerly (which also
+        loads the kernels), then it is captured. The host reads back the steps taken."""
         m = self.model
-        st, c = self._state(state), self._contacts(contacts)
-        walls = self._posed_walls(state.time)
-        f = self._funcs
+        cmd = self._recorded("start_steps", (), lambda: wp.launch(
+            ks.start_steps, 1, inputs=[self._clock, 0.0, 0, 0.0, 0.0], device=m.device, record_cmd=True))
+        budget = float("inf") if self._wall_budget is None else float(self._wall_budget)
+        _set_scalars(cmd, {"t0": float(state_a.time), "wanted": int(n), "built_at": float(self._built_at),
+                           "budget": budget})
+        cmd.launch()
+
+        def two_steps():
+            self._plain_step(state_a, state_b, contacts, dt)
+            self._plain_step(state_b, state_a, contacts, dt)
+
+        sources = (self._state(state_a), self._state(state_b), self._contacts(contacts), self._wall_sets()[0],
+                   float(dt))
+        graph = next((g for old, g in self._launches.get("steps", []) if _same(old, sources)), None)
+        if graph is not None:
+            wp.capture_launch(graph)
+        else:
+            wp.capture_while(self._clock.go, two_steps)
+            if self._graphs:
+                self._recorded("steps", sources, lambda: self._capture(two_steps))
+        self._posed_at = None   # (the steps posed the walls on the device)
+        return int(self._clock.steps.numpy()[0])
+
+    def _capture(self, body) -> wp.Graph:
+        """The loop `while clock.go: body()` as a graph (recorded, not run)."""
+        with wp.ScopedCapture(device=self.model.device) as capture:
+            wp.capture_while(self._clock.go, body)
+        return capture.graph
+
+    def _plain_step(self, state_in: State, state_out: State, contacts: Contacts, dt: float):
+        """One step of the GPU's schedule: stop or pose the walls, each pair once into its slot,
+        each sphere's slots and walls gathered, the clumps integrated, the clock advanced."""
+        m = self.model
+        a, b, c = self._state(state_in), self._state(state_out), self._contacts(contacts)
+        walls = self._wall_sets()[0]
+        clock, f, ns = self._clock, self._funcs, m.sphere_count
+        loads = self._own_loads(a)
 
         def pairs(lo, hi):
-            return self._recorded(("pairs", lo, hi), (st, c), lambda: wp.launch(
-                f.pair_forces, self._tasks(hi - lo), inputs=[self._bodies, self._pairs, st, c, float(dt), lo, hi,
+            return self._recorded(("pairs", lo, hi), (a, c), lambda: wp.launch(
+                f.pair_forces, self._tasks(hi - lo), inputs=[self._bodies, self._pairs, a, c, clock, float(dt), lo, hi,
                                                              self._block(hi - lo), self._slot_loads],
                 device=m.device, record_cmd=True))
 
         def gather(lo, hi):
-            return self._recorded(("gather", lo, hi), (st, c, walls), lambda: wp.launch(
+            return self._recorded(("gather", lo, hi), (a, c, walls), lambda: wp.launch(
                 f.gather_forces, self._tasks(hi - lo),
-                inputs=[self._bodies, self._pairs, walls, st, c, float(state.time), float(dt), lo, hi,
-                        self._block(hi - lo), self._slot_loads], device=m.device, record_cmd=True))
-
-        ns = m.sphere_count
-        # every pair's slot is written before any sphere gathers
-        self._split([(cmd, {"dt": float(dt)}) for cmd in self._ranges(pairs, ns)])
-        self._split([(cmd, {"time": float(state.time), "dt": float(dt)}) for cmd in self._ranges(gather, ns)])
-
-    def _integrate(self, state_in: State, state_out: State, contacts: Contacts, dt: float):
-        m = self.model
-        a, b, c = self._state(state_in), self._state(state_out), self._contacts(contacts)
-        loads = self._own_loads(a)
+                inputs=[self._bodies, self._pairs, walls, a, c, clock, float(dt), lo, hi, self._block(hi - lo),
+                        self._slot_loads], device=m.device, record_cmd=True))
 
         def integrate(lo, hi):
             return self._recorded(("integrate", lo, hi), (a, b, c), lambda: wp.launch(
                 ki.integrate_clumps, self._tasks(hi - lo),
-                inputs=[self._bodies, a, loads, float(dt), lo, hi, self._block(hi - lo), c, b,
+                inputs=[self._bodies, a, loads, clock, float(dt), lo, hi, self._block(hi - lo), c, b,
                         int(self.sphere_orientation), self._no_records], device=m.device, record_cmd=True))
 
+        self._recorded(("begin_step",), (c, walls), lambda: wp.launch(
+            ks.begin_step, 1, inputs=[clock, c, walls], device=m.device, record_cmd=True)).launch()
+        # every pair's slot is written before any sphere gathers
+        self._split([(cmd, {"dt": float(dt)}) for cmd in self._ranges(pairs, ns)])
+        self._split([(cmd, {"dt": float(dt)}) for cmd in self._ranges(gather, ns)])
         self._split([(cmd, {"dt": float(dt)}) for cmd in self._ranges(integrate, m.clump_capacity)])
+        end = self._recorded(("end_step",), (), lambda: wp.launch(
+            ks.end_step, 1, inputs=[clock, 0.0], device=m.device, record_cmd=True))
+        _set_scalars(end, {"dt64": float(dt)})
+        end.launch()
 
     def _own_loads(self, st) -> Loads:
         """A state's own loads as one buffer."""
@@ -459,7 +505,7 @@ class SolverDEM:
             self._update_load_bounds(contacts)
         a, b, c = self._state(state_a), self._state(state_b), self._contacts(contacts)
         walls = self._wall_sets()[1]
-        budget = self._wall_budget
+        budget = float("inf") if self._wall_budget is None else float(self._wall_budget)
         lone = int(self._all_lone)
         kernel = fused_steps_kernel(self.law)
         cmds = []
@@ -478,13 +524,12 @@ class SolverDEM:
                     loads_a = loads_b = self._thread_buffers
                 return wp.launch(kernel, 1, inputs=[
                     self._bodies, self._pairs, walls[t], a, b, c, own_a, own_b, loads_a, loads_b, self._member(part),
-                    self._records, 1, lone, int(self.sphere_orientation), self._scratch[t], 0, 0.0, 0.0, 0.0, 0, 0.0,
+                    self._records, 1, lone, int(self.sphere_orientation), self._scratch[t], 0, 0.0, 0.0, 0.0, 0.0,
                     0.0, self._steps_done, self._sync, 0, kt.ROLE_NONE], device=m.device, record_cmd=True)
 
             cmd = self._recorded(("fused", t), (a, b, c, walls[t], part), record)
             _set_scalars(cmd, {"n_steps": int(n), "t0": float(state_a.time), "dt": float(dt), "dt64": float(dt),
-                               "has_budget": int(budget is not None), "built_at": float(self._built_at),
-                               "budget": float(budget or 0.0)})
+                               "built_at": float(self._built_at), "budget": budget})
             cmds.append(cmd)
         if members == 1:
             cmds[0].launch()
