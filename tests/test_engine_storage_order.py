@@ -7,6 +7,8 @@ Tolerances: after a permutation that reverses every pair's roles (so each half-l
 moves to the partner, negated), 20 steps agree to TOL_VELOCITY; the same 20 steps with the
 history dropped instead differ by more than 100 x that (the test can see a wrong history)."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -25,16 +27,16 @@ TOL_VELOCITY = 1e-6   # [m/s] (the clumps move at ~0.1-1 m/s; float32 rounding a
 R = 0.01
 
 
-def mixed_model(seed=2, n=48, active=None):
+def mixed_model(seed=2, n=48, active=None, side=3):
     """Spheres and 3-sphere rods interleaved at random (so sphere blocks of different lengths
-    move past each other), soft, thrown at each other in a cylinder on a floor."""
+    move past each other), soft, thrown at each other in a cylinder on a floor; `side` x `side`
+    clumps a layer."""
     rng = np.random.default_rng(seed)
     mt = one_material_table(restitution=0.5, static_friction=0.5, rolling_friction=0.2, density=2500.0,
                             youngs_modulus=1e6, poisson_ratio=0.3)
     b = ModelBuilder(mt, gravity=(0, 0, -9.81))
     sphere = b.sphere_template(R, "m")
     rod = b.add_template("rod", [[-1.2 * R, 0, 0], [0, 0, 0], [1.2 * R, 0, 0]], [R] * 3, "m")
-    side = 3
     spacing = 4.6 * R
     for k in rng.permutation(side * side * (n // (side * side) + 1))[:n]:
         i, j, layer = k % side, (k // side) % side, k // (side * side)
@@ -44,7 +46,7 @@ def mixed_model(seed=2, n=48, active=None):
         b.add_clump(tmpl, pos, orientation=random_quaternions(rng, 1)[0], velocity=rng.normal(0, 0.5, 3),
                     angular_velocity=rng.normal(0, 5, 3), active=True if active is None else bool(active[k % len(active)]))
     b.add_wall(PlaneWall("m"))
-    b.add_wall(CylinderWall("m", radius=0.08, height=0.4))
+    b.add_wall(CylinderWall("m", radius=0.08 * side / 3, height=0.4))
     return b.finalize()
 
 
@@ -67,6 +69,29 @@ def test_cell_order_sorts_active_clumps_by_cell_and_keeps_inactive_slots():
     assert np.all(np.diff(key) >= 0)
     with pytest.raises(ConfigError, match="cell"):
         so.cell_order(p, active, 0.0)
+
+
+def test_slabs_run_the_slowest_axis_along_the_longest_extent():
+    """For a team's ranges: a bed 1.0 long in y, 0.5 in x, 0.2 deep is ordered y slowest, then
+    z, x fastest, so a range cut at any index is a slab of whole y cells (the cut's
+    cross-section 5 x 2 cells, not 5 x 10); without slabs z stays slowest."""
+    rng = np.random.default_rng(1)
+    p = rng.uniform(0, 1, (2000, 3)) * np.array([0.5, 1.0, 0.2])
+    active = np.ones(2000, bool)
+    order = so.cell_order(p, active, 0.1, slabs=True)
+    ijk = np.floor((p[order] - p.min(0)) / 0.1).astype(int)
+    assert ijk.max(0).tolist() == [4, 9, 1]
+    assert np.all(np.diff((ijk[:, 1] * 2 + ijk[:, 2]) * 5 + ijk[:, 0]) >= 0)
+    cut = 1000   # the spheres past the cut within one cell of it: one y slab of cells
+    assert ijk[cut:, 1].min() >= ijk[:cut, 1].max() - 0 and np.all(np.diff(ijk[:, 1]) >= 0)
+    plain = np.floor((p[so.cell_order(p, active, 0.1)] - p.min(0)) / 0.1).astype(int)
+    assert np.all(np.diff(plain[:, 2]) >= 0) and not np.all(np.diff(plain[:, 1]) >= 0)
+
+
+def test_the_team_sorts_in_slabs_and_one_thread_as_before():
+    assert make(threads=2).solver.storage_slabs == ((os.cpu_count() or 1) >= 2)
+    assert not make(threads=1).solver.storage_slabs
+    assert not make(threads=2, cpu_native=False).solver.storage_slabs
 
 
 def test_sphere_order_moves_whole_blocks():
@@ -217,8 +242,16 @@ def test_default_sorts_only_large_models_and_bad_intervals_are_named():
         make(sort_interval=-5)
 
 
-def test_two_threads_sort_alike_and_keep_one_threads_bits():
-    one, two = make(1, sort_interval=100), make(2, sort_interval=100)
+def test_two_threads_sort_in_slabs_and_keep_one_threads_bits(monkeypatch):
+    """The team sorts its storage in slabs (SolverDEM.storage_slabs); one thread sorted in the
+    same slabs gives the same bits (and the slabs are another order than one thread's own)."""
+    two = make(2, sort_interval=100, side=6)   # (a bed wider than deep: slabs across x or y)
+    if not two.solver.storage_slabs:
+        pytest.skip("one CPU: no team")
+    cell_order = so.cell_order
+    monkeypatch.setattr(so, "cell_order", lambda *args, slabs=False: cell_order(*args, slabs=True))
+    one = make(1, sort_interval=100, side=6)
+    assert not one.solver.storage_slabs
     one.step(700)
     two.step(700)
     assert one.storage_sorts == two.storage_sorts >= 5
@@ -226,5 +259,8 @@ def test_two_threads_sort_alike_and_keep_one_threads_bits():
     f1, f2 = one.frame(), two.frame()
     for key in f1:
         assert np.array_equal(f1[key], f2[key]), key
+    s = two.state
+    args = (s.clump_position.numpy(), s.clump_active.numpy(), two.solver.cell)
+    assert not np.array_equal(cell_order(*args, slabs=True), cell_order(*args))
     one.close()
     two.close()

@@ -187,7 +187,8 @@ class Simulation:
         are then in the new storage order, clump_order maps them back. False if the order
         already was that."""
         s = self.state
-        order = storage_order.cell_order(s.clump_position.numpy(), s.clump_active.numpy(), self.solver.cell)
+        order = storage_order.cell_order(s.clump_position.numpy(), s.clump_active.numpy(), self.solver.cell,
+                                         slabs=self.solver.storage_slabs)
         self._sorted_at = self.step_count
         if np.array_equal(order, np.arange(len(order))):
             return False

@@ -18,11 +18,19 @@ import numpy as np
 from warpdem.errors import ConfigError
 
 
-def cell_order(clump_position: np.ndarray, clump_active: np.ndarray, cell: float) -> np.ndarray:
+def cell_order(clump_position: np.ndarray, clump_active: np.ndarray, cell: float, slabs: bool = False) -> np.ndarray:
     """The clump permutation `order` (new slot s holds old slot order[s]) that sorts the active
     clumps by the cell of their centre (cells of edge `cell` [m]; z slowest, x fastest, the
     previous order kept within a cell). Inactive clumps keep their slots, so the set of active
-    slots (what a particle factory fills next) does not change."""
+    slots (what a particle factory fills next) does not change.
+
+    slabs: the storage is cut into ranges, one per host thread (SolverDEM.storage_slabs). The
+    slowest axis is then the one along which the active clumps extend over the most cells (the
+    shortest next, the other fastest): each range is a slab across the smallest cross-section,
+    so the partners a thread's spheres have past the end of its range, which its load buffer
+    also covers and the integration reads from two buffers, are as few as can be (a settled bed
+    ten spheres deep cut across z reaches 15,000 of 50,000 spheres past the cut, across its
+    length 1,400)."""
     if not cell > 0:
         raise ConfigError(f"storage order cell = {cell!r} must be > 0")
     order = np.arange(len(clump_position))
@@ -31,8 +39,12 @@ def cell_order(clump_position: np.ndarray, clump_active: np.ndarray, cell: float
         return order
     p = np.asarray(clump_position, np.float64)[active]
     ijk = np.floor((p - p.min(axis=0)) / cell).astype(np.int64)
-    nx, ny = int(ijk[:, 0].max()) + 1, int(ijk[:, 1].max()) + 1
-    key = (ijk[:, 2] * ny + ijk[:, 1]) * nx + ijk[:, 0]
+    dims = ijk.max(axis=0) + 1
+    slow, mid, fast = 2, 1, 0
+    if slabs:
+        longest_first = np.argsort(-dims, kind="stable")
+        slow, mid, fast = (int(longest_first[0]), int(longest_first[2]), int(longest_first[1]))
+    key = (ijk[:, slow] * dims[mid] + ijk[:, mid]) * dims[fast] + ijk[:, fast]
     order[active] = active[np.argsort(key, kind="stable")]
     return order
 

@@ -231,6 +231,14 @@ class SolverDEM:
         self._bad = wp.zeros(1, dtype=wp.int32, device=d)
 
     @property
+    def storage_slabs(self) -> bool:
+        """Whether the storage is cut into ranges, one per host thread, each with its own load
+        buffer (the CPU's team): the cell order then lays it out in slabs across the smallest
+        cross-section (storage_order.cell_order). The other schedules keep the one order, whose
+        sums do not depend on the thread count."""
+        return self._team_wanted
+
+    @property
     def cell(self) -> float:
         """[m] the neighbour search's cell edge: the largest sphere's diameter plus the skin."""
         return self._cell
