@@ -38,6 +38,15 @@ def test_pile_forms_with_a_measured_angle(lifted):
     assert leaf + stem == pytest.approx(1.0, abs=1e-6)
 
 
+def test_the_pile_profile_is_reported_at_fixed_fractions_of_its_radius(lifted):
+    obs, out = lifted
+    d = json.loads((out / "result.json").read_text())["details"]
+    r, h = np.asarray(d["height_profile"]["r"], float), np.asarray(d["height_profile"]["h"], float)
+    for name, frac in (("pile_height_r25", 0.25), ("pile_height_r50", 0.5), ("pile_height_r75", 0.75)):
+        assert obs[name] == pytest.approx(float(np.interp(frac * obs["base_radius"], r, h)), rel=1e-12)
+    assert obs["pile_height"] > obs["pile_height_r25"] > obs["pile_height_r75"] > 0
+
+
 def test_run_records_config_provenance_and_frames(lifted):
     obs, out = lifted
     rec = json.loads((out / "result.json").read_text())

@@ -6,7 +6,8 @@ import pytest
 from scipy.optimize import brentq
 
 from warpdem.errors import ConfigError
-from warpdem.measure.pile import measure_pile, synthetic_cone_pile
+from warpdem.measure.pile import (PROFILE_OBSERVABLES, measure_pile, pile_observables, profile_heights,
+                                  synthetic_cone_pile)
 
 H = 0.1          # m, pile height
 RAD = 0.0025     # m, mean sphere radius (5 mm particles, 10 % CV, roughness 0.3 radius)
@@ -73,6 +74,45 @@ def test_base_radius_and_height_profile_of_a_cone():
     # surface height within a particle diameter, plus a bin's worth of slope
     np.testing.assert_allclose(m.profile_h[mid], ideal, atol=2 * RAD + m.params["profile_bin_width"]
                                * math.tan(math.radians(angle)))
+
+
+PROFILE_TOL = RAD   # h(r) at a fixed radius: within one particle radius of the cone's surface
+
+
+@pytest.mark.parametrize("angle", [30.0, 40.0, 45.0])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_profile_heights_of_a_cone_follow_the_closed_form(angle, seed):
+    """A cone of slope angle and height H has h(r) = tan(angle) (R - r), R = H / tan(angle):
+    read at r = 0.25, 0.5, 0.75 of the measured base radius, within one particle radius."""
+    c, r = synthetic_cone_pile(angle, H, RAD, seed=seed)
+    m = measure_pile(c, r)
+    heights = profile_heights(m)
+    assert tuple(heights) == PROFILE_OBSERVABLES == ("pile_height_r25", "pile_height_r50", "pile_height_r75")
+    r_cone = H / math.tan(math.radians(angle))
+    for name, frac in zip(PROFILE_OBSERVABLES, (0.25, 0.5, 0.75)):
+        ideal = math.tan(math.radians(angle)) * (r_cone - frac * m.base_radius)
+        assert heights[name] == pytest.approx(ideal, abs=PROFILE_TOL), (name, heights[name], ideal)
+    # they are scalar observables of the pile like its height, falling outward
+    obs = pile_observables(m)
+    assert {k: obs[k] for k in PROFILE_OBSERVABLES} == heights
+    assert obs["pile_height"] > heights["pile_height_r25"] > heights["pile_height_r50"] > heights["pile_height_r75"] > 0
+
+
+def test_profile_heights_interpolate_between_bin_centres():
+    from dataclasses import replace
+
+    c, r = synthetic_cone_pile(40.0, H, RAD, seed=6)
+    m = measure_pile(c, r)
+    # a made-up linear profile: the interpolation reads it exactly
+    fake = replace(m, profile_r=np.array([0.01, 0.03, 0.05, 0.07]), profile_h=np.array([0.08, 0.06, 0.04, 0.02]),
+                   base_radius=0.08)
+    assert profile_heights(fake) == pytest.approx({"pile_height_r25": 0.07, "pile_height_r50": 0.05,
+                                                   "pile_height_r75": 0.03}, abs=1e-15)
+    assert profile_heights(fake, fractions=(0.1,)) == {"pile_height_r10": 0.08}   # inside the first centre
+    nan = profile_heights(replace(m, base_radius=float("nan")))
+    assert set(nan) == set(PROFILE_OBSERVABLES) and all(math.isnan(v) for v in nan.values())
+    with pytest.raises(ConfigError, match=r"profile fraction = 1\.5"):
+        profile_heights(m, fractions=(1.5,))
 
 
 def test_sector_lines_lie_on_the_fits_and_dict_is_json():

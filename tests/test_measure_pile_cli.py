@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -102,9 +103,14 @@ def test_records_for_the_gap_diagnosis(tmp_path, cone, capsys):
     assert main(["measure", "pile", str(tmp_path / "pile.csv"), "--records", str(out),
                  "--condition", "diameter=0.1", "--condition", "lift_speed=0.01"]) == 0
     printed = capsys.readouterr().out
-    assert "angle_of_repose" in printed and "wrote 4 record(s)" in printed
+    assert "angle_of_repose" in printed and "wrote 7 record(s)" in printed
     recs = {rec.observable: rec for rec in load_records(out)}
-    assert set(recs) == {"angle_of_repose", "pile_height", "base_radius", "height_profile"}
+    assert set(recs) == {"angle_of_repose", "pile_height", "base_radius", "height_profile",
+                         "pile_height_r25", "pile_height_r50", "pile_height_r75"}
+    foot = H / math.tan(math.radians(ANGLE))   # h(r) = tan(angle) (foot - r), within a particle radius
+    for name, frac in (("pile_height_r25", 0.25), ("pile_height_r50", 0.5), ("pile_height_r75", 0.75)):
+        ideal = math.tan(math.radians(ANGLE)) * (foot - frac * recs["base_radius"].value)
+        assert recs[name].unit == "m" and recs[name].value == pytest.approx(ideal, abs=RAD)
     for rec in recs.values():
         assert rec.experiment == "cylinder_lift" and rec.condition == {"diameter": 0.1, "lift_speed": 0.01}
     assert recs["angle_of_repose"].value == pytest.approx(ANGLE, abs=CONE_TOL_DEG)
@@ -114,7 +120,7 @@ def test_records_for_the_gap_diagnosis(tmp_path, cone, capsys):
     # --append replaces the records of the same ids, keeps the others
     assert main(["measure", "pile", str(tmp_path / "pile.csv"), "--records", str(out), "--append",
                  "--id-prefix", "b_", "--condition", "diameter=0.2"]) == 0
-    assert len(load_records(out)) == 8
+    assert len(load_records(out)) == 14
 
 
 @pytest.mark.parametrize("body, message", [

@@ -20,6 +20,7 @@ import numpy as np
 from warpdem.diskcache import ignore_entry, read_sealed, seal
 from warpdem.errors import ConfigError
 from warpdem.experiments.conditions import check_identifier, condition_settings
+from warpdem.measure.pile import PROFILE_OBSERVABLES
 from warpdem.run_info import code_fingerprint
 from warpdem.safeconfig import (build_experiment, canonical_override, check_config_path, check_targets,
                                 format_value, parse_value)
@@ -53,7 +54,7 @@ def extract_observables(experiment: str, observables: dict, details: dict) -> di
         return {"friction": o.get("friction_measured"), "slide_onset_angle": o.get("friction_angle")}
     if experiment == "cylinder_lift":
         out = {k: o.get(k) for k in ("angle_of_repose", "pile_height", "base_radius", "bulk_density",
-                                      "time_to_rest")}
+                                      "time_to_rest", *PROFILE_OBSERVABLES)}
         toe = [v for k, v in o.items() if k.startswith("toe_fraction_") and "leaf" in k]
         core = [v for k, v in o.items() if k.startswith("core_fraction_") and "leaf" in k]
         out["toe_leaf_fraction"] = float(np.nansum(toe)) if toe else float("nan")

@@ -36,6 +36,8 @@ Method (each step's parameters in brackets):
    mass (default 0.99, by particle centres). toe_radius_fit: where each sector's line meets z0.
 6. Height profile h(r) [profile_bin_width]: in radial bins, the highest particle surface per
    sector (0 where a sector has none), averaged over sectors; with its sd over sectors.
+   `profile_heights` reads it at fixed fractions of the base radius, as scalar observables
+   (pile_height_r25, pile_height_r50, pile_height_r75).
 7. Segregation [toe_fraction, core_fraction]: mass fraction of each type among particles with
    r >= toe_fraction * base_radius (the toe) and r <= core_fraction * base_radius (the core).
 
@@ -322,6 +324,26 @@ def measure_pile(centres, radii, masses=None, types=None, *, z0: float = 0.0, ax
 #: observables a pile measurement gives, under the cylinder-lift experiment's names
 PILE_OBSERVABLES = ("angle_of_repose", "angle_of_repose_sd", "pile_height", "base_radius")
 
+#: the radii, as fractions of the pile's base radius, where the height profile h(r) is read as
+#: scalar observables (PROFILE_OBSERVABLES: pile_height_r25 is h at r = 0.25 base_radius, in m)
+PROFILE_FRACTIONS = (0.25, 0.5, 0.75)
+PROFILE_OBSERVABLES = tuple(f"pile_height_r{round(100 * f):02d}" for f in PROFILE_FRACTIONS)
+
+
+def profile_heights(pile: PileMeasurement, fractions=PROFILE_FRACTIONS) -> dict:
+    """The height profile read at fixed radii: {"pile_height_rNN": h [m]} at r = NN/100 of the
+    pile's base radius, h linearly interpolated between the profile's radial bin centres (the
+    first bin's height inside its centre). NaN where the profile is empty or the base radius is
+    not a positive number."""
+    out = {}
+    r, h = np.asarray(pile.profile_r, np.float64), np.asarray(pile.profile_h, np.float64)
+    usable = r.size > 0 and math.isfinite(pile.base_radius) and pile.base_radius > 0
+    for f in fractions:
+        f = check_range("profile fraction", f, 0.0, 1.0)
+        out[f"pile_height_r{round(100 * f):02d}"] = (float(np.interp(f * pile.base_radius, r, h)) if usable
+                                                     else float("nan"))
+    return out
+
 
 def measure_pile_robust(centres, radii, masses=None, types=None, *, z0: float = 0.0,
                         measure: dict | None = None) -> tuple[PileMeasurement, dict | None]:
@@ -353,10 +375,11 @@ def measure_pile_robust(centres, radii, masses=None, types=None, *, z0: float = 
 
 def pile_observables(pile: PileMeasurement, type_names=()) -> dict:
     """The cylinder-lift experiment's pile observables: angle_of_repose [deg],
-    angle_of_repose_sd [deg], pile_height [m], base_radius [m], and toe_fraction_<type> /
+    angle_of_repose_sd [deg], pile_height [m], base_radius [m], the profile heights
+    pile_height_r25, _r50, _r75 [m] (`profile_heights`), and toe_fraction_<type> /
     core_fraction_<type> for each of type_names (in that order) the pile has."""
     obs = {"angle_of_repose": pile.angle_deg, "angle_of_repose_sd": pile.angle_sd_deg,
-           "pile_height": pile.height, "base_radius": pile.base_radius}
+           "pile_height": pile.height, "base_radius": pile.base_radius, **profile_heights(pile)}
     for tname in type_names:
         if tname in pile.toe_type_fraction:
             obs[f"toe_fraction_{tname}"] = pile.toe_type_fraction[tname]

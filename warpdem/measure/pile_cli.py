@@ -24,11 +24,12 @@ axis (default "mass": the mass-weighted centre in xy). --option passes any other
 measure_pile (e.g. --option bin_width=0.004 --option sector_shape=wedge).
 
 Output: a summary, or with --json the observables under the experiment's names
-(angle_of_repose, angle_of_repose_sd, pile_height, base_radius, toe_fraction_<type>,
+(angle_of_repose, angle_of_repose_sd, pile_height, base_radius, pile_height_r25, pile_height_r50,
+pile_height_r75 (h at 0.25, 0.5, 0.75 of the base radius), toe_fraction_<type>,
 core_fraction_<type>) and the height profile h(r) (height_profile: r, h, h_sd), as the
 experiment reports them. --records writes measurement records (warpdem.measure.records) for
 `warpdem gap`: angle_of_repose (its sd: the sd over the sectors), pile_height, base_radius,
-height_profile (to the last radial bin with particles) and, with types whose name contains
+pile_height_r25, _r50, _r75, height_profile (to the last radial bin with particles) and, with types whose name contains
 "leaf", toe_leaf_fraction and core_leaf_fraction; the condition comes from --condition
 (keys as the gap diagnosis simulates them: lift_speed, diameter, ...).
 
@@ -51,6 +52,7 @@ import yaml
 from warpdem.errors import ConfigError
 from warpdem.experiments.conditions import SCHEMAS, check_condition
 from warpdem.fileio import read_user_text
+from warpdem.measure.pile import PROFILE_OBSERVABLES
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 CSV_COLUMNS = {"x": "x", "y": "y", "z": "z", "r": "r", "radius": "r", "type": "type", "mass": "mass"}
@@ -324,6 +326,9 @@ def pile_records(res: dict, condition: dict, source: str, id_prefix: str, cv_per
     raw.append(angle)
     for name in ("pile_height", "base_radius"):
         raw.append({**base, "id": f"{id_prefix}{name}", "observable": name, "value": obs[name]})
+    for name in PROFILE_OBSERVABLES:   # h(r) at fixed fractions of the base radius
+        if math.isfinite(obs.get(name, float("nan"))):
+            raw.append({**base, "id": f"{id_prefix}{name}", "observable": name, "value": obs[name]})
     h, rr = np.asarray(pile.profile_h), np.asarray(pile.profile_r)
     filled = np.flatnonzero(h > 0)
     if filled.size:
@@ -359,6 +364,7 @@ def _summary(parts: dict, res: dict) -> str:
              f"angle_of_repose  {o['angle_of_repose']:.3f} deg (sd over {res['pile'].n_valid_sectors} sectors "
              f"{o['angle_of_repose_sd']:.3f})",
              f"pile_height      {o['pile_height']:.6g} m", f"base_radius      {o['base_radius']:.6g} m"]
+    lines += [f"{k:<16} {o[k]:.6g} m" for k in PROFILE_OBSERVABLES if k in o]
     lines += [f"{k:<16} {v:.4f}" for k, v in o.items() if k.startswith(("toe_", "core_"))]
     if res["fallback"]:
         lines.append(f"flat pile: measured with {res['fallback']['params']}")

@@ -57,6 +57,8 @@ OBSERVABLES: dict[str, dict[str, str]] = {
     "cylinder_lift": {
         "angle_of_repose": "deg", "pile_height": "m", "base_radius": "m", "height_profile": "m",
         "bulk_density": "kg/m^3", "toe_leaf_fraction": "1", "core_leaf_fraction": "1", "time_to_rest": "s",
+        # h(r) at r = 0.25, 0.5, 0.75 of the base radius (warpdem.measure.pile.PROFILE_OBSERVABLES)
+        "pile_height_r25": "m", "pile_height_r50": "m", "pile_height_r75": "m",
     },
     "inclined_plate": {"restitution": "1", "landing_distance_s1": "m", "landing_distance_s2": "m"},
     "incline_sliding": {"friction": "1", "slide_onset_angle": "deg"},
