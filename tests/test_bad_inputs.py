@@ -110,6 +110,8 @@ RUN_CASES = [
     (IP + ("experiment.drop_height=inf",), ["experiment.drop_height", "inf"]),
     (IP + ("experiment.band_half_width=0",), ["experiment.band_half_width", "= 0:"]),
     (IP + ("experiment.steps_per_contact=0",), ["experiment.steps_per_contact", "= 0:"]),
+    (IP + ("experiment.plate_angle=90",), ["experiment.plate_angle", "= 90:", "[20.0, 80.0]"]),
+    (IP + ("experiment.plate_angle=nan",), ["experiment.plate_angle", "nan", "[20.0, 80.0]"]),
     (IP + ("scale.inclined_plate.throws=1",), ["scale.inclined_plate.throws", "= 1:"]),
     (IP + ("scale.inclined_plate.frame_interval=0",), ["scale.inclined_plate.frame_interval", "= 0:"]),
     (IP + ("scale.inclined_plate.sample_interval=0",), ["scale.inclined_plate.sample_interval", "= 0:"]),

@@ -46,6 +46,23 @@ def test_sphere_measures_the_input_restitution(e_input):
     assert obs["restitution_measured_sd"] < SPHERE_SPREAD
 
 
+@pytest.mark.parametrize("angle", [20.0, 60.0, 80.0])
+def test_sphere_measures_the_input_restitution_on_a_plate_at_another_angle(angle, tmp_path):
+    """experiment.plate_angle tilts the simulated plate and the formula alike: a sphere's normal
+    restitution is still read exactly, and its readings taken for a 45 deg plate would not be."""
+    e_input = 0.5
+    obs = _run(["experiment.particle=sphere", "experiment.pairing=per_throw", "scale.inclined_plate.throws=2",
+                f"interaction.stem_steel.restitution={e_input}", f"experiment.plate_angle={angle}"], tmp_path)
+    assert obs["throws_valid"] == 2 and obs["throws_discarded"] == 0
+    assert obs["restitution_measured"] == pytest.approx(e_input, rel=SPHERE_RTOL)
+    d = json.loads((tmp_path / "result.json").read_text())["details"]
+    assert d["plate_angle"] == angle
+    assert d["throws"]["contact_episodes"] == [1, 1]   # one impact, then free flight
+    s1, s2 = d["throws"]["s1"][0], d["throws"]["s2"][0]
+    as_if_45 = restitution_from_distances(d["h0"], d["h1"], d["h2"], s1, s2, on_invalid="signed")
+    assert abs(as_if_45 - e_input) > 0.1
+
+
 @pytest.fixture(scope="module")
 def stem_runs():
     return {e: _run(["experiment.pairing=per_throw", f"interaction.stem_steel.restitution={e}"])
@@ -102,6 +119,10 @@ def test_bad_config_fails_before_the_simulation():
         _run(["experiment.depths=[0.1,0.1]"])
     with pytest.raises(BAD, match=r"scale\.inclined_plate\.throws = 1: outside"):
         _run(["scale.inclined_plate.throws=1"])
+    for angle in ("10", "85.5", "90"):
+        with pytest.raises(BAD, match=rf"experiment\.plate_angle = {angle}: outside the allowed range; "
+                                      r"allowed: \[20\.0, 80\.0\]"):
+            _run([f"experiment.plate_angle={angle}"])
 
 
 def _analyse_readings(s1, s2):

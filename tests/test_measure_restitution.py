@@ -146,3 +146,56 @@ def test_signed_mode_inverts_the_forward_model_through_zero(e):
         assert np.isnan(restitution_from_distances(0.2, 0.1, 0.2, s1, s2, on_invalid="nan"))
         with pytest.raises(ConfigError, match="points into the plate"):
             restitution_from_distances(0.2, 0.1, 0.2, s1, s2)
+
+
+def _reference_rebound_at(e, r, h0, angle_deg):
+    """The rebound off a plate at angle_deg from the horizontal, by vectors (x right, z up)."""
+    a = math.radians(angle_deg)
+    v_in = np.array([0.0, -math.sqrt(2 * G * h0)])
+    n = np.array([math.sin(a), math.cos(a)])          # outward normal, tilted a from the vertical
+    vn = v_in @ n
+    vt = v_in - vn * n
+    return -e * vn * n + r * vt
+
+
+@pytest.mark.parametrize("angle", [20.0, 30.0, 60.0, 80.0])
+def test_another_plate_angle_round_trips_for_any_tangential_loss(angle):
+    rng = np.random.default_rng(11)
+    n = 300
+    e, r = rng.uniform(0.05, 0.95, n), rng.uniform(0.2, 1.0, n)
+    h0, h1 = rng.uniform(0.1, 1.0, n), rng.uniform(0.02, 0.3, n)
+    h2 = h1 + rng.uniform(0.05, 0.4, n)
+    vx, vy_down = forward_rebound_velocity(e[0], h0[0], tangential_ratio=r[0], plate_angle=angle)
+    v = _reference_rebound_at(e[0], r[0], h0[0], angle)
+    assert vx == pytest.approx(v[0], rel=1e-13) and vy_down == pytest.approx(-v[1], rel=1e-12, abs=1e-13)
+    s1, s2 = forward_landing_distances(e, h0, h1, h2, tangential_ratio=r, plate_angle=angle)
+    assert s1[0] == pytest.approx(_ode_landing(v, h1[0]), rel=ODE_RTOL)
+    np.testing.assert_allclose(restitution_from_distances(h0, h1, h2, s1, s2, plate_angle=angle), e,
+                               rtol=ROUND_TRIP_RTOL)
+    res = restitution_pairs(h0, h1, h2, s1, s2, plate_angle=angle)
+    np.testing.assert_allclose(res.e, e, rtol=ROUND_TRIP_RTOL)
+    grp = restitution_mean_of_groups(h0[0], h1[0], [s1[0]] * 3, h2[0], [s2[0]] * 3, plate_angle=angle)
+    assert grp.e == pytest.approx(e[0], rel=ROUND_TRIP_RTOL)
+    # read as if the plate were at 45 deg, the same distances give another e
+    assert not np.allclose(restitution_from_distances(h0, h1, h2, s1, s2, on_invalid="signed"), e, rtol=0.05)
+
+
+def test_the_45_deg_plate_is_the_default_to_the_last_bit():
+    rng = np.random.default_rng(3)
+    e, r, h0 = rng.uniform(0.05, 0.95, 50), rng.uniform(0.2, 1.0, 50), rng.uniform(0.1, 1.0, 50)
+    s1, s2 = forward_landing_distances(e, h0, 0.1, 0.3, tangential_ratio=r)
+    assert np.array_equal(s1, forward_landing_distances(e, h0, 0.1, 0.3, tangential_ratio=r, plate_angle=45.0)[0])
+    # the 45 deg construction: vx = v0 (e + r) / 2, vy = v0 (r - e) / 2 exactly
+    v0 = np.sqrt(2.0 * G * h0)
+    vx, vy = forward_rebound_velocity(e, h0, tangential_ratio=r)
+    assert np.array_equal(vx, 0.5 * v0 * (e + r)) and np.array_equal(vy, 0.5 * v0 * (r - e))
+    got = restitution_from_distances(h0, 0.1, 0.3, s1, s2)
+    assert np.array_equal(got, restitution_from_distances(h0, 0.1, 0.3, s1, s2, plate_angle=45.0))
+
+
+@pytest.mark.parametrize("angle", [0.0, 90.0, -10.0, float("nan"), "flat"])
+def test_a_plate_angle_outside_0_to_90_is_refused_naming_it(angle):
+    with pytest.raises(ConfigError, match=r"plate_angle = .*; allowed: (a number in )?\(0\.0, 90\.0\)"):
+        restitution_from_distances(0.2, 0.1, 0.2, 0.05, 0.1, plate_angle=angle)
+    with pytest.raises(ConfigError, match=r"plate_angle = "):
+        forward_landing_distances(0.5, 0.2, 0.1, 0.2, plate_angle=angle)

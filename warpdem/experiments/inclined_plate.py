@@ -1,7 +1,8 @@
 """Inclined-plate collision test: the study's coefficient of restitution.
 
 Procedure (the study's, see sweet-potato-study.md): a stem falls from rest through h0 onto a
-plate inclined at 45 deg faced with the partner material (steel, stem or leaf), rebounds on a
+plate inclined at 45 deg (`plate_angle`: another angle in [20, 80] is read with the formula for
+that angle) faced with the partner material (steel, stem or leaf), rebounds on a
 parabola and lands on a horizontal receiving plate; the horizontal landing distance is read with
 the receiving plate at two depths h1, h2 below the impact point (s1, s2), and e follows from the
 study's formula (`warpdem.measure.restitution.restitution_from_distances`, the one function the
@@ -55,25 +56,34 @@ from warpdem.experiments.base import (DIVERGED_SPEED_FACTOR, Experiment, Experim
                                       check_particle_and_partner, check_step_budget, finite_or_none,
                                       material_table, shape_templates)
 from warpdem.experiments.walls import check_wall_materials, walls_from_config
-from warpdem.measure.restitution import (G, band_mask, restitution_from_distances,
-                                         restitution_mean_of_groups, restitution_pairs)
+from warpdem.measure.restitution import (G, PLATE_ANGLE, band_mask, check_plate_angle,
+                                         restitution_from_distances, restitution_mean_of_groups,
+                                         restitution_pairs)
 
 DEFAULT_SECTION = dict(throws=10, spacing=0.15, sample_interval=2.0e-4, frame_interval=0.01,
                        max_flight_time=None)
 PAIRINGS = ("groups", "per_throw")
 START_GAP = 1.0e-3  # [m] vertical gap between a clump and its first contact at the start
-_C45 = math.cos(math.pi / 4)
-# outward plate normal (up and toward +x, the side the plate deflects to) and downhill tangent
-PLATE_NORMAL = np.array([1.0, 0.0, 1.0]) / math.sqrt(2.0)
-PLATE_DOWNHILL = np.array([1.0, 0.0, -1.0]) / math.sqrt(2.0)
+
+
+def plate_frame(plate_angle: float) -> tuple[np.ndarray, np.ndarray]:
+    """(outward normal, downhill tangent) of a plate at plate_angle a [deg] from the horizontal:
+    (sin a, 0, cos a), up and toward +x (the side the plate deflects to), and (cos a, 0, -sin a).
+    On the 45 deg plate both components are exactly equal, (1, 0, +-1) / sqrt 2."""
+    if plate_angle == 45.0:
+        return np.array([1.0, 0.0, 1.0]) / math.sqrt(2.0), np.array([1.0, 0.0, -1.0]) / math.sqrt(2.0)
+    a = math.radians(plate_angle)
+    return np.array([math.sin(a), 0.0, math.cos(a)]), np.array([math.cos(a), 0.0, -math.sin(a)])
 
 
 class InclinedPlate(Experiment):
     """Args:
         particle: the shape (a `shape/` option name) that is thrown, e.g. long_stem or sphere.
-        partner: material the 45 deg plate is faced with (steel, stem or leaf: any material of
+        partner: material the plate is faced with (steel, stem or leaf: any material of
             the material set); the pair table gives the contact with the particle.
         drop_height: h0 [m], fall from rest to the impact point (the study gives no value).
+        plate_angle: [deg] the plate's inclination from the horizontal, in [20, 80] (the study's
+            45); e is read with the formula for that angle.
         depths: (h1, h2) [m], depths of the receiving plane below the impact point (h1 != h2).
         pairing: "groups" (the study's: half the throws per depth, e from the group means) or
             "per_throw" (one e per throw from both of its readings).
@@ -88,11 +98,13 @@ class InclinedPlate(Experiment):
 
     def __init__(self, particle: str = "long_stem", partner: str = "steel", drop_height: float = 0.2,
                  depths=(0.1, 0.2), pairing: str = "groups", band_half_width: float = 0.02,
-                 steps_per_contact: float = 50.0, walls: list | None = None):
+                 steps_per_contact: float = 50.0, walls: list | None = None,
+                 plate_angle: float = PLATE_ANGLE):
         self.particle = str(particle)
         self.walls = walls_from_config(walls)
         self.partner = str(partner)
         self.drop_height = check_range("experiment.drop_height", drop_height, 2 * START_GAP, None)
+        self.plate_angle = check_plate_angle(plate_angle, "experiment.plate_angle", test_range=True)
         depths = list(depths)
         if len(depths) != 2:
             raise ConfigError(f"experiment.depths = {depths!r} must hold two depths (h1, h2) in m")
@@ -152,14 +164,19 @@ class InclinedPlate(Experiment):
         v0 = math.sqrt(2 * G * h0)
         extent = max(float(np.max(np.linalg.norm(t.offsets, axis=1) + t.radii))
                      for t in (b.templates[k] for k in tmpl["templates"]))
-        # plate: catches anything dropped on its centre, short enough that a rebound clears it
-        half_a = 1.5 * extent
+        # plate: catches anything dropped on its centre, short enough that a rebound clears it.
+        # A body falling onto its centre touches it within extent / cos(a) of the centre along
+        # the slope: the half length along the slope is 1.5 extent on the 45 deg plate, scaled by
+        # cos 45 / cos a
+        cos_a = math.cos(math.radians(self.plate_angle))
+        half_a = 1.5 * extent * (math.cos(math.radians(PLATE_ANGLE)) / cos_a)
         half_b = 1.5 * extent
         if sec["spacing"] < 2 * half_b + 2 * extent + 2 * self.band_half_width:
             raise ConfigError(f"scale.inclined_plate.spacing = {sec['spacing']!r} m is too small for "
                               f"this particle and band; need >= "
                               f"{2 * half_b + 2 * extent + 2 * self.band_half_width:.4g} m")
         impact = np.zeros((n, 3))
+        normal, downhill = plate_frame(self.plate_angle)   # a vertical fall d brings a body d cos a nearer
         for k in range(n):
             t = b.templates[tids[k]]
             # world pose of the principal frame: q_body = q_template * q_tp
@@ -167,21 +184,21 @@ class InclinedPlate(Experiment):
             offs = t.offsets @ rot.T
             plate_centre = np.array([0.0, k * sec["spacing"], 0.0])
             # vertical fall of the COM, above the plate centre, until sphere i touches the plate
-            fall_to_contact = (offs @ PLATE_NORMAL - t.radii) / _C45
+            fall_to_contact = (offs @ normal - t.radii) / cos_a
             gap = START_GAP
             z_start = gap - float(fall_to_contact.min())
             start = plate_centre + np.array([0.0, 0.0, z_start])
             impact[k] = start - np.array([0.0, 0.0, gap])
             b.add_clump(int(tids[k]), start, orientation=quats[k],
                         velocity=(0.0, 0.0, -math.sqrt(v0 * v0 - 2 * G * gap)))
-            b.add_wall(RectangleWall(self.partner, origin=tuple(plate_centre), normal=tuple(PLATE_NORMAL),
-                                     axis_u=tuple(PLATE_DOWNHILL), half_extent=(half_a, half_b),
+            b.add_wall(RectangleWall(self.partner, origin=tuple(plate_centre), normal=tuple(normal),
+                                     axis_u=tuple(downhill), half_extent=(half_a, half_b),
                                      name=f"plate_{k}"))
         for w in self.walls:
             b.add_wall(w)
         model = b.finalize(damping=ctx.contact.damping)
         ts = choose_dt(model, 1.5 * v0, fraction=ctx.scale.dt_fraction)
-        t_contact = min(_impact_duration(b.templates[k], mt, mat, self.partner, v0 * _C45)
+        t_contact = min(_impact_duration(b.templates[k], mt, mat, self.partner, v0 * cos_a)
                         for k in tmpl["templates"])
         if t_contact / self.steps_per_contact < ts.dt:
             ts = choose_dt(model, 1.5 * v0, dt=t_contact / self.steps_per_contact)
@@ -204,9 +221,11 @@ class InclinedPlate(Experiment):
         s1, s2 = rec.distance[:, 0], rec.distance[:, 1]
         in1 = band_mask(rec.lateral[:, 0], self.band_half_width)
         in2 = band_mask(rec.lateral[:, 1], self.band_half_width)
+        angle = self.plate_angle
         e_throw = restitution_from_distances(h0, h1, h2, np.where(in1 & in2, s1, np.nan),
-                                             np.where(in1 & in2, s2, np.nan), on_invalid="nan")
-        details = {"pairing": self.pairing, "h0": h0, "h1": h1, "h2": h2,
+                                             np.where(in1 & in2, s2, np.nan), on_invalid="nan",
+                                             plate_angle=angle)
+        details = {"pairing": self.pairing, "h0": h0, "h1": h1, "h2": h2, "plate_angle": angle,
                    "band_half_width": self.band_half_width,
                    "throws": {"s1": s1, "s2": s2, "lateral_offset_1": rec.lateral[:, 0],
                               "lateral_offset_2": rec.lateral[:, 1], "in_band_1": in1,
@@ -230,12 +249,13 @@ class InclinedPlate(Experiment):
                 # the formula at the group means, negative where the mean rebound points into
                 # the plate: a reading that stays continuous for a fit (warpdem.gap uses it)
                 obs["restitution_signed"] = restitution_from_distances(
-                    h0, h1, h2, float(np.mean(s1[v1])), float(np.mean(s2[v2])), on_invalid="signed")
+                    h0, h1, h2, float(np.mean(s1[v1])), float(np.mean(s2[v2])), on_invalid="signed",
+                    plate_angle=angle)
                 try:
-                    grp = restitution_mean_of_groups(h0, h1, s1[v1], h2, s2[v2])
-                    sd = _single_pair_sd(h0, h1, h2, grp)
+                    grp = restitution_mean_of_groups(h0, h1, s1[v1], h2, s2[v2], plate_angle=angle)
+                    sd = _single_pair_sd(h0, h1, h2, grp, angle)
                 except ConfigError as exc:
-                    # mean distances no 45 deg rebound can produce (a body that barely rebounds
+                    # mean distances no rebound off the plate can produce (a body that barely rebounds
                     # normally): the study's e is undefined here, as it would be in the lab
                     details["groups"]["undefined"] = str(exc)
                 else:
@@ -246,7 +266,7 @@ class InclinedPlate(Experiment):
             keep = in1 & in2
             n_valid = int(np.isfinite(e_throw).sum())
             if n_valid >= 1:
-                res = restitution_pairs(h0, h1, h2, s1, s2, keep=keep, on_invalid="nan")
+                res = restitution_pairs(h0, h1, h2, s1, s2, keep=keep, on_invalid="nan", plate_angle=angle)
                 sm = res.summary
                 obs.update(restitution_measured=sm.mean, restitution_measured_sem=sm.sem,
                            restitution_measured_sd=sm.sd, restitution_measured_cv=sm.cv_percent)
@@ -269,7 +289,7 @@ class InclinedPlate(Experiment):
                                 info=finite_or_none(info))
 
 
-def _single_pair_sd(h0: float, h1: float, h2: float, grp) -> float:
+def _single_pair_sd(h0: float, h1: float, h2: float, grp, plate_angle: float = PLATE_ANGLE) -> float:
     """sd of the e that one reading at each depth would give: the sds of s1 and s2 propagated to
     first order through the formula at the group means (central differences), the propagation
     restitution_mean_of_groups applies to the standard errors."""
@@ -280,8 +300,8 @@ def _single_pair_sd(h0: float, h1: float, h2: float, grp) -> float:
         plus, minus = list(means), list(means)
         plus[which] += step
         minus[which] -= step
-        de = (restitution_from_distances(h0, h1, h2, *plus)
-              - restitution_from_distances(h0, h1, h2, *minus)) / (2 * step)
+        de = (restitution_from_distances(h0, h1, h2, *plus, plate_angle=plate_angle)
+              - restitution_from_distances(h0, h1, h2, *minus, plate_angle=plate_angle)) / (2 * step)
         var += (de * summ.sd) ** 2
     return float(np.sqrt(var))
 

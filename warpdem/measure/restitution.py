@@ -24,6 +24,10 @@ integrated projectile motion):
   study's e, and equals (vx - vy) / v0. It is the *normal* restitution of a point mass: the
   tangential rebound (friction, tangential restitution) drops out, so the formula is exact for
   any tangential loss; rotation of a real stem after impact is what it ignores.
+* Another plate angle a (`plate_angle` [deg], in (0, 90), default 45; the test itself is run on
+  PLATE_ANGLE_RANGE, 20 to 80 deg): the outward normal stands
+  b = 90 deg - a above the horizontal, the rebound is b + atan(vy / vx) away from it, the
+  incoming normal component is v0 cos a = v0 sin b, and e = |v| cos(b + atan(vy / vx)) / (v0 sin b).
 
 Pairing: the study read s1 at h1 for 25 throws and s2 at h2 for 25 *other* throws, so the
 natural estimate is e from the group means (`restitution_mean_of_groups`). With per-throw pairs
@@ -44,7 +48,25 @@ from warpdem.errors import ConfigError, check_range
 from warpdem.measure.stats import Summary, summarize
 
 G = 9.81  # m/s^2
-_SIN45 = np.sin(np.pi / 4)
+#: plate angle [deg] from the horizontal: the study's 45
+PLATE_ANGLE = 45.0
+#: [deg] the plate angles the test takes, closed: on a flatter plate a weak rebound falls back
+#: onto the plate, on a steeper one the body barely leaves it. The formula holds on (0, 90).
+PLATE_ANGLE_RANGE = (20.0, 80.0)
+
+
+def check_plate_angle(plate_angle, field: str = "plate_angle", test_range: bool = False) -> float:
+    """The plate angle [deg] as float, or ConfigError naming `field`, the value and the range:
+    (0, 90) for the formula, PLATE_ANGLE_RANGE with test_range=True (a test to run)."""
+    if test_range:
+        return check_range(field, plate_angle, *PLATE_ANGLE_RANGE)
+    return check_range(field, plate_angle, 0.0, 90.0, low_open=True, high_open=True)
+
+
+def _normal_elevation(plate_angle) -> float:
+    """[rad] the elevation of the plate's outward normal above the horizontal, pi/2 - angle
+    (pi/4 exactly for the 45 deg plate)."""
+    return np.pi / 2 - np.radians(check_plate_angle(plate_angle))
 
 
 def _as_arrays(**named):
@@ -96,11 +118,15 @@ def rebound_velocity(h1, h2, s1, s2, g: float = G, on_invalid: str = "raise"):
     return vx, vy
 
 
-def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str = "raise"):
+def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str = "raise",
+                               plate_angle: float = PLATE_ANGLE):
     """The study's e from fall height h0 and landing distances s1, s2 at depths h1, h2 (all m).
 
     e = sqrt(vx^2 + vy^2) cos(45 deg + atan(vy / vx)) / (v0 sin 45 deg), v0 = sqrt(2 g h0),
-    with vx, vy from `rebound_velocity`. Inputs broadcast; returns a float for scalar inputs,
+    with vx, vy from `rebound_velocity`. On a plate at plate_angle a [deg] from the horizontal
+    (in (0, 90)) the outward normal stands b = 90 deg - a above the horizontal, and
+    e = sqrt(vx^2 + vy^2) cos(b + atan(vy / vx)) / (v0 sin b): the rebound's normal component
+    over the incoming one, v0 cos a (the 45 deg formula at a = 45). Inputs broadcast; returns a float for scalar inputs,
     else an ndarray of the broadcast shape (one e per throw). A throw where a square root is
     undefined, or whose rebound would point into the plate (e < 0), raises ConfigError naming
     the throw index and values; with on_invalid="nan" it gives NaN instead (for filtering).
@@ -109,6 +135,7 @@ def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str
     """
     if on_invalid not in ("raise", "nan", "signed"):
         raise ConfigError(f"on_invalid = {on_invalid!r} is not one of ['raise', 'nan', 'signed']")
+    beta = _normal_elevation(plate_angle)
     a = _as_arrays(h0=h0, h1=h1, h2=h2, s1=s1, s2=s2)
     scalar = a["h0"].ndim == 0
     vx, vy = rebound_velocity(a["h1"], a["h2"], a["s1"], a["s2"], g=g,
@@ -120,36 +147,42 @@ def restitution_from_distances(h0, h1, h2, s1, s2, g: float = G, on_invalid: str
     with np.errstate(divide="ignore", invalid="ignore"):
         v0 = np.sqrt(np.where(bad_h0, np.nan, 2.0 * g * h0))
         speed = np.hypot(vx, vy)
-        e = speed * np.cos(np.pi / 4 + np.arctan(vy / vx)) / (v0 * _SIN45)
+        e = speed * np.cos(beta + np.arctan(vy / vx)) / (v0 * np.sin(beta))
     into_plate = e < 0
     if on_invalid == "raise" and into_plate.any():
         raise _first_bad(into_plate, a, "the rebound velocity points into the plate (e < 0): "
-                         "the readings are inconsistent with a 45 deg rebound")
+                         f"the readings are inconsistent with a rebound off a {float(plate_angle):g} deg plate")
     if on_invalid != "signed":
         e = np.where(into_plate, np.nan, e)
     return float(e) if scalar else e
 
 
-def forward_rebound_velocity(e, h0, g: float = G, tangential_ratio=1.0):
+def forward_rebound_velocity(e, h0, g: float = G, tangential_ratio=1.0, plate_angle: float = PLATE_ANGLE):
     """Forward model: rebound (vx, vy) in m/s, vy positive downward, of a point mass falling from
-    rest through h0 (m) onto a 45 deg plate with normal restitution e and tangential velocity ratio
-    tangential_ratio (1 = frictionless; the study's formula does not depend on it).
+    rest through h0 (m) onto a plate at plate_angle a [deg] (default 45) with normal restitution e
+    and tangential velocity ratio tangential_ratio (1 = frictionless; the study's formula does not
+    depend on it).
 
-    Incoming v = (0, -v0) (x, up); plate normal n = (1, 1)/sqrt 2, downhill tangent t = (1, -1)/sqrt 2.
-    v.n = -v0/sqrt 2, v.t = v0/sqrt 2; after impact e v0/sqrt 2 along n and r v0/sqrt 2 along t:
-    v' = v0/2 (e + r, e - r), so vx = v0 (e + r)/2, vy(down) = v0 (r - e)/2.
+    Incoming v = (0, -v0) (x, up); plate normal n = (sin a, cos a), downhill tangent
+    t = (cos a, -sin a). v.n = -v0 cos a, v.t = v0 sin a; after impact e v0 cos a along n and
+    r v0 sin a along t: vx = v0 sin a cos a (e + r) = v0 sin 2a (e + r) / 2,
+    vy(down) = v0 (r sin^2 a - e cos^2 a) = v0 (r (1 - cos 2a) - e (1 + cos 2a)) / 2;
+    at 45 deg vx = v0 (e + r)/2, vy(down) = v0 (r - e)/2.
     """
     e = np.asarray(e, dtype=np.float64)
     r = np.asarray(tangential_ratio, dtype=np.float64)
     v0 = np.sqrt(2.0 * g * np.asarray(h0, dtype=np.float64))
-    return 0.5 * v0 * (e + r), 0.5 * v0 * (r - e)
+    a = np.radians(check_plate_angle(plate_angle))
+    # cos 2a as sin(pi/2 - 2a): exactly 0 (and sin 2a exactly 1) on the 45 deg plate
+    sin2a, cos2a = np.sin(2.0 * a), np.sin(np.pi / 2 - 2.0 * a)
+    return 0.5 * sin2a * v0 * (e + r), 0.5 * v0 * (r * (1.0 - cos2a) - e * (1.0 + cos2a))
 
 
-def forward_landing_distances(e, h0, h1, h2, g: float = G, tangential_ratio=1.0):
+def forward_landing_distances(e, h0, h1, h2, g: float = G, tangential_ratio=1.0, plate_angle: float = PLATE_ANGLE):
     """Closed-form landing distances (s1, s2) in m at depths h1, h2 (m) below the impact point
     for the forward model of `forward_rebound_velocity`. Solves h = vy t + g t^2/2 for t > 0,
     s = vx t. Inputs broadcast."""
-    vx, vy = forward_rebound_velocity(e, h0, g, tangential_ratio)
+    vx, vy = forward_rebound_velocity(e, h0, g, tangential_ratio, plate_angle)
     if np.any(vx <= 0):
         raise ConfigError("forward model: e + tangential_ratio must be > 0 so the body leaves the plate")
 
@@ -182,11 +215,13 @@ class PairsResult:
                 "n_valid": int(self.valid.sum()), **self.summary.to_dict()}
 
 
-def restitution_pairs(h0, h1, h2, s1, s2, g: float = G, keep=None, on_invalid: str = "raise") -> PairsResult:
+def restitution_pairs(h0, h1, h2, s1, s2, g: float = G, keep=None, on_invalid: str = "raise",
+                      plate_angle: float = PLATE_ANGLE) -> PairsResult:
     """e per throw from per-throw pairs (s1[i], s2[i]) and its statistics.
     keep: optional boolean mask (n,) (e.g. `band_mask`); on_invalid="nan" drops throws where
-    the formula is undefined instead of raising."""
-    e = np.atleast_1d(restitution_from_distances(h0, h1, h2, s1, s2, g=g, on_invalid=on_invalid))
+    the formula is undefined instead of raising; plate_angle [deg] as in restitution_from_distances."""
+    e = np.atleast_1d(restitution_from_distances(h0, h1, h2, s1, s2, g=g, on_invalid=on_invalid,
+                                                 plate_angle=plate_angle))
     valid = np.isfinite(e)
     if keep is not None:
         keep = np.asarray(keep, dtype=bool)
@@ -222,13 +257,13 @@ class GroupsResult:
 
 
 def restitution_mean_of_groups(h0: float, h1: float, s1_values, h2: float, s2_values,
-                               g: float = G) -> GroupsResult:
+                               g: float = G, plate_angle: float = PLATE_ANGLE) -> GroupsResult:
     """The study's pairing: s1 read at depth h1 over one group of throws, s2 at h2 over another
-    (m); e = restitution_from_distances(h0, h1, h2, mean s1, mean s2). Needs >= 2 throws per
-    group for an uncertainty; sem by first-order propagation (central differences)."""
+    (m); e = restitution_from_distances(h0, h1, h2, mean s1, mean s2, plate_angle=...). Needs
+    >= 2 throws per group for an uncertainty; sem by first-order propagation (central differences)."""
     a = summarize(s1_values, field="s1")
     b = summarize(s2_values, field="s2")
-    e = restitution_from_distances(h0, h1, h2, a.mean, b.mean, g=g)
+    e = restitution_from_distances(h0, h1, h2, a.mean, b.mean, g=g, plate_angle=plate_angle)
     var = 0.0
     for which, summ in ((0, a), (1, b)):
         step = 1e-6 * summ.mean
@@ -236,7 +271,7 @@ def restitution_mean_of_groups(h0: float, h1: float, s1_values, h2: float, s2_va
         minus = [a.mean, b.mean]
         plus[which] += step
         minus[which] -= step
-        de = (restitution_from_distances(h0, h1, h2, *plus, g=g)
-              - restitution_from_distances(h0, h1, h2, *minus, g=g)) / (2 * step)
+        de = (restitution_from_distances(h0, h1, h2, *plus, g=g, plate_angle=plate_angle)
+              - restitution_from_distances(h0, h1, h2, *minus, g=g, plate_angle=plate_angle)) / (2 * step)
         var += (de * summ.sem) ** 2
     return GroupsResult(float(e), float(np.sqrt(var)), a, b, float(h0), float(h1), float(h2))
