@@ -118,7 +118,8 @@ def test_checked_conditions_become_overrides_of_checked_values_only():
     sim = HydraSimulator(scale="ci")
     assert sim.condition_overrides("inclined_plate", {"partner": "leaf", "drop_height": 0.3, "body": "stem",
                                                       "plate_angle": 45}) == [
-        "experiment.particle=long_stem", "experiment.drop_height=0.3", "experiment.partner=leaf"]
+        "experiment.particle=long_stem", "experiment.drop_height=0.3", "experiment.partner=leaf",
+        "experiment.plate_angle=45.0"]
     assert sim.condition_overrides("cylinder_lift", {"lift_speed": "1e-2", "base": "steel"}) == [
         "experiment.lift_speed=0.01"]
     # the simulator itself refuses what the record reader refuses (a caller that skips it)

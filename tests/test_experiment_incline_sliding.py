@@ -72,6 +72,29 @@ def test_leaf_raft_slides_at_atan_mu_s_with_rolling_type_a():
     assert obs["friction_angle"] == pytest.approx(math.degrees(math.atan(0.5)), abs=SLIDE_TOL_DEG)
 
 
+def test_the_tilt_rate_condition_drives_the_simulated_plate(tmp_path):
+    """A record's `tilt_rate` [deg/s] (the gap simulator's condition) sets the rate the plate
+    tilts at: the leaf raft still slides at atan(mu_s), reached that much sooner."""
+    from warpdem.gap.simulator import HydraSimulator
+
+    sim = HydraSimulator(scale="ci")
+    runs = {}
+    for rate in (10.0, 30.0):
+        cfg = sim.compose(sim.overrides_for("incline_sliding", {"body": "leaf", "tilt_rate": rate}, {}, {}, 0)
+                          + ["scale.incline_sliding.orientations=1"])
+        out = tmp_path / f"rate_{rate:g}"
+        obs = run(cfg, out)
+        rec = json.loads((out / "result.json").read_text())
+        assert rec["details"]["tilt_rate_deg_s"] == rate
+        trial = rec["details"]["trials"][0]
+        assert trial["mode"] == "sliding"
+        assert obs["friction_angle"] == pytest.approx(obs["friction_input_angle"], abs=SLIDE_TOL_DEG)
+        # the plate's angle at the onset is the rate times the time since the tilt started
+        assert trial["angle_deg"] == pytest.approx(rate * (trial["time"] - cfg.experiment.settle_time), rel=1e-6)
+        runs[rate] = rec["info"]["sim_time"]
+    assert runs[30.0] < 0.5 * runs[10.0]
+
+
 def test_bad_config_fails_before_the_simulation():
     with pytest.raises(BAD, match=r"experiment\.partner = 'wood': not a material"):
         _run(["experiment.partner=wood"])

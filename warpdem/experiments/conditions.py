@@ -15,6 +15,8 @@ import re
 from dataclasses import dataclass
 
 from warpdem.errors import ConfigError
+from warpdem.measure.friction import TILT_RATE_RANGE
+from warpdem.measure.restitution import PLATE_ANGLE_RANGE
 
 _IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,63}$")
 #: words Hydra and YAML read as something other than a name
@@ -75,7 +77,9 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
             _ident("particle", "experiment.particle", doc="the thrown shape (a shape/ option)"),
             _ident("body", choices=_BODY, doc="the thrown body: stem -> long_stem, leaf -> broken_leaf"),
             _num("drop_height", "m", 0.0, 10.0, "experiment.drop_height", doc="fall height h0"),
-            _num("plate_angle", "deg", 0.0, 90.0, high_open=True, doc="fixed at 45 by the experiment"),
+            ConditionKey("plate_angle", "number", "deg", *PLATE_ANGLE_RANGE, False, False,
+                         path="experiment.plate_angle",
+                         doc="the plate's inclination from the horizontal (the study's 45)"),
             _num("h0", "m", 0.0, 10.0, simulated=False, instead="drop_height",
                  doc="lab fall height (warpdem lab restitution)"),
             _num("h1", "m", 0.0, 10.0, simulated=False, instead="scale/experiment depths",
@@ -87,6 +91,8 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
             _ident("partner", "experiment.partner", doc="material the plate is faced with"),
             _ident("particle", "experiment.particle", doc="the body's shape (a shape/ option)"),
             _ident("body", choices=_BODY, doc="the body: stem -> long_stem, leaf -> broken_leaf"),
+            _num("tilt_rate", "deg/s", *TILT_RATE_RANGE, "++scale.incline_sliding.tilt_rate",
+                 doc="how fast the plate tilts"),
         ],
         "cylinder_lift": [
             _num("lift_speed", "m/s", 0.0, 5.0, "experiment.lift_speed", doc="cylinder lift speed"),

@@ -46,8 +46,8 @@ from warpdem.experiments.base import (Experiment, ExperimentResult, RunContext,
                                       check_particle_and_partner, check_step_budget, finite_or_none, material_table,
                                       shape_templates)
 from warpdem.experiments.walls import check_wall_materials, walls_from_config
-from warpdem.measure.friction import (along_plate_coordinate, cumulative_rotation, detect_slide_onset,
-                                      friction_from_angles)
+from warpdem.measure.friction import (TILT_RATE_RANGE, along_plate_coordinate, cumulative_rotation,
+                                      detect_slide_onset, friction_from_angles)
 
 DEFAULT_SECTION = dict(orientations=3, tilt_rate=10.0, spacing=0.12, sample_interval=5.0e-3,
                        frame_interval=0.05)
@@ -112,7 +112,7 @@ class InclineSliding(Experiment):
                               f"allowed: {sorted(DEFAULT_SECTION)}")
         sec["orientations"] = int(check_range("scale.incline_sliding.orientations",
                                               sec["orientations"], 1, None))
-        sec["tilt_rate"] = check_range("scale.incline_sliding.tilt_rate", sec["tilt_rate"], 0.0, 90.0,
+        sec["tilt_rate"] = check_range("scale.incline_sliding.tilt_rate", sec["tilt_rate"], *TILT_RATE_RANGE,
                                        low_open=True)
         for key in ("spacing", "sample_interval", "frame_interval"):
             sec[key] = check_range(f"scale.incline_sliding.{key}", sec[key], 0.0, None, low_open=True)

@@ -36,6 +36,9 @@ import numpy as np
 from warpdem.errors import ConfigError, check_range
 from warpdem.measure.stats import Summary, summarize
 
+#: [deg/s] the tilt rates the inclined-plane test takes, (0, 90]
+TILT_RATE_RANGE = (0.0, 90.0)
+
 
 @dataclass(frozen=True)
 class FrictionResult:
