@@ -101,6 +101,17 @@ def test_a_bad_value_in_a_measurements_file_or_a_condition_set_is_refused_on_loa
     assert allowed in str(info.value)
 
 
+def test_the_bench_condition_set_offers_plate_angles_and_tilt_rates():
+    cands = nx.load_condition_set("stem_bench")
+    angles = [c.condition for c in cands if "plate_angle" in c.condition]
+    rates = [c.condition for c in cands if "tilt_rate" in c.condition]
+    assert angles == [{"partner": "stem", "plate_angle": 30.0}, {"partner": "stem", "plate_angle": 60.0}]
+    assert rates == [{"partner": "stem", "tilt_rate": 2.0}, {"partner": "stem", "tilt_rate": 20.0}]
+    # the entries that were there stay
+    assert {"partner": "steel", "drop_height": 0.1} in [c.condition for c in cands]
+    assert {"partner": "stem"} in [c.condition for c in cands if c.experiment == "incline_sliding"]
+
+
 def test_the_pile_profile_is_a_scalar_observable_of_records_designs_and_the_simulator():
     assert PROFILE_OBSERVABLES == ("pile_height_r25", "pile_height_r50", "pile_height_r75")
     for name in PROFILE_OBSERVABLES:
