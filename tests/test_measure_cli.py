@@ -100,3 +100,28 @@ def test_bad_input_exit_2_with_message(capsys, tmp_path):
     bad.write_text("angle_deg\n95\n")
     assert main(["friction", str(bad)]) == 2
     assert "= 95.0: outside the allowed range; allowed: (0.0, 90.0)" in capsys.readouterr().err
+
+
+def test_restitution_on_a_plate_at_another_angle_and_a_stated_tilt_rate(capsys, tmp_path):
+    from warpdem.measure.restitution import forward_landing_distances
+
+    e, angle = np.array([0.3, 0.35, 0.4]), 30.0
+    s1, s2 = forward_landing_distances(e, 0.3, 0.1, 0.3, tangential_ratio=0.7, plate_angle=angle)
+    table = tmp_path / "throws.csv"
+    table.write_text("h0,h1,h2,s1,s2\n" + "".join(f"0.3,0.1,0.3,{float(a)!r},{float(b)!r}\n" for a, b in zip(s1, s2)))
+    out = tmp_path / "rec.yaml"
+    res = _run_json(capsys, ["restitution", str(table), "--plate-angle", "30", "--out", str(out)])
+    assert res["results"][0]["mean"] == pytest.approx(e.mean(), rel=1e-9)
+    (rec,) = select(load_records(out), "inclined_plate", "restitution")
+    assert rec.condition == {"h0": 0.3, "h1": 0.1, "h2": 0.3, "plate_angle": 30.0}
+    # the same readings taken for the study's 45 deg plate give another e
+    assert abs(_run_json(capsys, ["restitution", str(table)])["results"][0]["mean"] - e.mean()) > 0.05
+    for bad in ("10", "85", "nan"):
+        assert main(["restitution", str(table), "--plate-angle", bad]) == 2
+        assert "--plate-angle = " in capsys.readouterr().err
+    # the friction test records the tilt rate it was run at
+    assert main(["friction", str(EXAMPLES / "friction_angles.csv"), "--tilt-rate", "2", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert {r.condition.get("tilt_rate") for r in select(load_records(out), "incline_sliding")} == {2.0}
+    assert main(["friction", str(EXAMPLES / "friction_angles.csv"), "--tilt-rate", "0"]) == 2
+    assert "--tilt-rate = 0.0: outside the allowed range; allowed: (0.0, 90.0]" in capsys.readouterr().err

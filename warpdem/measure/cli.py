@@ -1,8 +1,9 @@
 """`warpdem lab ...`: lab readings in, the study's statistics and measurement records out.
 
     warpdem lab restitution FILE.csv [--out records.yaml [--append]] [--json]
-                [--length-unit m|cm|mm] [--band HALF_WIDTH] [--g 9.81] [--source TEXT]
-    warpdem lab friction FILE.csv [...]
+                [--length-unit m|cm|mm] [--band HALF_WIDTH] [--g 9.81] [--plate-angle 45]
+                [--source TEXT]
+    warpdem lab friction FILE.csv [--tilt-rate DEG_PER_S] [...]
     warpdem lab density FILE.csv [--mass-unit kg|g] [--volume-unit m3|cm3|ml]
                 [--observable particle_density|bulk_density] [...]
 
@@ -13,8 +14,10 @@ CSV columns (header row required; lines starting with # are comments; names are 
   the impact point) -> e from the mean distance of each group, with a propagated standard error.
   Optional: partner (one result per partner), body, lateral (offset of the landing point from
   the flight line; with --band, throws with |lateral| > band are discarded as the study did).
-  Lengths in --length-unit (default m).
-* friction: angle_deg (tilt angle at slide onset, degrees), optional partner, body.
+  Lengths in --length-unit (default m); --plate-angle [deg, 20 to 80] the plate's inclination
+  (default the study's 45): e is read with the formula for that angle, and the records say it.
+* friction: angle_deg (tilt angle at slide onset, degrees), optional partner, body; --tilt-rate
+  [deg/s] the rate the plate was tilted at, recorded in the records' condition when given.
 * density: mass, volume (displaced), optional material; units from --mass-unit, --volume-unit.
 
 Results print one line per group in the study's style; --json prints them as JSON instead.
@@ -36,12 +39,14 @@ import numpy as np
 from scipy import stats as _st
 
 from warpdem.csvtable import read_csv
-from warpdem.errors import ConfigError
+from warpdem.errors import ConfigError, check_range
 from warpdem.experiments.conditions import check_identifier
 from warpdem.measure.density import density_from_displacement
 from warpdem.measure.friction import friction_from_angles
 from warpdem.measure.records import Record, load_records, save_records
-from warpdem.measure.restitution import (G, band_mask, restitution_mean_of_groups, restitution_pairs)
+from warpdem.measure.friction import TILT_RATE_RANGE
+from warpdem.measure.restitution import (G, PLATE_ANGLE, band_mask, check_plate_angle, restitution_mean_of_groups,
+                                         restitution_pairs)
 
 LENGTH = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
 MASS = {"kg": 1.0, "g": 1e-3}
@@ -102,6 +107,8 @@ def _slug(*parts):
 
 def _restitution(path, rows, args):
     scale = LENGTH[args.length_unit]
+    angle = args.plate_angle
+    check_plate_angle(angle, "--plate-angle", test_range=True)
     keys = [k for k in ("body", "partner") if k in rows[0]]
     wide = all(c in rows[0] for c in ("h1", "h2", "s1", "s2"))
     if not wide:
@@ -122,7 +129,7 @@ def _restitution(path, rows, args):
             h1, h2 = _col(path, sub, "h1", scale), _col(path, sub, "h2", scale)
             s1, s2 = _col(path, sub, "s1", scale), _col(path, sub, "s2", scale)
             try:
-                res = restitution_pairs(h0, h1, h2, s1, s2, g=args.g, keep=keep)
+                res = restitution_pairs(h0, h1, h2, s1, s2, g=args.g, keep=keep, plate_angle=angle)
             except ConfigError as exc:   # throw index -> CSV row
                 raise ConfigError(f"{path} (group {label}; throw i is data row i + 1 of the group): {exc}") from None
             s = res.summary
@@ -133,7 +140,7 @@ def _restitution(path, rows, args):
             for name, arr in (("h0", h0), ("h1", h1), ("h2", h2)):
                 if np.allclose(arr[keep], arr[keep][0], rtol=1e-9, atol=0):
                     geom[name] = float(arr[keep][0])
-            c = {**cond, **geom, "plate_angle": 45}
+            c = {**cond, **geom, "plate_angle": angle}
             records.append(Record("inclined_plate", c, "restitution", args.source or f"lab readings {path.name}",
                                   value=s.mean, cv_percent=None if s.n < 2 else s.cv_percent,
                                   sd=None if s.n < 2 else s.sd, uncertainty=None if s.n < 2 else s.sem,
@@ -158,12 +165,13 @@ def _restitution(path, rows, args):
                 raise ConfigError(f"{path} (group {label}): h0 varies ({h0k.min()}..{h0k.max()}); "
                                   "the mean-of-groups method needs one fall height")
             h1, h2 = levels
-            res = restitution_mean_of_groups(h0k[0], h1, s[level == h1], h2, s[level == h2], g=args.g)
+            res = restitution_mean_of_groups(h0k[0], h1, s[level == h1], h2, s[level == h2], g=args.g,
+                                             plate_angle=angle)
             z = float(_st.norm.ppf(0.975))
             out = {"group": label, "condition": cond, "method": "mean_of_groups", **res.to_dict(),
                    "ci95": [res.e - z * res.sem, res.e + z * res.sem], "n_discarded": int((~keep).sum())}
             results.append(out)
-            c = {**cond, "h0": float(h0k[0]), "h1": float(h1), "h2": float(h2), "plate_angle": 45}
+            c = {**cond, "h0": float(h0k[0]), "h1": float(h1), "h2": float(h2), "plate_angle": angle}
             src = args.source or f"lab readings {path.name}"
             records.append(Record("inclined_plate", c, "restitution", src, value=res.e,
                                   uncertainty=res.sem if math.isfinite(res.sem) else None, n_repeats=res.n,
@@ -198,16 +206,20 @@ def _friction(path, rows, args):
     if col is None:
         raise ConfigError(f"{path}: column 'angle_deg' (tilt angle at slide onset, deg) missing; found {list(rows[0])}")
     keys = [k for k in ("body", "partner") if k in rows[0]]
+    extra = {}
+    if args.tilt_rate is not None:
+        extra["tilt_rate"] = check_range("--tilt-rate", args.tilt_rate, *TILT_RATE_RANGE, low_open=True)
     results, records = [], []
     for kv, idx in _groups(path, rows, keys).items():
         sub = [rows[i] for i in idx]
         label = _slug(*kv) or "all"
         res = friction_from_angles(_col(path, sub, col), field=f"{path.name} [{label}] {col}")
         m, a = res.mu_summary, res.angle_summary
-        results.append({"group": label, "condition": _condition(keys, kv), **res.to_dict()})
+        cond = {**_condition(keys, kv), **extra}
+        results.append({"group": label, "condition": cond, **res.to_dict()})
         src = args.source or f"lab readings {path.name}"
         for obs, summ, rid in (("friction", m, "mu"), ("slide_onset_angle", a, "alpha")):
-            records.append(Record("incline_sliding", _condition(keys, kv), obs, src, value=summ.mean,
+            records.append(Record("incline_sliding", dict(cond), obs, src, value=summ.mean,
                                   sd=None if summ.n < 2 else summ.sd,
                                   cv_percent=None if summ.n < 2 else summ.cv_percent,
                                   uncertainty=None if summ.n < 2 else summ.sem, n_repeats=summ.n,
@@ -268,6 +280,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--length-unit", choices=list(LENGTH), default="m")
     p.add_argument("--band", type=float, help="restitution: discard throws with |lateral| > BAND (length unit)")
     p.add_argument("--g", type=float, default=G, help="gravity, m/s^2")
+    p.add_argument("--plate-angle", type=float, default=int(PLATE_ANGLE), metavar="DEG",
+                   help="restitution: the plate's angle from the horizontal [deg, 20 to 80] (default 45)")
+    p.add_argument("--tilt-rate", type=float, metavar="DEG_PER_S",
+                   help="friction: the rate the plate was tilted at [deg/s], recorded in the condition")
     p.add_argument("--mass-unit", choices=list(MASS), default="kg")
     p.add_argument("--volume-unit", choices=list(VOLUME), default="m3")
     p.add_argument("--observable", choices=["particle_density", "bulk_density"], default="particle_density")
