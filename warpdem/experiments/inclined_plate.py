@@ -176,7 +176,7 @@ class InclinedPlate(Experiment):
                               f"this particle and band; need >= "
                               f"{2 * half_b + 2 * extent + 2 * self.band_half_width:.4g} m")
         impact = np.zeros((n, 3))
-        normal, downhill = plate_frame(self.plate_angle)   # a vertical fall d brings a body d cos a nearer
+        normal, downhill = plate_frame(self.plate_angle)
         for k in range(n):
             t = b.templates[tids[k]]
             # world pose of the principal frame: q_body = q_template * q_tp
@@ -184,6 +184,7 @@ class InclinedPlate(Experiment):
             offs = t.offsets @ rot.T
             plate_centre = np.array([0.0, k * sec["spacing"], 0.0])
             # vertical fall of the COM, above the plate centre, until sphere i touches the plate
+            # (a vertical fall d brings a sphere d cos a nearer to the plate)
             fall_to_contact = (offs @ normal - t.radii) / cos_a
             gap = START_GAP
             z_start = gap - float(fall_to_contact.min())
