@@ -657,6 +657,28 @@ def test_the_strength_profile_by_simulation_matches_the_linear_interval_on_a_lin
     assert d0["added_strength"] == s_hat
 
 
+def test_profile_points_zero_on_the_command_line_drops_the_files_refinement():
+    """A cases file with profile_refine 2: `--profile-points 0` turns the profile off and its
+    refinement with it; `--profile-refine 2` beside it is the user's contradiction (refused by
+    the setup)."""
+    from argparse import Namespace
+
+    from warpdem.gap.cli import FIT_OPTIONS, _apply_fit_options
+    from warpdem.gap.validate import make_setup
+
+    def apply(**given):
+        data = {"profile_points": 3, "profile_refine": 2}
+        _apply_fit_options(Namespace(**{name: given.get(name) for name in FIT_OPTIONS}), data)
+        return data
+
+    assert apply(profile_points=0) == {"profile_points": 0}
+    assert apply(profile_points=0, profile_refine=2) == {"profile_points": 0, "profile_refine": 2}
+    assert apply(profile_points=1) == {"profile_points": 1, "profile_refine": 2}
+    assert apply() == {"profile_points": 3, "profile_refine": 2}
+    with pytest.raises(ConfigError, match="profile_refine = 2 needs profile_points >= 1"):
+        make_setup(dict(CASES, **apply(profile_points=0, profile_refine=2)))
+
+
 def test_validate_only_runs_the_named_cases_and_names_an_unknown_one(tmp_path, capsys):
     path = tmp_path / "cases.yaml"
     path.write_text(yaml.safe_dump(CASES))

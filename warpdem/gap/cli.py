@@ -102,10 +102,14 @@ FIT_OPTIONS = ("profile_points", "profile_refine", "restart_steps", "all_seed_st
 
 
 def _apply_fit_options(args, data: dict) -> None:
-    """The post-verdict options given on the command line replace the cases file's."""
+    """The post-verdict options given on the command line replace the cases file's. With
+    `--profile-points 0` there is no profile to refine: the file's profile_refine goes too,
+    unless `--profile-refine` is given (then the contradiction is the user's, and refused)."""
     for name in FIT_OPTIONS:
         if getattr(args, name) is not None:
             data[name] = getattr(args, name)
+    if args.profile_points == 0 and args.profile_refine is None:
+        data.pop("profile_refine", None)
 
 
 def _base_with_effects(args):
