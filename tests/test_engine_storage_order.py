@@ -82,8 +82,8 @@ def test_slabs_run_the_slowest_axis_along_the_longest_extent():
     ijk = np.floor((p[order] - p.min(0)) / 0.1).astype(int)
     assert ijk.max(0).tolist() == [4, 9, 1]
     assert np.all(np.diff((ijk[:, 1] * 2 + ijk[:, 2]) * 5 + ijk[:, 0]) >= 0)
-    cut = 1000   # the spheres past the cut within one cell of it: one y slab of cells
-    assert ijk[cut:, 1].min() >= ijk[:cut, 1].max() - 0 and np.all(np.diff(ijk[:, 1]) >= 0)
+    cut = 1000   # a range cut at any index ends within one y slab of cells
+    assert ijk[cut:, 1].min() >= ijk[:cut, 1].max() and np.all(np.diff(ijk[:, 1]) >= 0)
     plain = np.floor((p[so.cell_order(p, active, 0.1)] - p.min(0)) / 0.1).astype(int)
     assert np.all(np.diff(plain[:, 2]) >= 0) and not np.all(np.diff(plain[:, 1]) >= 0)
 

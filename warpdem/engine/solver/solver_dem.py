@@ -358,10 +358,15 @@ class SolverDEM:
             self._posed_at = time
         return walls
 
+    def _stop_budget(self) -> float:
+        """[s] the steps' stop rule's wall budget (kernels_step.rebuild_due): inf where the moving
+        walls are listed unmasked (no budget to keep)."""
+        return float("inf") if self._wall_budget is None else float(self._wall_budget)
+
     def _recorded(self, site, sources: tuple, make):
-        """A recorded launch (wp.Launch) for `site` and its sources (the arrays and structs behind
-        its arguments), replayed while they stay the same; make() records it otherwise. A few
-        are kept per site (the states ping-pong)."""
+        """A recorded launch (wp.Launch, or a captured wp.Graph) for `site` and its sources (the
+        arrays and structs behind its arguments), replayed while they stay the same; make()
+        records it otherwise. A few are kept per site (the states ping-pong)."""
         kept = self._launches.setdefault(site, [])
         for old, cmd in kept:
             if _same(old, sources):
@@ -389,9 +394,8 @@ class SolverDEM:
         m = self.model
         cmd = self._recorded("start_steps", (), lambda: wp.launch(
             ks.start_steps, 1, inputs=[self._clock, 0.0, 0, 0.0, 0.0], device=m.device, record_cmd=True))
-        budget = float("inf") if self._wall_budget is None else float(self._wall_budget)
         _set_scalars(cmd, {"t0": float(state_a.time), "wanted": int(n), "built_at": float(self._built_at),
-                           "budget": budget})
+                           "budget": self._stop_budget()})
         cmd.launch()
 
         def two_steps():
@@ -513,7 +517,7 @@ class SolverDEM:
             self._update_load_bounds(contacts)
         a, b, c = self._state(state_a), self._state(state_b), self._contacts(contacts)
         walls = self._wall_sets()[1]
-        budget = float("inf") if self._wall_budget is None else float(self._wall_budget)
+        budget = self._stop_budget()
         lone = int(self._all_lone)
         kernel = fused_steps_kernel(self.law)
         cmds = []
