@@ -436,9 +436,10 @@ def test_a_strength_that_loses_readings_is_left_off_the_ladder():
 
 
 def test_the_verdict_is_confirmed_by_simulation_not_taken_from_the_linear_screen():
-    """A toy 'cohesion' that copies velocity restitution's signature at theta0 exactly and does
-    nothing anywhere else: the linear screen (signatures at theta0) cannot tell the two apart;
-    re-fitted by simulation from the base fit, only velocity restitution lowers the deviance."""
+    """A toy 'cohesion' that copies velocity restitution's response at theta0 at the strengths the
+    screen simulates (its ladder: typical and twice typical) and does nothing anywhere else: the
+    linear screen cannot tell the two apart; re-fitted by simulation (from the base fit and from
+    the base parameters at the screen's strength), only velocity restitution lowers the deviance."""
     import math
 
     from warpdem.gap.simulator import ToySimulator
@@ -449,7 +450,8 @@ def test_the_verdict_is_confirmed_by_simulation_not_taken_from_the_linear_screen
             st = dict(strengths or {})
             s = st.pop("cohesion", 0.0)
             th = {**self.theta0, **(theta or {})}
-            if s and all(abs(th[k] - self.theta0[k]) < 1e-12 for k in th):
+            on_ladder = any(abs(s - k * 0.02) < 1e-12 for k in (1, 2))   # CASES' typical cohesion: 0.02
+            if on_ladder and all(abs(th[k] - self.theta0[k]) < 1e-12 for k in th):
                 st["velocity_restitution"] = st.get("velocity_restitution", 0.0) + s
             return super().compute(experiment, condition, theta, st, seed)
 
@@ -726,7 +728,8 @@ def test_a_second_start_from_the_base_parameters_is_kept_when_it_fits_better():
 
     out = {}
     for steps, restart in ((0, 0), (0, 3), (3, 0)):
-        data = dict(CASES, gn_steps=steps, restart_steps=restart, cases=[CASES["cases"][0]])
+        data = dict(CASES, gn_steps=steps, restart_steps=restart, confirm_second_start=False,
+                    cases=[CASES["cases"][0]])
         rec, d = run_case(make_setup(data), data, data["cases"][0], None)
         out[steps, restart] = (rec, d["fits"]["velocity_restitution"], d)
     (_, fit0, _), (rec_r, fit_r, d_r), (_, fit3, _) = out[0, 0], out[0, 3], out[3, 0]

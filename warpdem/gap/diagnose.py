@@ -145,6 +145,19 @@ def _strength_meaning(simulator, effect: str, strength) -> dict | None:
         return None
 
 
+def _better_start(first: dict, alt: dict, first_start: str, alt_start: str, log, name: str) -> dict:
+    """Of two fits of the same model from two starts, the one with the lower deviance (the claim
+    test's statistic), the other's start, deviance, chi2 and strength kept beside it."""
+    keep, other = (alt, first) if alt["deviance"] < first["deviance"] else (first, alt)
+    keep["start"] = alt_start if keep is alt else first_start
+    keep["other_start"] = {"start": first_start if keep is alt else alt_start, "deviance": other["deviance"],
+                           "chi2": other["chi2"], "strength": other["strength"],
+                           "simulations": other["simulations"]}
+    log(f"gap: {name}: deviance {first['deviance']:.4g} from the {first_start}, {alt['deviance']:.4g} from the "
+        f"{alt_start}; kept the {keep['start']}'s")
+    return keep
+
+
 def strength_agreement(fit: dict | None, screened) -> dict:
     """The added effect's strength as the screen read it (linear, at the base parameters) beside
     the re-fit's, and how many combined standard errors apart they are. Far apart (more than
@@ -285,6 +298,14 @@ class GapSetup:
     #: leaves undone is reported. `warpdem gap diagnose` settles by default
     settle: bool = False
     settle_budget: int | None = None
+    #: the claim test's fits by simulation, each from two starts, the lower deviance kept: every
+    #: candidate also from the base parameters as given at the screen's strength (its first start,
+    #: the base re-fit, has already moved theta to absorb what it could of the effect: bench,
+    #: cohesion 1.5e4 re-fitted from a base fit whose leaf friction had doubled), and the base
+    #: also from the theta of each effect the test would claim, its strength dropped (a drop that
+    #: the base parameters reach alone from there is the optimiser's, not the effect's: bench,
+    #: velocity restitution claimed for a cohesion truth after moving e_stem_steel 0.47 -> 0.53)
+    confirm_second_start: bool = True
 
     def __post_init__(self):
         if not self.seeds:
@@ -961,8 +982,32 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         for c in ident[:setup.confirm_top]:
             log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base fit")
             fits[c] = recalibrate(c, start=start)
-        verdict = confirm_verdict(base_fit, {c: fits[c] for c in ident[:setup.confirm_top]}, ranking,
-                                  n_cal=int(cal.sum()), m=max(len(ident), 1))
+            if setup.confirm_second_start:
+                log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base parameters "
+                    "as given, at the screen's strength")
+                fits[c] = _better_start(fits[c], recalibrate(c), "base re-fit", "base parameters", log, c)
+        tested = {c: fits[c] for c in ident[:setup.confirm_top]}
+        verdict = confirm_verdict(base_fit, tested, ranking, n_cal=int(cal.sum()), m=max(len(ident), 1))
+        tried = set()
+        while setup.confirm_second_start and verdict["verdict"] != "none":
+            # the null given the same chance: the base re-fitted from the theta of each effect the
+            # test would claim; a lower base deviance there is judged again, until every claimed
+            # effect's theta has been a start for the base
+            todo = [c for c in verdict["candidates"] if c not in tried]
+            if not todo:
+                break
+            improved = False
+            for c in todo:
+                tried.add(c)
+                log(f"gap: the base re-fitted from {c}'s theta, its strength dropped")
+                alt = recalibrate(None, start=fits[c])
+                kept = _better_start(base_fit, alt, base_fit.get("start", "base parameters"), f"{c}'s theta", log,
+                                     "base")
+                improved = improved or kept is alt
+                base_fit = fits["base"] = kept
+            if not improved:
+                break
+            verdict = confirm_verdict(base_fit, tested, ranking, n_cal=int(cal.sum()), m=max(len(ident), 1))
         added = verdict["candidates"][0] if verdict["verdict"] != "none" else None
         log(f"gap: verdict by simulation {verdict['verdict']} ({verdict['why']})")
     else:
