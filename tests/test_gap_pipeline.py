@@ -487,6 +487,34 @@ def test_an_unconverged_base_refit_is_continued_before_effects_are_judged_agains
     assert rec["verdict"] == "none"
 
 
+@pytest.mark.parametrize("e_true", [0.36, 0.40])
+def test_a_drop_the_base_parameters_reach_alone_from_the_effects_theta_is_not_claimed(e_true):
+    """A null truth whose e lies below the base's, behind a small trust radius: per step an
+    effect's fit moves e and a strength that also lowers e, so it gets further than the base in
+    the same steps and reads as a deviance drop of 20-60 (claimed, ambiguous, with one start).
+    Re-fitted from that fit's theta, the base parameters alone get at least as far: no claim."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    verdicts = {}
+    for second_start in (False, True):
+        data = dict(CASES, gn_steps=1, gn_trust_radius=0.5, confirm_second_start=second_start,
+                    cases=[{"name": "null_low", "effect": "none", "seed": 3, "theta_true": {"e": e_true}}])
+        logs = []
+        setup = make_setup(data)
+        setup.log = logs.append
+        rec, d = run_case(setup, data, data["cases"][0], None)
+        verdicts[second_start] = (rec["verdict"], d)
+    one_start, two_starts = verdicts[False][1], verdicts[True][1]
+    assert verdicts[False][0] != "none"
+    assert min(t["deviance_drop"] for t in one_start["confirmation"].values()) > 10.0
+    assert verdicts[True][0] == "none"
+    base = two_starts["fits"]["base"]
+    assert base["start"].endswith("'s theta") and "deviance" in base["other_start"]
+    assert base["deviance"] < one_start["fits"]["base"]["deviance"]
+    assert any("the base re-fitted from" in m for m in logs)
+    assert all(t["deviance_drop"] < 1.0 for t in two_starts["confirmation"].values())
+
+
 NOISE_SEEDS = list(range(4, 16))
 
 
