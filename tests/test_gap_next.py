@@ -44,6 +44,27 @@ def test_gain_counts_signature_only_up_to_the_detection_limit():
     lim = 4.0
     assert nx.capped_gain({"a": 1.0, "b": 3.0}, {"a": 2.0, "b": 9.0}, lim) == pytest.approx((1.0 + 1.0) / lim)
     assert nx.capped_gain({"a": 5.0}, {"a": 9.0}, lim) == 0.0
+    # per effect levels: a claimed effect counts towards SETTLED_SIGMA, an undecided one the limit
+    levels = {"a": lim, "b": nx.SETTLED_SIGMA}
+    assert nx.capped_gain({"a": 1.0, "b": 3.0}, {"a": 2.0, "b": 9.0}, levels) == pytest.approx(
+        1.0 / lim + (nx.SETTLED_SIGMA - 3.0) / nx.SETTLED_SIGMA)
+
+
+def test_a_claimed_strength_is_settled_when_its_interval_is_within_30_percent():
+    z = 1.959963984540054
+    assert nx.SETTLED_SIGMA == pytest.approx(z / 0.3)
+    # (s - 2 se) / se >= z / 0.3: s / se >= 8.53
+    assert nx.settled_by_fit({"added_strength": 1.0, "added_strength_se": 1.0 / 8.6})
+    assert not nx.settled_by_fit({"added_strength": 1.0, "added_strength_se": 1.0 / 8.4})
+    assert not nx.settled_by_fit({"added_strength": -1.0, "added_strength_se": 1.0 / 8.4})
+    assert nx.settled_by_fit({"added_strength": None, "added_strength_se": None})
+    d = {"added_effect": "vr", "added_strength": 3.5e-5, "added_strength_se": 0.96e-5}
+    assert nx.claimed_strength_range(d, "vr", 0.0) == pytest.approx((3.5e-5 - 1.92e-5, 3.5e-5))
+    # the low end stays above a tenth of the estimate and the effect's bound
+    wide = dict(d, added_strength_se=3.0e-5)
+    assert nx.claimed_strength_range(wide, "vr", 0.0) == pytest.approx((3.5e-6, 3.5e-5))
+    assert nx.claimed_strength_range(wide, "vr", 1.0e-5)[0] == pytest.approx(1.0e-5)
+    assert nx.claimed_strength_range(d, "cohesion", 0.0) is None
 
 
 def test_ranking_takes_each_candidates_best_repeats_per_effort_and_drops_what_adds_nothing():
@@ -220,11 +241,21 @@ def test_the_loop_in_a_twin_study_finds_what_the_design_could_not_see(tmp_path):
     by = {c["name"]: c for c in doc["cases"]}
     for name in ("vr", "coh"):
         nd = by[name]["next_design"]
-        # below the limit with the two heights, found after one or two added conditions
+        # below the limit with the two heights, found after one or two added conditions (the
+        # loop goes on after a claim whose strength is not yet settled, while the budget lasts)
         assert nd["before"]["detectable"] is False and nd["before"]["verdict"] == "none"
-        assert 1 <= nd["conditions_added"] <= 2 and nd["stopped"] == "identified"
+        assert 1 <= nd["conditions_added"] <= 2
+        assert nd["stopped"] in ("identified", "budget spent, strength unsettled")
         assert by[name]["verdict"] == by[name]["effect"] and abs(by[name]["strength_error"]) <= 0.3
         assert nd["steps"][-1]["verdict"] == by[name]["effect"]
+    # a claim whose strength is not settled gets the condition that narrows it: cohesion, claimed
+    # after the first added condition, is a target of the second design, and its se falls
+    coh = by["coh"]["next_design"]["steps"]
+    assert coh[0]["verdict"] == "cohesion" and coh[1]["unsettled"] == ["cohesion"]
+    assert coh[1]["strength_se"] < coh[0]["strength_se"]
+    second = json.loads((tmp_path / "out" / "coh" / "next_2.json").read_text())
+    assert second["state"]["status"]["cohesion"] == "identified, strength unsettled"
+    assert second["protocol"][0]["sigma_after"]["cohesion"]["lo"] > second["state"]["sigma_now"]["cohesion"]["lo"]
     # the null case may add conditions, but no claim comes of them
     assert by["null"]["verdict"] == "none" and by["null"]["next_design"]["stopped"] == "budget spent"
     # the mimic case is resolved by what the design recommended

@@ -29,7 +29,10 @@ signature is recomputed with the parameters re-fitted on all rows together.
 Ranking: a candidate's gain is, summed over the undecided effects, the signature it adds at the
 low end of each effect's range, counted only up to the detection limit (a signature past the
 limit is found; more of it buys nothing), in units of the limit; divided by its lab effort
-(setup + repeats * per repeat). The top three form the lab protocol.
+(setup + repeats * per repeat). The top three form the lab protocol. A claimed effect whose
+strength the records do not yet pin within +-30 % (its signature at the estimate less two
+standard errors below SETTLED_SIGMA) is a target too, up to SETTLED_SIGMA: the conditions that
+add to its signature are the ones that narrow its strength.
 
 The maths (unmimicable_sigma, candidate_gain, rank_candidates) is pure NumPy, tested in
 milliseconds (tests/test_gap_next.py); design_next decides what to simulate.
@@ -57,6 +60,14 @@ TOP = 3
 #: the default strength range of an undecided effect, as fractions of its typical strength: the
 #: strengths at which the bench study's weak cases sat below the detection limit (0.75 typical)
 DEFAULT_RANGE = (0.5, 1.0)
+
+#: a claimed effect's strength counts as settled once its 95 % interval is within this fraction of
+#: it (the twin studies' strength bar): with the parameters re-fitted its standard error is
+#: 1 / (unmimicable signature per unit strength), so the signature at the strength must reach
+#: SETTLED_SIGMA = z_0.975 / STRENGTH_PRECISION; read at the claim's estimate less two standard
+#: errors, as identifiability is, since a claim near the noise reads its strength high
+STRENGTH_PRECISION = 0.30
+SETTLED_SIGMA = 1.959963984540054 / STRENGTH_PRECISION
 
 _ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note"}
 _COST_KEYS = {"setup_h", "per_repeat_h"}
@@ -283,10 +294,37 @@ def signature_cos(jw, d_a, d_b) -> float:
     return float(abs(a @ b) / (na * nb)) if na > 0 and nb > 0 else 0.0
 
 
-def capped_gain(before: dict, after: dict, limit: float) -> float:
-    """sum_k (min(after_k, limit) - min(before_k, limit)) / limit: the signature added towards the
-    detection limit, over the undecided effects k."""
-    return float(sum(min(after[k], limit) - min(before[k], limit) for k in before) / limit)
+def capped_gain(before: dict, after: dict, limit) -> float:
+    """sum_k (min(after_k, L_k) - min(before_k, L_k)) / L_k: the signature added towards each
+    target effect k's level L_k (limit: one level for all, the detection limit of an undecided
+    effect, or {k: L_k}: SETTLED_SIGMA for a claimed effect whose strength is not settled)."""
+    lim = limit if isinstance(limit, dict) else {k: limit for k in before}
+    return float(sum((min(after[k], lim[k]) - min(before[k], lim[k])) / lim[k] for k in before))
+
+
+def settled_by_fit(diag: dict) -> bool:
+    """Whether the claimed strength is settled by its fit's linearised standard error alone: for a
+    linear response the signature at the estimate less two se is (|s| - 2 se) / se, so settled when
+    that reaches SETTLED_SIGMA (no strength or no se: nothing to settle). The design's simulated
+    signature decides the other cases."""
+    s, se = diag.get("added_strength"), diag.get("added_strength_se")
+    if s is None or not se or not math.isfinite(se):
+        return True
+    return (abs(s) - 2.0 * se) / se >= SETTLED_SIGMA
+
+
+def claimed_strength_range(diag: dict, effect, low: float | None) -> tuple[float, float] | None:
+    """(estimate less two standard errors, estimate) of the claimed effect's strength (the low end
+    kept above the effect's bound and above a tenth of the estimate), or None where the diagnosis
+    gives no strength with a standard error."""
+    s, se = diag.get("added_strength"), diag.get("added_strength_se")
+    if diag.get("added_effect") != effect or s is None or not se or not math.isfinite(se) or s == 0:
+        return None
+    lo = s - 2.0 * se * math.copysign(1.0, s)
+    lo = max(lo, 0.1 * s) if s > 0 else min(lo, 0.1 * s)
+    if low is not None and s > 0:
+        lo = max(lo, low)
+    return (float(lo), float(s))
 
 
 def candidate_sigmas(jw_now, d_now: dict, eff_now, jw_new, d_new: dict, eff_new) -> dict:
@@ -343,6 +381,12 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     limit = core.detection_limit_sigma(len(names))
     verdict = diag["verdict"]
     claimed = [verdict] if isinstance(verdict, str) and verdict != "none" else []
+    ranges = dict(ranges)
+    for n in claimed:
+        # the claim's own strengths, for how precisely the records pin it
+        own = claimed_strength_range(diag, n, next(e.low for e in setup.effects if e.name == n))
+        if own is not None:
+            ranges[n] = own
     seeds = tuple(setup.seeds)
 
     cal_rows = [r for r in diag["rows"] if not r["heldout"]]
@@ -454,7 +498,9 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     status = {}
     for n in names:
         if n in claimed:
-            status[n] = "identified"
+            unsettled = n in ranges and now[f"{n}:lo"] < SETTLED_SIGMA and \
+                claimed_strength_range(diag, n, None) is not None
+            status[n] = "identified, strength unsettled" if unsettled else "identified"
         elif n in [x.split(":")[0] for x in lost_points]:
             status[n] = "cannot be simulated at its range"
         elif now[f"{n}:lo"] >= limit:
@@ -462,6 +508,10 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
         else:
             status[n] = "undecided"
     undecided = [n for n in names if status[n] == "undecided"]
+    unsettled = [n for n in names if status[n] == "identified, strength unsettled"]
+    # what a candidate serves: each undecided effect's signature up to the detection limit, and a
+    # claimed effect's up to where its strength is settled
+    targets = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
 
     scored, table = [], []
     for c, obs in offered:
@@ -506,8 +556,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                     jw_c[:, j] = _mean_change(v[f"step:{p.name}"], base) / sigma_c
             d_c = {key: (_mean_change(v[key], base) / sigma_c if key in v else np.zeros(len(obs))) for key in d_now}
             after = candidate_sigmas(jw_now, d_now, eff_now, jw_c, d_c, eff_c)
-            gain = capped_gain({n: now[f"{n}:lo"] for n in undecided}, {n: after[f"{n}:lo"] for n in undecided},
-                               limit)
+            gain = capped_gain({n: now[f"{n}:lo"] for n in targets}, {n: after[f"{n}:lo"] for n in targets},
+                               targets)
             told_apart = {}
             for a, b in itertools.combinations(undecided, 2):
                 cos = signature_cos(np.vstack([jw_now, jw_c]), np.r_[d_now[f"{a}:lo"], d_c[f"{a}:lo"]],
@@ -523,17 +573,19 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     protocol = []
     for s in ranked[:top]:
         c = s["_candidate"]
-        first = next((n for n in sorted(undecided, key=lambda n: -s["sigma"][n]["lo"])), None)
+        first = next((n for n in sorted(targets, key=lambda n: -s["sigma"][n]["lo"] / targets[n])), None)
         protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
                          "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
                          "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
                          "gain_per_hour": s["gain_per_effort"], "note": c.note,
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
                          "best_served": first,
-                         "reaches_limit": [n for n in undecided if s["sigma"][n]["lo"] >= limit]})
+                         "reaches_limit": [n for n in undecided if s["sigma"][n]["lo"] >= limit],
+                         "settles": [n for n in unsettled if s["sigma"][n]["lo"] >= SETTLED_SIGMA]})
     return {"state": {"theta_base_refit": theta, "verdict": verdict, "detection_limit_sigma": limit,
                       "strength_ranges": {n: list(ranges[n]) for n in names}, "status": status,
-                      "undecided": undecided, "seeds": list(seeds),
+                      "undecided": undecided, "unsettled": unsettled, "settled_sigma": SETTLED_SIGMA,
+                      "seeds": list(seeds),
                       "sigma_now": {n: {"lo": now[f"{n}:lo"], "hi": now[f"{n}:hi"]} for n in names},
                       "calibration_rows": len(cal_rows)},
             "protocol": protocol, "candidates": table, "not_offered": refused,
@@ -577,20 +629,25 @@ def protocol_markdown(doc: dict) -> str:
         lines.append(f"| {n} | {lo:.3g} - {hi:.3g} | {st['status'][n]} | {s['lo']:.2f} - {s['hi']:.2f} |")
     lines += [""]
     if not doc["protocol"]:
-        lines += ["No candidate condition adds to an undecided effect's signature." if st["undecided"] else
-                  "No effect is undecided: nothing to design.", ""]
+        lines += ["No candidate condition adds to an undecided effect's signature."
+                  if st["undecided"] or st.get("unsettled") else "No effect is undecided: nothing to design.", ""]
+    for n in st.get("unsettled", []):
+        lines += [f"The claimed {n}'s strength is not settled: its signature at {st['strength_ranges'][n][0]:.3g} "
+                  f"(the estimate less two standard errors) is {st['sigma_now'][n]['lo']:.2f} sigma; "
+                  f"{st['settled_sigma']:.2f} pins it within +-{STRENGTH_PRECISION:.0%} at 95 %.", ""]
     for p in doc["protocol"]:
         cond = ", ".join(f"{k} = {v}" for k, v in sorted(p["condition"].items()))
         lines += [f"## {p['rank']}. {p['experiment']} at {cond}", "",
                   f"- measure: {', '.join(p['measure'])}, {p['repeats']} repeats (cv {p['cv_percent']:g} % each); "
                   f"lab effort {p['lab_effort_h']:.3g} h",
-                  f"- gain {p['gain']:.3g} (signature added towards the limit, in limits), "
+                  f"- gain {p['gain']:.3g} (signature added towards each target's level, in levels), "
                   f"{p['gain_per_hour']:.3g} per lab hour" + (f"; {p['note']}" if p["note"] else "")]
-        for n in st["undecided"]:
+        for n in st["undecided"] + st.get("unsettled", []):
             a, b = st["sigma_now"][n], p["sigma_after"][n]
             lines.append(f"- {n}: {a['lo']:.2f} -> **{b['lo']:.2f}** sigma at {st['strength_ranges'][n][0]:.3g}, "
                          f"{a['hi']:.2f} -> {b['hi']:.2f} at {st['strength_ranges'][n][1]:.3g}"
-                         + (" (reaches the limit)" if n in p["reaches_limit"] else ""))
+                         + (" (reaches the limit)" if n in p["reaches_limit"] else "")
+                         + (" (settles its strength)" if n in p.get("settles", []) else ""))
         close = [k.replace("|", " and ") for k, c in p["signature_cos"].items() if c > core.AMBIGUITY_COS]
         if close:
             lines.append(f"- still hard to tell apart there: {', '.join(close)} (|cos| > {core.AMBIGUITY_COS})")

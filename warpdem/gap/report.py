@@ -325,10 +325,11 @@ def write_validation_report(out: Path, doc: dict):
     if nxt:
         b = nxt["bars"]
         lines += ["", "## The next experiment, measured on the truth", "",
-                  "For a case whose verdict is none (or ambiguous), the design (`warpdem gap next`) ranks the "
-                  "candidate conditions; the truth is measured at the first, the record added and the "
-                  "diagnosis run again, until an effect is claimed, every candidate is ruled out, nothing "
-                  "helps or the budget of added conditions is spent.", "",
+                  "For a case whose verdict is none (or ambiguous), or whose claimed strength is not yet "
+                  "pinned within +-30 %, the design (`warpdem gap next`) ranks the candidate conditions; the "
+                  "truth is measured at the first, the record added and the diagnosis run again, until an "
+                  "effect is claimed with its strength settled, every candidate is ruled out, nothing helps "
+                  "or the budget of added conditions is spent.", "",
                   "| figure | value | bar | met |", "|---|---|---|---|",
                   f"| cases below the detection limit with the file's design, identified (right effect, strength "
                   f"within +-30 %) with at most two added conditions | {nxt['below_limit_identified']} of "

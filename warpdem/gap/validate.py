@@ -423,9 +423,10 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
     max_added = int(nxt.get("max_added", 2)) if nxt else 0
     if max_added:
         # the next-experiment loop: the design's recommendation measured on the truth, the
-        # record added, the diagnosis run again, until an effect is claimed, every candidate is
-        # ruled out, nothing helps or the budget of added conditions is spent
-        from warpdem.gap.next import design_next, load_condition_set, parse_effect_ranges
+        # record added, the diagnosis run again, until an effect is claimed with its strength
+        # settled (next.SETTLED_SIGMA), every candidate is ruled out, nothing helps or the budget
+        # of added conditions is spent
+        from warpdem.gap.next import design_next, load_condition_set, parse_effect_ranges, settled_by_fit
 
         log = setup.log or (lambda msg: None)
         candidates = load_condition_set(nxt["candidates"], where="next.candidates")
@@ -436,11 +437,15 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                                            "true_effect_identifiable", "rank_of_true_effect")}
         stop = None
         for i in range(max_added + 1):
-            if diag["verdict"] != "none" and not isinstance(diag["verdict"], dict):
+            claimed = diag["verdict"] != "none" and not isinstance(diag["verdict"], dict)
+            if claimed and settled_by_fit(diag):
                 stop = "identified"
                 break
             design = design_next(setup, diag, candidates, ranges, heldout=heldout,
                                  sampling_replicates=int(data.get("truth_replicates", 1)), log=log)
+            if claimed and not design["state"]["unsettled"]:
+                stop = "identified"
+                break
             if out_dir is not None:   # each design, the last (after the budget) included
                 from warpdem.experiments.base import finite_or_none, write_json_atomic
                 from warpdem.fileio import atomic_write_text
@@ -448,14 +453,14 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
 
                 write_json_atomic(out_dir / f"next_{i + 1}.json", finite_or_none(design))
                 atomic_write_text(out_dir / f"next_{i + 1}.md", protocol_markdown(design))
-            if not design["state"]["undecided"]:
+            if not design["state"]["undecided"] and not design["state"]["unsettled"]:
                 stop = "ruled out"
                 break
             if not design["protocol"]:
-                stop = "no candidate adds to an undecided effect"
+                stop = "no candidate adds to an undecided effect" + (", or settles the claim" if claimed else "")
                 break
             if i == max_added:
-                stop = "budget spent"
+                stop = "budget spent" + (", strength unsettled" if claimed else "")
                 break
             pick = design["protocol"][0]
             entry = {"experiment": pick["experiment"], "condition": dict(pick["condition"]),
@@ -471,8 +476,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                           "condition": pick["condition"], "observables": pick["measure"],
                           "repeats": pick["repeats"], "lab_effort_h": pick["lab_effort_h"],
                           "predicted_sigma": pick["sigma_after"], "undecided": design["state"]["undecided"],
+                          "unsettled": design["state"]["unsettled"],
                           "verdict": diag["verdict"], "added_effect": diag["added_effect"],
-                          "strength": diag["added_strength"],
+                          "strength": diag["added_strength"], "strength_se": diag["added_strength_se"],
                           "true_effect_strength": step_rec.get("recovered_strength"),
                           "true_effect_unmimicable_sigma": step_rec.get("unmimicable_sigma_at_strength")})
             rec = step_rec
