@@ -153,8 +153,10 @@ def _better_start(first: dict, alt: dict, first_start: str, alt_start: str, log,
     keep["other_start"] = {"start": first_start if keep is alt else alt_start, "deviance": other["deviance"],
                            "chi2": other["chi2"], "strength": other["strength"],
                            "simulations": other["simulations"]}
+    strengths = "" if first.get("strength") is None else \
+        f" (strengths {first['strength']:.4g} and {alt['strength']:.4g})"
     log(f"gap: {name}: deviance {first['deviance']:.4g} from the {first_start}, {alt['deviance']:.4g} from the "
-        f"{alt_start}; kept the {keep['start']}'s")
+        f"{alt_start}{strengths}; kept the {keep['start']}'s")
     return keep
 
 
@@ -262,7 +264,7 @@ class GapSetup:
     profile_points: int = 0
     #: after the verdict, the added effect (and the oracle) is re-fitted a second time, from the
     #: base parameters as given at the screen's strength, for this many GN steps, and the fit
-    #: with the lower chi2 is reported (bench: velocity restitution re-fitted from the base re-fit
+    #: with the lower deviance is reported (bench: velocity restitution re-fitted from the base re-fit
     #: kept e_stem_steel near the base re-fit's 0.33 and ended at chi2 10.8, while the truth
     #: itself, e_stem_steel 0.44, gives 7.3). 0: no second start
     restart_steps: int = 0
@@ -1049,22 +1051,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
 
     if setup.restart_steps and within_budget("second start"):
         # a second start (GapSetup.restart_steps): the effect added to the base parameters as
-        # given, at the screen's strength, re-fitted from there; the lower chi2 of the two fits
-        # is kept (the verdict's fit starts from the base re-fit, whose theta has already
+        # given, at the screen's strength, re-fitted from there; the lower deviance of the two
+        # fits is kept (the verdict's fit starts from the base re-fit, whose theta has already
         # absorbed what it could of the effect, and can stay in that valley)
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: re-fitting {name} from the base parameters as given ({setup.restart_steps} steps)")
-            alt = recalibrate(name, steps=setup.restart_steps)
-            first = fits[name]
-            keep = alt if alt["chi2"] < first["chi2"] else first
-            keep["start"] = "base parameters" if keep is alt else "base re-fit"
-            keep["other_start"] = {"start": "base re-fit" if keep is alt else "base parameters",
-                                   "chi2": (first if keep is alt else alt)["chi2"],
-                                   "strength": (first if keep is alt else alt)["strength"],
-                                   "simulations": (first if keep is alt else alt)["simulations"]}
-            log(f"gap: {name}: chi2 {first['chi2']:.4g} from the base re-fit (strength {first['strength']:.4g}), "
-                f"{alt['chi2']:.4g} from the base parameters ({alt['strength']:.4g}); kept the {keep['start']}'s")
-            fits[name] = keep
+            fits[name] = _better_start(fits[name], recalibrate(name, steps=setup.restart_steps),
+                                       fits[name].get("start", "base re-fit"), "base parameters", log, name)
     if setup.gn_polish_steps and within_budget("polish"):
         for name in dict.fromkeys(n for n in (added, oracle_effect) if n):
             log(f"gap: polishing the {name} re-fit (up to {setup.gn_polish_steps} more steps, to convergence)")
