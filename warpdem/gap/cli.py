@@ -422,7 +422,7 @@ def main(argv: list[str] | None = None) -> int:
                                   "interpolates across a steep rise (0-6; default: the file's profile_refine, else 0)")
         command.add_argument("--restart-steps", type=int, default=None,
                              help="re-fit the added effect a second time from the base parameters as given, "
-                                  "N GN steps, and keep the lower chi2 (default: the file's restart_steps, else 0)")
+                                  "N GN steps, and keep the lower deviance (default: the file's restart_steps, else 0)")
         command.add_argument("--all-seed-steps", type=int, default=None,
                              help="read the reported fits (and the base re-fit) at every seed, noise seeds too, "
                                   "without the control variate, and re-fit there by up to N GN steps "
