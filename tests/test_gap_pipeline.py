@@ -534,7 +534,8 @@ def test_noise_seeds_estimate_the_simulation_sd_at_the_base_point_only():
     """noise_seeds: more seeds at the base point, for the simulation noise sd alone (three seeds
     put the bench's 0.8 m landing distance sd at a third of what 15 others gave, and every case
     shares that error). The sd is the base point's over all seeds (checked against the runs
-    themselves, float64, to 1e-12), its dof R + R_noise - 1; nothing else runs at those seeds."""
+    themselves, float64, to 1e-12), its dof R + R_noise - 1; nothing else runs at those seeds
+    but the claim's check there (the base fit and the claimed fit, confirm_fresh_seeds)."""
     setup, d = _noisy_toy_diagnosis(NOISE_SEEDS)
     noise_seeds = NOISE_SEEDS
     rows = d["rows"]
@@ -545,8 +546,14 @@ def test_noise_seeds_estimate_the_simulation_sd_at_the_base_point_only():
         assert d["noise"]["sim_sd"][k] == pytest.approx(np.std(runs, ddof=1), rel=1e-12)
         assert d["noise"]["sim_sd_dof"][k] == 14
     extra = [key for key in setup.simulator.cache if key[-1] in noise_seeds]
-    assert len(extra) == len(DESIGN) * len(noise_seeds)
-    assert all(dict(key[2]) == theta0 and key[3] == () for key in extra)
+    points = {(key[2], key[3]) for key in extra}
+    fits = d["fits"]
+    claimed = fits[d["added_effect"]]
+    expected = {tuple(sorted(theta0.items())): (), tuple(sorted(fits["base"]["theta"].items())): (),
+                tuple(sorted(claimed["theta"].items())): ((d["added_effect"], claimed["strength"]),)}
+    assert points == {(k, v) for k, v in expected.items()}
+    assert len(extra) == len(DESIGN) * len(noise_seeds) * len(points)
+    assert "fresh_seeds" in d["confirmation"][d["added_effect"]]
 
 
 def test_noise_seeds_must_be_other_seeds():

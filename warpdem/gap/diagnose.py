@@ -308,6 +308,12 @@ class GapSetup:
     #: the base parameters reach alone from there is the optimiser's, not the effect's: bench,
     #: velocity restitution claimed for a cohesion truth after moving e_stem_steel 0.47 -> 0.53)
     confirm_second_start: bool = True
+    #: with noise_seeds: a claim is read again at the noise seeds alone, which no fit chose its
+    #: point on (the base fit's and the claimed fit's theta and strength as they stand), and
+    #: stands only if the deviance drop there also passes the claim test (bench: velocity
+    #: restitution's claim for a cohesion truth, 6 parameter steps from the base, fitted 4 chi2
+    #: below the truth's own on the replicate seeds)
+    confirm_fresh_seeds: bool = True
 
     def __post_init__(self):
         if not self.seeds:
@@ -959,6 +965,51 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                 "points": sorted(points, key=lambda p: p["strength"]),
                 "simulations": int(sum(p["simulations"] for p in points))}
 
+    def confirm_on_fresh_seeds(verdict: dict, base_fit: dict, tested: dict, m: int) -> dict:
+        """The claim read again on seeds it was not fitted on (GapSetup.confirm_fresh_seeds): the
+        base fit and each claimed fit at the noise seeds alone, as they stand, the records'
+        sigma with those seeds' mean's noise. The fits chose their points on the replicate
+        seeds, whose noise a point several steps from the base can follow; on other seeds that
+        noise is new, so only a drop the effect makes stays. The claim stands if the drop there
+        also passes the test (p < STRUCTURAL_ALPHA / m)."""
+        from scipy import stats
+
+        fresh = tuple(setup.noise_seeds)
+        alpha = core.STRUCTURAL_ALPHA / max(m, 1)
+        lost_at = noise_reps[len(setup.seeds):]
+        sig_f = np.sqrt(s_real2 + sd_sim ** 2 / len(fresh))
+        dof_f = core.welch_dof([s_real2, sd_sim ** 2 / len(fresh)],
+                               [np.array([r.dof for r in rows]), np.where(noise_dof > 0, noise_dof, np.inf)])
+
+        def deviance(fit):
+            st = {fit["effect"]: float(fit["strength"])} if fit.get("effect") else {}
+            ev.prefetch([(fit["theta"], st, s_) for s_ in fresh])
+            ys = np.array([ev(fit["theta"], st, s_) for s_ in fresh])
+            y = np.where(np.isfinite(ys), ys, lost_at).mean(axis=0)
+            z = (y - y_real) / sig_f
+            return float(np.sum(core.score_deviance(z[cal], dof_f[cal])))
+
+        log(f"gap: the claim read again at the noise seeds {list(fresh)} (not fitted on)")
+        d_base = deviance(base_fit)
+        kept, checks = [], {}
+        for c in verdict["candidates"]:
+            drop = d_base - deviance(tested[c])
+            p = float(stats.chi2.sf(max(drop, 0.0), 1))
+            checks[c] = {"deviance_drop": drop, "p_value": p, "passes": p < alpha}
+            verdict["tests"][c]["fresh_seeds"] = checks[c]
+            log(f"gap: {c} at the noise seeds: deviance drop {drop:.3g} (p = {p:.3g}, needs < {alpha:.3g})")
+            if p < alpha:
+                kept.append(c)
+        if kept == verdict["candidates"]:
+            return verdict
+        if not kept:
+            return {"verdict": "none", "candidates": [], "tests": verdict["tests"],
+                    "why": "the claim is not confirmed at the noise seeds it was not fitted on: "
+                           + ", ".join(f"{c} deviance drop {t['deviance_drop']:.3g} (p = {t['p_value']:.3g})"
+                                       for c, t in checks.items()) + f"; before: {verdict['why']}"}
+        return {"verdict": kept[0], "candidates": kept[:1], "tests": verdict["tests"],
+                "why": f"{kept[0]} alone is confirmed at the noise seeds; " + verdict["why"]}
+
     log("gap: re-calibrating the base parameters alone (by simulation)")
     base_fit = recalibrate(None)
 
@@ -1010,6 +1061,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             if not improved:
                 break
             verdict = confirm_verdict(base_fit, tested, ranking, n_cal=int(cal.sum()), m=max(len(ident), 1))
+        if setup.confirm_fresh_seeds and setup.noise_seeds and verdict["verdict"] != "none":
+            verdict = confirm_on_fresh_seeds(verdict, base_fit, tested, m=max(len(ident), 1))
         added = verdict["candidates"][0] if verdict["verdict"] != "none" else None
         log(f"gap: verdict by simulation {verdict['verdict']} ({verdict['why']})")
     else:

@@ -17,6 +17,7 @@ Cases file (YAML):
     gn_steps: 3
     confirm_top: 3           # the screen's top identifiable effects re-fitted by simulation for the verdict
     confirm_second_start: true   # those fits from two starts each, and the base from each claimed fit's theta
+    confirm_fresh_seeds: true    # with noise_seeds: a claim read again there, where no fit chose its point
     gn_trust_radius: 5.0     # largest re-calibration step, in finite-difference steps
     design:                                                    # the "lab" conditions
       - {experiment: inclined_plate, condition: {drop_height: 0.05}, observables: [restitution],
@@ -63,7 +64,8 @@ def case_expect(case: dict) -> str:
 _TOP_KEYS = {"format", "version", "description", "simulator", "parameters", "effects", "seeds", "noise_seeds",
              "truth_replicates", "gn_steps", "gn_polish_steps", "confirm_top", "gn_trust_radius", "profile_points",
              "profile_refine", "profile_steps", "restart_steps", "all_seed_steps", "profile_all_seeds", "design",
-             "cases", "truth", "next", "confirm_second_start"}
+             "cases", "truth", "next", "confirm_second_start",
+             "confirm_fresh_seeds"}
 _TRUTH_KINDS = ("warpdem", "liggghts")
 _SIM_KEYS = {"kind", "scale", "overrides", "experiment_overrides", "effect_settings", "noise"}
 _INT_KEYS = ("gn_steps", "gn_polish_steps", "confirm_top", "profile_points", "profile_refine", "profile_steps",
@@ -171,7 +173,7 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
             _int(f"{name}: {key}", data[key])
     if data.get("gn_trust_radius") is not None:
         _finite(f"{name}: gn_trust_radius", data["gn_trust_radius"], 0.0, None, low_open=True)
-    for key in ("profile_all_seeds", "confirm_second_start"):
+    for key in ("profile_all_seeds", "confirm_second_start", "confirm_fresh_seeds"):
         if data.get(key) is not None and not isinstance(data[key], bool):
             raise ConfigError(f"{name}: {key} = {data[key]!r}; allowed: true or false")
     for i, d in enumerate(_list(f"{name}: design", data["design"]) if "design" in data else []):
@@ -327,6 +329,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
                     confirm_top=int(data.get("confirm_top", 3)),
                     confirm_second_start=bool(data.get("confirm_second_start", True)),
+                    confirm_fresh_seeds=bool(data.get("confirm_fresh_seeds", True)),
                     noise_seeds=tuple(int(x) for x in data.get("noise_seeds", ())), log=log,
                     truth_simulator=truth_sim)
 
