@@ -556,6 +556,44 @@ def test_noise_seeds_estimate_the_simulation_sd_at_the_base_point_only():
     assert "fresh_seeds" in d["confirmation"][d["added_effect"]]
 
 
+def test_a_claim_that_rests_on_the_replicate_seeds_is_withdrawn_at_the_noise_seeds():
+    """The truth reads 9 sigma high at 0.02 m (a quirk no candidate has), and on the replicate
+    seeds 1-3 alone 'rolling_type' (no signature of its own in the toy) raises that reading by
+    0.025 s: those seeds' runs happen to follow it, as a chaotic run's seeds can follow a
+    parameter several steps from the base. Fitted there it is claimed; read at the noise seeds,
+    which no fit chose its point on, it changes nothing, and the claim is withdrawn."""
+    from warpdem.gap.diagnose import diagnose
+    from warpdem.gap.simulator import ToySimulator
+    from warpdem.gap.validate import TRUTH_SEED_BASE, make_setup, twin_records
+
+    class SeedArtefact(ToySimulator):
+        def compute(self, experiment, condition, theta, strengths, seed):
+            out = super().compute(experiment, condition, theta, strengths, seed)
+            if condition["drop_height"] == 0.02:
+                if seed >= TRUTH_SEED_BASE:
+                    out["restitution"] += 0.025
+                elif seed in (1, 2, 3):
+                    out["restitution"] += 0.025 * (strengths or {}).get("rolling_type", 0.0)
+            return out
+
+    verdicts = {}
+    for fresh in (False, True):
+        data = dict(CASES, seeds=[1, 2, 3], noise_seeds=NOISE_SEEDS, confirm_fresh_seeds=fresh)
+        setup = make_setup(data)
+        setup.simulator = SeedArtefact(noise=0.005)    # noisy runs: no condition is seed-independent
+        null = {"name": "quirk", "effect": "none", "seed": 3}
+        recs = twin_records(setup, DESIGN, null, np.random.default_rng(5))
+        verdicts[fresh] = diagnose(recs, setup, heldout=[{"drop_height": 0.8}])
+    claimed, checked = verdicts[False], verdicts[True]
+    assert claimed["verdict"] == "rolling_type"
+    assert claimed["confirmation"]["rolling_type"]["p_value"] < 0.005 / 3
+    assert checked["verdict"] == "none" and checked["added_effect"] is None
+    again = checked["confirmation"]["rolling_type"]["fresh_seeds"]
+    assert again["passes"] is False and again["deviance_drop"] < 0.2 * claimed["confirmation"]["rolling_type"][
+        "deviance_drop"]
+    assert "noise seeds" in checked["verdict_reason"]
+
+
 def test_noise_seeds_must_be_other_seeds():
     from warpdem.gap.validate import make_setup, twin_records
 
