@@ -306,7 +306,9 @@ class GapSetup:
     #: cohesion 1.5e4 re-fitted from a base fit whose leaf friction had doubled), and the base
     #: also from the theta of each effect the test would claim, its strength dropped (a drop that
     #: the base parameters reach alone from there is the optimiser's, not the effect's: bench,
-    #: velocity restitution claimed for a cohesion truth after moving e_stem_steel 0.47 -> 0.53)
+    #: velocity restitution claimed for a cohesion truth after moving e_stem_steel 0.47 -> 0.53).
+    #: Each of those starts is re-linearised (a finite-difference Jacobian at its theta), so the
+    #: fits do not go on with one carried across large early steps
     confirm_second_start: bool = True
     #: with noise_seeds: a claim is read again at the noise seeds alone, which no fit chose its
     #: point on (the base fit's and the claimed fit's theta and strength as they stand), and
@@ -777,13 +779,23 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         var_fit = core.prediction_variance(jw_all[cal], jw_all[~cal])
         return core.structural_excess(z[~cal] / np.sqrt(1.0 + var_fit), obj.dof[~cal])
 
+    def jacobian_at(theta: dict) -> np.ndarray:
+        """d y / d theta (n, k) by finite differences at theta, seed by seed against theta at the
+        same seed (common random numbers), one parameter step each, as the one at theta0."""
+        st = {p.name: (p.step if theta[p.name] + p.step <= p.high else -p.step) for p in setup.parameters}
+        pts = [theta] + [{**theta, p.name: theta[p.name] + st[p.name]} for p in setup.parameters]
+        ev.prefetch([(th, {}, sd) for th in pts for sd in setup.seeds])
+        y_at = mean_vec(theta, {})
+        return np.column_stack([(mean_vec(th, {}) - y_at) / st[p.name] for p, th in zip(setup.parameters, pts[1:])])
+
     def recalibrate(effect: str | None, start: dict | None = None, polish: dict | None = None,
-                    steps: int | None = None, obj: Objective = obj_fit):
+                    steps: int | None = None, obj: Objective = obj_fit, theta_jac: np.ndarray | None = None):
         """GN over theta (and the effect's strength) on the calibration rows, by simulation;
         from theta0, or from the theta of `start` (a fit's result); or, with `polish` (this
         effect's fit), on from where that fit ended, with its last Jacobian, until converged.
         steps: GN steps (default gn_steps; gn_polish_steps with `polish`). obj: what the fit
-        compares with the records (the all-seed polish passes objectives["all seeds"])."""
+        compares with the records (the all-seed polish passes objectives["all seeds"]).
+        theta_jac: the theta columns of the starting Jacobian (default: theta0's)."""
         espec = next((e for e in setup.effects if e.name == effect), None)
         k_par = len(setup.parameters)
         x_scale = np.r_[scales, [fd_strength[effect]] if espec else []]
@@ -798,12 +810,13 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
         if polish is not None and espec:
             s0 = float(polish["strength"])
         x0 = np.r_[[th_start[p.name] for p in setup.parameters], [s0] if espec else []]
-        jfull = jac
+        j_theta = jac if theta_jac is None else theta_jac
+        jfull = j_theta
         if polish is not None:
             jfull = polish["_jfull"]
         elif espec:
             slope = core.response_slope(*ladder_arrays(effect), s0)
-            jfull = np.column_stack([jac, slope])
+            jfull = np.column_stack([j_theta, slope])
         seen = {}
 
         def simulate_scaled(u):
@@ -820,7 +833,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # whose widest stems no longer fit the plate spacing): start nearer zero
             x0 = core.runnable_start(simulate_scaled, x0 / x_scale, k_par, log=log) * x_scale
             if x0[-1] != s0:
-                jfull = np.column_stack([jac, core.response_slope(*ladder_arrays(effect), x0[-1])])
+                jfull = np.column_stack([j_theta, core.response_slope(*ladder_arrays(effect), x0[-1])])
         if steps is None:
             steps = setup.gn_polish_steps if polish is not None else setup.gn_steps
         res = core.gauss_newton(simulate_scaled, x0 / x_scale, jfull[cal] * x_scale, obj.target[cal], obj.sigma[cal],
@@ -1027,14 +1040,22 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # the base's own unfinished descent (bench: a cohesion case's base fit left the leaf
             # friction 8 sigma off, and velocity restitution "won" by fitting the friction)
             start = base_fit
+            # re-linearised where the base re-fit ended (GapSetup.confirm_second_start): a
+            # Jacobian carried by Broyden updates across large early steps (a base 30 sigma off
+            # on one test) can leave the rest of theta unfinished (bench: the cohesion truth's
+            # base fit left the stem plate 2.5 sigma off while fitting the leaf friction)
+            j_start = None
+            if setup.confirm_second_start:
+                log("gap: the base re-fit re-linearised where it ended (a parameter step each)")
+                j_start = jacobian_at(start["theta"])
             log("gap: the base re-fit continued by as many steps as each effect's re-fit")
-            base_fit = recalibrate(None, start=start)
+            base_fit = recalibrate(None, start=start, theta_jac=j_start)
             base_fit["simulations"] += start["simulations"]
             base_fit["history"] = start["history"] + base_fit["history"][1:]
             fits["base"] = base_fit
         for c in ident[:setup.confirm_top]:
             log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base fit")
-            fits[c] = recalibrate(c, start=start)
+            fits[c] = recalibrate(c, start=start, theta_jac=j_start)
             if setup.confirm_second_start:
                 log(f"gap: confirming {c} by simulation: re-calibrating (theta, s) from the base parameters "
                     "as given, at the screen's strength")
@@ -1052,8 +1073,8 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             improved = False
             for c in todo:
                 tried.add(c)
-                log(f"gap: the base re-fitted from {c}'s theta, its strength dropped")
-                alt = recalibrate(None, start=fits[c])
+                log(f"gap: the base re-fitted from {c}'s theta, its strength dropped (re-linearised there)")
+                alt = recalibrate(None, start=fits[c], theta_jac=jacobian_at(fits[c]["theta"]))
                 kept = _better_start(base_fit, alt, base_fit.get("start", "base parameters"), f"{c}'s theta", log,
                                      "base")
                 improved = improved or kept is alt
