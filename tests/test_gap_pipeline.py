@@ -515,6 +515,26 @@ def test_a_drop_the_base_parameters_reach_alone_from_the_effects_theta_is_not_cl
     assert all(t["deviance_drop"] < 1.0 for t in two_starts["confirmation"].values())
 
 
+def test_an_effects_fit_that_ends_at_strength_zero_counts_as_a_base_fit():
+    """A null truth with e 0.56 against the base's 0.44: velocity restitution can only lower e,
+    so its re-fit ends at strength 0, a fit of the base model along another path, that reaches a
+    lower deviance than the base's own continuation. The null's deviance is the lowest the base
+    model reached: that fit's drop is exactly 0, and no zero-strength fit is below the base."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    data = dict(CASES, cases=[{"name": "null_far", "effect": "none", "seed": 3, "theta_true": {"e": 0.56}}])
+    rec, d = run_case(make_setup(data), data, data["cases"][0], None)
+    base = d["fits"]["base"]
+    assert base["start"] == "velocity_restitution's fit at strength 0"
+    assert base["effect"] is None and base["strength"] is None
+    assert all(len(h["x"]) == 2 for h in base["history"])     # e and mu, the strength's column dropped
+    tests = d["confirmation"]
+    assert tests["velocity_restitution"]["strength"] == 0.0 and tests["velocity_restitution"]["deviance_drop"] == 0.0
+    zero = [n for n, t in tests.items() if t["strength"] == 0.0]
+    assert all(d["fits"][n]["deviance"] >= base["deviance"] for n in zero)
+    assert rec["verdict"] == "none"
+
+
 NOISE_SEEDS = list(range(4, 16))
 
 

@@ -145,6 +145,16 @@ def _strength_meaning(simulator, effect: str, strength) -> dict | None:
         return None
 
 
+def _as_base_fit(fit: dict, k_par: int, effect: str) -> dict:
+    """An effect's fit that ended with its strength at 0, as a fit of the base model: the same
+    theta, residuals and deviance, the Jacobians without the strength's column."""
+    out = {k: v for k, v in fit.items() if k not in ("start", "other_start")}
+    out.update(effect=None, strength=None, strength_se=None, strength_correlation=None,
+               _jfull=fit["_jfull"][:, :k_par], _jw_held=fit["_jw_held"][:, :k_par],
+               history=[{**h, "x": h["x"][:k_par]} for h in fit["history"]])
+    return out
+
+
 def _better_start(first: dict, alt: dict, first_start: str, alt_start: str, log, name: str) -> dict:
     """Of two fits of the same model from two starts, the one with the lower deviance (the claim
     test's statistic), the other's start, deviance, chi2 and strength kept beside it."""
@@ -1061,6 +1071,16 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                     "as given, at the screen's strength")
                 fits[c] = _better_start(fits[c], recalibrate(c), "base re-fit", "base parameters", log, c)
         tested = {c: fits[c] for c in ident[:setup.confirm_top]}
+        if setup.confirm_second_start:
+            # a candidate's fit that ends with its strength at 0 is a fit of the base model: the
+            # null's deviance is the lowest the base model reached anywhere in the test (bench:
+            # polydispersity held at 0 from the base fit ended at deviance 8.5, the base's own
+            # continuation at 17, and velocity restitution's 3.2 read as a drop of 14)
+            for c, fit in tested.items():
+                if fit.get("strength") == 0.0:
+                    base_fit = fits["base"] = _better_start(base_fit, _as_base_fit(fit, len(setup.parameters), c),
+                                                            base_fit.get("start", "base parameters"),
+                                                            f"{c}'s fit at strength 0", log, "base")
         verdict = confirm_verdict(base_fit, tested, ranking, n_cal=int(cal.sum()), m=max(len(ident), 1))
         tried = set()
         while setup.confirm_second_start and verdict["verdict"] != "none":
