@@ -145,7 +145,7 @@ def _strength_meaning(simulator, effect: str, strength) -> dict | None:
         return None
 
 
-def _as_base_fit(fit: dict, k_par: int, effect: str) -> dict:
+def _as_base_fit(fit: dict, k_par: int) -> dict:
     """An effect's fit that ended with its strength at 0, as a fit of the base model: the same
     theta, residuals and deviance, the Jacobians without the strength's column."""
     out = {k: v for k, v in fit.items() if k not in ("start", "other_start")}
@@ -322,9 +322,10 @@ class GapSetup:
     confirm_second_start: bool = True
     #: with noise_seeds: a claim is read again at the noise seeds alone, which no fit chose its
     #: point on (the base fit's and the claimed fit's theta and strength as they stand), and
-    #: stands only if the deviance drop there also passes the claim test (bench: velocity
-    #: restitution's claim for a cohesion truth, 6 parameter steps from the base, fitted 4 chi2
-    #: below the truth's own on the replicate seeds)
+    #: stands only if the deviance drop there also passes the claim test: a fit several
+    #: parameter steps from the base can follow its seeds' runs, whose noise the whitening,
+    #: estimated from small steps, does not cover (bench: the weak cases' velocity restitution
+    #: claims held there, drops 14 and 27, so they were the records', not the seeds')
     confirm_fresh_seeds: bool = True
 
     def __post_init__(self):
@@ -1078,7 +1079,7 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
             # continuation at 17, and velocity restitution's 3.2 read as a drop of 14)
             for c, fit in tested.items():
                 if fit.get("strength") == 0.0:
-                    base_fit = fits["base"] = _better_start(base_fit, _as_base_fit(fit, len(setup.parameters), c),
+                    base_fit = fits["base"] = _better_start(base_fit, _as_base_fit(fit, len(setup.parameters)),
                                                             base_fit.get("start", "base parameters"),
                                                             f"{c}'s fit at strength 0", log, "base")
         verdict = confirm_verdict(base_fit, tested, ranking, n_cal=int(cal.sum()), m=max(len(ident), 1))
