@@ -382,11 +382,10 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     verdict = diag["verdict"]
     claimed = [verdict] if isinstance(verdict, str) and verdict != "none" else []
     ranges = dict(ranges)
-    for n in claimed:
-        # the claim's own strengths, for how precisely the records pin it
-        own = claimed_strength_range(diag, n, next(e.low for e in setup.effects if e.name == n))
-        if own is not None:
-            ranges[n] = own
+    # the claim's own strengths, for how precisely the records pin it (none without a strength and se)
+    own_range = {n: claimed_strength_range(diag, n, next(e.low for e in setup.effects if e.name == n))
+                 for n in claimed}
+    ranges.update({n: r for n, r in own_range.items() if r is not None})
     seeds = tuple(setup.seeds)
 
     cal_rows = [r for r in diag["rows"] if not r["heldout"]]
@@ -498,8 +497,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     status = {}
     for n in names:
         if n in claimed:
-            unsettled = n in ranges and now[f"{n}:lo"] < SETTLED_SIGMA and \
-                claimed_strength_range(diag, n, None) is not None
+            unsettled = own_range[n] is not None and now[f"{n}:lo"] < SETTLED_SIGMA
             status[n] = "identified, strength unsettled" if unsettled else "identified"
         elif n in [x.split(":")[0] for x in lost_points]:
             status[n] = "cannot be simulated at its range"
