@@ -10,11 +10,15 @@
 # with a cv of 4 %; the pile-to-pile scatter of the material is three LIGGGHTS piles per tube
 # (truth_replicates 3), which the readings' uncertainty includes (sd / sqrt(3)). The time to
 # rest is not among the readings: the LIGGGHTS truth gives none.
+# The diagnosis' own noise: a pile of 900 spheres scatters more between seeds than the records
+# do (angle sd 2.6-3.3 deg against 0.4-0.8), so the diagnosis runs four seeds (a strength read at
+# two seeds moves with the pair chosen) and eight noise seeds at the base point (the sd's degrees
+# of freedom, and the seeds a claim is read again at).
 # Effect strengths a real material has: cohesion 2e4 and 4e4 J/m^3 (above ~6e4 LIGGGHTS' sample
 # stands as a column after the lift: no pile to read), a size spread of 15 % and 30 %, type C
 # rolling.
 # Run:  warpdem gap validate --cases warpdem/data/gap_cases_liggghts_power.yaml --out outputs/gap_lg_power --jobs 1
-# (about 1,000 warpdem simulations and 81 LIGGGHTS runs, about 72 min on one core). Results:
+# (about 2,000 warpdem simulations and 81 LIGGGHTS runs, about 75 min on two cores). Results:
 # docs/gap-validation.md.
 format: warpdem-gap-cases
 version: 1
@@ -32,7 +36,8 @@ effects:
   - {name: cohesion, typical: 2.0e+4, low: 0.0, high: 1.0e+6}
   - {name: polydispersity, typical: 0.15, low: 0.0, high: 0.5}
   - {name: rolling_type, typical: 1.0, low: 0.0, high: 1.0}
-seeds: [1, 2]
+seeds: [1, 2, 3, 4]
+noise_seeds: [5, 6, 7, 8, 9, 10, 11, 12]
 truth_replicates: 3
 gn_steps: 3
 design:
