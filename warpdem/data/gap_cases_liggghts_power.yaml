@@ -7,9 +7,10 @@
 # (type C = epsd; strength 1 only, LIGGGHTS has no blend).
 # The lab protocol: each tube filled and lifted 20 times (n_repeats 20); at each lift the angle of
 # repose, the pile height and the pile's base radius read (a ruler across the base), each reading
-# with a cv of 4 %; the pile-to-pile scatter of the material is three LIGGGHTS piles per tube
-# (truth_replicates 3), which the readings' uncertainty includes (sd / sqrt(3)). The time to
-# rest is not among the readings: the LIGGGHTS truth gives none.
+# with a cv of 4 %. Each lift is a pile of its own: 20 LIGGGHTS piles a tube (truth_replicates
+# 20), so a record's uncertainty holds the pile-to-pile scatter as 20 lifts know it (sd /
+# sqrt(20), 19 degrees of freedom). The time to rest is not among the readings: the LIGGGHTS
+# truth gives none.
 # The diagnosis' own noise: a pile of 900 spheres scatters more between seeds than the records
 # do (angle sd 2.6-3.3 deg against 0.4-0.8), so the diagnosis runs four seeds (a strength read at
 # two seeds moves with the pair chosen) and eight noise seeds at the base point (the sd's degrees
@@ -18,7 +19,7 @@
 # stands as a column after the lift: no pile to read), a size spread of 15 % and 30 %, type C
 # rolling.
 # Run:  warpdem gap validate --cases warpdem/data/gap_cases_liggghts_power.yaml --out outputs/gap_lg_power --jobs 1
-# (about 2,000 warpdem simulations and 81 LIGGGHTS runs, about 75 min on two cores). Results:
+# (about 3,500 warpdem simulations and 540 LIGGGHTS runs, about 2.5 h on two cores). Results:
 # docs/gap-validation.md.
 format: warpdem-gap-cases
 version: 1
@@ -38,24 +39,24 @@ effects:
   - {name: rolling_type, typical: 1.0, low: 0.0, high: 1.0}
 seeds: [1, 2, 3, 4]
 noise_seeds: [5, 6, 7, 8, 9, 10, 11, 12]
-truth_replicates: 3
+truth_replicates: 20
 gn_steps: 3
 design:
   - {experiment: cylinder_lift, condition: {diameter: 0.05, particle_count: 900}, observables: [angle_of_repose, pile_height, base_radius], cv_percent: 4.0, n_repeats: 20}
   - {experiment: cylinder_lift, condition: {diameter: 0.065, particle_count: 900}, observables: [angle_of_repose, pile_height, base_radius], cv_percent: 4.0, n_repeats: 20}
   - {experiment: cylinder_lift, condition: {diameter: 0.08, particle_count: 900}, observables: [angle_of_repose, pile_height, base_radius], cv_percent: 4.0, n_repeats: 20, heldout: true}
 cases:
-  - {name: null_a, effect: none, seed: 1}
   - {name: poly_strong, effect: polydispersity, strength: 0.3, seed: 7}
   - {name: rolling_epsd, effect: rolling_type, strength: 1.0, seed: 8}
+  - {name: null_a, effect: none, seed: 1}
+  - {name: poly_weak, effect: polydispersity, strength: 0.15, seed: 6}
+  - {name: cohesion_strong, effect: cohesion, strength: 4.0e+4, seed: 4}
+  - {name: null_b, effect: none, seed: 3}
   - name: cohesion_one_tube
     effect: cohesion
     strength: 4.0e+4
     seed: 9
     expect: not_identifiable
     heldout: [{diameter: 0.065}, {diameter: 0.08}]
-  - {name: poly_weak, effect: polydispersity, strength: 0.15, seed: 6}
-  - {name: null_b, effect: none, seed: 3}
-  - {name: cohesion_strong, effect: cohesion, strength: 4.0e+4, seed: 4}
   - {name: null_c, effect: none, seed: 5}
   - {name: cohesion_weak, effect: cohesion, strength: 2.0e+4, seed: 2}
