@@ -18,8 +18,9 @@
 # Effect strengths a real material has: cohesion 2e4 and 4e4 J/m^3 (above ~6e4 LIGGGHTS' sample
 # stands as a column after the lift: no pile to read), a size spread of 15 % and 30 %, type C
 # rolling.
-# Run:  warpdem gap validate --cases warpdem/data/gap_cases_liggghts_power.yaml --out outputs/gap_lg_power --jobs 1
-# (about 3,500 warpdem simulations and 540 LIGGGHTS runs, about 2.5 h on two cores). Results:
+# Run:  warpdem gap validate --cases warpdem/data/gap_cases_liggghts_power.yaml --out outputs/gap_lg_power --jobs 2
+# (about 500 warpdem simulations and 60 LIGGGHTS runs a case, 20 to 26 min a case on two
+# cores: about 3.5 h for the file). Results:
 # docs/gap-validation.md.
 format: warpdem-gap-cases
 version: 1
