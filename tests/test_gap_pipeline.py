@@ -1089,3 +1089,76 @@ def test_diagnose_settles_an_unsettled_strength_within_its_budget(tmp_path):
     assert b["stages"] == ["second start"] and b["skipped"] == ["polish", "profile"] and not b["settled"]
     assert "left undone: the budget was spent" in (tmp_path / "budget" / "report.md").read_text()
     assert runs["off"]["added_strength_settling"] is None and runs["off"]["added_strength_interval"] is None
+
+
+class _MuCurve:
+    """A toy whose friction mu bends the restitution's drop-height curve (x^(2 mu), x = h / 0.8)
+    and whose rolling_type effect is mu moved by 0.4 s: at s = 1 the parameters mimic it exactly,
+    by a move (0.55 -> 0.95) too far and too curved for the Jacobian at the base point to see."""
+
+    @staticmethod
+    def make():
+        from warpdem.gap.simulator import ToySimulator
+
+        class MuCurve(ToySimulator):
+            def compute(self, experiment, condition, theta, strengths, seed):
+                st = dict(strengths or {})
+                s = st.pop("rolling_type", 0.0)
+                mu = {**self.theta0, **(theta or {})}["mu"]
+                out = super().compute(experiment, condition, theta, st, seed)
+                x = float(condition["drop_height"]) / 0.8
+                de = 0.5 * (x ** (2 * (mu + 0.4 * s)) - x ** (2 * self.theta0["mu"]))
+                out["restitution"] -= de
+                for k in ("landing_distance_s1", "landing_distance_s2"):
+                    out[k] *= 1.0 - de / (out["restitution"] + de)
+                return out
+
+        return MuCurve()
+
+
+def test_detectable_by_simulation_sees_a_mimicry_the_linear_screen_misses():
+    """detectable_steps: the base parameters re-fitted by simulation to the effect's own
+    signature. On the curved toy the linear screen leaves 5.6 sigma unmimicable (above the ~4.1
+    limit: 'detectable'), while the re-fit reaches mu = 0.95 and leaves nothing (noise-free toy:
+    < 0.05 sigma), so the case is below the limit; its verdict is none."""
+    from warpdem.gap.validate import make_setup, run_case
+
+    recs = {}
+    for steps in (0, 4):
+        data = dict(CASES, detectable_steps=steps,
+                    cases=[{"name": "rt", "effect": "rolling_type", "strength": 1.0, "seed": 2}])
+        setup = make_setup(data)
+        setup.simulator = _MuCurve.make()
+        recs[steps], diag = run_case(setup, data, data["cases"][0], None)
+    linear, by_sim = recs[0], recs[4]
+    assert linear["detectable_by"] == "linear screen" and linear["detectable"]
+    assert linear["unmimicable_sigma_at_strength"] > linear["detection_limit_sigma"]
+    assert by_sim["detectable_by"] == "simulation" and not by_sim["detectable"]
+    assert by_sim["unmimicable_sigma_linear"] == pytest.approx(linear["unmimicable_sigma_at_strength"])
+    assert by_sim["unmimicable_sigma_at_strength"] < 0.05
+    assert diag["oracle"]["signature_mimicked_by"]["theta"]["mu"] == pytest.approx(0.95, abs=0.005)
+    assert by_sim["verdict"] == "none"
+
+
+def test_detectable_by_simulation_agrees_with_the_screen_on_a_linear_model(tmp_path):
+    """On the plain toy the records are linear in e and in velocity restitution's strength, so
+    the re-fit by simulation reaches the linear projection: the two figures agree (1e-6), and
+    the validation table marks the figure as the simulation's."""
+    data = dict(CASES, detectable_steps=3)
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out"), "--only", "vr"]) == 0
+    doc = json.loads((tmp_path / "out" / "validation.json").read_text())
+    (vr,) = doc["cases"]
+    assert vr["detectable_by"] == "simulation" and vr["detectable"]
+    assert vr["unmimicable_sigma_at_strength"] == pytest.approx(vr["unmimicable_sigma_linear"], rel=1e-6)
+    assert " sim [" in (tmp_path / "out" / "validation.md").read_text()
+
+
+def test_detectable_steps_out_of_range_names_the_field(tmp_path):
+    from warpdem.gap.validate import load_cases
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(dict(CASES, detectable_steps=-1)))
+    with pytest.raises(ConfigError, match=r"detectable_steps = -1"):
+        load_cases(path)

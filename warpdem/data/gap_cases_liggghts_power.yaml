@@ -42,6 +42,9 @@ seeds: [1, 2, 3, 4]
 noise_seeds: [5, 6, 7, 8, 9, 10, 11, 12]
 truth_replicates: 20
 gn_steps: 3
+# whether the tests can detect each case's effect, by simulation: the frictions re-fitted to the
+# effect's own signature by three GN steps (the linear screen's figure is reported beside)
+detectable_steps: 3
 design:
   - {experiment: cylinder_lift, condition: {diameter: 0.05, particle_count: 900}, observables: [angle_of_repose, pile_height, base_radius], cv_percent: 4.0, n_repeats: 20}
   - {experiment: cylinder_lift, condition: {diameter: 0.065, particle_count: 900}, observables: [angle_of_repose, pile_height, base_radius], cv_percent: 4.0, n_repeats: 20}

@@ -327,6 +327,14 @@ class GapSetup:
     #: estimated from small steps, does not cover (bench: the weak cases' velocity restitution
     #: claims held there, drops 14 and 27, so they were the records', not the seeds')
     confirm_fresh_seeds: bool = True
+    #: twin studies: whether these tests can detect the true effect at its strength, by
+    #: simulation: the base parameters re-fitted by this many GN steps to the effect's own
+    #: simulated signature (from the truth's parameters, at the replicate seeds), and what they
+    #: cannot reach is the signature's unmimicable part. The linear screen projects the signature
+    #: on the Jacobian at the base point, which a parameter moved further (or curving) can beat
+    #: (LIGGGHTS power study: type C rolling 4.7 sigma by the screen, while the frictions alone
+    #: fit its records to the noise). 0: the linear screen's
+    detectable_steps: int = 0
 
     def __post_init__(self):
         if not self.seeds:
@@ -340,6 +348,7 @@ class GapSetup:
                               "(it refines the profile's grid); profile_points is 0")
         check_range("gap setup restart_steps", self.restart_steps, 0, 20)
         check_range("gap setup all_seed_steps", self.all_seed_steps, 0, 20)
+        check_range("gap setup detectable_steps", self.detectable_steps, 0, 20)
         if self.profile_all_seeds and not self.all_seed_steps:
             raise ConfigError("gap setup profile_all_seeds = True needs all_seed_steps >= 1 (the profile "
                               "follows the all-seed re-fit); all_seed_steps is 0")
@@ -901,6 +910,17 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                                            "structural_gap_heldout": polish["structural_gap_heldout"]}
         return fit
 
+    def signature_mimicked(theta: dict, effect: str, strength: float) -> dict:
+        """The base parameters re-fitted by simulation (setup.detectable_steps GN steps, from
+        theta) to the records the model gives at theta with `effect` at `strength`, at the same
+        seeds (common random numbers): the fit's residuals z are what the parameters cannot mimic."""
+        target = obj_fit.mean(theta, {effect: strength})
+        obj_sig = Objective(f"{effect} at {strength:g}", obj_fit.mean, target, obj_fit.sigma, obj_fit.dof,
+                            obj_fit.seeds)
+        log(f"gap: the base parameters re-fitted to {effect}'s own signature at {strength:g} (whether the tests "
+            f"can detect it, by simulation; {setup.detectable_steps} steps)")
+        return recalibrate(None, start={"theta": theta}, obj=obj_sig, steps=setup.detectable_steps)
+
     def profile_point(fit: dict, s_held: float) -> dict:
         """theta re-fitted by simulation on the calibration rows with the fit's effect held at
         s_held: from the fit's theta, with its Jacobian's theta columns, profile_steps steps
@@ -1288,6 +1308,18 @@ def diagnose(records, setup: GapSetup, heldout=(), add_effect: str | None = "aut
                            / (np.where(np.isfinite(nu), nu, 0.0) + 3.0), 1.0)
             out["oracle"]["unmimicable_sigma_at_strength"] = float(np.sqrt(np.sum(eff * d_perp ** 2)))
             out["oracle"]["unmimicable_sigma_at_strength_known_sigma"] = float(np.linalg.norm(d_perp))
+            if setup.detectable_steps:
+                truth_theta = {**theta0, **(oracle_theta or {})}
+                try:
+                    sig = signature_mimicked(truth_theta, oracle_effect, float(oracle_strength))
+                except ConfigError as err:
+                    log(f"gap: the truth's signature cannot be simulated at {oracle_strength:g} ({err}); "
+                        "detectability by the linear screen only")
+                else:
+                    out["oracle"]["unmimicable_sigma_by_simulation"] = float(np.sqrt(np.sum(eff * sig["z"][cal] ** 2)))
+                    out["oracle"]["signature_mimicked_by"] = {k: sig[k] for k in ("theta", "chi2", "simulations")}
+                    log(f"gap: {oracle_effect} at {oracle_strength:g}: unmimicable {out['oracle']['unmimicable_sigma_by_simulation']:.3g} "
+                        f"sigma by simulation, {out['oracle']['unmimicable_sigma_at_strength']:.3g} by the linear screen")
             # the truth itself, simulated at the replicate seeds and compared with the records as
             # every fit is: a re-fit that ends above this chi2 missed a lower point (the fit's
             # fault); one that ends below it found what the data and the simulation noise prefer

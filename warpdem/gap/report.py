@@ -284,7 +284,10 @@ def write_validation_report(out: Path, doc: dict):
              f"| mimicable effect reported not identifiable ({s['mimic_cases']} cases) | {_fmt(s['mimic_reported_not_identifiable_rate'])} | 1 | {s['bars']['mimic_reported_not_identifiable']} |",
              "", "Detectable: the part of the effect's signature the base parameters cannot mimic, at the "
              "case's strength, reaches the detection limit (the unmimicable whitened norm at which the "
-             "verdict's likelihood-ratio test passes with 90 % power).", "",
+             "verdict's likelihood-ratio test passes with 90 % power). By the linear screen (the "
+             "signature projected off the Jacobian at the base point), or, marked \"sim\", by simulation "
+             "(the base parameters re-fitted to the signature: the cases file's detectable_steps); the "
+             "linear screen's figure then follows in brackets.", "",
              "Held-out structural gap: the RMS standardised residual beyond the noise floor, "
              "sqrt(max(mean q^2 - 1, 0)), on the conditions no fit saw; q are the normal scores of "
              "z / sqrt(1 + v), v the variance the fitted parameters' own uncertainty adds to the "
@@ -300,6 +303,8 @@ def write_validation_report(out: Path, doc: dict):
             continue
         det = "" if "detectable" not in c else \
             f"{c['detectable']} ({_fmt(c['unmimicable_sigma_at_strength'])} / {_fmt(c['detection_limit_sigma'])})"
+        if c.get("detectable_by") == "simulation":
+            det += f" sim [{_fmt(c.get('unmimicable_sigma_linear'))}]"
         lines.append(f"| {c['name']} | {c['effect']} | {_fmt(c['strength'])} | {det} | {c['verdict']} | "
                      f"{c['rank_of_true_effect']} | {_recovered(c)} | {_fmt(c['gap_before'])} | "
                      f"{_fmt(c['gap_base_recalibrated_heldout'])} / {_fmt(c['gap_after_heldout'])} / "

@@ -64,12 +64,13 @@ def case_expect(case: dict) -> str:
 _TOP_KEYS = {"format", "version", "description", "simulator", "parameters", "effects", "seeds", "noise_seeds",
              "truth_replicates", "gn_steps", "gn_polish_steps", "confirm_top", "gn_trust_radius", "profile_points",
              "profile_refine", "profile_steps", "restart_steps", "all_seed_steps", "profile_all_seeds", "design",
+             "detectable_steps",
              "cases", "truth", "next", "confirm_second_start",
              "confirm_fresh_seeds"}
 _TRUTH_KINDS = ("warpdem", "liggghts")
 _SIM_KEYS = {"kind", "scale", "overrides", "experiment_overrides", "effect_settings", "noise"}
 _INT_KEYS = ("gn_steps", "gn_polish_steps", "confirm_top", "profile_points", "profile_refine", "profile_steps",
-             "restart_steps", "all_seed_steps", "truth_replicates")
+             "restart_steps", "all_seed_steps", "truth_replicates", "detectable_steps")
 
 
 def _mapping(where, v, keys=None, required=()):
@@ -324,6 +325,7 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     profile_refine=int(data.get("profile_refine", 0)),
                     restart_steps=int(data.get("restart_steps", 0)),
                     all_seed_steps=int(data.get("all_seed_steps", 0)),
+                    detectable_steps=int(data.get("detectable_steps", 0)),
                     profile_all_seeds=bool(data.get("profile_all_seeds", False)),
                     profile_steps=None if data.get("profile_steps") is None else int(data["profile_steps"]),
                     gn_trust_radius=float(data.get("gn_trust_radius", 5.0)),
@@ -560,9 +562,14 @@ def case_record(diag: dict, case: dict, missing: list) -> dict:
     if true != "none":
         # detectable: these tests would find the effect at this strength with >= 90 % power (a
         # property of the effect, the strength and the design, the same for every case's data)
-        moved = diag["oracle"]["unmimicable_sigma_at_strength"]
+        # (by simulation where the cases file asks for it: detectable_steps)
+        linear = diag["oracle"]["unmimicable_sigma_at_strength"]
+        by_sim = diag["oracle"].get("unmimicable_sigma_by_simulation")
+        moved = linear if by_sim is None else by_sim
         limit = core.detection_limit_sigma(sum(r["identifiable"] for r in diag["ranking"]))
         rec["unmimicable_sigma_at_strength"] = moved
+        rec["unmimicable_sigma_linear"] = linear
+        rec["detectable_by"] = "linear screen" if by_sim is None else "simulation"
         rec["detection_limit_sigma"] = limit
         rec["detectable"] = bool(moved >= limit)
     rec["identified"] = (v == true) if expect == "identifiable" else None
