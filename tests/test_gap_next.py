@@ -67,6 +67,13 @@ def test_a_claimed_strength_is_settled_when_its_interval_is_within_30_percent():
     assert nx.claimed_strength_range(d, "cohesion", 0.0) is None
 
 
+def test_an_effect_of_either_sign_counts_each_sign_half():
+    lim = 4.0
+    before, after = {"a:lo": 1.0, "a:lo_other": 0.0}, {"a:lo": 1.0, "a:lo_other": 4.0}
+    assert nx.capped_gain(before, after, lim, {"a:lo": 0.5, "a:lo_other": 0.5}) == pytest.approx(0.5)
+    assert nx.capped_gain(before, after, lim) == pytest.approx(1.0)
+
+
 def test_ranking_takes_each_candidates_best_repeats_per_effort_and_drops_what_adds_nothing():
     scored = [{"key": "h=0.6", "repeats": 10, "effort": 0.7, "gain": 0.4},
               {"key": "h=0.6", "repeats": 50, "effort": 1.5, "gain": 0.6},
@@ -207,6 +214,55 @@ def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitu
     md = nx.protocol_markdown(doc)
     assert md.startswith("# The next experiment") and "## 1. inclined_plate at drop_height = " in md
     assert "repeats" in md and "lab effort" in md
+
+
+def test_an_effect_that_may_take_either_sign_is_designed_for_at_both():
+    from warpdem.gap.diagnose import EffectSpec
+
+    # clump resolution's bounds allow finer (> 0) and coarser (< 0) clumps; the toy's coarser
+    # clumps lose restitution in proportion to the impact speed, its finer ones change nothing
+    spec = {"name": "clump_resolution", "typical": 0.2, "low": -0.5, "high": 2.0}
+    toy = {**TOY, "effects": TOY["effects"] + [spec]}
+    setup, diag = _toy_diagnosis(toy, "null")
+    effects = [EffectSpec("clump_resolution", 0.2, -0.5, 2.0), EffectSpec("cohesion", 0.02, 0.0, 1.0)]
+    assert nx.opposite_ranges(effects) == {"clump_resolution": pytest.approx((-0.2, -0.1))}
+    assert nx.opposite_ranges(effects, given={"clump_resolution": (0.1, 0.2)}) == {}
+    cands = nx.load_condition_set(toy["next"]["candidates"])
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    one_sign = nx.design_next(setup, diag, cands, ranges)
+    both = nx.design_next(setup, diag, cands, ranges, other_sign=nx.opposite_ranges(setup.effects))
+    # at the typical sign nothing shows: no candidate serves the effect
+    assert all(p["sigma_after"]["clump_resolution"]["hi"] == pytest.approx(0.0, abs=1e-9)
+               for p in one_sign["protocol"])
+    st = both["state"]
+    # from the weaker end to the stronger, as every range
+    assert st["strength_ranges_other_sign"] == {"clump_resolution": pytest.approx([-0.1, -0.2])}
+    assert "clump_resolution" in st["undecided"]
+    # at the other sign the signature is the closed form's: a change of e by 0.1 s v at each
+    # height, whitened by the record's sigma, beyond what a constant shift of e0 reproduces
+    rows = [r for r in diag["rows"] if not r["heldout"]]
+    v = np.sqrt(2 * 9.81 * np.array([r["condition"]["drop_height"] for r in rows]))
+    sig = np.array([r["sigma"] for r in rows])
+    eff = nx.row_efficiency([np.inf if r["dof"] is None else r["dof"] for r in rows])
+    for end, s_ in (("lo", -0.1), ("hi", -0.2)):
+        expect = nx.unmimicable_sigma((1.0 / sig)[:, None], 0.1 * s_ * v / sig, eff)
+        assert st["sigma_now"]["clump_resolution"][end + "_other"] == pytest.approx(expect, rel=1e-6)
+    # a candidate's gain counts each sign of clump resolution half, the one-signed effects whole
+    lim = st["detection_limit_sigma"]
+
+    def towards(a, b):
+        return (min(b, lim) - min(a, lim)) / lim
+
+    for p in both["protocol"]:
+        now, aft = st["sigma_now"], p["sigma_after"]
+        expect = sum(towards(now[n]["lo"], aft[n]["lo"]) for n in st["undecided"] if n != "clump_resolution")
+        expect += 0.5 * (towards(now["clump_resolution"]["lo"], aft["clump_resolution"]["lo"])
+                         + towards(now["clump_resolution"]["lo_other"], aft["clump_resolution"]["lo_other"]))
+        assert p["gain"] == pytest.approx(expect, rel=1e-9)
+    assert any(p["sigma_after"]["clump_resolution"]["lo_other"] > st["sigma_now"]["clump_resolution"]["lo_other"]
+               for p in both["protocol"])
+    md = nx.protocol_markdown(both)
+    assert "| clump_resolution (other sign) | -0.1 - -0.2 |" in md
 
 
 def test_an_effect_the_records_already_exclude_is_ruled_out_not_designed_for():

@@ -135,7 +135,8 @@ def cmd_next(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.fileio import atomic_write_text
     from warpdem.gap.diagnose import diagnose
-    from warpdem.gap.next import (design_next, load_condition_set, parse_effect_ranges, protocol_markdown,
+    from warpdem.gap.next import (design_next, given_ranges, load_condition_set, opposite_ranges,
+                                  parse_effect_ranges, protocol_markdown,
                                   shipped_condition_sets)
     from warpdem.gap.validate import make_setup
     from warpdem.measure.records import load_records
@@ -153,8 +154,11 @@ def cmd_next(args) -> int:
     records = load_records(args.measurements)
     heldout = _parse_heldout(args.heldout)
     setup = make_setup(base, scale=args.scale, log=_log, jobs=args.jobs)
-    ranges = parse_effect_ranges((base.get("next") or {}).get("ranges") or {}, setup.effects)
-    ranges.update(parse_effect_ranges(args.effects, setup.effects) if args.effects and "=" in args.effects else {})
+    # the base file's next.ranges, then --effects' (each given range replaces that effect's default)
+    given = given_ranges((base.get("next") or {}).get("ranges") or {}, setup.effects)
+    given.update(given_ranges(args.effects, setup.effects) if args.effects and "=" in args.effects else {})
+    ranges = {**parse_effect_ranges(None, setup.effects), **given}
+    other_sign = opposite_ranges(setup.effects, given)
     if not 1 <= args.top <= 10:
         raise ConfigError(f"--top = {args.top!r}: conditions in the protocol; allowed: an integer in [1, 10]")
     check = getattr(setup.simulator, "check_condition", None)
@@ -165,7 +169,8 @@ def cmd_next(args) -> int:
         diag = diagnose(records, setup, heldout=heldout)
         if _progress is not None:
             _progress.set_stage("candidate conditions")
-        doc = design_next(setup, diag, candidates, ranges, heldout=heldout, top=args.top, log=_log)
+        doc = design_next(setup, diag, candidates, ranges, heldout=heldout, top=args.top, log=_log,
+                          other_sign=other_sign)
     finally:
         setup.simulator.close()
         _stop_progress()

@@ -18,7 +18,8 @@ there costs (warpdem/data/gap_conditions/*.yaml, or a list in a cases or base fi
 For a diagnosis' current state (its base re-fit theta, its calibration rows and the candidate
 effects not yet decided, each with a strength range) every candidate condition is simulated at
 the base re-fit: the base point, one finite-difference step per parameter and each undecided
-effect at both ends of its range, at the diagnosis' seeds (differences taken seed by seed:
+effect at both ends of its range (and of the other sign's, for an effect whose bounds allow
+either sign, such as clump resolution: finer or coarser), at the diagnosis' seeds (differences taken seed by seed:
 common random numbers). The calibration rows are simulated at the same points, so the current
 state and every candidate are compared on one linearisation. An effect's *unmimicable
 signature* is the norm of its record change that no parameter change reproduces (whitened,
@@ -28,7 +29,8 @@ signature is recomputed with the parameters re-fitted on all rows together.
 
 Ranking: a candidate's gain is, summed over the undecided effects, the signature it adds at the
 low end of each effect's range, counted only up to the detection limit (a signature past the
-limit is found; more of it buys nothing), in units of the limit; divided by its lab effort
+limit is found; more of it buys nothing), in units of the limit, each sign of a two-signed
+effect counted half; divided by its lab effort
 (setup + repeats * per repeat). The top three form the lab protocol. A claimed effect whose
 strength the records do not yet pin within +-30 % (its signature at the estimate less two
 standard errors below SETTLED_SIGMA) is a target too, up to SETTLED_SIGMA: the conditions that
@@ -213,10 +215,23 @@ def load_condition_set(spec, where: str = "candidates", allow_path: bool = False
     return check_condition_set(load_yaml_file(path, what="condition set"), str(path))
 
 
-def parse_effect_ranges(text: str | None, effects) -> dict:
+def parse_effect_ranges(text: str | dict | None, effects) -> dict:
     """--effects' `name=lo:hi` items (or a cases file's next.ranges {name: [lo, hi]}) checked
     against the candidates' bounds: {name: (lo, hi)}; effects without a range get DEFAULT_RANGE
     times their typical strength."""
+    given = given_ranges(text, effects)
+    out = {}
+    for e in effects:
+        if e.name in given:
+            out[e.name] = given[e.name]
+        else:
+            a, b = sorted((DEFAULT_RANGE[0] * e.typical, DEFAULT_RANGE[1] * e.typical))
+            out[e.name] = (a, b)
+    return out
+
+
+def given_ranges(text: str | dict | None, effects) -> dict:
+    """The strength ranges the user wrote (parse_effect_ranges' input), checked: {name: (lo, hi)}."""
     specs = {e.name: e for e in effects}
     given = {}
     if isinstance(text, dict):
@@ -245,12 +260,20 @@ def parse_effect_ranges(text: str | None, effects) -> dict:
             raise ConfigError(f"strength range of {name} = [{pair[0]}, {pair[1]}]; allowed: low < high, both of "
                               f"one sign (not 0), within the effect's bounds [{e.low}, {e.high}]")
         given[name] = (lo, hi)
+    return given
+
+
+def opposite_ranges(effects, given=()) -> dict:
+    """{name: (lo, hi)}: the other sign's default range of each effect whose bounds allow both
+    signs (clump resolution: finer or coarser) and whose range was not given (a given range is of
+    one sign): -DEFAULT_RANGE times the typical strength, kept within the effect's bounds."""
     out = {}
     for e in effects:
-        if e.name in given:
-            out[e.name] = given[e.name]
-        else:
-            a, b = sorted((DEFAULT_RANGE[0] * e.typical, DEFAULT_RANGE[1] * e.typical))
+        if e.name in given or e.low is None or e.high is None or not e.low < 0.0 < e.high:
+            continue
+        a, b = sorted((-DEFAULT_RANGE[0] * e.typical, -DEFAULT_RANGE[1] * e.typical))
+        a, b = max(a, e.low), min(b, e.high)
+        if a < b and a * b > 0:
             out[e.name] = (a, b)
     return out
 
@@ -294,12 +317,14 @@ def signature_cos(jw, d_a, d_b) -> float:
     return float(abs(a @ b) / (na * nb)) if na > 0 and nb > 0 else 0.0
 
 
-def capped_gain(before: dict, after: dict, limit) -> float:
-    """sum_k (min(after_k, L_k) - min(before_k, L_k)) / L_k: the signature added towards each
-    target effect k's level L_k (limit: one level for all, the detection limit of an undecided
-    effect, or {k: L_k}: SETTLED_SIGMA for a claimed effect whose strength is not settled)."""
+def capped_gain(before: dict, after: dict, limit, weights: dict | None = None) -> float:
+    """sum_k w_k (min(after_k, L_k) - min(before_k, L_k)) / L_k: the signature added towards each
+    target k's level L_k (limit: one level for all, the detection limit of an undecided effect,
+    or {k: L_k}: SETTLED_SIGMA for a claimed effect whose strength is not settled); w_k 1, or
+    1/2 for each sign of an effect that may take either."""
     lim = limit if isinstance(limit, dict) else {k: limit for k in before}
-    return float(sum((min(after[k], lim[k]) - min(before[k], lim[k])) / lim[k] for k in before))
+    w = weights or {}
+    return float(sum(w.get(k, 1.0) * (min(after[k], lim[k]) - min(before[k], lim[k])) / lim[k] for k in before))
 
 
 def settled_by_fit(diag: dict) -> bool:
@@ -362,10 +387,13 @@ def _read(obs: dict, observable: str, coordinate):
 
 
 def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, heldout=(),
-                sampling_replicates: int | None = None, top: int = TOP, log=None) -> dict:
+                sampling_replicates: int | None = None, top: int = TOP, log=None,
+                other_sign: dict | None = None) -> dict:
     """The next-experiment design for diagnosis `diag` (diagnose()'s dict, with its rows' sigma)
     made with `setup`: which effects are undecided, each candidate simulated at the base re-fit,
-    the ranking, and the top `top` as a lab protocol. ranges: {effect: (lo, hi)} strength ranges.
+    the ranking, and the top `top` as a lab protocol. ranges: {effect: (lo, hi)} strength ranges;
+    other_sign: {effect: (lo, hi)} the other sign's range of an effect that may take either
+    (opposite_ranges), designed for as well, each sign counted half in a candidate's gain.
     heldout: the diagnosis' held-out patterns (a candidate matching one is not offered: its
     records would be held out). sampling_replicates: in a twin study, the truth runs averaged
     per reading (their sampling noise is part of a record's uncertainty; None for a lab)."""
@@ -381,11 +409,16 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     limit = core.detection_limit_sigma(len(names))
     verdict = diag["verdict"]
     claimed = [verdict] if isinstance(verdict, str) and verdict != "none" else []
-    ranges = dict(ranges)
+    # each range from its weaker end ("lo", the one an effect must be found at) to its stronger
+    ranges = {n: tuple(sorted(r, key=abs)) for n, r in ranges.items()}
     # the claim's own strengths, for how precisely the records pin it (none without a strength and se)
     own_range = {n: claimed_strength_range(diag, n, next(e.low for e in setup.effects if e.name == n))
                  for n in claimed}
     ranges.update({n: r for n, r in own_range.items() if r is not None})
+    # the signs each effect is designed at: "" its range's, "_other" the other sign's (a claim
+    # has its estimate's sign)
+    other = {n: tuple(sorted(r, key=abs)) for n, r in (other_sign or {}).items() if n in names and n not in claimed}
+    signs = {n: ("", "_other") if n in other else ("",) for n in names}
     seeds = tuple(setup.seeds)
 
     cal_rows = [r for r in diag["rows"] if not r["heldout"]]
@@ -409,8 +442,9 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     points = [("base", theta, {})]
     points += [(f"step:{p.name}", {**theta, p.name: theta[p.name] + steps[p.name]}, {}) for p in setup.parameters]
     for name in names:
-        for end, s in zip(("lo", "hi"), ranges[name]):
-            points.append((f"{name}:{end}", theta, {name: float(s)}))
+        for sign in signs[name]:
+            for end, s in zip(("lo", "hi"), other[name] if sign else ranges[name]):
+                points.append((f"{name}:{end}{sign}", theta, {name: float(s)}))
     conds = list(dict.fromkeys((r["experiment"], tuple(sorted(r["condition"].items()))) for r in cal_rows))
     conds += [(c.experiment, tuple(sorted(c.condition.items()))) for c, _ in offered]
     conds = list(dict.fromkeys(conds))
@@ -480,7 +514,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     for k, r in enumerate(cal_rows):
         by_cond.setdefault((r["experiment"], tuple(sorted(r["condition"].items()))), []).append(k)
     jw_now = np.zeros((len(cal_rows), len(setup.parameters)))
-    d_now = {f"{n}:{end}": np.zeros(len(cal_rows)) for n in names for end in ("lo", "hi")}
+    d_now = {f"{n}:{end}{sign}": np.zeros(len(cal_rows)) for n in names for sign in signs[n] for end in ("lo", "hi")}
     for cond, idx in by_cond.items():
         rows_ = [(cal_rows[k]["observable"], cal_rows[k]["coordinate"]) for k in idx]
         v = vectors(cond, rows_)
@@ -494,6 +528,11 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     # effects decided already: the one claimed, and those the records already rule out (signature
     # past the limit at the low end of the range, and not claimed)
     now = {key: unmimicable_sigma(jw_now, d, eff_now) for key, d in d_now.items()}
+
+    def weakest(sig: dict, n: str) -> float:
+        """An effect's signature at the low end of its range, the weaker sign's where it has two."""
+        return min(sig[f"{n}:lo{sign}"] for sign in signs[n])
+
     status = {}
     for n in names:
         if n in claimed:
@@ -501,15 +540,23 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
             status[n] = "identified, strength unsettled" if unsettled else "identified"
         elif n in [x.split(":")[0] for x in lost_points]:
             status[n] = "cannot be simulated at its range"
-        elif now[f"{n}:lo"] >= limit:
+        elif weakest(now, n) >= limit:
             status[n] = "ruled out at its range"
         else:
             status[n] = "undecided"
     undecided = [n for n in names if status[n] == "undecided"]
     unsettled = [n for n in names if status[n] == "identified, strength unsettled"]
-    # what a candidate serves: each undecided effect's signature up to the detection limit, and a
-    # claimed effect's up to where its strength is settled
-    targets = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
+    # what a candidate serves: each undecided effect's signature up to the detection limit (at
+    # each sign it may take, half each), and a claimed effect's up to where its strength is settled
+    targets = {**{f"{n}:lo{sign}": limit for n in undecided for sign in signs[n]},
+               **{f"{n}:lo": SETTLED_SIGMA for n in unsettled}}
+    weights = {f"{n}:lo{sign}": 1.0 / len(signs[n]) for n in undecided for sign in signs[n]}
+
+    def sigma_entry(sig: dict, n: str) -> dict:
+        out = {"lo": sig[f"{n}:lo"], "hi": sig[f"{n}:hi"]}
+        if "_other" in signs[n]:
+            out.update(lo_other=sig[f"{n}:lo_other"], hi_other=sig[f"{n}:hi_other"])
+        return out
 
     scored, table = [], []
     for c, obs in offered:
@@ -554,15 +601,14 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                     jw_c[:, j] = _mean_change(v[f"step:{p.name}"], base) / sigma_c
             d_c = {key: (_mean_change(v[key], base) / sigma_c if key in v else np.zeros(len(obs))) for key in d_now}
             after = candidate_sigmas(jw_now, d_now, eff_now, jw_c, d_c, eff_c)
-            gain = capped_gain({n: now[f"{n}:lo"] for n in targets}, {n: after[f"{n}:lo"] for n in targets},
-                               targets)
+            gain = capped_gain({k: now[k] for k in targets}, {k: after[k] for k in targets}, targets, weights)
             told_apart = {}
             for a, b in itertools.combinations(undecided, 2):
                 cos = signature_cos(np.vstack([jw_now, jw_c]), np.r_[d_now[f"{a}:lo"], d_c[f"{a}:lo"]],
                                     np.r_[d_now[f"{b}:lo"], d_c[f"{b}:lo"]])
                 told_apart[f"{a}|{b}"] = cos
             row = {"key": c.key, "repeats": n_rep, "effort": c.effort(n_rep), "gain": gain,
-                   "sigma": {n: {"lo": after[f"{n}:lo"], "hi": after[f"{n}:hi"]} for n in names},
+                   "sigma": {n: sigma_entry(after, n) for n in names},
                    "signature_cos": told_apart, "sigma_of_records": sigma_c.tolist()}
             entry["by_repeats"].append(row)
             scored.append({**row, "_candidate": c, "_obs": obs})
@@ -571,20 +617,24 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     protocol = []
     for s in ranked[:top]:
         c = s["_candidate"]
-        first = next((n for n in sorted(targets, key=lambda n: -s["sigma"][n]["lo"] / targets[n])), None)
+        level = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
+        first = next((n for n in sorted(level, key=lambda n: -weakest(
+            {f"{n}:lo{sign}": s["sigma"][n]["lo" + sign] for sign in signs[n]}, n) / level[n])), None)
         protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
                          "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
                          "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
                          "gain_per_hour": s["gain_per_effort"], "note": c.note,
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
                          "best_served": first,
-                         "reaches_limit": [n for n in undecided if s["sigma"][n]["lo"] >= limit],
+                         "reaches_limit": [n for n in undecided if min(
+                             s["sigma"][n]["lo" + sign] for sign in signs[n]) >= limit],
                          "settles": [n for n in unsettled if s["sigma"][n]["lo"] >= SETTLED_SIGMA]})
     return {"state": {"theta_base_refit": theta, "verdict": verdict, "detection_limit_sigma": limit,
-                      "strength_ranges": {n: list(ranges[n]) for n in names}, "status": status,
+                      "strength_ranges": {n: list(ranges[n]) for n in names},
+                      "strength_ranges_other_sign": {n: list(r) for n, r in other.items()}, "status": status,
                       "undecided": undecided, "unsettled": unsettled, "settled_sigma": SETTLED_SIGMA,
                       "seeds": list(seeds),
-                      "sigma_now": {n: {"lo": now[f"{n}:lo"], "hi": now[f"{n}:hi"]} for n in names},
+                      "sigma_now": {n: sigma_entry(now, n) for n in names},
                       "calibration_rows": len(cal_rows)},
             "protocol": protocol, "candidates": table, "not_offered": refused,
             "simulations": {"runs": getattr(sim, "runs", None), "reused": getattr(sim, "reused", None)}}
@@ -622,9 +672,13 @@ def protocol_markdown(doc: dict) -> str:
              f"Diagnosis verdict: **{st['verdict']}**. Detection limit {lim:.2f} sigma (the unmimicable "
              "signature an effect needs for the claim test to find it with 90 % power).", "",
              "| effect | strength range | status | unmimicable sigma now (low - high end) |", "|---|---|---|---|"]
+    other = st.get("strength_ranges_other_sign", {})
     for n, (lo, hi) in st["strength_ranges"].items():
         s = st["sigma_now"][n]
         lines.append(f"| {n} | {lo:.3g} - {hi:.3g} | {st['status'][n]} | {s['lo']:.2f} - {s['hi']:.2f} |")
+        if n in other:
+            lines.append(f"| {n} (other sign) | {other[n][0]:.3g} - {other[n][1]:.3g} | {st['status'][n]} | "
+                         f"{s['lo_other']:.2f} - {s['hi_other']:.2f} |")
     lines += [""]
     if not doc["protocol"]:
         lines += ["No candidate condition adds to an undecided effect's signature."
@@ -644,6 +698,8 @@ def protocol_markdown(doc: dict) -> str:
             a, b = st["sigma_now"][n], p["sigma_after"][n]
             lines.append(f"- {n}: {a['lo']:.2f} -> **{b['lo']:.2f}** sigma at {st['strength_ranges'][n][0]:.3g}, "
                          f"{a['hi']:.2f} -> {b['hi']:.2f} at {st['strength_ranges'][n][1]:.3g}"
+                         + (f"; {a['lo_other']:.2f} -> **{b['lo_other']:.2f}** at {other[n][0]:.3g}, "
+                            f"{a['hi_other']:.2f} -> {b['hi_other']:.2f} at {other[n][1]:.3g}" if n in other else "")
                          + (" (reaches the limit)" if n in p["reaches_limit"] else "")
                          + (" (settles its strength)" if n in p.get("settles", []) else ""))
         close = [k.replace("|", " and ") for k, c in p["signature_cos"].items() if c > core.AMBIGUITY_COS]

@@ -431,11 +431,13 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         # record added, the diagnosis run again, until an effect is claimed with its strength
         # settled (next.SETTLED_SIGMA), every candidate is ruled out, nothing helps or the budget
         # of added conditions is spent
-        from warpdem.gap.next import design_next, load_condition_set, parse_effect_ranges, settled_by_fit
+        from warpdem.gap.next import (design_next, given_ranges, load_condition_set, opposite_ranges,
+                                      parse_effect_ranges, settled_by_fit)
 
         log = setup.log or (lambda msg: None)
         candidates = load_condition_set(nxt["candidates"], where="next.candidates")
         ranges = parse_effect_ranges(nxt.get("ranges") or {}, setup.effects)
+        other_sign = opposite_ranges(setup.effects, given_ranges(nxt.get("ranges") or {}, setup.effects))
         steps = []
         before = {k: rec.get(k) for k in ("verdict", "added_effect", "recovered_strength", "strength_error",
                                            "detectable", "unmimicable_sigma_at_strength", "detection_limit_sigma",
@@ -447,7 +449,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                 stop = "identified"
                 break
             design = design_next(setup, diag, candidates, ranges, heldout=heldout,
-                                 sampling_replicates=int(data.get("truth_replicates", 1)), log=log)
+                                 sampling_replicates=int(data.get("truth_replicates", 1)), log=log,
+                                 other_sign=other_sign)
             if claimed and not design["state"]["unsettled"]:
                 stop = "identified"
                 break
