@@ -354,7 +354,9 @@ def test_gap_next_command_writes_the_protocol(tmp_path, capsys):
     from warpdem.measure.records import save_records
 
     base = tmp_path / "base.yaml"
-    base.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k not in ("design", "cases")}))
+    # the base file's range of cohesion stands beside the one --effects gives velocity restitution
+    base.write_text(yaml.safe_dump({**{k: v for k, v in TOY.items() if k not in ("design", "cases")},
+                                    "next": {**TOY["next"], "ranges": {"cohesion": [0.005, 0.01]}}}))
     setup = make_setup(TOY)
     recs = twin_records(setup, TOY["design"], TOY["cases"][0], np.random.default_rng(3))
     save_records(tmp_path / "m.yaml", recs)
@@ -365,6 +367,7 @@ def test_gap_next_command_writes_the_protocol(tmp_path, capsys):
     doc = json.loads((out / "next.json").read_text())
     assert printed["protocol"][0]["candidate"] == doc["protocol"][0]["candidate"]
     assert doc["state"]["strength_ranges"]["velocity_restitution"] == [0.01, 0.02]
+    assert doc["state"]["strength_ranges"]["cohesion"] == [0.005, 0.01]
     assert len(doc["protocol"]) == 3 and doc["metadata"]["seed"] == 1 and "git_revision" in doc["metadata"]
     assert (out / "next.md").read_text().startswith("# The next experiment")
     # run again: every simulation is read back
