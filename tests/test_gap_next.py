@@ -214,6 +214,26 @@ def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitu
     md = nx.protocol_markdown(doc)
     assert md.startswith("# The next experiment") and "## 1. inclined_plate at drop_height = " in md
     assert "repeats" in md and "lab effort" in md
+    # how far the set can take each effect: the best candidate's sigma, whatever its cost
+    for n in st["undecided"]:
+        r = doc["reach"][n]
+        assert r["best_sigma"] == pytest.approx(max(row["sigma"][n]["lo"] for c in doc["candidates"]
+                                                    for row in c["by_repeats"]))
+        assert r["best_sigma"] >= max(p["sigma_after"][n]["lo"] for p in prot) - 1e-12
+    assert "Beyond this condition set" not in md
+
+
+def test_an_effect_no_candidate_shows_is_named_beyond_the_set():
+    # the toy's rolling type changes nothing anywhere: no drop height can show it
+    toy = {**TOY, "effects": TOY["effects"] + [{"name": "rolling_type", "typical": 1.0, "low": 0.0, "high": 1.0}]}
+    setup, diag = _toy_diagnosis(toy, "null")
+    doc = nx.design_next(setup, diag, nx.load_condition_set(toy["next"]["candidates"]),
+                         nx.parse_effect_ranges(None, setup.effects))
+    assert doc["reach"]["rolling_type"]["best_sigma"] == pytest.approx(0.0, abs=1e-9)
+    md = nx.protocol_markdown(doc)
+    beyond = md.split("## Beyond this condition set", 1)[1].split("\n## ", 1)[0]
+    assert "- rolling_type: 0.00 sigma now, at most 0.00" in beyond
+    assert "velocity_restitution" not in beyond and "cohesion" not in beyond
 
 
 def test_an_effect_that_may_take_either_sign_is_designed_for_at_both():

@@ -71,6 +71,10 @@ DEFAULT_RANGE = (0.5, 1.0)
 STRENGTH_PRECISION = 0.30
 SETTLED_SIGMA = 1.959963984540054 / STRENGTH_PRECISION
 
+#: an effect to which the best candidate of a set adds less than this fraction of its level is
+#: named as beyond the set's reach in the protocol (the set holds no condition that shows it)
+REACH_FRACTION = 0.1
+
 _ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note"}
 _COST_KEYS = {"setup_h", "per_repeat_h"}
 
@@ -614,6 +618,15 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
             scored.append({**row, "_candidate": c, "_obs": obs})
         table.append(entry)
     ranked = rank_candidates(scored)
+    # how far the best candidate in the set takes each target, whatever its cost: an effect no
+    # candidate brings near its level needs a condition the set does not hold
+    reach = {}
+    for n in undecided + unsettled:
+        lvl = limit if n in undecided else SETTLED_SIGMA
+        best = max(scored, key=lambda s_: min(s_["sigma"][n]["lo" + sign] for sign in signs[n]), default=None)
+        sig_best = min(best["sigma"][n]["lo" + sign] for sign in signs[n]) if best else weakest(now, n)
+        reach[n] = {"level": lvl, "sigma_now": weakest(now, n), "best_sigma": sig_best,
+                    "best_candidate": best["key"] if best else None, "repeats": best["repeats"] if best else None}
     protocol = []
     for s in ranked[:top]:
         c = s["_candidate"]
@@ -636,7 +649,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                       "seeds": list(seeds),
                       "sigma_now": {n: sigma_entry(now, n) for n in names},
                       "calibration_rows": len(cal_rows)},
-            "protocol": protocol, "candidates": table, "not_offered": refused,
+            "protocol": protocol, "reach": reach, "candidates": table, "not_offered": refused,
             "simulations": {"runs": getattr(sim, "runs", None), "reused": getattr(sim, "reused", None)}}
 
 
@@ -705,6 +718,18 @@ def protocol_markdown(doc: dict) -> str:
         close = [k.replace("|", " and ") for k, c in p["signature_cos"].items() if c > core.AMBIGUITY_COS]
         if close:
             lines.append(f"- still hard to tell apart there: {', '.join(close)} (|cos| > {core.AMBIGUITY_COS})")
+        lines.append("")
+    short = {n: r for n, r in doc.get("reach", {}).items()
+             if r["best_sigma"] - r["sigma_now"] < REACH_FRACTION * r["level"]}
+    if short:
+        lines += ["## Beyond this condition set", "",
+                  f"No candidate here, at any repeats, adds {REACH_FRACTION:.0%} of their level to these effects' "
+                  "signature (the detection limit; for a claim, the signature that settles its strength): the "
+                  "conditions that would show them are not in the set.", ""]
+        for n, r in short.items():
+            lines.append(f"- {n}: {r['sigma_now']:.2f} sigma now, at most {r['best_sigma']:.2f} "
+                         + (f"({r['best_candidate']}, {r['repeats']} repeats)" if r["best_candidate"] else "(no candidate)")
+                         + f" against {r['level']:.2f}")
         lines.append("")
     if doc["not_offered"]:
         lines += ["Not offered: " + "; ".join(f"{r['candidate']} ({r['why']})" for r in doc["not_offered"]), ""]
