@@ -236,11 +236,33 @@ def test_an_effect_no_candidate_shows_is_named_beyond_the_set():
     assert "velocity_restitution" not in beyond and "cohesion" not in beyond
 
 
-def test_an_effect_that_may_take_either_sign_is_designed_for_at_both():
+def _toy_with_coarse_clumps(monkeypatch):
+    """The toy simulator with clump resolution: e = e0 + 0.1 min(s, 0) v (coarser clumps lose
+    restitution with impact speed, finer ones change nothing)."""
+    import math
+
+    from warpdem.gap.simulator import ToySimulator
+
+    compute = ToySimulator.compute
+
+    def with_clumps(self, experiment, condition, theta, strengths, seed):
+        strengths = dict(strengths or {})
+        s = strengths.pop("clump_resolution", 0.0)
+        out = compute(self, experiment, condition, theta, strengths, seed)
+        de = 0.1 * min(s, 0.0) * math.sqrt(2 * 9.81 * float(condition["drop_height"]))
+        e = out["restitution"]
+        out["restitution"] = e + de
+        return out
+
+    monkeypatch.setattr(ToySimulator, "compute", with_clumps)
+
+
+def test_an_effect_that_may_take_either_sign_is_designed_for_at_both(monkeypatch):
     from warpdem.gap.diagnose import EffectSpec
 
     # clump resolution's bounds allow finer (> 0) and coarser (< 0) clumps; the toy's coarser
     # clumps lose restitution in proportion to the impact speed, its finer ones change nothing
+    _toy_with_coarse_clumps(monkeypatch)
     spec = {"name": "clump_resolution", "typical": 0.2, "low": -0.5, "high": 2.0}
     toy = {**TOY, "effects": TOY["effects"] + [spec]}
     setup, diag = _toy_diagnosis(toy, "null")

@@ -410,9 +410,7 @@ class ToySimulator(CachedSimulator):
 
     One experiment `inclined_plate`, condition drop_height h [m]; theta: restitution e0 and
     friction mu (the latter inert, like a sphere's sticking impact); effects: velocity_restitution
-    (e = e0 - s v^0.4), cohesion (e = e0 - s / v, s in m/s), rolling_type (no signature) and
-    clump_resolution (e = e0 + 0.1 min(s, 0) v: coarser clumps lose restitution with impact speed,
-    finer ones change nothing).
+    (e = e0 - s v^0.4), cohesion (e = e0 - s / v, s in m/s) and rolling_type (no signature).
     Observables: restitution and the landing distance s2 = 2 e sqrt(h0 h2) (h2 = 0.2 m), plus
     seeded noise of sd `noise` on each.
     """
@@ -443,8 +441,6 @@ class ToySimulator(CachedSimulator):
                 e -= s * v ** 0.4
             elif name == "cohesion":
                 e -= s / v
-            elif name == "clump_resolution":
-                e += 0.1 * min(s, 0.0) * v
             elif name != "rolling_type":
                 raise ConfigError(f"ToySimulator: effect {name!r} unknown")
         rng = np.random.default_rng(int(seed) * 7919 + int(round(h * 1e4)))
