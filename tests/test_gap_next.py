@@ -223,46 +223,70 @@ def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitu
     assert "Beyond this condition set" not in md
 
 
-def test_an_effect_no_candidate_shows_is_named_beyond_the_set():
-    # the toy's rolling type changes nothing anywhere: no drop height can show it
-    toy = {**TOY, "effects": TOY["effects"] + [{"name": "rolling_type", "typical": 1.0, "low": 0.0, "high": 1.0}]}
-    setup, diag = _toy_diagnosis(toy, "null")
-    doc = nx.design_next(setup, diag, nx.load_condition_set(toy["next"]["candidates"]),
-                         nx.parse_effect_ranges(None, setup.effects))
-    assert doc["reach"]["rolling_type"]["best_sigma"] == pytest.approx(0.0, abs=1e-9)
-    md = nx.protocol_markdown(doc)
-    beyond = md.split("## Beyond this condition set", 1)[1].split("\n## ", 1)[0]
-    assert "- rolling_type: 0.00 sigma now, at most 0.00" in beyond
-    assert "velocity_restitution" not in beyond and "cohesion" not in beyond
-
-
-def _toy_with_coarse_clumps(monkeypatch):
-    """The toy simulator with clump resolution: e = e0 + 0.1 min(s, 0) v (coarser clumps lose
-    restitution with impact speed, finer ones change nothing)."""
+def _toy_with(monkeypatch, **effects):
+    """The toy simulator with more effects: {name: de(s, v)}, the change of restitution at strength
+    s and impact speed v."""
     import math
 
     from warpdem.gap.simulator import ToySimulator
 
     compute = ToySimulator.compute
 
-    def with_clumps(self, experiment, condition, theta, strengths, seed):
+    def with_effects(self, experiment, condition, theta, strengths, seed):
         strengths = dict(strengths or {})
-        s = strengths.pop("clump_resolution", 0.0)
+        mine = {n: strengths.pop(n) for n in effects if n in strengths}
         out = compute(self, experiment, condition, theta, strengths, seed)
-        de = 0.1 * min(s, 0.0) * math.sqrt(2 * 9.81 * float(condition["drop_height"]))
-        e = out["restitution"]
-        out["restitution"] = e + de
+        v = math.sqrt(2 * 9.81 * float(condition["drop_height"]))
+        out["restitution"] += sum(effects[n](x, v) for n, x in mine.items())
         return out
 
-    monkeypatch.setattr(ToySimulator, "compute", with_clumps)
+    monkeypatch.setattr(ToySimulator, "compute", with_effects)
+
+
+def test_an_effect_no_candidate_shows_is_named_beyond_the_set(monkeypatch):
+    # the toy's polydispersity here shifts e by a constant: e0 follows it at every drop height
+    _toy_with(monkeypatch, polydispersity=lambda x, v: -0.1 * x)
+    toy = {**TOY, "effects": TOY["effects"] + [{"name": "polydispersity", "typical": 0.1, "low": 0.0, "high": 0.5}]}
+    setup, diag = _toy_diagnosis(toy, "null")
+    doc = nx.design_next(setup, diag, nx.load_condition_set(toy["next"]["candidates"]),
+                         nx.parse_effect_ranges(None, setup.effects))
+    assert "polydispersity" in doc["state"]["undecided"]
+    assert doc["reach"]["polydispersity"]["best_sigma"] == pytest.approx(0.0, abs=1e-6)
+    md = nx.protocol_markdown(doc)
+    beyond = md.split("## Beyond this condition set", 1)[1].split("\n## ", 1)[0]
+    assert "- polydispersity: 0.00 sigma now, at most 0.00" in beyond
+    assert "velocity_restitution" not in beyond and "cohesion" not in beyond
+
+
+def test_an_effect_that_changes_no_simulation_is_named_not_designed_for(monkeypatch):
+    # the toy's rolling type changes nothing, and its coarser clumps neither (finer ones do)
+    _toy_with(monkeypatch, clump_resolution=lambda x, v: 0.1 * max(x, 0.0) * v)
+    toy = {**TOY, "effects": TOY["effects"] + [{"name": "rolling_type", "typical": 1.0, "low": 0.0, "high": 1.0},
+                                               {"name": "clump_resolution", "typical": 0.2, "low": -0.5, "high": 2.0}]}
+    setup, diag = _toy_diagnosis(toy, "null")
+    doc = nx.design_next(setup, diag, nx.load_condition_set(toy["next"]["candidates"]),
+                         nx.parse_effect_ranges(None, setup.effects), other_sign=nx.opposite_ranges(setup.effects))
+    st = doc["state"]
+    assert st["status"]["rolling_type"] == "changes no simulated record at its range"
+    assert st["inert"] == {"rolling_type": ["range"], "clump_resolution": ["other sign"]}
+    assert "rolling_type" not in st["undecided"] and "clump_resolution" in st["undecided"]
+    # the gain counts clump resolution's finer side whole: the coarser one can gain nothing
+    lim = st["detection_limit_sigma"]
+    for p in doc["protocol"]:
+        expect = sum((min(p["sigma_after"][n]["lo"], lim) - min(st["sigma_now"][n]["lo"], lim)) / lim
+                     for n in st["undecided"])
+        assert p["gain"] == pytest.approx(expect, rel=1e-9)
+    md = nx.protocol_markdown(doc)
+    assert "rolling_type at 0.5 to 1 changes no simulated record" in md
+    assert "clump_resolution at -0.1 to -0.2 changes no simulated record" in md
 
 
 def test_an_effect_that_may_take_either_sign_is_designed_for_at_both(monkeypatch):
     from warpdem.gap.diagnose import EffectSpec
 
     # clump resolution's bounds allow finer (> 0) and coarser (< 0) clumps; the toy's coarser
-    # clumps lose restitution in proportion to the impact speed, its finer ones change nothing
-    _toy_with_coarse_clumps(monkeypatch)
+    # clumps lose restitution in proportion to the impact speed, its finer ones gain with v^2
+    _toy_with(monkeypatch, clump_resolution=lambda x, v: 0.1 * min(x, 0.0) * v + 0.01 * max(x, 0.0) * v * v)
     spec = {"name": "clump_resolution", "typical": 0.2, "low": -0.5, "high": 2.0}
     toy = {**TOY, "effects": TOY["effects"] + [spec]}
     setup, diag = _toy_diagnosis(toy, "null")
@@ -273,9 +297,7 @@ def test_an_effect_that_may_take_either_sign_is_designed_for_at_both(monkeypatch
     ranges = nx.parse_effect_ranges(None, setup.effects)
     one_sign = nx.design_next(setup, diag, cands, ranges)
     both = nx.design_next(setup, diag, cands, ranges, other_sign=nx.opposite_ranges(setup.effects))
-    # at the typical sign nothing shows: no candidate serves the effect
-    assert all(p["sigma_after"]["clump_resolution"]["hi"] == pytest.approx(0.0, abs=1e-9)
-               for p in one_sign["protocol"])
+    assert "lo_other" not in one_sign["state"]["sigma_now"]["clump_resolution"]
     st = both["state"]
     # from the weaker end to the stronger, as every range
     assert st["strength_ranges_other_sign"] == {"clump_resolution": pytest.approx([-0.1, -0.2])}

@@ -533,9 +533,28 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     # past the limit at the low end of the range, and not claimed)
     now = {key: unmimicable_sigma(jw_now, d, eff_now) for key, d in d_now.items()}
 
+    # a sign of an effect whose range changes no simulation anywhere (every reading at every seed
+    # the base re-fit's, bit for bit: coarser clumps where a shape is at its coarsest already)
+    # cannot be found by any condition here; it is named, not designed for
+    def changes_something(label, strengths) -> bool:
+        for cond in conds:
+            outs = at(cond, label, theta, strengths)
+            if outs is None or not all(_same_obs(o, base_obs[cond][seeds.index(sd)])
+                                       for o, sd in zip(outs, seeds_of[cond])):
+                return True
+        return False
+
+    inert = {n: [sign for sign in signs[n]
+                 if not any(changes_something(f"{n}:{end}{sign}", {n: float(x)})
+                            for end, x in zip(("lo", "hi"), other[n] if sign else ranges[n]))]
+             for n in names if n not in claimed}
+    inert = {n: sides for n, sides in inert.items() if sides}
+    live = {n: tuple(sign for sign in signs[n] if sign not in inert.get(n, ())) for n in names}
+
     def weakest(sig: dict, n: str) -> float:
-        """An effect's signature at the low end of its range, the weaker sign's where it has two."""
-        return min(sig[f"{n}:lo{sign}"] for sign in signs[n])
+        """An effect's signature at the low end of its range, the weaker sign's where it has two
+        (of the signs that change something)."""
+        return min(sig[f"{n}:lo{sign}"] for sign in live[n])
 
     status = {}
     for n in names:
@@ -544,6 +563,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
             status[n] = "identified, strength unsettled" if unsettled else "identified"
         elif n in [x.split(":")[0] for x in lost_points]:
             status[n] = "cannot be simulated at its range"
+        elif not live[n]:
+            status[n] = "changes no simulated record at its range"
         elif weakest(now, n) >= limit:
             status[n] = "ruled out at its range"
         else:
@@ -552,9 +573,9 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     unsettled = [n for n in names if status[n] == "identified, strength unsettled"]
     # what a candidate serves: each undecided effect's signature up to the detection limit (at
     # each sign it may take, half each), and a claimed effect's up to where its strength is settled
-    targets = {**{f"{n}:lo{sign}": limit for n in undecided for sign in signs[n]},
+    targets = {**{f"{n}:lo{sign}": limit for n in undecided for sign in live[n]},
                **{f"{n}:lo": SETTLED_SIGMA for n in unsettled}}
-    weights = {f"{n}:lo{sign}": 1.0 / len(signs[n]) for n in undecided for sign in signs[n]}
+    weights = {f"{n}:lo{sign}": 1.0 / len(live[n]) for n in undecided for sign in live[n]}
 
     def sigma_entry(sig: dict, n: str) -> dict:
         out = {"lo": sig[f"{n}:lo"], "hi": sig[f"{n}:hi"]}
@@ -623,8 +644,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     reach = {}
     for n in undecided + unsettled:
         lvl = limit if n in undecided else SETTLED_SIGMA
-        best = max(scored, key=lambda s_: min(s_["sigma"][n]["lo" + sign] for sign in signs[n]), default=None)
-        sig_best = min(best["sigma"][n]["lo" + sign] for sign in signs[n]) if best else weakest(now, n)
+        best = max(scored, key=lambda s_: min(s_["sigma"][n]["lo" + sign] for sign in live[n]), default=None)
+        sig_best = min(best["sigma"][n]["lo" + sign] for sign in live[n]) if best else weakest(now, n)
         reach[n] = {"level": lvl, "sigma_now": weakest(now, n), "best_sigma": sig_best,
                     "best_candidate": best["key"] if best else None, "repeats": best["repeats"] if best else None}
     protocol = []
@@ -632,7 +653,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
         c = s["_candidate"]
         level = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
         first = next((n for n in sorted(level, key=lambda n: -weakest(
-            {f"{n}:lo{sign}": s["sigma"][n]["lo" + sign] for sign in signs[n]}, n) / level[n])), None)
+            {f"{n}:lo{sign}": s["sigma"][n]["lo" + sign] for sign in live[n]}, n) / level[n])), None)
         protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
                          "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
                          "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
@@ -640,11 +661,12 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
                          "best_served": first,
                          "reaches_limit": [n for n in undecided if min(
-                             s["sigma"][n]["lo" + sign] for sign in signs[n]) >= limit],
+                             s["sigma"][n]["lo" + sign] for sign in live[n]) >= limit],
                          "settles": [n for n in unsettled if s["sigma"][n]["lo"] >= SETTLED_SIGMA]})
     return {"state": {"theta_base_refit": theta, "verdict": verdict, "detection_limit_sigma": limit,
                       "strength_ranges": {n: list(ranges[n]) for n in names},
                       "strength_ranges_other_sign": {n: list(r) for n, r in other.items()}, "status": status,
+                      "inert": {n: ["other sign" if sign else "range" for sign in sides] for n, sides in inert.items()},
                       "undecided": undecided, "unsettled": unsettled, "settled_sigma": SETTLED_SIGMA,
                       "seeds": list(seeds),
                       "sigma_now": {n: sigma_entry(now, n) for n in names},
@@ -693,6 +715,12 @@ def protocol_markdown(doc: dict) -> str:
             lines.append(f"| {n} (other sign) | {other[n][0]:.3g} - {other[n][1]:.3g} | {st['status'][n]} | "
                          f"{s['lo_other']:.2f} - {s['hi_other']:.2f} |")
     lines += [""]
+    for n, sides in st.get("inert", {}).items():
+        for side in sides:
+            lo, hi = other[n] if side == "other sign" else st["strength_ranges"][n]
+            lines += [f"{n} at {lo:.3g} to {hi:.3g} changes no simulated record: every reading at every seed is "
+                      "the base re-fit's, at the calibration conditions and at every candidate (the model "
+                      "at this scale is the same there), so no condition here can show it.", ""]
     if not doc["protocol"]:
         lines += ["No candidate condition adds to an undecided effect's signature."
                   if st["undecided"] or st.get("unsettled") else "No effect is undecided: nothing to design.", ""]
