@@ -71,6 +71,8 @@ cases:
   - {name: poly_strong, effect: polydispersity, strength: 0.2, seed: 8}    # 0.25: stems too long for the 0.15 m plate spacing
   - {name: curl_weak, effect: leaf_curl, strength: 40.0, seed: 9}
   - {name: curl_strong, effect: leaf_curl, strength: 100.0, seed: 10}
+  # at this scale coarser clumps are the base's: a long stem keeps its 6 spheres (spacing capped at
+  # 0.8 d) and a leaf raft its spacing (capped at one diameter), so this truth is the base model
   - {name: res_coarse, effect: clump_resolution, strength: -0.4, seed: 11}
   - {name: res_fine, effect: clump_resolution, strength: 1.0, seed: 12}
   - {name: null_1, effect: none, seed: 13}
