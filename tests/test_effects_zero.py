@@ -62,3 +62,29 @@ def test_zero_strength_is_bit_identical(name):
 @pytest.mark.parametrize("name", sorted(NONZERO))
 def test_nonzero_strength_changes_the_result(name):
     assert not same(run([]), run(with_effect(name, NONZERO[name])))
+
+
+@pytest.mark.parametrize("particle", ["long_stem", "broken_leaf"])
+def test_coarser_clumps_at_the_bench_scale_are_the_base_clumps(particle):
+    # the bench twin study's res_coarse case (clump resolution -0.4) is the base model there: a
+    # stem's sphere spacing is capped at 0.8 d and a leaf raft's at one diameter, and the bench's
+    # resolution 0.75 is at those caps already; finer clumps do change
+    from warpdem.experiments.base import size_classes
+
+    def clumps(extra):
+        with initialize_config_dir(CONF_DIR, version_base="1.3"):
+            cfg = compose("config", overrides=["experiment=inclined_plate", "scale=bench", "progress=false",
+                                               f"experiment.particle={particle}"] + list(extra))
+        ctx = build_context(cfg, None)
+        return [(np.asarray(s.centers), np.asarray(s.radii), p) for s, p in size_classes(ctx.shapes[particle], ctx)]
+
+    def equal(a, b):
+        return len(a) == len(b) and all(np.array_equal(x[0], y[0]) and np.array_equal(x[1], y[1]) and x[2] == y[2]
+                                        for x, y in zip(a, b))
+
+    base = clumps([])
+    if particle == "long_stem":
+        assert {len(r) for _, r, _ in base} == {6}
+    for s in (-0.25, -0.4, -0.5):
+        assert equal(clumps(with_effect("clump_resolution", s)), base), s
+    assert not equal(clumps(with_effect("clump_resolution", 0.5)), base)
