@@ -258,6 +258,13 @@ def test_an_effect_no_candidate_shows_is_named_beyond_the_set(monkeypatch):
     assert "velocity_restitution" not in beyond and "cohesion" not in beyond
 
 
+def test_a_lost_reading_is_the_same_fresh_or_read_back():
+    # a fresh simulation gives NaN where a reading is lost, a cached one None: the same reading
+    assert nx._same_obs({"e": float("nan"), "s": 0.1}, {"e": None, "s": 0.1})
+    assert not nx._same_obs({"e": None, "s": 0.1}, {"e": 0.3, "s": 0.1})
+    assert not nx._same_obs({"e": 0.3}, {"e": 0.3, "s": 0.1})
+
+
 def test_an_effect_that_changes_no_simulation_is_named_not_designed_for(monkeypatch):
     # the toy's rolling type changes nothing, and its coarser clumps neither (finer ones do)
     _toy_with(monkeypatch, clump_resolution=lambda x, v: 0.1 * max(x, 0.0) * v)

@@ -693,10 +693,14 @@ def _same_obs(a: dict, b: dict) -> bool:
                 return False
             if not (np.array_equal(x[0], y[0]) and np.array_equal(x[1], y[1], equal_nan=True)):
                 return False
-        elif not (x == y or (x is None and y is None) or (x is not None and y is not None
-                                                         and math.isnan(float(x)) and math.isnan(float(y)))):
+        elif not (x == y or (_no_reading(x) and _no_reading(y))):
             return False
     return True
+
+
+def _no_reading(x) -> bool:
+    """None (a reading lost, as a cached simulation stores it) or NaN (as a fresh one gives it)."""
+    return x is None or math.isnan(float(x))
 
 
 def protocol_markdown(doc: dict) -> str:
