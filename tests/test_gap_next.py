@@ -286,6 +286,7 @@ def test_an_effect_that_changes_no_simulation_is_named_not_designed_for(monkeypa
     md = nx.protocol_markdown(doc)
     assert "rolling_type at 0.5 to 1 changes no simulated record" in md
     assert "clump_resolution at -0.1 to -0.2 changes no simulated record" in md
+    assert "| clump_resolution (other sign) | -0.1 - -0.2 | changes no simulated record |" in md
 
 
 def test_an_effect_that_may_take_either_sign_is_designed_for_at_both(monkeypatch):

@@ -716,7 +716,9 @@ def protocol_markdown(doc: dict) -> str:
         s = st["sigma_now"][n]
         lines.append(f"| {n} | {lo:.3g} - {hi:.3g} | {st['status'][n]} | {s['lo']:.2f} - {s['hi']:.2f} |")
         if n in other:
-            lines.append(f"| {n} (other sign) | {other[n][0]:.3g} - {other[n][1]:.3g} | {st['status'][n]} | "
+            side = ("changes no simulated record" if "other sign" in st.get("inert", {}).get(n, ())
+                    else st["status"][n])
+            lines.append(f"| {n} (other sign) | {other[n][0]:.3g} - {other[n][1]:.3g} | {side} | "
                          f"{s['lo_other']:.2f} - {s['hi_other']:.2f} |")
     lines += [""]
     for n, sides in st.get("inert", {}).items():
