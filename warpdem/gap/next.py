@@ -224,14 +224,8 @@ def parse_effect_ranges(text: str | dict | None, effects) -> dict:
     against the candidates' bounds: {name: (lo, hi)}; effects without a range get DEFAULT_RANGE
     times their typical strength."""
     given = given_ranges(text, effects)
-    out = {}
-    for e in effects:
-        if e.name in given:
-            out[e.name] = given[e.name]
-        else:
-            a, b = sorted((DEFAULT_RANGE[0] * e.typical, DEFAULT_RANGE[1] * e.typical))
-            out[e.name] = (a, b)
-    return out
+    return {e.name: given.get(e.name) or tuple(sorted((DEFAULT_RANGE[0] * e.typical, DEFAULT_RANGE[1] * e.typical)))
+            for e in effects}
 
 
 def given_ranges(text: str | dict | None, effects) -> dict:
@@ -551,10 +545,19 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     inert = {n: sides for n, sides in inert.items() if sides}
     live = {n: tuple(sign for sign in signs[n] if sign not in inert.get(n, ())) for n in names}
 
-    def weakest(sig: dict, n: str) -> float:
-        """An effect's signature at the low end of its range, the weaker sign's where it has two
-        (of the signs that change something)."""
-        return min(sig[f"{n}:lo{sign}"] for sign in live[n])
+    def sigma_entry(sig: dict, n: str) -> dict:
+        """{lo, hi[, lo_other, hi_other]}: effect n's signatures at its range's ends (and the other sign's)."""
+        out = {"lo": sig[f"{n}:lo"], "hi": sig[f"{n}:hi"]}
+        if "_other" in signs[n]:
+            out.update(lo_other=sig[f"{n}:lo_other"], hi_other=sig[f"{n}:hi_other"])
+        return out
+
+    def weakest(entry: dict, n: str) -> float:
+        """An effect's signature (a sigma_entry) at the low end of its range, the weaker sign's
+        where it has two (of the signs that change something)."""
+        return min(entry["lo" + sign] for sign in live[n])
+
+    now_entry = {n: sigma_entry(now, n) for n in names}
 
     status = {}
     for n in names:
@@ -565,7 +568,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
             status[n] = "cannot be simulated at its range"
         elif not live[n]:
             status[n] = "changes no simulated record at its range"
-        elif weakest(now, n) >= limit:
+        elif weakest(now_entry[n], n) >= limit:
             status[n] = "ruled out at its range"
         else:
             status[n] = "undecided"
@@ -576,12 +579,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     targets = {**{f"{n}:lo{sign}": limit for n in undecided for sign in live[n]},
                **{f"{n}:lo": SETTLED_SIGMA for n in unsettled}}
     weights = {f"{n}:lo{sign}": 1.0 / len(live[n]) for n in undecided for sign in live[n]}
-
-    def sigma_entry(sig: dict, n: str) -> dict:
-        out = {"lo": sig[f"{n}:lo"], "hi": sig[f"{n}:hi"]}
-        if "_other" in signs[n]:
-            out.update(lo_other=sig[f"{n}:lo_other"], hi_other=sig[f"{n}:hi_other"])
-        return out
+    levels = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
 
     scored, table = [], []
     for c, obs in offered:
@@ -642,26 +640,22 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     # how far the best candidate in the set takes each target, whatever its cost: an effect no
     # candidate brings near its level needs a condition the set does not hold
     reach = {}
-    for n in undecided + unsettled:
-        lvl = limit if n in undecided else SETTLED_SIGMA
-        best = max(scored, key=lambda s_: min(s_["sigma"][n]["lo" + sign] for sign in live[n]), default=None)
-        sig_best = min(best["sigma"][n]["lo" + sign] for sign in live[n]) if best else weakest(now, n)
-        reach[n] = {"level": lvl, "sigma_now": weakest(now, n), "best_sigma": sig_best,
+    for n, lvl in levels.items():
+        best = max(scored, key=lambda s_: weakest(s_["sigma"][n], n), default=None)
+        reach[n] = {"level": lvl, "sigma_now": weakest(now_entry[n], n),
+                    "best_sigma": weakest(best["sigma"][n], n) if best else weakest(now_entry[n], n),
                     "best_candidate": best["key"] if best else None, "repeats": best["repeats"] if best else None}
     protocol = []
     for s in ranked[:top]:
         c = s["_candidate"]
-        level = {**{n: limit for n in undecided}, **{n: SETTLED_SIGMA for n in unsettled}}
-        first = next((n for n in sorted(level, key=lambda n: -weakest(
-            {f"{n}:lo{sign}": s["sigma"][n]["lo" + sign] for sign in live[n]}, n) / level[n])), None)
+        first = next((n for n in sorted(levels, key=lambda n: -weakest(s["sigma"][n], n) / levels[n])), None)
         protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
                          "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
                          "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
                          "gain_per_hour": s["gain_per_effort"], "note": c.note,
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
                          "best_served": first,
-                         "reaches_limit": [n for n in undecided if min(
-                             s["sigma"][n]["lo" + sign] for sign in live[n]) >= limit],
+                         "reaches_limit": [n for n in undecided if weakest(s["sigma"][n], n) >= limit],
                          "settles": [n for n in unsettled if s["sigma"][n]["lo"] >= SETTLED_SIGMA]})
     return {"state": {"theta_base_refit": theta, "verdict": verdict, "detection_limit_sigma": limit,
                       "strength_ranges": {n: list(ranges[n]) for n in names},
@@ -669,7 +663,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                       "inert": {n: ["other sign" if sign else "range" for sign in sides] for n, sides in inert.items()},
                       "undecided": undecided, "unsettled": unsettled, "settled_sigma": SETTLED_SIGMA,
                       "seeds": list(seeds),
-                      "sigma_now": {n: sigma_entry(now, n) for n in names},
+                      "sigma_now": now_entry,
                       "calibration_rows": len(cal_rows)},
             "protocol": protocol, "reach": reach, "candidates": table, "not_offered": refused,
             "simulations": {"runs": getattr(sim, "runs", None), "reused": getattr(sim, "reused", None)}}
