@@ -127,3 +127,34 @@ def test_the_pile_profile_is_a_scalar_observable_of_records_designs_and_the_simu
     out = extract_observables("cylinder_lift", obs, {})
     assert {k: out[k] for k in PROFILE_OBSERVABLES} == {"pile_height_r25": 0.02, "pile_height_r50": 0.012,
                                                        "pile_height_r75": 0.005}
+
+
+def test_the_bench_cases_file_composes_a_pile_of_stems_beside_its_throws_and_slides():
+    """A shared `experiment.particle=` goes only to the experiments that have one particle; the
+    pile gets its own list. The throws' and slides' overrides keep their order (what a cached
+    simulation is matched by)."""
+    from omegaconf import OmegaConf
+
+    from warpdem.gap.validate import load_cases, make_setup, per_experiment_overrides
+
+    sim = make_setup(load_cases("warpdem/data/gap_cases_bench.yaml"), scale="bench").simulator
+    plate = sim.overrides_for("inclined_plate", {"partner": "steel", "drop_height": 0.2}, {}, {}, seed=1)
+    slide = sim.overrides_for("incline_sliding", {"partner": "stem"}, {}, {}, seed=1)
+    pile = sim.overrides_for("cylinder_lift", {"particle_count": 150}, {}, {}, seed=1)
+    assert plate[4:6] == ["experiment.particle=long_stem", "scale.inclined_plate.throws=16"]
+    assert slide[4:7] == ["experiment.particle=long_stem", "scale.inclined_plate.throws=16",
+                          "experiment.particle=broken_leaf"]
+    assert "experiment.particle=long_stem" not in pile
+    cfg = sim.compose(pile)
+    assert list(cfg.experiment.particles) == ["long_stem"]
+    assert OmegaConf.select(cfg, "scale.cylinder_lift.particle_count") == 150
+    assert OmegaConf.select(sim.compose(slide), "experiment.particle") == "broken_leaf"
+
+    split = per_experiment_overrides(["experiment.particle=sphere", "scale.ci.x=1"], {"cylinder_lift": ["a=1"]})
+    assert split == {"inclined_plate": ["experiment.particle=sphere", "scale.ci.x=1"],
+                     "incline_sliding": ["experiment.particle=sphere", "scale.ci.x=1"],
+                     "cylinder_lift": ["scale.ci.x=1", "a=1"]}
+    with pytest.raises(ConfigError, match=r"simulator.experiment_overrides.pour: allowed experiments"):
+        per_experiment_overrides([], {"pour": ["a=1"]})
+    with pytest.raises(ConfigError, match=r"simulator.overrides = 'a=1': expected a list"):
+        per_experiment_overrides("a=1", None)

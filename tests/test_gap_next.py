@@ -141,6 +141,24 @@ def test_shipped_condition_sets_load():
         assert nx.load_condition_set(name)
 
 
+def test_condition_sets_named_together_are_their_union(tmp_path):
+    bench, pile = nx.load_condition_set("stem_bench"), nx.load_condition_set("stem_pile")
+    both = nx.load_condition_set("stem_bench, stem_pile")
+    assert [c.key for c in both] == [c.key for c in bench] + [c.key for c in pile]
+    assert pile[0].experiment == "cylinder_lift" and pile[0].condition == {"particle_count": 150}
+    # the entries a cases file's next.candidates gets (gap validate --next-conditions)
+    assert len(nx.condition_set_entries("stem_bench,stem_pile")) == 7
+    with pytest.raises(ConfigError, match=r"declared twice"):
+        nx.load_condition_set("stem_pile,stem_pile")
+    with pytest.raises(ConfigError, match=r"'nope' is not a shipped condition set; shipped"):
+        nx.load_condition_set("stem_bench,nope")
+    f = tmp_path / "mine.yaml"
+    f.write_text(yaml.safe_dump({"format": nx.FORMAT, "version": 1, "candidates": [ENTRY]}))
+    assert len(nx.load_condition_set(f"stem_pile,{f}", allow_path=True)) == 3
+    with pytest.raises(ConfigError, match=r"nor a file"):
+        nx.load_condition_set(f"stem_pile,{tmp_path / 'missing.yaml'}", allow_path=True)
+
+
 def test_strength_ranges_default_to_half_to_one_typical_and_are_checked():
     from warpdem.gap.diagnose import EffectSpec
 

@@ -23,6 +23,7 @@ simulator:
   experiment_overrides:
     incline_sliding: [experiment.particle=broken_leaf, scale.incline_sliding.orientations=4,
                       scale.incline_sliding.tilt_rate=10.0]
+    cylinder_lift: ["experiment.particles=[long_stem]"]    # a pile of stems (next: stem_pile)
   effect_settings: {cohesion: {pairs: "[stem_steel,stem_stem,stem_leaf,leaf_steel,leaf_leaf]"}}
 parameters:
   - {name: e_stem_steel, path: interaction.stem_steel.restitution, step: 0.02, low: 0.05, high: 0.95}

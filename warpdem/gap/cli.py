@@ -296,14 +296,10 @@ def cmd_validate(args) -> int:
     _apply_fit_options(args, data)
     if args.next_conditions is not None:
         # the loop on any cases file: its `next` section's candidates replaced (or given)
-        from warpdem.gap.next import CONDITION_SET_DIR, load_condition_set, shipped_condition_sets
-        from warpdem.yamlfile import load_yaml_file
+        from warpdem.gap.next import condition_set_entries
 
-        load_condition_set(args.next_conditions, where="--next-conditions", allow_path=True)   # checked
-        src = CONDITION_SET_DIR / f"{args.next_conditions}.yaml" \
-            if args.next_conditions in shipped_condition_sets() else Path(args.next_conditions)
-        doc = load_yaml_file(src, what="condition set")
-        data["next"] = dict(data.get("next") or {}, candidates=doc["candidates"])
+        entries = condition_set_entries(args.next_conditions, where="--next-conditions", allow_path=True)
+        data["next"] = dict(data.get("next") or {}, candidates=entries)
     if args.next_budget is not None:
         from warpdem.gap.validate import MAX_ADDED
 
@@ -396,7 +392,7 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--only", default=None, help="comma-separated case names: run these cases only")
     v.add_argument("--next-conditions", default=None, metavar="SET",
                    help="run the next-experiment loop with this condition set (a shipped set's name or a "
-                        "file) in place of the cases file's next.candidates")
+                        "file; several comma-separated: their union) in place of the cases file's next.candidates")
     v.add_argument("--next-budget", type=int, default=None, metavar="N",
                    help="conditions the next-experiment loop may add to a case whose verdict is none (0-5; "
                         "default: the cases file's next.max_added, 2 where it has a next section; 0: off)")
@@ -408,8 +404,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="comma-separated candidate effects, each optionally with its strength range name=low:high "
                         "(default range: 0.5-1 x its typical strength)")
     n.add_argument("--conditions", default=None,
-                   help="the condition set to pick from: a shipped set's name or a file (default: the base "
-                        "file's next.candidates)")
+                   help="the condition set to pick from: a shipped set's name or a file, several comma-separated "
+                        "for their union (default: the base file's next.candidates)")
     n.add_argument("--out", required=True)
     n.add_argument("--scale", default=None, choices=["ci", "bench", "paper"])
     n.add_argument("--heldout", action="append", help="key=value[,key=value]: hold out matching records")

@@ -199,24 +199,42 @@ def shipped_condition_sets() -> list[str]:
     return sorted(p.stem for p in CONDITION_SET_DIR.glob("*.yaml"))
 
 
-def load_condition_set(spec, where: str = "candidates", allow_path: bool = False) -> list[Candidate]:
-    """The candidates a cases/base file's `candidates` (a list, or the name of a shipped set) or
-    the command line's --conditions (a shipped set's name or, allow_path, a file) declare."""
+def condition_set_entries(spec: str, where: str = "--conditions", allow_path: bool = False) -> list:
+    """The candidate entries of one or more condition sets, `name` or `name,name,...` (shipped
+    sets or, allow_path, files), in that order; each set checked on its own first, then the
+    union (a candidate declared by two sets, or more than MAX_CANDIDATES, is refused)."""
     from warpdem.yamlfile import load_yaml_file
 
+    if not isinstance(spec, str) or not spec.strip():
+        raise ConfigError(f"{where} = {spec!r}: expected the name of a condition set (or names, comma-"
+                          f"separated); shipped: {shipped_condition_sets()}")
+    entries = []
+    for name in [n.strip() for n in spec.split(",")]:
+        if name in shipped_condition_sets():
+            path = CONDITION_SET_DIR / f"{name}.yaml"
+        elif allow_path and name and Path(name).is_file():
+            path = Path(name)
+        else:
+            which = "" if name == spec.strip() else f"{name!r} is "
+            raise ConfigError(f"{where} = {spec!r}: {which}not a shipped condition set"
+                              + (" nor a file" if allow_path else "") + f"; shipped: {shipped_condition_sets()}")
+        doc = load_yaml_file(path, what="condition set")
+        check_condition_set(doc, str(path))
+        entries += list(doc["candidates"] if isinstance(doc, dict) else doc)
+    check_condition_set(entries, f"{where} = {spec}")
+    return entries
+
+
+def load_condition_set(spec, where: str = "candidates", allow_path: bool = False) -> list[Candidate]:
+    """The candidates a cases/base file's `candidates` (a list, or the name of a shipped set) or
+    the command line's --conditions (a set's name, comma-separated names, or with allow_path
+    files) declare."""
     if isinstance(spec, list):
         return check_condition_set(spec, where)
     if not isinstance(spec, str):
         raise ConfigError(f"{where} = {spec!r}: expected a list of candidate entries or the name of a "
                           f"condition set; shipped: {shipped_condition_sets()}")
-    if spec in shipped_condition_sets():
-        path = CONDITION_SET_DIR / f"{spec}.yaml"
-    elif allow_path and Path(spec).is_file():
-        path = Path(spec)
-    else:
-        raise ConfigError(f"{where} = {spec!r}: not a shipped condition set"
-                          + (" nor a file" if allow_path else "") + f"; shipped: {shipped_condition_sets()}")
-    return check_condition_set(load_yaml_file(path, what="condition set"), str(path))
+    return check_condition_set(condition_set_entries(spec, where, allow_path), where)
 
 
 def parse_effect_ranges(text: str | dict | None, effects) -> dict:
