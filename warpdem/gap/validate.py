@@ -7,6 +7,8 @@ Cases file (YAML):
     version: 1
     simulator: {kind: hydra, scale: ci, overrides: [...], experiment_overrides: {...},
                 effect_settings: {effect: {key: value}}}      # or {kind: toy, noise: 0.0}
+                # overrides: for every experiment, but experiment.KEY=... only where the
+                # experiment's config has KEY; experiment_overrides: {experiment: [...]} after them
     truth: {kind: liggghts, timeout_s: 1800}   # optional: the truth run by LIGGGHTS 3.8 from the
                                                # same configs (warpdem.gap.liggghts_truth)
     parameters: [{name, path, step, low, high}]                # base theta (recalibrated)
