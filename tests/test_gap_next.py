@@ -3,6 +3,7 @@ checked data, the design on the closed-form toy simulator, the loop in `warpdem 
 and the `warpdem gap next` command (all in seconds)."""
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -239,6 +240,25 @@ def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitu
                                                     for row in c["by_repeats"]))
         assert r["best_sigma"] >= max(p["sigma_after"][n]["lo"] for p in prot) - 1e-12
     assert "Beyond this condition set" not in md
+    # a record's sigma there, split: the toy simulates without noise, so it is the lab's alone
+    # (cv / sqrt(repeats) of the reading) and more repeats are what helps
+    for p in prot:
+        reading = by[p["candidate"]]["base_reading"]["restitution"]
+        lab = abs(reading) * p["cv_percent"] / 100.0 / math.sqrt(p["repeats"])
+        assert p["sigma_lab"]["restitution"] == pytest.approx(lab)
+        assert p["sigma_of_records"]["restitution"] == pytest.approx(lab)
+    assert f"- sigma of a record there: restitution {prot[0]['sigma_of_records']['restitution']:.3g} (lab " in md
+    assert "more lab repeats add little" not in md
+
+
+def test_the_protocol_says_where_the_scatter_between_runs_outweighs_the_lab():
+    line = nx.scatter_line({"angle_of_repose": 3.48, "pile_height": 0.0023}, {"angle_of_repose": 0.75,
+                                                                              "pile_height": 0.00094})
+    assert line.startswith("- sigma of a record there: angle_of_repose 3.48 (lab 0.75), pile_height 0.0023")
+    assert "more lab repeats add little: more simulated seeds (and truth replicates) would" in line
+    # where the lab's reading error is half the variance or more, repeats help: nothing said
+    assert "add little" not in nx.scatter_line({"restitution": 0.01}, {"restitution": 0.0071})
+    assert "add little" not in nx.scatter_line({"a": 2.0, "b": 1.0}, {"a": 0.1, "b": 0.9})
 
 
 def _toy_with(monkeypatch, **effects):

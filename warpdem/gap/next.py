@@ -74,6 +74,9 @@ SETTLED_SIGMA = 1.959963984540054 / STRENGTH_PRECISION
 #: an effect to which the best candidate of a set adds less than this fraction of its level is
 #: named as beyond the set's reach in the protocol (the set holds no condition that shows it)
 REACH_FRACTION = 0.1
+#: a candidate whose records' variance is more than this share the scatter between runs (not
+#: the lab's reading error) is named so in the protocol: more repeats add little there
+SCATTER_SHARE = 0.5
 
 _ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note"}
 _COST_KEYS = {"setup_h", "per_repeat_h"}
@@ -650,7 +653,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                 told_apart[f"{a}|{b}"] = cos
             row = {"key": c.key, "repeats": n_rep, "effort": c.effort(n_rep), "gain": gain,
                    "sigma": {n: sigma_entry(after, n) for n in names},
-                   "signature_cos": told_apart, "sigma_of_records": sigma_c.tolist()}
+                   "signature_cos": told_apart, "sigma_of_records": sigma_c.tolist(),
+                   "sigma_lab": np.sqrt(var_lab).tolist()}
             entry["by_repeats"].append(row)
             scored.append({**row, "_candidate": c, "_obs": obs})
         table.append(entry)
@@ -672,6 +676,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                          "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
                          "gain_per_hour": s["gain_per_effort"], "note": c.note,
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
+                         "sigma_of_records": dict(zip(s["_obs"], s["sigma_of_records"])),
+                         "sigma_lab": dict(zip(s["_obs"], s["sigma_lab"])),
                          "best_served": first,
                          "reaches_limit": [n for n in undecided if weakest(s["sigma"][n], n) >= limit],
                          "settles": [n for n in unsettled if s["sigma"][n]["lo"] >= SETTLED_SIGMA]})
@@ -713,6 +719,18 @@ def _same_obs(a: dict, b: dict) -> bool:
 def _no_reading(x) -> bool:
     """None (a reading lost, as a cached simulation stores it) or NaN (as a fresh one gives it)."""
     return x is None or math.isnan(float(x))
+
+
+def scatter_line(sigma: dict, lab: dict) -> str:
+    """A protocol entry's line on what a record's sigma there is made of: the lab's reading
+    error at the repeats chosen, the rest the scatter between runs (the simulation's seeds, and
+    in a twin study the truth's replicates), which more lab repeats do not reduce."""
+    parts = ", ".join(f"{o} {sigma[o]:.3g} (lab {lab[o]:.3g})" for o in sigma)
+    line = f"- sigma of a record there: {parts}"
+    if all(lab[o] ** 2 < SCATTER_SHARE * sigma[o] ** 2 for o in sigma):
+        line += (f"; the scatter between runs is more than {SCATTER_SHARE:.0%} of each record's variance, so "
+                 "more lab repeats add little: more simulated seeds (and truth replicates) would")
+    return line
 
 
 def protocol_markdown(doc: dict) -> str:
@@ -761,6 +779,8 @@ def protocol_markdown(doc: dict) -> str:
                             f"{a['hi_other']:.2f} -> {b['hi_other']:.2f} at {other[n][1]:.3g}" if n in other else "")
                          + (" (reaches the limit)" if n in p["reaches_limit"] else "")
                          + (" (settles its strength)" if n in p.get("settles", []) else ""))
+        if "sigma_of_records" in p:
+            lines.append(scatter_line(p["sigma_of_records"], p["sigma_lab"]))
         close = [k.replace("|", " and ") for k, c in p["signature_cos"].items() if c > core.AMBIGUITY_COS]
         if close:
             lines.append(f"- still hard to tell apart there: {', '.join(close)} (|cos| > {core.AMBIGUITY_COS})")
