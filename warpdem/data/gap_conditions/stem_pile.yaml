@@ -2,8 +2,10 @@
 # them: --next-conditions stem_bench,stem_pile): 150 long stems counted into the tube the scale
 # sets and lifted, the pile's angle, height and base radius read. A thrown stem or a sliding leaf
 # barely rolls; in a pile stems roll over each other, so rolling resistance (its type among
-# them) acts there. Costs in lab hours: setting up the tube and the camera, then a fill, a lift
-# and a reading per repeat.
+# them) acts there. cv_percent is the error of reading one pile; 150 stems also scatter from pile
+# to pile (between simulated seeds: angle sd ~6.6 deg, height ~8 %), which a twin study adds
+# through its truth replicates and a lab's own cv would include. Costs in lab hours: setting up
+# the tube and the camera, then a fill, a lift and a reading per repeat.
 format: warpdem-gap-conditions
 version: 1
 candidates:
