@@ -296,7 +296,7 @@ def per_experiment_overrides(overrides, experiment_overrides) -> dict:
     KEY (`experiment.particle` names the one particle of a throw or a slide; a pile takes a list,
     `experiment.particles`), so a file with stems thrown and slid can add a pile; every other
     shared override goes to all. Values are checked where the simulator reads them."""
-    from warpdem.gap.simulator import SIMULATED_EXPERIMENTS
+    from warpdem.gap.simulator import SIMULATED_EXPERIMENTS, canonical_override
     from warpdem.paths import conf_dir
     from warpdem.yamlfile import load_yaml_file
 
@@ -309,13 +309,14 @@ def per_experiment_overrides(overrides, experiment_overrides) -> dict:
     if unknown:
         raise ConfigError(f"simulator.experiment_overrides.{unknown[0]}: allowed experiments: "
                           f"{list(SIMULATED_EXPERIMENTS)}")
+    checked = [canonical_override(f"simulator.overrides[{j}]", o) for j, o in enumerate(overrides)]
     out = {}
     for exp in SIMULATED_EXPERIMENTS:
         keys = set(load_yaml_file(conf_dir() / "experiment" / f"{exp}.yaml", what="experiment config") or {})
         shared = []
-        for o in overrides:
-            key = str(o).split("=", 1)[0].strip()
-            if key.startswith("experiment.") and key.split(".")[1] not in keys:
+        for o in checked:
+            key = o.split("=", 1)[0].lstrip("+~")
+            if key.startswith("experiment.") and key.split(".")[1] not in keys and not o.startswith("+"):
                 continue
             shared.append(o)
         mine = own.get(exp) or []
