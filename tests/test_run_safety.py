@@ -170,7 +170,9 @@ def test_two_runs_into_one_folder_then_a_rerun_of_the_finished_one(tmp_path):
     out = tmp_path / "run"
     first = _app(LIFT + [f"hydra.run.dir={out}"], cwd=tmp_path)
     deadline = time.monotonic() + 60
-    while not (out / LOCK_NAME).exists():
+    # the lock is taken, then its holder's details written: wait for both before pausing it
+    lock = out / LOCK_NAME
+    while f'"pid": {first.pid},' not in (lock.read_text() if lock.exists() else ""):
         assert first.poll() is None and time.monotonic() < deadline, first.communicate()
         time.sleep(0.05)
     # the first run paused while the second starts (a run of a few seconds would otherwise
