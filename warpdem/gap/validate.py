@@ -295,7 +295,8 @@ def per_experiment_overrides(overrides, experiment_overrides) -> dict:
     experiment's own. A shared `experiment.KEY=...` goes only to the experiments whose config has
     KEY (`experiment.particle` names the one particle of a throw or a slide; a pile takes a list,
     `experiment.particles`), so a file with stems thrown and slid can add a pile; every other
-    shared override goes to all. Values are checked where the simulator reads them."""
+    shared override goes to all (`+experiment.KEY`, which adds a key, too). Shared overrides are
+    checked here under their own field name; the experiments' own where the simulator reads them."""
     from warpdem.gap.simulator import SIMULATED_EXPERIMENTS, canonical_override
     from warpdem.paths import conf_dir
     from warpdem.yamlfile import load_yaml_file
