@@ -135,7 +135,8 @@ def test_the_bench_cases_file_composes_a_pile_of_stems_beside_its_throws_and_sli
     simulation is matched by)."""
     from omegaconf import OmegaConf
 
-    from warpdem.gap.validate import load_cases, make_setup, per_experiment_overrides
+    from warpdem.gap.simulator import HydraSimulator
+    from warpdem.gap.validate import load_cases, make_setup
 
     sim = make_setup(load_cases("warpdem/data/gap_cases_bench.yaml"), scale="bench").simulator
     plate = sim.overrides_for("inclined_plate", {"partner": "steel", "drop_height": 0.2}, {}, {}, seed=1)
@@ -150,11 +151,13 @@ def test_the_bench_cases_file_composes_a_pile_of_stems_beside_its_throws_and_sli
     assert OmegaConf.select(cfg, "scale.cylinder_lift.particle_count") == 150
     assert OmegaConf.select(sim.compose(slide), "experiment.particle") == "broken_leaf"
 
-    split = per_experiment_overrides(["experiment.particle=sphere", "scale.ci.x=1"], {"cylinder_lift": ["a=1"]})
-    assert split == {"inclined_plate": ["experiment.particle=sphere", "scale.ci.x=1"],
-                     "incline_sliding": ["experiment.particle=sphere", "scale.ci.x=1"],
-                     "cylinder_lift": ["scale.ci.x=1", "a=1"]}
+    other = HydraSimulator(scale="ci", overrides=["experiment.particle=sphere", "scale.ci.x=1", "+experiment.tag=a"],
+                           experiment_overrides={"cylinder_lift": ["a=1"]})
+    assert other.shared_overrides("inclined_plate") == ["experiment.particle=sphere", "scale.ci.x=1", "+experiment.tag=a"]
+    assert other.shared_overrides("incline_sliding") == other.shared_overrides("inclined_plate")
+    assert other.shared_overrides("cylinder_lift") == ["scale.ci.x=1", "+experiment.tag=a"]
+    assert other.overrides_for("cylinder_lift", {}, {}, {}, seed=1)[4:] == ["scale.ci.x=1", "+experiment.tag=a", "a=1"]
     with pytest.raises(ConfigError, match=r"simulator.experiment_overrides.pour: allowed experiments"):
-        per_experiment_overrides([], {"pour": ["a=1"]})
+        HydraSimulator(experiment_overrides={"pour": ["a=1"]})
     with pytest.raises(ConfigError, match=r"simulator.overrides = 'a=1': expected a list"):
-        per_experiment_overrides("a=1", None)
+        HydraSimulator(overrides="a=1")

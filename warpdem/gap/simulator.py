@@ -288,7 +288,9 @@ class HydraSimulator(CachedSimulator):
     """Runs warpdem experiments (warpdem.app) at a scale.
 
     parameters: {name: config path} of the base parameters theta; overrides: extra Hydra overrides
-    for every run; experiment_overrides: {experiment: [overrides]}; effect_settings: {effect:
+    for every run (a shared `experiment.KEY=...` only where the experiment's config has KEY: see
+    shared_overrides); experiment_overrides: {experiment: [overrides]}, after the shared ones;
+    effect_settings: {effect:
     {key: value}} extra settings of an effect when it is switched on; jobs: worker processes for
     prefetched points. Results are cached in memory by their full override list, so a repeated
     point is never re-simulated.
@@ -314,6 +316,7 @@ class HydraSimulator(CachedSimulator):
         if isinstance(overrides, str) or not isinstance(overrides, (list, tuple)):
             raise ConfigError(f"simulator.overrides = {overrides!r}: expected a list of key=value")
         self.overrides = [canonical_override(f"simulator.overrides[{j}]", o) for j, o in enumerate(overrides)]
+        self._experiment_keys: dict[str, set] = {}
         exp_ov = experiment_overrides or {}
         if not isinstance(exp_ov, dict):
             raise ConfigError(f"simulator.experiment_overrides = {exp_ov!r}: expected {{experiment: [key=value]}}")
@@ -351,12 +354,32 @@ class HydraSimulator(CachedSimulator):
         the first simulation)."""
         self.condition_overrides(experiment, condition)
 
+    def shared_overrides(self, experiment: str) -> list[str]:
+        """The shared overrides that apply to an experiment, in their order. A shared
+        `experiment.KEY=...` goes only to the experiments whose config has KEY (a throw or a slide
+        has one `experiment.particle`, a pile a list, `experiment.particles`), so one file can
+        throw and slide stems and pile them; `+experiment.KEY`, which adds a key, goes to all."""
+        keys = self._experiment_keys.get(experiment)
+        if keys is None:
+            from warpdem.paths import conf_dir
+            from warpdem.yamlfile import load_yaml_file
+
+            keys = set(load_yaml_file(conf_dir() / "experiment" / f"{experiment}.yaml", what="experiment config") or {})
+            self._experiment_keys[experiment] = keys
+        out = []
+        for o in self.overrides:
+            key = o.split("=", 1)[0].lstrip("+~")
+            if key.startswith("experiment.") and not o.startswith("+") and key.split(".")[1] not in keys:
+                continue
+            out.append(o)
+        return out
+
     def overrides_for(self, experiment, condition, theta, strengths, seed) -> list[str]:
         if experiment not in SIMULATED_EXPERIMENTS:
             raise ConfigError(f"record experiment = {experiment!r} cannot be simulated; allowed: "
                               f"{list(SIMULATED_EXPERIMENTS)}")
         ov = [f"experiment={experiment}", f"scale={self.scale}", "progress=false", f"seed={int(seed)}"]
-        ov += self.overrides + self.experiment_overrides.get(experiment, [])
+        ov += self.shared_overrides(experiment) + self.experiment_overrides.get(experiment, [])
         ov += self.condition_overrides(experiment, condition)
         for name, value in (theta or {}).items():
             if name not in self.parameters:

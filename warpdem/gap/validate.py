@@ -290,44 +290,6 @@ def _load_cases(path: Path) -> dict:
     return data
 
 
-def per_experiment_overrides(overrides, experiment_overrides) -> dict:
-    """{experiment: [overrides]} of a simulator section: its shared `overrides` first, then the
-    experiment's own. A shared `experiment.KEY=...` goes only to the experiments whose config has
-    KEY (`experiment.particle` names the one particle of a throw or a slide; a pile takes a list,
-    `experiment.particles`), so a file with stems thrown and slid can add a pile; every other
-    shared override goes to all (`+experiment.KEY`, which adds a key, too). Shared overrides are
-    checked here under their own field name; the experiments' own where the simulator reads them."""
-    from warpdem.gap.simulator import SIMULATED_EXPERIMENTS, canonical_override
-    from warpdem.paths import conf_dir
-    from warpdem.yamlfile import load_yaml_file
-
-    if isinstance(overrides, str) or not isinstance(overrides, (list, tuple)):
-        raise ConfigError(f"simulator.overrides = {overrides!r}: expected a list of key=value")
-    own = experiment_overrides or {}
-    if not isinstance(own, dict):
-        raise ConfigError(f"simulator.experiment_overrides = {own!r}: expected {{experiment: [key=value]}}")
-    unknown = [e for e in own if e not in SIMULATED_EXPERIMENTS]
-    if unknown:
-        raise ConfigError(f"simulator.experiment_overrides.{unknown[0]}: allowed experiments: "
-                          f"{list(SIMULATED_EXPERIMENTS)}")
-    checked = [canonical_override(f"simulator.overrides[{j}]", o) for j, o in enumerate(overrides)]
-    out = {}
-    for exp in SIMULATED_EXPERIMENTS:
-        keys = set(load_yaml_file(conf_dir() / "experiment" / f"{exp}.yaml", what="experiment config") or {})
-        shared = []
-        for o in checked:
-            key = o.split("=", 1)[0].lstrip("+~")
-            if key.startswith("experiment.") and key.split(".")[1] not in keys and not o.startswith("+"):
-                continue
-            shared.append(o)
-        mine = own.get(exp) or []
-        if isinstance(mine, str) or not isinstance(mine, (list, tuple)):
-            raise ConfigError(f"simulator.experiment_overrides.{exp} = {mine!r}: expected a list of key=value")
-        if shared or mine:
-            out[exp] = list(shared) + list(mine)
-    return out
-
-
 def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) -> GapSetup:
     """The GapSetup of a cases (or base) file; jobs: worker processes for the simulations."""
     s = dict(data["simulator"])
@@ -338,10 +300,8 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
         if scale:
             s["scale"] = scale
         params = {p["name"]: p["path"] for p in data["parameters"]}
-        s["experiment_overrides"] = per_experiment_overrides(s.get("overrides", []), s.get("experiment_overrides"))
-        s["overrides"] = []
-        sim = HydraSimulator(scale=s.get("scale", "ci"), parameters=params, overrides=s["overrides"],
-                             experiment_overrides=s["experiment_overrides"],
+        sim = HydraSimulator(scale=s.get("scale", "ci"), parameters=params, overrides=s.get("overrides", []),
+                             experiment_overrides=s.get("experiment_overrides"),
                              effect_settings=s.get("effect_settings"), log=log, jobs=jobs)
     else:
         raise ConfigError(f"simulator.kind = {kind!r}; allowed: hydra, toy")
