@@ -137,6 +137,23 @@ def test_a_condition_set_names_only_shipped_sets_unless_a_path_is_allowed(tmp_pa
         nx.check_condition_set({"format": "other", "candidates": [ENTRY]}, "set")
 
 
+def test_a_file_that_is_not_a_condition_set_is_named_not_quoted(tmp_path):
+    """Another file given as --conditions (a text file, a list): the error says what the top
+    level must be and quotes nothing of the file."""
+    text = tmp_path / "passwd"
+    text.write_text("root:x:0:0:root:/root:/bin/bash " * 40)
+    with pytest.raises(ConfigError, match=r"passwd: the top level must be a mapping \(format: "
+                                          r"warpdem-gap-conditions, version, candidates\); got str$"):
+        nx.load_condition_set(str(text), allow_path=True)
+    listed = tmp_path / "list.yaml"
+    listed.write_text(yaml.safe_dump([ENTRY]))
+    with pytest.raises(ConfigError, match=r"list.yaml: the top level must be a mapping .*; got list$"):
+        nx.load_condition_set(str(listed), allow_path=True)
+    with pytest.raises(ConfigError) as err:
+        nx.check_condition_set({"format": nx.FORMAT, "candidates": "x" * 500}, "set")
+    assert len(str(err.value)) < 160 and "..." in str(err.value)
+
+
 def test_shipped_condition_sets_load():
     for name in nx.shipped_condition_sets():
         assert nx.load_condition_set(name)

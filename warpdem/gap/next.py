@@ -183,7 +183,7 @@ def check_condition_set(data, name: str) -> list[Candidate]:
                               "'format', 'version']")
         data = data.get("candidates")
     if not isinstance(data, list) or not data:
-        raise ConfigError(f"{name}: candidates = {data!r}: expected a non-empty list of entries")
+        raise ConfigError(f"{name}: candidates = {_brief(data)}: expected a non-empty list of entries")
     out: list[Candidate] = []
     for i, e in enumerate(data):
         out += _check_entry(f"{name}: candidates[{i}]", e)
@@ -196,6 +196,12 @@ def check_condition_set(data, name: str) -> list[Candidate]:
             raise ConfigError(f"{name}: the candidate {c.key} is declared twice")
         seen[c.key] = True
     return out
+
+
+def _brief(value, width: int = 80) -> str:
+    """repr(value), cut to width characters: an error quotes a value, not a whole file."""
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 def shipped_condition_sets() -> list[str]:
@@ -222,8 +228,11 @@ def condition_set_entries(spec: str, where: str = "--conditions", allow_path: bo
             raise ConfigError(f"{where} = {spec!r}: {which}not a shipped condition set"
                               + (" nor a file" if allow_path else "") + f"; shipped: {shipped_condition_sets()}")
         doc = load_yaml_file(path, what="condition set")
+        if not isinstance(doc, dict):
+            raise ConfigError(f"{path}: the top level must be a mapping (format: {FORMAT}, version, "
+                              f"candidates); got {type(doc).__name__}")
         check_condition_set(doc, str(path))
-        entries += list(doc["candidates"] if isinstance(doc, dict) else doc)
+        entries += list(doc["candidates"])
     check_condition_set(entries, f"{where} = {spec}")
     return entries
 
