@@ -588,3 +588,55 @@ def test_a_candidate_the_simulator_cannot_run_is_not_offered_and_the_others_are(
     assert any(r["candidate"] == "inclined_plate[drop_height=1.0]" and "leaves the plate" in r["why"]
                for r in doc["not_offered"])
     assert doc["protocol"] and all(p["condition"]["drop_height"] < 0.5 for p in doc["protocol"])
+
+
+def test_where_each_repeat_is_a_run_the_repeats_average_the_truths_scatter_too():
+    """A pile is repeated by making another pile: in a twin study the truth is the mean of as many
+    runs as the lab's repeats (at least its replicates), and that scatter is the lab's part of a
+    record's sigma, which more repeats reduce. Closed form on the noisy toy."""
+    assert nx.truth_runs(True, 5, 20) == 20 and nx.truth_runs(True, 5, 3) == 5 and nx.truth_runs(False, 5, 20) == 5
+    noisy = dict(TOY, simulator={"kind": "toy", "noise": 0.01}, seeds=[1, 2], noise_seeds=[3, 4, 5])
+    setup, diag = _toy_diagnosis(noisy)
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    entry = dict(TOY["next"]["candidates"][0], vary={"drop_height": [1.0]})
+    docs = {per_run: nx.design_next(setup, diag, nx.load_condition_set([dict(entry, repeat_is_a_run=per_run)]),
+                                    ranges, sampling_replicates=3) for per_run in (False, True)}
+    for per_run, doc in docs.items():
+        (cand,) = doc["candidates"]
+        sd, y = cand["simulation_sd"]["restitution"], cand["base_reading"]["restitution"]
+        assert sd > 0.002
+        for row in cand["by_repeats"]:
+            n = row["repeats"]
+            reading = (abs(y) * 0.03) ** 2 / n
+            truth = sd ** 2 / (max(3, n) if per_run else 3)
+            lab = reading + truth if per_run else reading
+            assert row["sigma_lab"][0] == pytest.approx(math.sqrt(lab), rel=1e-9)
+            assert row["sigma_of_records"][0] == pytest.approx(math.sqrt(reading + truth + sd ** 2 / 5), rel=1e-9)
+        assert doc["protocol"][0]["repeat_is_a_run"] is per_run
+    with pytest.raises(ConfigError, match=r"repeat_is_a_run = 'yes'; allowed: true or false"):
+        nx.load_condition_set([dict(entry, repeat_is_a_run="yes")])
+    with pytest.raises(ConfigError, match=r"each repeat is a run \(repeat_is_a_run\); allowed: at most 100"):
+        nx.load_condition_set([dict(entry, repeat_is_a_run=True, repeats=[10, 200])])
+
+
+def test_the_loop_makes_one_truth_run_per_repeat_where_each_repeat_is_a_run(tmp_path):
+    from warpdem.gap.validate import truth_seeds
+
+    cand = dict(TOY["next"]["candidates"][0], repeat_is_a_run=True, repeats=[10])
+    cases = dict(TOY, simulator={"kind": "toy", "noise": 0.01}, truth_replicates=2,
+                 next={"max_added": 1, "candidates": [cand]}, cases=[TOY["cases"][0]])
+    # a design row may state its own count too
+    cases["design"] = [dict(cases["design"][0], truth_replicates=4), cases["design"][1]]
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(cases))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    recs = yaml.safe_load((tmp_path / "out" / "vr" / "measurements.yaml").read_text())["records"]
+    seeds = [yaml.safe_load(r["source"].split("truth seeds ")[1]) for r in recs]
+    assert [len(s) for s in seeds] == [4, 2, 10]
+    assert seeds[0][:2] == truth_seeds(TOY["cases"][0], 2, 2)[0]   # the first replicates' seeds kept
+    assert seeds[2] == truth_seeds(TOY["cases"][0], 1, 10, first=2)[0]
+    bad = dict(cases, design=[dict(cases["design"][0], truth_replicates=0)])
+    path.write_text(yaml.safe_dump(bad))
+    with pytest.raises(ConfigError, match=r"design\[0\].truth_replicates = 0; allowed: an integer in \[1, 100\]"):
+        from warpdem.gap.validate import load_cases
+        load_cases(str(path))

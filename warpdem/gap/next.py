@@ -78,7 +78,10 @@ REACH_FRACTION = 0.1
 #: the lab's reading error) is named so in the protocol: more repeats add little there
 SCATTER_SHARE = 0.5
 
-_ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note"}
+_ENTRY_KEYS = {"experiment", "condition", "vary", "observables", "cv_percent", "repeats", "cost", "note",
+               "repeat_is_a_run"}
+#: the most repeats of a candidate whose every repeat is a run of its own (a twin study simulates each)
+MAX_RUN_REPEATS = 100
 _COST_KEYS = {"setup_h", "per_repeat_h"}
 
 
@@ -87,7 +90,9 @@ _COST_KEYS = {"setup_h", "per_repeat_h"}
 @dataclass
 class Candidate:
     """One condition a lab could add: the experiment, its condition, what to measure there, the
-    lab's cv of one reading, the repeat counts it may choose and the cost in lab hours."""
+    lab's cv of one reading, the repeat counts it may choose and the cost in lab hours.
+    repeat_is_a_run: each repeat is a run of its own (a pile filled and lifted anew, not another
+    throw or slide of one run), so the scatter between runs averages over the repeats too."""
 
     experiment: str
     condition: dict
@@ -97,6 +102,7 @@ class Candidate:
     setup_h: float
     per_repeat_h: float
     note: str = ""
+    repeat_is_a_run: bool = False
 
     @property
     def key(self) -> str:
@@ -112,7 +118,7 @@ def _check_entry(where: str, e) -> list[Candidate]:
     from warpdem.measure.records import OBSERVABLES
 
     if not isinstance(e, dict):
-        raise ConfigError(f"{where} = {e!r}: expected a mapping with {sorted(_ENTRY_KEYS)}")
+        raise ConfigError(f"{where} = {_brief(e)}: expected a mapping with {sorted(_ENTRY_KEYS)}")
     unknown = sorted(str(k) for k in set(e) - _ENTRY_KEYS)
     if unknown:
         raise ConfigError(f"{where}: unknown field(s) {unknown}; allowed: {sorted(_ENTRY_KEYS)}")
@@ -160,12 +166,18 @@ def _check_entry(where: str, e) -> list[Candidate]:
     note = e.get("note", "")
     if not isinstance(note, str) or len(note) > 300:
         raise ConfigError(f"{where}.note: expected a text of at most 300 characters")
+    per_run = e.get("repeat_is_a_run", False)
+    if not isinstance(per_run, bool):
+        raise ConfigError(f"{where}.repeat_is_a_run = {_brief(per_run)}; allowed: true or false")
+    if per_run and max(reps) > MAX_RUN_REPEATS:
+        raise ConfigError(f"{where}.repeats = {reps!r}: each repeat is a run (repeat_is_a_run); allowed: "
+                          f"at most {MAX_RUN_REPEATS}")
     keys = list(vary)
     out = []
     for combo in itertools.product(*(vary[k] for k in keys)):
         cond = dict(fixed) | dict(zip(keys, combo))
         cond = check_condition(exp, cond, where=f"{where}.condition")
-        out.append(Candidate(exp, cond, list(obs), cv, sorted(set(reps)), setup_h, per_h, note))
+        out.append(Candidate(exp, cond, list(obs), cv, sorted(set(reps)), setup_h, per_h, note, per_run))
     return out
 
 
@@ -196,6 +208,12 @@ def check_condition_set(data, name: str) -> list[Candidate]:
             raise ConfigError(f"{name}: the candidate {c.key} is declared twice")
         seen[c.key] = True
     return out
+
+
+def truth_runs(repeat_is_a_run: bool, replicates: int, repeats: int) -> int:
+    """The runs a twin study's truth averages for a record: its replicates, or where each lab
+    repeat is a run of its own as many as the lab's repeats, if more."""
+    return max(int(replicates), int(repeats)) if repeat_is_a_run else int(replicates)
 
 
 def _brief(value, width: int = 80) -> str:
@@ -634,18 +652,24 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
         r_sim = max(len(all_base), 1)
         sim_dof = float(max(sum(len(g) - 1 for g in reps), 0)) or math.inf
         var_sim = sd_sim ** 2 / r_sim
-        if sampling_replicates:
-            var_sim = var_sim + sd_sim ** 2 / int(sampling_replicates)
         entry = {"candidate": c.key, "experiment": c.experiment, "condition": c.condition, "observables": obs,
                  "base_reading": dict(zip(obs, y.tolist())), "simulation_sd": dict(zip(obs, sd_sim.tolist())),
                  "by_repeats": []}
         for n_rep in c.repeats:
             lab_sd = np.abs(y) * c.cv_percent / 100.0
             var_lab = lab_sd ** 2 / n_rep
-            sigma_c = np.sqrt(var_lab + var_sim)
+            var_scatter = var_sim
+            if sampling_replicates:   # a twin study's truth: the mean of its replicate runs
+                runs = truth_runs(c.repeat_is_a_run, int(sampling_replicates), n_rep)
+                var_truth = sd_sim ** 2 / runs
+                if c.repeat_is_a_run:
+                    var_lab = var_lab + var_truth   # one run per repeat: the repeats average it
+                else:
+                    var_scatter = var_scatter + var_truth
+            sigma_c = np.sqrt(var_lab + var_scatter)
             if not np.all(sigma_c > 0):
                 continue
-            dof_c = core.welch_dof([var_lab, var_sim], [np.full(len(y), n_rep - 1.0 if n_rep > 1 else math.inf),
+            dof_c = core.welch_dof([var_lab, var_scatter], [np.full(len(y), n_rep - 1.0 if n_rep > 1 else math.inf),
                                                         np.full(len(y), sim_dof)])
             eff_c = row_efficiency(dof_c)
             jw_c = np.zeros((len(obs), len(setup.parameters)))
@@ -682,7 +706,8 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
         first = next((n for n in sorted(levels, key=lambda n: -weakest(s["sigma"][n], n) / levels[n])), None)
         protocol.append({"rank": len(protocol) + 1, "candidate": s["key"], "experiment": c.experiment,
                          "condition": c.condition, "measure": s["_obs"], "repeats": s["repeats"],
-                         "cv_percent": c.cv_percent, "lab_effort_h": s["effort"], "gain": s["gain"],
+                         "cv_percent": c.cv_percent, "repeat_is_a_run": c.repeat_is_a_run,
+                         "lab_effort_h": s["effort"], "gain": s["gain"],
                          "gain_per_hour": s["gain_per_effort"], "note": c.note,
                          "sigma_after": s["sigma"], "signature_cos": s["signature_cos"],
                          "sigma_of_records": dict(zip(s["_obs"], s["sigma_of_records"])),
@@ -732,8 +757,9 @@ def _no_reading(x) -> bool:
 
 def scatter_line(sigma: dict, lab: dict) -> str:
     """A protocol entry's line on what a record's sigma there is made of: the lab's reading
-    error at the repeats chosen, the rest the scatter between runs (the simulation's seeds, and
-    in a twin study the truth's replicates), which more lab repeats do not reduce."""
+    error at the repeats chosen (where each repeat is a run of its own, with the scatter between
+    those runs), the rest the scatter between runs that more lab repeats do not reduce (the
+    simulation's seeds, and in a twin study the truth's replicates)."""
     parts = ", ".join(f"{o} {sigma[o]:.3g} (lab {lab[o]:.3g})" for o in sigma)
     line = f"- sigma of a record there: {parts}"
     if all(lab[o] ** 2 < SCATTER_SHARE * sigma[o] ** 2 for o in sigma):

@@ -55,6 +55,8 @@ EXPECT = ("identifiable", "not_identifiable", "none")
 TRUTH_SEED_BASE = 100000
 #: seed offset between truth replicates (case seeds are < 100, design conditions < 100)
 TRUTH_REPLICATE_STRIDE = 10000
+#: a design row's own truth_replicates (a pile: one truth run per lab repeat) at most
+MAX_ROW_TRUTH_REPLICATES = 100
 
 
 def case_expect(case: dict) -> str:
@@ -181,7 +183,8 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
             raise ConfigError(f"{name}: {key} = {data[key]!r}; allowed: true or false")
     for i, d in enumerate(_list(f"{name}: design", data["design"]) if "design" in data else []):
         w = f"{name}: design[{i}]"
-        _mapping(w, d, {"experiment", "condition", "observables", "cv_percent", "n_repeats", "heldout"},
+        _mapping(w, d, {"experiment", "condition", "observables", "cv_percent", "n_repeats", "heldout",
+                        "truth_replicates"},
                  ("experiment", "condition", "observables", "cv_percent", "n_repeats"))
         if d["experiment"] not in SIMULATED_EXPERIMENTS:
             raise ConfigError(f"{w}.experiment = {d['experiment']!r}; allowed: {list(SIMULATED_EXPERIMENTS)}")
@@ -191,6 +194,8 @@ def check_gap_data(data, name: str, cases: bool) -> dict:
                 raise ConfigError(f"{w}.observables[{j}] = {o!r}; allowed: {list(OBSERVABLES[d['experiment']])}")
         _finite(f"{w}.cv_percent", d["cv_percent"], 0.0, None)
         _int(f"{w}.n_repeats", d["n_repeats"], 1)
+        if d.get("truth_replicates") is not None:
+            _int(f"{w}.truth_replicates", d["truth_replicates"], 1, MAX_ROW_TRUTH_REPLICATES)
         if not isinstance(d.get("heldout", False), bool):
             raise ConfigError(f"{w}.heldout = {d['heldout']!r}; allowed: true or false")
     if data.get("next") is not None:
@@ -338,11 +343,13 @@ def make_setup(data: dict, scale: str | None = None, log=None, jobs: int = 1) ->
                     truth_simulator=truth_sim)
 
 
-def truth_seeds(case: dict, n_conditions: int, replicates: int, first: int = 0) -> list[list[int]]:
+def truth_seeds(case: dict, n_conditions: int, replicates, first: int = 0) -> list[list[int]]:
     """seeds[j][r]: the truth's seed for design condition first + j, replicate r (a condition
-    the next-experiment loop adds is numbered after the design's)."""
+    the next-experiment loop adds is numbered after the design's); replicates: one count for
+    every condition or a list of one per condition."""
+    counts = [replicates] * n_conditions if isinstance(replicates, int) else list(replicates)
     return [[TRUTH_SEED_BASE + 100 * int(case["seed"]) + j + TRUTH_REPLICATE_STRIDE * r
-             for r in range(replicates)] for j in range(first, first + n_conditions)]
+             for r in range(counts[j - first])] for j in range(first, first + n_conditions)]
 
 
 def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Generator,
@@ -350,7 +357,8 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
                  first_index: int = 0) -> list[Record]:
     """The case's "real" measurements: full simulator with the effect at the truth seeds, the mean
     of `replicates` runs per condition plus noise at the stated sigma; the records' uncertainty
-    is that sigma combined with the replicates' sampling noise (sd / sqrt(replicates)). A reading
+    is that sigma combined with the replicates' sampling noise (sd / sqrt(replicates)); a design
+    row's own `truth_replicates` (a pile, one run per lab repeat) replaces the count there. A reading
     the truth cannot give at some replicate (the study's e where its formula is undefined) is
     left out, as the lab would have none, and named in `missing`. `dofs`, when a list, receives
     each record's uncertainty degrees of freedom (Welch: n_repeats - 1 for the stated part,
@@ -360,7 +368,8 @@ def twin_records(setup: GapSetup, design: list, case: dict, rng: np.random.Gener
     theta.update(case.get("theta_true") or {})
     strengths = {} if case["effect"] == "none" else {case["effect"]: float(case["strength"])}
     truth = setup.truth_simulator or setup.simulator
-    seeds = truth_seeds(case, len(design), replicates, first=first_index)
+    seeds = truth_seeds(case, len(design), [int(d.get("truth_replicates") or replicates) for d in design],
+                        first=first_index)
     clash = sorted(set(s for row in seeds for s in row) & (set(setup.seeds) | set(setup.noise_seeds)))
     if clash:
         raise ConfigError(f"truth seeds {clash} are among the diagnosis' seeds {setup.seeds} "
@@ -434,7 +443,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         # settled (next.SETTLED_SIGMA), every candidate is ruled out, nothing helps or the budget
         # of added conditions is spent
         from warpdem.gap.next import (design_next, given_ranges, load_condition_set, opposite_ranges,
-                                      parse_effect_ranges, settled_by_fit)
+                                      parse_effect_ranges, settled_by_fit, truth_runs)
 
         log = setup.log or (lambda msg: None)
         candidates = load_condition_set(nxt["candidates"], where="next.candidates")
@@ -475,7 +484,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
             pick = design["protocol"][0]
             entry = {"experiment": pick["experiment"], "condition": dict(pick["condition"]),
                      "observables": list(pick["measure"]), "cv_percent": pick["cv_percent"],
-                     "n_repeats": int(pick["repeats"])}
+                     "n_repeats": int(pick["repeats"]),
+                     "truth_replicates": truth_runs(pick.get("repeat_is_a_run", False),
+                                                    int(data.get("truth_replicates", 1)), int(pick["repeats"]))}
             log(f"gap next: case {case['name']}: adding {pick['candidate']} ({pick['repeats']} repeats)")
             recs = recs + twin_records(setup, [entry], case, rng, missing,
                                        replicates=int(data.get("truth_replicates", 1)), dofs=dofs,
