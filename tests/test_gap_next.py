@@ -4,6 +4,7 @@ and the `warpdem gap next` command (all in seconds)."""
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -640,3 +641,23 @@ def test_the_loop_makes_one_truth_run_per_repeat_where_each_repeat_is_a_run(tmp_
     with pytest.raises(ConfigError, match=r"design\[0\].truth_replicates = 0; allowed: an integer in \[1, 100\]"):
         from warpdem.gap.validate import load_cases
         load_cases(str(path))
+
+
+def test_a_design_says_how_many_simulations_it_has_to_run_and_how_long_they_would_take():
+    from warpdem.gap.simulator import ToySimulator
+
+    sim = ToySimulator()
+    req = [("inclined_plate", {"drop_height": h}, {"e": 0.4}, {}, 1) for h in (0.1, 0.2, 0.3)]
+    sim.simulate(*req[0])
+    sim.wall_by_experiment["inclined_plate"] = [4, 10.0]   # 2.5 s a run, as if timed
+    assert sim.time_to_run(req + req[1:]) == (2, pytest.approx(5.0))   # distinct, uncached only
+    sim.jobs = 2
+    assert sim.time_to_run(req)[1] == pytest.approx(2.5)
+    assert sim.time_to_run([("incline_sliding", {}, {}, {}, 1)]) == (1, None)   # no run of it yet
+    lines = []
+    setup, diag = _toy_diagnosis()
+    setup.log = lines.append
+    nx.design_next(setup, diag, nx.load_condition_set(TOY["next"]["candidates"]),
+                   nx.parse_effect_ranges(None, setup.effects))
+    (line,) = [x for x in lines if "candidate conditions" in x]
+    assert re.search(r"points, \d+ simulations to run \(about .+ at this run's pace\)$", line), line

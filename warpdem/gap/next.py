@@ -51,6 +51,7 @@ import numpy as np
 
 from warpdem.errors import ConfigError, check_range
 from warpdem.gap import core
+from warpdem.progress import format_duration
 
 FORMAT = "warpdem-gap-conditions"
 #: shipped condition sets (named in a cases or base file by their file stem)
@@ -526,8 +527,11 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
     # the diagnosis')
     extra += [(exp, dict(cond), theta, {}, s) for (exp, cond) in conds[n_cal_conds:]
               if len(seeds_of[(exp, cond)]) > 1 for s in noise_seeds]
+    todo, eta = sim.time_to_run(extra) if hasattr(sim, "time_to_run") else (None, None)
     log(f"gap next: {len(offered)} candidate conditions ({len(refused)} not offered), simulated with the "
-        f"{len(cal_rows)} calibration rows at the base re-fit: {len(points)} points")
+        f"{len(cal_rows)} calibration rows at the base re-fit: {len(points)} points"
+        + ("" if todo is None else f", {todo} simulations to run")
+        + ("" if not todo or eta is None else f" (about {format_duration(eta)} at this run's pace)"))
     lost_points = set()
     try:
         if hasattr(sim, "prefetch"):

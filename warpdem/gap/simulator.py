@@ -128,6 +128,7 @@ class CachedSimulator:
         self.reused = 0          # simulations read back from cache_dir instead of run
         self.runs = 0
         self.wall_time = 0.0     # summed over simulations (with jobs > 1 more than the elapsed time)
+        self.wall_by_experiment: dict[str, list] = {}   # {experiment: [runs, seconds]} of this process
         self.log = log or (lambda msg: None)
         self.progress = None     # a warpdem.progress.Progress counting the simulations (attach_progress)
         self._pool = None
@@ -219,6 +220,9 @@ class CachedSimulator:
     def _store(self, request, key, out, dt):
         self.runs += 1
         self.wall_time += dt
+        tally = self.wall_by_experiment.setdefault(request[0], [0, 0.0])
+        tally[0] += 1
+        tally[1] += dt
         self.cache[key] = out
         self._to_disk(key, out)
         if self.progress is not None:
@@ -240,17 +244,35 @@ class CachedSimulator:
             self._store(request, key, out, dt)
         return self.cache[key]
 
-    def prefetch(self, requests):
-        """Simulate the distinct uncached requests (experiment, condition, theta, strengths, seed)
-        in parallel when jobs > 1; with jobs = 1 nothing happens here (simulate does the work)."""
-        if self.jobs <= 1:
-            return
+    def pending(self, requests) -> dict:
+        """{key: request} of the distinct requests neither cached nor on disk, in their order."""
         todo = {}
         for req in requests:
             req = (req[0], dict(req[1]), req[2], req[3], req[4])
             k = self.key(*req)
             if k not in self.cache and k not in todo and not self._from_disk(k):
                 todo[k] = req
+        return todo
+
+    def time_to_run(self, requests) -> tuple[int, float | None]:
+        """(how many of requests are still to simulate, the wall time they would take at this
+        process' mean time per run of each experiment, shared among the jobs); the time is None
+        while one of their experiments has not run here yet."""
+        todo = self.pending(requests).values()
+        total = 0.0
+        for req in todo:
+            runs, seconds = self.wall_by_experiment.get(req[0], (0, 0.0))
+            if not runs:
+                return len(todo), None
+            total += seconds / runs
+        return len(todo), total / self.jobs
+
+    def prefetch(self, requests):
+        """Simulate the distinct uncached requests (experiment, condition, theta, strengths, seed)
+        in parallel when jobs > 1; with jobs = 1 nothing happens here (simulate does the work)."""
+        if self.jobs <= 1:
+            return
+        todo = self.pending(requests)
         if len(todo) < 2:
             return
         if self._pool is None:
