@@ -525,7 +525,7 @@ def test_gap_next_refuses_bad_input_before_any_work(tmp_path, capsys, extra, mat
     assert re.search(match, err) and "Traceback" not in err and not (tmp_path / "o").exists()
 
 
-def test_a_bad_next_section_in_a_cases_file_names_the_field(tmp_path):
+def test_a_bad_next_section_in_a_cases_file_names_the_field(tmp_path, capsys):
     from warpdem.gap.validate import load_cases
 
     for nxt, match in [({"candidates": "nope"}, r"next\.candidates = 'nope'"),
@@ -540,6 +540,8 @@ def test_a_bad_next_section_in_a_cases_file_names_the_field(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump({k: v for k, v in TOY.items() if k != "next"}))
     assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "o"), "--next-budget", "1"]) == 2
+    assert "has no `next` section (the condition set the design picks from); allowed: name a set with " \
+           "--next-conditions SET (shipped: ['inclined_plate_sphere_ci'," in capsys.readouterr().err
 
 
 def test_next_conditions_runs_the_loop_on_a_cases_file_without_a_next_section(tmp_path):

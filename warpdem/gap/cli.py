@@ -294,10 +294,10 @@ def cmd_validate(args) -> int:
             raise ConfigError(f"--only: {unknown} are not cases of {args.cases}; allowed: {names}")
         data["cases"] = [c for c in data["cases"] if c["name"] in wanted]
     _apply_fit_options(args, data)
+    from warpdem.gap.next import condition_set_entries, shipped_condition_sets
+
     if args.next_conditions is not None:
         # the loop on any cases file: its `next` section's candidates replaced (or given)
-        from warpdem.gap.next import condition_set_entries
-
         entries = condition_set_entries(args.next_conditions, where="--next-conditions", allow_path=True)
         data["next"] = dict(data.get("next") or {}, candidates=entries)
     if args.next_budget is not None:
@@ -308,7 +308,8 @@ def cmd_validate(args) -> int:
                               f"to a case; allowed: an integer in [0, {MAX_ADDED}]")
         if args.next_budget and not data.get("next"):
             raise ConfigError(f"--next-budget = {args.next_budget}: {args.cases} has no `next` section (the "
-                              "condition set the design picks from)")
+                              "condition set the design picks from); allowed: name a set with --next-conditions "
+                              f"SET (shipped: {shipped_condition_sets()})")
         if data.get("next"):
             data["next"] = dict(data["next"], max_added=args.next_budget)
     setup = make_setup(data, scale=args.scale, log=_log, jobs=args.jobs)
