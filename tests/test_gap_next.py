@@ -414,6 +414,28 @@ def test_a_condition_a_held_out_pattern_matches_is_not_offered():
     assert "inclined_plate[drop_height=0.15]" in [r["candidate"] for r in doc["not_offered"]]
 
 
+def test_a_set_with_every_candidate_measured_or_held_out_says_it_has_none_left():
+    setup, diag = _toy_diagnosis(case_name="vr_mimic")
+    cands = nx.load_condition_set([dict(TOY["next"]["candidates"][0], vary={"drop_height": [0.1, 0.15, 1.0]})])
+    ranges = nx.parse_effect_ranges(None, setup.effects)
+    doc = nx.design_next(setup, diag, cands, ranges, heldout=[{"drop_height": 0.15}, {"drop_height": 1.0}])
+    assert doc["protocol"] == [] and doc["state"]["offered"] == 0 and len(doc["not_offered"]) == 3
+    assert doc["state"]["undecided"]   # something is left to find, but not with this set
+    md = nx.protocol_markdown(doc)
+    assert "No candidate in the set is left to offer" in md and "adds to an undecided" not in md
+
+
+def test_the_loop_stops_when_the_set_has_no_candidate_left(tmp_path):
+    cand = dict(TOY["next"]["candidates"][0], vary={"drop_height": [1.0]})
+    cases = dict(TOY, next={"max_added": 2, "candidates": [cand]}, cases=[TOY["cases"][2]])
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(cases))
+    assert cli.main(["validate", "--cases", str(path), "--out", str(tmp_path / "out")]) == 0
+    nd = json.loads((tmp_path / "out" / "validation.json").read_text())["cases"][0]["next_design"]
+    assert nd["conditions_added"] == 1 and nd["stopped"] == nx.NOTHING_LEFT
+
+
+
 # ---------------------------------------------------------------- the loop and the command
 
 

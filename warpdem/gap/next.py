@@ -433,6 +433,9 @@ def _read(obs: dict, observable: str, coordinate):
     return np.nan if v is None else float(v)
 
 
+NOTHING_LEFT = "no candidate in the set is left to offer"
+
+
 def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, heldout=(),
                 sampling_replicates: int | None = None, top: int = TOP, log=None,
                 other_sign: dict | None = None) -> dict:
@@ -726,7 +729,7 @@ def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, he
                       "undecided": undecided, "unsettled": unsettled, "settled_sigma": SETTLED_SIGMA,
                       "seeds": list(seeds),
                       "sigma_now": now_entry,
-                      "calibration_rows": len(cal_rows)},
+                      "calibration_rows": len(cal_rows), "offered": len(offered)},
             "protocol": protocol, "reach": reach, "candidates": table, "not_offered": refused,
             "simulations": {"runs": getattr(sim, "runs", None), "reused": getattr(sim, "reused", None)}}
 
@@ -797,8 +800,13 @@ def protocol_markdown(doc: dict) -> str:
                       "the base re-fit's, at the calibration conditions and at every candidate (the model "
                       "at this scale is the same there), so no condition here can show it.", ""]
     if not doc["protocol"]:
-        lines += ["No candidate condition adds to an undecided effect's signature."
-                  if st["undecided"] or st.get("unsettled") else "No effect is undecided: nothing to design.", ""]
+        if not (st["undecided"] or st.get("unsettled")):
+            lines += ["No effect is undecided: nothing to design.", ""]
+        elif st.get("offered") == 0:
+            lines += [f"{NOTHING_LEFT.capitalize()}: each is measured already, held out or cannot be "
+                      "simulated (below). A further condition needs a larger set (`--conditions`).", ""]
+        else:
+            lines += ["No candidate condition adds to an undecided effect's signature.", ""]
     for n in st.get("unsettled", []):
         lines += [f"The claimed {n}'s strength is not settled: its signature at {st['strength_ranges'][n][0]:.3g} "
                   f"(the estimate less two standard errors) is {st['sigma_now'][n]['lo']:.2f} sigma; "

@@ -442,8 +442,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         # record added, the diagnosis run again, until an effect is claimed with its strength
         # settled (next.SETTLED_SIGMA), every candidate is ruled out, nothing helps or the budget
         # of added conditions is spent
-        from warpdem.gap.next import (design_next, given_ranges, load_condition_set, opposite_ranges,
-                                      parse_effect_ranges, settled_by_fit, truth_runs)
+        from warpdem.gap.next import (NOTHING_LEFT, design_next, given_ranges, load_condition_set,
+                                      opposite_ranges, parse_effect_ranges, settled_by_fit, truth_runs)
 
         log = setup.log or (lambda msg: None)
         candidates = load_condition_set(nxt["candidates"], where="next.candidates")
@@ -476,7 +476,8 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                 stop = "ruled out"
                 break
             if not design["protocol"]:
-                stop = "no candidate adds to an undecided effect" + (", or settles the claim" if claimed else "")
+                stop = (NOTHING_LEFT if design["state"]["offered"] == 0 else
+                        "no candidate adds to an undecided effect" + (", or settles the claim" if claimed else ""))
                 break
             if i == max_added:
                 stop = "budget spent" + (", strength unsettled" if claimed else "")
