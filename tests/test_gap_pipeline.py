@@ -1162,3 +1162,52 @@ def test_detectable_steps_out_of_range_names_the_field(tmp_path):
     path.write_text(yaml.safe_dump(dict(CASES, detectable_steps=-1)))
     with pytest.raises(ConfigError, match=r"detectable_steps = -1"):
         load_cases(path)
+
+
+SLOW_WORKER = '''
+import os, sys, threading, time
+from warpdem.gap.simulator import ToySimulator
+
+
+class Slow(ToySimulator):
+    def compute(self, *request):
+        open(os.path.join(os.environ["PID_DIR"], str(os.getpid())), "w").close()
+        time.sleep(120)
+        return super().compute(*request)
+
+
+if __name__ == "__main__":
+    sim = Slow(jobs=2)
+    reqs = [("inclined_plate", {"drop_height": h}, {"e": 0.5, "mu": 0.5}, {}, 1) for h in (0.1, 0.2, 0.3, 0.4)]
+    threading.Thread(target=sim.prefetch, args=(reqs,), daemon=True).start()
+    while len(os.listdir(os.environ["PID_DIR"])) < 2:
+        time.sleep(0.1)
+    os._exit(0)   # gone without shutting the pool down, as a killed process is
+'''
+
+
+def test_workers_stop_when_the_process_that_started_them_is_killed(tmp_path):
+    import os
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "slow.py"
+    script.write_text(SLOW_WORKER)
+    pids = tmp_path / "pids"
+    pids.mkdir()
+    subprocess.run([sys.executable, str(script)], env={**os.environ, "PID_DIR": str(pids)}, check=True, timeout=300)
+    workers = [int(p) for p in os.listdir(pids)]
+    assert len(workers) == 2
+
+    def alive(pid):
+        try:
+            state = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0]
+        except FileNotFoundError:
+            return False
+        return state != "Z"
+
+    deadline = time.monotonic() + 30   # each worker checks its parent once a second; it sleeps 120 s
+    while any(alive(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(alive(p) for p in workers)

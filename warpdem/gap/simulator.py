@@ -103,6 +103,19 @@ def _observables_from_doc(doc):
     return out
 
 
+def _exit_with_parent(parent_pid: int, every_s: float = 1.0):
+    """Worker-process initializer: stop when the process that started the pool is gone (killed,
+    so that it could not shut the pool down), rather than run its queue for no one."""
+    import threading
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(every_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
+
+
 def _compute_timed(sim, request):
     """Worker-process entry: one uncached simulation and its wall time."""
     t0 = time.perf_counter()
@@ -279,7 +292,8 @@ class CachedSimulator:
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor
 
-            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=mp.get_context("spawn"))
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=mp.get_context("spawn"),
+                                             initializer=_exit_with_parent, initargs=(os.getpid(),))
         self._starting()
         futures = [(k, req, self._pool.submit(_compute_timed, self, req)) for k, req in todo.items()]
         for k, req, fut in futures:          # stored in request order, whatever finishes first
