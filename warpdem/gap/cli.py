@@ -135,7 +135,7 @@ def cmd_next(args) -> int:
     from warpdem.experiments.base import finite_or_none, write_json_atomic
     from warpdem.fileio import atomic_write_text
     from warpdem.gap.diagnose import diagnose
-    from warpdem.gap.next import (NOTHING_LEFT, design_next, given_ranges, load_condition_set,
+    from warpdem.gap.next import (design_next, given_ranges, load_condition_set, no_protocol_reason,
                                   opposite_ranges, parse_effect_ranges, protocol_markdown,
                                   shipped_condition_sets)
     from warpdem.gap.validate import make_setup
@@ -187,8 +187,7 @@ def cmd_next(args) -> int:
         _print_json({"command": "gap next", "verdict": diag["verdict"], "protocol": doc["protocol"],
                      "out": str(out), "report": str(out / "next.md"), "next": str(out / "next.json")})
     else:
-        why = NOTHING_LEFT if doc["state"]["offered"] == 0 else "no candidate adds to an undecided effect"
-        top = doc["protocol"][0]["candidate"] if doc["protocol"] else f"none ({why})"
+        top = doc["protocol"][0]["candidate"] if doc["protocol"] else f"none ({no_protocol_reason(doc['state'])})"
         print(f"[gap next] verdict: {diag['verdict']}; next condition: {top}; protocol in {out / 'next.md'}")
     return 0
 

@@ -436,6 +436,14 @@ def _read(obs: dict, observable: str, coordinate):
 NOTHING_LEFT = "no candidate in the set is left to offer"
 
 
+def no_protocol_reason(state: dict, claimed: bool = False) -> str:
+    """Why a design (its "state") has no protocol: nothing left in the set to offer, or nothing
+    offered adds to an undecided effect (or settles a claim)."""
+    if state.get("offered") == 0:
+        return NOTHING_LEFT
+    return "no candidate adds to an undecided effect" + (", or settles the claim" if claimed else "")
+
+
 def design_next(setup, diag: dict, candidates: list[Candidate], ranges: dict, heldout=(),
                 sampling_replicates: int | None = None, top: int = TOP, log=None,
                 other_sign: dict | None = None) -> dict:

@@ -442,7 +442,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
         # record added, the diagnosis run again, until an effect is claimed with its strength
         # settled (next.SETTLED_SIGMA), every candidate is ruled out, nothing helps or the budget
         # of added conditions is spent
-        from warpdem.gap.next import (NOTHING_LEFT, design_next, given_ranges, load_condition_set,
+        from warpdem.gap.next import (design_next, given_ranges, load_condition_set, no_protocol_reason,
                                       opposite_ranges, parse_effect_ranges, settled_by_fit, truth_runs)
 
         log = setup.log or (lambda msg: None)
@@ -476,8 +476,7 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                 stop = "ruled out"
                 break
             if not design["protocol"]:
-                stop = (NOTHING_LEFT if design["state"]["offered"] == 0 else
-                        "no candidate adds to an undecided effect" + (", or settles the claim" if claimed else ""))
+                stop = no_protocol_reason(design["state"], claimed)
                 break
             if i == max_added:
                 stop = "budget spent" + (", strength unsettled" if claimed else "")
