@@ -269,6 +269,35 @@ def test_the_design_ranks_the_heights_that_separate_the_effects_from_the_restitu
     assert "more lab repeats add little" not in md
 
 
+def test_the_design_figure_shows_each_candidate_in_the_protocols_order_at_the_sigma_it_reaches(tmp_path):
+    setup, diag = _toy_diagnosis()
+    doc = nx.design_next(setup, diag, nx.load_condition_set(TOY["next"]["candidates"]),
+                         nx.parse_effect_ranges(None, setup.effects))
+    paths = nx.write_design(doc, tmp_path, stem="next_1")
+    assert paths["figure"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "![the sigma each candidate would take each effect to](next_1.png)" in paths["report"].read_text()
+    assert json.loads(paths["json"].read_text())["protocol"][0]["candidate"] == doc["protocol"][0]["candidate"]
+    from warpdem.gap.report import plot_next_design
+
+    drawn = plot_next_design(doc, tmp_path / "again.png")
+    # every candidate, best first: the protocol's three lead, at the repeats the protocol chose
+    assert len(drawn["candidates"]) == len(doc["candidates"]) == 4
+    prot = doc["protocol"]
+    assert drawn["candidates"][:3] == [p["candidate"] for p in prot]
+    assert drawn["repeats"][:3] == [p["repeats"] for p in prot]
+    st = doc["state"]
+    assert drawn["effects"] == st["undecided"]
+    for n in st["undecided"]:
+        assert drawn["level"][n] == st["detection_limit_sigma"]
+        assert drawn["sigma_now"][n] == st["sigma_now"][n]["lo"]
+        assert drawn["sigma_after"][n][:3] == [p["sigma_after"][n]["lo"] for p in prot]
+    # a design with nothing to design for writes no figure, and its report shows none
+    doc_none = {**doc, "state": {**st, "undecided": [], "unsettled": []}, "protocol": []}
+    paths = nx.write_design(doc_none, tmp_path / "none")
+    assert "figure" not in paths and not (tmp_path / "none" / "next.png").exists()
+    assert ".png" not in paths["report"].read_text()
+
+
 def test_the_protocol_says_where_the_scatter_between_runs_outweighs_the_lab():
     line = nx.scatter_line({"angle_of_repose": 3.48, "pile_height": 0.0023}, {"angle_of_repose": 0.75,
                                                                               "pile_height": 0.00094})

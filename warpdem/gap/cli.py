@@ -132,12 +132,9 @@ def _base_with_effects(args):
 
 
 def cmd_next(args) -> int:
-    from warpdem.experiments.base import finite_or_none, write_json_atomic
-    from warpdem.fileio import atomic_write_text
     from warpdem.gap.diagnose import diagnose
     from warpdem.gap.next import (design_next, given_ranges, load_condition_set, no_protocol_reason,
-                                  opposite_ranges, parse_effect_ranges, protocol_markdown,
-                                  shipped_condition_sets)
+                                  opposite_ranges, parse_effect_ranges, shipped_condition_sets, write_design)
     from warpdem.gap.validate import make_setup
     from warpdem.measure.records import load_records
     from warpdem.run_info import run_metadata
@@ -181,11 +178,11 @@ def cmd_next(args) -> int:
                      "simulations": getattr(setup.simulator, "runs", None),
                      "simulations_reused": getattr(setup.simulator, "reused", None)}
     out = Path(args.out)
-    write_json_atomic(out / "next.json", finite_or_none(doc))
-    atomic_write_text(out / "next.md", protocol_markdown(doc))
+    paths = write_design(doc, out)
     if args.json:
         _print_json({"command": "gap next", "verdict": diag["verdict"], "protocol": doc["protocol"],
-                     "out": str(out), "report": str(out / "next.md"), "next": str(out / "next.json")})
+                     "out": str(out), "report": str(paths["report"]), "next": str(paths["json"]),
+                     "figure": str(paths["figure"]) if "figure" in paths else None})
     else:
         top = doc["protocol"][0]["candidate"] if doc["protocol"] else f"none ({no_protocol_reason(doc['state'])})"
         print(f"[gap next] verdict: {diag['verdict']}; next condition: {top}; protocol in {out / 'next.md'}")

@@ -424,6 +424,51 @@ def rank_candidates(scored: list[dict]) -> list[dict]:
     return sorted(best.values(), key=lambda s: (s["gain_per_effort"], s["gain"]), reverse=True)
 
 
+def candidates_by_gain(doc: dict) -> list[dict]:
+    """Every candidate of a design at its best repeats, in the protocol's order: gain per lab hour,
+    then gain (the repeats with the most gain per hour; where nothing gains, the most repeats,
+    which bring the effects closest). Each {'candidate', 'repeats', 'gain', 'gain_per_hour', 'sigma'}."""
+    rows = []
+    for entry in doc["candidates"]:
+        best = max(entry["by_repeats"], default=None,
+                   key=lambda r: (r["gain"] / r["effort"], r["gain"], r["repeats"] if r["gain"] <= 1e-12 else -r["repeats"]))
+        if best is not None:
+            rows.append({"candidate": entry["candidate"], "repeats": best["repeats"], "gain": best["gain"],
+                         "gain_per_hour": best["gain"] / best["effort"], "sigma": best["sigma"]})
+    return sorted(rows, key=lambda r: (r["gain_per_hour"], r["gain"]), reverse=True)
+
+
+def weakest_sigma(state: dict, entry: dict, effect: str) -> float:
+    """An effect's signature (a sigma entry {lo, hi[, lo_other, hi_other]}) at the low end of its
+    range, the weaker sign's where it may take either (of the signs that change something)."""
+    inert = state.get("inert", {}).get(effect, ())
+    signs = [s for s, side in (("", "range"), ("_other", "other sign"))
+             if f"lo{s}" in entry and side not in inert]
+    return min(entry[f"lo{s}"] for s in signs) if signs else entry["lo"]
+
+
+def write_design(doc: dict, out_dir, stem: str = "next", top_in_figure: int = 10) -> dict:
+    """A design's files in out_dir: STEM.json, STEM.md (the lab protocol) and, where an effect is
+    designed for, STEM.png (the sigma each candidate takes each effect to). Returns their paths."""
+    from pathlib import Path
+
+    from warpdem.experiments.base import finite_or_none, write_json_atomic
+    from warpdem.fileio import atomic_write_text
+    from warpdem.gap.report import plot_next_design
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {"json": out_dir / f"{stem}.json"}
+    write_json_atomic(paths["json"], finite_or_none(doc))
+    figure = None
+    if doc["candidates"] and (doc["state"]["undecided"] or doc["state"].get("unsettled")):
+        plot_next_design(doc, out_dir / f"{stem}.png", top=top_in_figure)
+        figure = paths["figure"] = out_dir / f"{stem}.png"
+    paths["report"] = out_dir / f"{stem}.md"
+    atomic_write_text(paths["report"], protocol_markdown(doc, figure=figure.name if figure else None))
+    return paths
+
+
 # ---------------------------------------------------------------- what to simulate
 
 def _read(obs: dict, observable: str, coordinate):
@@ -783,8 +828,9 @@ def scatter_line(sigma: dict, lab: dict) -> str:
     return line
 
 
-def protocol_markdown(doc: dict) -> str:
-    """The lab protocol as Markdown: what to measure next, how often, and what it would show."""
+def protocol_markdown(doc: dict, figure: str | None = None) -> str:
+    """The lab protocol as Markdown: what to measure next, how often, and what it would show;
+    `figure`, a file beside it, is shown under the effects' table (plot_next_design's)."""
     st = doc["state"]
     lim = st["detection_limit_sigma"]
     lines = ["# The next experiment", "",
@@ -801,6 +847,8 @@ def protocol_markdown(doc: dict) -> str:
             lines.append(f"| {n} (other sign) | {other[n][0]:.3g} - {other[n][1]:.3g} | {side} | "
                          f"{s['lo_other']:.2f} - {s['hi_other']:.2f} |")
     lines += [""]
+    if figure:
+        lines += [f"![the sigma each candidate would take each effect to]({figure})", ""]
     for n, sides in st.get("inert", {}).items():
         for side in sides:
             lo, hi = other[n] if side == "other sign" else st["strength_ranges"][n]

@@ -353,3 +353,46 @@ def write_validation_report(out: Path, doc: dict):
                          f"{'; '.join(str(v) for v in r['verdicts'])} | "
                          f"{'; '.join(_fmt(v) for v in r['strengths'])} | {_fmt(r['strength_error'])} | {r['stopped']} |")
     _write(out / "validation.md", "\n".join(lines) + "\n")
+
+
+def plot_next_design(doc: dict, path: Path, top: int = 10) -> dict:
+    """The next-experiment design at a glance: one panel per effect designed for, a bar per
+    candidate (the `top` with the most gain per lab hour, in the protocol's order) at the sigma it
+    would take the effect to at the low end of its range, a tick at the sigma now, and the level
+    that counts (the detection limit; for a claim, the sigma that settles its strength). Returns
+    what is drawn: {'candidates', 'repeats', 'effects', 'sigma_after' (effect -> list), 'sigma_now',
+    'level'}."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from warpdem.gap.next import candidates_by_gain, weakest_sigma
+
+    st = doc["state"]
+    rows = candidates_by_gain(doc)[:top]
+    effects = list(st["undecided"]) + list(st.get("unsettled", []))
+    level = {n: st["detection_limit_sigma"] if n in st["undecided"] else st["settled_sigma"] for n in effects}
+    drawn = {"candidates": [r["candidate"] for r in rows], "repeats": [r["repeats"] for r in rows],
+             "effects": effects, "level": level,
+             "sigma_now": {n: weakest_sigma(st, st["sigma_now"][n], n) for n in effects},
+             "sigma_after": {n: [weakest_sigma(st, r["sigma"][n], n) for r in rows] for n in effects}}
+    fig, axes = plt.subplots(1, len(effects), figsize=(3.2 * len(effects) + 2.5, 0.9 + 0.38 * len(rows)),
+                             squeeze=False, sharey=True, layout="constrained")
+    ys = np.arange(len(rows))[::-1]
+    for ax, n in zip(axes[0], effects):
+        after = np.array(drawn["sigma_after"][n])
+        ax.barh(ys, after, color=np.where(after >= level[n], "tab:green", "tab:gray"))
+        ax.axvline(drawn["sigma_now"][n], color="k", lw=1.0, ls=":", label="now")
+        ax.axvline(level[n], color="tab:red", lw=1.0, ls="--",
+                   label="detection limit" if n in st["undecided"] else "settles the strength")
+        lo = st["strength_ranges"][n][0]
+        ax.set_title(f"{n} at {lo:.3g}", fontsize=9)
+        ax.set_xlabel("unmimicable sigma", fontsize=8)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0][0].set_yticks(ys, [f"{c}, {k} repeats" for c, k in zip(drawn["candidates"], drawn["repeats"])], fontsize=7)
+    fig.suptitle(f"The next condition: the {len(rows)} of {len(doc['candidates'])} candidates with the most "
+                 "gain per lab hour, best first", fontsize=9)
+    _save_fig(fig, path)
+    plt.close(fig)
+    return drawn

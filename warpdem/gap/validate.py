@@ -466,12 +466,9 @@ def run_case(setup: GapSetup, data: dict, case: dict, out_dir: Path | None) -> t
                 stop = "identified"
                 break
             if out_dir is not None:   # each design, the last (after the budget) included
-                from warpdem.experiments.base import finite_or_none, write_json_atomic
-                from warpdem.fileio import atomic_write_text
-                from warpdem.gap.next import protocol_markdown
+                from warpdem.gap.next import write_design
 
-                write_json_atomic(out_dir / f"next_{i + 1}.json", finite_or_none(design))
-                atomic_write_text(out_dir / f"next_{i + 1}.md", protocol_markdown(design))
+                write_design(design, out_dir, stem=f"next_{i + 1}")
             if not design["state"]["undecided"] and not design["state"]["unsettled"]:
                 stop = "ruled out"
                 break
