@@ -122,6 +122,10 @@ def test_checked_conditions_become_overrides_of_checked_values_only():
         "experiment.plate_angle=45.0"]
     assert sim.condition_overrides("cylinder_lift", {"lift_speed": "1e-2", "base": "steel"}) == [
         "experiment.lift_speed=0.01"]
+    # a pile of one body: the sample's particle list (after the cases file's, so it wins)
+    assert sim.condition_overrides("cylinder_lift", {"body": "leaf", "particle_count": 60}) == [
+        "++scale.cylinder_lift.sample_mass=null", "experiment.particles=[broken_leaf]",
+        "++scale.cylinder_lift.particle_count=60"]
     # the simulator itself refuses what the record reader refuses (a caller that skips it)
     for cond in ({"partner": {"_target_": "os.system"}}, {"partner": "a=b"}, {"partner": "x y"},
                  {"partner": "${oc.env:HOME}"}):

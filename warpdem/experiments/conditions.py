@@ -65,7 +65,8 @@ def _ident(name, path=None, choices=None, **kw):
     return ConditionKey(name, "identifier", choices=choices, path=path, **kw)
 
 
-#: a record's `body: stem | leaf` names the particle type the experiment throws
+#: a record's `body: stem | leaf` names the particle type the experiment throws or slides, or
+#: the one a pile is made of
 BODY_PARTICLE = {"stem": "long_stem", "leaf": "broken_leaf"}
 _BODY = tuple(BODY_PARTICLE)
 
@@ -108,6 +109,8 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
             _num("cylinder_diameter", "m", 0.0, 5.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _num("cylinder_height", "m", 0.0, 10.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _ident("base", doc="material of the base plate"),
+            _ident("body", choices=_BODY, doc="the sample piled: stem -> [long_stem], leaf -> [broken_leaf] "
+                   "(without it, the experiment's mix)"),
         ],
         "density": [_ident("material")],
         "compression": [_ident("material")],
@@ -208,7 +211,7 @@ def check_condition(experiment: str, condition, where: str = "condition") -> dic
 
 
 def condition_settings(experiment: str, condition, where: str = "condition") -> list[tuple[str, object]]:
-    """The config values a record's condition sets for a simulation: [(path, float|int|str|None)]
+    """The config values a record's condition sets for a simulation: [(path, float|int|str|list|None)]
     in a fixed order (None: set to null; a path starting `++` adds a key the scale may not have).
     ConfigError for a value outside the schema or a key the simulator cannot set."""
     checked = check_condition(experiment, condition, where)
@@ -224,7 +227,9 @@ def condition_settings(experiment: str, condition, where: str = "condition") -> 
             raise ConfigError(f"{where}.{key} = {value!r} of experiment {experiment!r} cannot be "
                               f"simulated: the simulator does not set it; give {spec.instead} instead")
         if key == "body":
-            if "particle" not in checked:
+            if experiment == "cylinder_lift":   # a pile's sample is a list of particle types
+                out.append(("experiment.particles", [BODY_PARTICLE[value]]))
+            elif "particle" not in checked:
                 out.append(("experiment.particle", BODY_PARTICLE[value]))
         elif spec.path is not None:
             out.append((spec.path, value))
