@@ -377,22 +377,31 @@ def plot_next_design(doc: dict, path: Path, top: int = 10) -> dict:
              "effects": effects, "level": level,
              "sigma_now": {n: weakest_sigma(st, st["sigma_now"][n], n) for n in effects},
              "sigma_after": {n: [weakest_sigma(st, r["sigma"][n], n) for r in rows] for n in effects}}
-    fig, axes = plt.subplots(1, len(effects), figsize=(3.2 * len(effects) + 2.5, 0.9 + 0.38 * len(rows)),
+    ncols = min(3, len(effects))
+    nrows = -(-len(effects) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.2 * ncols + 2.8, nrows * (1.1 + 0.32 * len(rows)) + 0.6),
                              squeeze=False, sharey=True, layout="constrained")
     ys = np.arange(len(rows))[::-1]
-    for ax, n in zip(axes[0], effects):
+    labels = [f"{c}, {k} repeats" for c, k in zip(drawn["candidates"], drawn["repeats"])]
+    for k, ax in enumerate(axes.flat):
+        if k >= len(effects):
+            ax.set_visible(False)
+            continue
+        n = effects[k]
         after = np.array(drawn["sigma_after"][n])
-        ax.barh(ys, after, color=np.where(after >= level[n], "tab:green", "tab:gray"))
+        ax.barh(ys, after, height=0.6, color=np.where(after >= level[n], "tab:green", "tab:gray"))
         ax.axvline(drawn["sigma_now"][n], color="k", lw=1.0, ls=":", label="now")
         ax.axvline(level[n], color="tab:red", lw=1.0, ls="--",
                    label="detection limit" if n in st["undecided"] else "settles the strength")
-        lo = st["strength_ranges"][n][0]
-        ax.set_title(f"{n} at {lo:.3g}", fontsize=9)
+        ax.set_xlim(0, max(level[n], float(np.max(after, initial=0.0)), drawn["sigma_now"][n]) * 1.08)
+        ax.set_title(f"{n} at {st['strength_ranges'][n][0]:.3g}", fontsize=9)
         ax.set_xlabel("unmimicable sigma", fontsize=8)
-        ax.legend(fontsize=7, loc="lower right")
-    axes[0][0].set_yticks(ys, [f"{c}, {k} repeats" for c, k in zip(drawn["candidates"], drawn["repeats"])], fontsize=7)
+        ax.set_yticks(ys, labels, fontsize=7)
+        ax.set_ylim(-0.6, len(rows) - 0.4)
+    handles, names = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, names, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
     fig.suptitle(f"The next condition: the {len(rows)} of {len(doc['candidates'])} candidates with the most "
-                 "gain per lab hour, best first", fontsize=9)
+                 "gain per lab hour, best first (green: at or past the level)", fontsize=9)
     _save_fig(fig, path)
     plt.close(fig)
     return drawn
