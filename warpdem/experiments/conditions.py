@@ -76,7 +76,7 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
         "inclined_plate": [
             _ident("partner", "experiment.partner", doc="material the plate is faced with"),
             _ident("particle", "experiment.particle", doc="the thrown shape (a shape/ option)"),
-            _ident("body", choices=_BODY, doc="the thrown body: stem -> long_stem, leaf -> broken_leaf"),
+            _ident("body", "experiment.particle", choices=_BODY, doc="the thrown body: stem -> long_stem, leaf -> broken_leaf"),
             _num("drop_height", "m", 0.0, 10.0, "experiment.drop_height", doc="fall height h0"),
             ConditionKey("plate_angle", "number", "deg", *PLATE_ANGLE_RANGE, False, False,
                          path="experiment.plate_angle",
@@ -91,7 +91,7 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
         "incline_sliding": [
             _ident("partner", "experiment.partner", doc="material the plate is faced with"),
             _ident("particle", "experiment.particle", doc="the body's shape (a shape/ option)"),
-            _ident("body", choices=_BODY, doc="the body: stem -> long_stem, leaf -> broken_leaf"),
+            _ident("body", "experiment.particle", choices=_BODY, doc="the body: stem -> long_stem, leaf -> broken_leaf"),
             _num("tilt_rate", "deg/s", *TILT_RATE_RANGE, "++scale.incline_sliding.tilt_rate",
                  doc="how fast the plate tilts"),
         ],
@@ -109,7 +109,7 @@ SCHEMAS: dict[str, dict[str, ConditionKey]] = {
             _num("cylinder_diameter", "m", 0.0, 5.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _num("cylinder_height", "m", 0.0, 10.0, doc="the lab cylinder (the scale sets the simulated one)"),
             _ident("base", doc="material of the base plate"),
-            _ident("body", choices=_BODY, doc="the sample piled: stem -> [long_stem], leaf -> [broken_leaf] "
+            _ident("body", "experiment.particles", choices=_BODY, doc="the sample piled: stem -> [long_stem], leaf -> [broken_leaf] "
                    "(without it, the experiment's mix)"),
         ],
         "density": [_ident("material")],
@@ -226,11 +226,10 @@ def condition_settings(experiment: str, condition, where: str = "condition") -> 
         if not spec.simulated:
             raise ConfigError(f"{where}.{key} = {value!r} of experiment {experiment!r} cannot be "
                               f"simulated: the simulator does not set it; give {spec.instead} instead")
-        if key == "body":
-            if experiment == "cylinder_lift":   # a pile's sample is a list of particle types
-                out.append(("experiment.particles", [BODY_PARTICLE[value]]))
-            elif "particle" not in checked:
-                out.append(("experiment.particle", BODY_PARTICLE[value]))
+        if key == "body":   # the body's particle type; a pile's sample is a list of them
+            if "particle" not in checked:
+                particle = BODY_PARTICLE[value]
+                out.append((spec.path, [particle] if spec.path.endswith(".particles") else particle))
         elif spec.path is not None:
             out.append((spec.path, value))
     return out

@@ -425,17 +425,13 @@ def rank_candidates(scored: list[dict]) -> list[dict]:
 
 
 def candidates_by_gain(doc: dict) -> list[dict]:
-    """Every candidate of a design at its best repeats, in the protocol's order: gain per lab hour,
-    then gain (the repeats with the most gain per hour; where nothing gains, the most repeats,
-    which bring the effects closest). Each {'candidate', 'repeats', 'gain', 'gain_per_hour', 'sigma'}."""
-    rows = []
-    for entry in doc["candidates"]:
-        best = max(entry["by_repeats"], default=None,
-                   key=lambda r: (r["gain"] / r["effort"], r["gain"], r["repeats"] if r["gain"] <= 1e-12 else -r["repeats"]))
-        if best is not None:
-            rows.append({"candidate": entry["candidate"], "repeats": best["repeats"], "gain": best["gain"],
-                         "gain_per_hour": best["gain"] / best["effort"], "sigma": best["sigma"]})
-    return sorted(rows, key=lambda r: (r["gain_per_hour"], r["gain"]), reverse=True)
+    """Every candidate of a design at its best repeats, in the protocol's order (rank_candidates),
+    then those that gain nothing, at their most repeats (which bring the effects closest). Each
+    a `by_repeats` row of the design's table: {'key', 'repeats', 'gain', 'effort', 'sigma', ...}."""
+    ranked = rank_candidates([row for entry in doc["candidates"] for row in entry["by_repeats"]])
+    gaining = {r["key"] for r in ranked}
+    return ranked + [max(entry["by_repeats"], key=lambda r: r["repeats"]) for entry in doc["candidates"]
+                     if entry["by_repeats"] and entry["candidate"] not in gaining]
 
 
 def weakest_sigma(state: dict, entry: dict, effect: str) -> float:

@@ -373,7 +373,7 @@ def plot_next_design(doc: dict, path: Path, top: int = 10) -> dict:
     rows = candidates_by_gain(doc)[:top]
     effects = list(st["undecided"]) + list(st.get("unsettled", []))
     level = {n: st["detection_limit_sigma"] if n in st["undecided"] else st["settled_sigma"] for n in effects}
-    drawn = {"candidates": [r["candidate"] for r in rows], "repeats": [r["repeats"] for r in rows],
+    drawn = {"candidates": [r["key"] for r in rows], "repeats": [r["repeats"] for r in rows],
              "effects": effects, "level": level,
              "sigma_now": {n: weakest_sigma(st, st["sigma_now"][n], n) for n in effects},
              "sigma_after": {n: [weakest_sigma(st, r["sigma"][n], n) for r in rows] for n in effects}}
